@@ -1,0 +1,86 @@
+#pragma once
+/** @file The world: a table, objects and a robot, loaded from a scene file (JSON). */
+
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "scene/mesh.h"
+#include "scene/mesh_loader.h"
+#include "scene/robot_model.h"
+
+namespace tandem::scene {
+
+/** How an object's surface looks and what a depth sensor makes of it. */
+enum class Material {
+  kOpaque,       ///< diffuse color, full depth
+  kTranslucent,  ///< blended color (alpha = rgba[3]); structured light mostly misses it
+  kTextured,     ///< color from the mesh's texture
+};
+
+/** One rigid object on the table. */
+struct SceneObject {
+  std::string name;      // unique in the scene, e.g. "coffee_cup"
+  std::string mesh_uri;  // "builtin:coffee_cup", a file path, or package:// URI
+  MeshPtr mesh;          // loaded from mesh_uri, in the object frame O
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  double mass_kg = 0.2;
+  Eigen::Vector4f rgba{0.8f, 0.8f, 0.8f, 1.0f};
+  Material material = Material::kOpaque;
+  /** Label in rendered label images: 1-based index of the object in Scene::objects. */
+  uint16_t label = 0;
+};
+
+/** A table: a top of size_m (x, y) and thickness at height_m (top surface), on four legs. */
+struct Table {
+  Eigen::Vector2d size_m{1.2, 0.8};
+  double height_m = 0.75;
+  double thickness_m = 0.04;
+  /** Pose of the center of the top surface; z is set from height_m. */
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+  Eigen::Vector4f rgba{0.55f, 0.42f, 0.30f, 1.0f};
+  /** Label of the table in label images (after all objects). */
+  uint16_t label = 0;
+};
+
+/** Where the robot stands and how its joints are set. */
+struct RobotPlacement {
+  std::filesystem::path urdf;  // resolved, absolute
+  std::vector<std::filesystem::path> package_paths;
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  std::map<std::string, double> joint_positions;  // rad / m by joint name
+  std::string camera_frame = "head_camera_optical_frame";  // link the sensor is mounted on
+};
+
+/** A loaded scene file: immutable geometry plus the initial state. */
+struct Scene {
+  std::string name;
+  std::filesystem::path source;  // the file it was read from, or empty
+  Table table;
+  std::vector<SceneObject> objects;
+  RobotPlacement robot;
+  /** Floor extent for rendering (square, centered at the origin), meters. */
+  double floor_size_m = 8.0;
+};
+
+/**
+ * Reads a scene file. Relative paths inside it resolve against the file's folder (and
+ * ../shared/data-style paths work as written). Throws std::invalid_argument naming the file,
+ * the JSON path of the field (e.g. "objects[2].pose.xyz") and the problem.
+ */
+Scene LoadSceneFile(const std::filesystem::path& path, MeshCache* cache = nullptr);
+/** As LoadSceneFile for JSON text; `base_dir` anchors relative paths. */
+Scene ParseScene(const std::string& json_text, const std::filesystem::path& base_dir,
+                 MeshCache* cache = nullptr, const std::string& what = "<scene>");
+/** Serialises a scene back to the file format (meshes by URI). */
+std::string SceneToJson(const Scene& scene);
+
+/** The default scene's file (robots/../scenes/default.json) found from the source tree. */
+std::filesystem::path DefaultScenePath();
+/** The folder holding robots/ and scenes/: TANDEM_HOME, or found from the executable. */
+std::filesystem::path ResourceRoot();
+
+}  // namespace tandem::scene
