@@ -24,11 +24,15 @@ constexpr std::string_view kFilePrefix = "file://";
 
 std::vector<fs::path> SplitPathList(const char* list) {
   std::vector<fs::path> out;
-  if (list == nullptr) return out;
+  if (list == nullptr) {
+    return out;
+  }
   std::stringstream ss(list);
   std::string item;
   while (std::getline(ss, item, ':')) {
-    if (!item.empty()) out.emplace_back(item);
+    if (!item.empty()) {
+      out.emplace_back(item);
+    }
   }
   return out;
 }
@@ -47,7 +51,9 @@ void PackageResolver::MapPackage(const std::string& package, const fs::path& dir
 }
 
 fs::path PackageResolver::Resolve(const std::string& uri, const fs::path& base_dir) const {
-  if (uri.empty()) throw std::runtime_error("mesh URI is empty");
+  if (uri.empty()) {
+    throw std::runtime_error("mesh URI is empty");
+  }
   std::vector<fs::path> tried;
   auto found = [&](const fs::path& p) {
     tried.push_back(p);
@@ -63,23 +69,38 @@ fs::path PackageResolver::Resolve(const std::string& uri, const fs::path& base_d
       return fs::absolute(it->second / rel).lexically_normal();
     }
     std::vector<fs::path> dirs = search_paths_;
-    for (auto& d : SplitPathList(std::getenv("TANDEM_PACKAGE_PATH"))) dirs.push_back(d);
+    for (auto& d : SplitPathList(std::getenv("TANDEM_PACKAGE_PATH"))) {
+      dirs.push_back(d);
+    }
     for (const fs::path& d : dirs) {
       // A search path may be the package folder itself or a folder holding it.
       const fs::path norm = d.lexically_normal();
       const fs::path last = norm.has_filename() ? norm.filename() : norm.parent_path().filename();
-      if (last == pkg && found(d / rel)) return fs::absolute(d / rel).lexically_normal();
-      if (found(d / pkg / rel)) return fs::absolute(d / pkg / rel).lexically_normal();
+      if (last == pkg && found(d / rel)) {
+        return fs::absolute(d / rel).lexically_normal();
+      }
+      if (found(d / pkg / rel)) {
+        return fs::absolute(d / pkg / rel).lexically_normal();
+      }
     }
   } else {
-    fs::path p = uri.starts_with(kFilePrefix) ? fs::path(uri.substr(kFilePrefix.size())) : fs::path(uri);
-    if (p.is_relative()) p = base_dir / p;
-    if (found(p)) return fs::absolute(p).lexically_normal();
+    fs::path p =
+        uri.starts_with(kFilePrefix) ? fs::path(uri.substr(kFilePrefix.size())) : fs::path(uri);
+    if (p.is_relative()) {
+      p = base_dir / p;
+    }
+    if (found(p)) {
+      return fs::absolute(p).lexically_normal();
+    }
   }
   std::ostringstream msg;
   msg << "cannot resolve '" << uri << "': looked in";
-  if (tried.empty()) msg << " no place (no search path names package; set TANDEM_PACKAGE_PATH)";
-  for (const auto& t : tried) msg << " " << t.string();
+  if (tried.empty()) {
+    msg << " no place (no search path names package; set TANDEM_PACKAGE_PATH)";
+  }
+  for (const auto& t : tried) {
+    msg << " " << t.string();
+  }
   throw std::runtime_error(msg.str());
 }
 
@@ -97,12 +118,18 @@ void AppendAiMesh(const aiMesh& am, bool want_uvs, TriMesh& out) {
     } else {
       out.normals.emplace_back(0.f, 0.f, 1.f);
     }
-    if (want_uvs) out.uvs.emplace_back(am.mTextureCoords[0][v].x, am.mTextureCoords[0][v].y);
+    if (want_uvs) {
+      out.uvs.emplace_back(am.mTextureCoords[0][v].x, am.mTextureCoords[0][v].y);
+    }
   }
   for (unsigned f = 0; f < am.mNumFaces; ++f) {
     const aiFace& face = am.mFaces[f];
-    if (face.mNumIndices != 3) continue;  // points and lines have no surface
-    for (int k = 0; k < 3; ++k) out.indices.push_back(base + face.mIndices[k]);
+    if (face.mNumIndices != 3) {
+      continue;  // points and lines have no surface
+    }
+    for (int k = 0; k < 3; ++k) {
+      out.indices.push_back(base + face.mIndices[k]);
+    }
   }
 }
 
@@ -123,7 +150,9 @@ std::optional<fs::path> FirstDiffuseTexture(const aiScene& s, const fs::path& di
 /** Loads the texture if the file exists; a missing texture (YCB's) is not an error. */
 void AttachTexture(const aiScene& s, const fs::path& path, TriMesh& mesh) {
   const auto tex = FirstDiffuseTexture(s, path.parent_path());
-  if (!tex || mesh.uvs.empty()) return;
+  if (!tex || mesh.uvs.empty()) {
+    return;
+  }
   std::error_code ec;
   if (!fs::is_regular_file(*tex, ec)) {
     TANDEM_LOG(kDebug, path.string() << ": texture " << tex->string() << " not found; untextured");
@@ -134,6 +163,28 @@ void AttachTexture(const aiScene& s, const fs::path& path, TriMesh& mesh) {
   } catch (const std::exception& e) {
     TANDEM_LOG(kWarning, path.string() << ": texture not read: " << e.what());
   }
+}
+
+/** Explains a failed import; a file of points only gets its own message. */
+[[noreturn]] void ThrowUnreadable(const fs::path& path, const std::string& assimp_error) {
+  // assimp rejects a point-only file under PreTransformVertices ("orphaned meshes"), so
+  // read it again raw to tell the caller what it is.
+  Assimp::Importer raw;
+  if (const aiScene* s = raw.ReadFile(path.string(), 0); s != nullptr) {
+    size_t vertices = 0, triangles = 0;
+    for (unsigned m = 0; m < s->mNumMeshes; ++m) {
+      vertices += s->mMeshes[m]->mNumVertices;
+      for (unsigned f = 0; f < s->mMeshes[m]->mNumFaces; ++f) {
+        triangles += s->mMeshes[m]->mFaces[f].mNumIndices >= 3;
+      }
+    }
+    if (triangles == 0) {
+      throw std::runtime_error("cannot use mesh " + path.string() + ": it has " +
+                               std::to_string(vertices) +
+                               " vertices but no triangles (a point cloud?)");
+    }
+  }
+  throw std::runtime_error("cannot read mesh " + path.string() + ": " + assimp_error);
 }
 
 }  // namespace
@@ -149,12 +200,16 @@ TriMesh LoadMeshFile(const fs::path& path, const Eigen::Vector3f& scale) {
                          aiProcess_FlipUVs;  // our v = 0 is the image's top row
   const aiScene* s = importer.ReadFile(path.string(), flags);
   if (s == nullptr || s->mRootNode == nullptr) {
-    throw std::runtime_error("cannot read mesh " + path.string() + ": " + importer.GetErrorString());
+    ThrowUnreadable(path, importer.GetErrorString());
   }
   bool all_uvs = s->mNumMeshes > 0;
-  for (unsigned m = 0; m < s->mNumMeshes; ++m) all_uvs &= s->mMeshes[m]->HasTextureCoords(0);
+  for (unsigned m = 0; m < s->mNumMeshes; ++m) {
+    all_uvs &= s->mMeshes[m]->HasTextureCoords(0);
+  }
   TriMesh mesh;
-  for (unsigned m = 0; m < s->mNumMeshes; ++m) AppendAiMesh(*s->mMeshes[m], all_uvs, mesh);
+  for (unsigned m = 0; m < s->mNumMeshes; ++m) {
+    AppendAiMesh(*s->mMeshes[m], all_uvs, mesh);
+  }
   if (mesh.indices.empty()) {
     throw std::runtime_error("cannot use mesh " + path.string() + ": it has " +
                              std::to_string(mesh.positions.size()) +
@@ -163,10 +218,12 @@ TriMesh LoadMeshFile(const fs::path& path, const Eigen::Vector3f& scale) {
   // assimp turns COLLADA into its own y-up convention; URDF meshes are z-up, so undo that
   // rotation (a Z_UP file comes back as written, a Y_UP file is stood upright).
   if (Lower(path.extension().string()) == ".dae") {
-    mesh.Transform(Eigen::Isometry3f(Eigen::AngleAxisf(static_cast<float>(M_PI / 2),
-                                                       Eigen::Vector3f::UnitX())));
+    mesh.Transform(Eigen::Isometry3f(
+        Eigen::AngleAxisf(static_cast<float>(M_PI / 2), Eigen::Vector3f::UnitX())));
   }
-  if (scale != Eigen::Vector3f::Ones()) mesh.Transform(Eigen::Isometry3f::Identity(), scale);
+  if (scale != Eigen::Vector3f::Ones()) {
+    mesh.Transform(Eigen::Isometry3f::Identity(), scale);
+  }
   AttachTexture(*s, path, mesh);
   mesh.Validate(path.string());
   return mesh;
@@ -175,12 +232,16 @@ TriMesh LoadMeshFile(const fs::path& path, const Eigen::Vector3f& scale) {
 MeshPtr MeshCache::Load(const fs::path& path, const Eigen::Vector3f& scale) {
   std::error_code ec;
   fs::path canon = fs::weakly_canonical(path, ec);
-  if (ec) canon = fs::absolute(path);
+  if (ec) {
+    canon = fs::absolute(path);
+  }
   std::ostringstream key;
   key << canon.string() << '|' << scale.x() << ',' << scale.y() << ',' << scale.z();
   {
     std::lock_guard lock(mu_);
-    if (auto it = meshes_.find(key.str()); it != meshes_.end()) return it->second;
+    if (auto it = meshes_.find(key.str()); it != meshes_.end()) {
+      return it->second;
+    }
   }
   // Load outside the lock so that a slow file does not block other threads; a race only
   // costs a duplicate load, and the first one stored wins.

@@ -26,6 +26,7 @@ struct SceneObject {
   std::string name;      // unique in the scene, e.g. "coffee_cup"
   std::string mesh_uri;  // "builtin:coffee_cup", a file path, or package:// URI
   MeshPtr mesh;          // loaded from mesh_uri, in the object frame O
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();  // applied to mesh_uri's file at load
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   double mass_kg = 0.2;
   Eigen::Vector4f rgba{0.8f, 0.8f, 0.8f, 1.0f};
