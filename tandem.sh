@@ -13,7 +13,7 @@ JOBS="${TANDEM_JOBS:-2}"
 # Debian packages the build, the tests and the browser tests need.
 DEBIAN_PACKAGES=(
   build-essential cmake ninja-build ccache pkg-config git
-  libeigen3-dev libassimp-dev liburdfdom-dev libtinyxml2-dev
+  libeigen3-dev libassimp-dev liburdfdom-dev libtinyxml-dev
   libpcl-dev libopencv-dev libbullet-dev libompl-dev
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libgles-dev
   libpng-dev libturbojpeg0-dev libsqlite3-dev sqlite3

@@ -22,8 +22,8 @@ CameraIntrinsics CameraIntrinsics::FromHorizontalFov(int width, int height, doub
 
 void CameraIntrinsics::Validate() const {
   auto fail = [](const char* field, double value, const char* limit) {
-    throw std::invalid_argument(std::string("intrinsics.") + field + " = " +
-                                std::to_string(value) + " is out of range (" + limit + ")");
+    throw std::invalid_argument(std::string("intrinsics.") + field + " = " + std::to_string(value) +
+                                " is out of range (" + limit + ")");
   };
   if (width < 1 || width > 8192) fail("width", width, "1..8192");
   if (height < 1 || height > 8192) fail("height", height, "1..8192");

@@ -21,18 +21,17 @@ namespace internal {
 }  // namespace tandem
 
 /** Checks `cond` in every build type; throws tandem::InvariantError naming it if false. */
-#define TANDEM_DEMAND(cond)                                                  \
-  do {                                                                       \
+#define TANDEM_DEMAND(cond)                                                         \
+  do {                                                                              \
     if (!(cond)) ::tandem::internal::ThrowInvariant(#cond, __FILE__, __LINE__, {}); \
   } while (false)
 
 /** As TANDEM_DEMAND, with a streamed detail message: TANDEM_DEMAND_MSG(n > 0, "n=" << n). */
-#define TANDEM_DEMAND_MSG(cond, msg)                                         \
-  do {                                                                       \
-    if (!(cond)) {                                                           \
-      std::ostringstream tandem_demand_os;                                   \
-      tandem_demand_os << msg;                                               \
-      ::tandem::internal::ThrowInvariant(#cond, __FILE__, __LINE__,          \
-                                         tandem_demand_os.str());            \
-    }                                                                        \
+#define TANDEM_DEMAND_MSG(cond, msg)                                                         \
+  do {                                                                                       \
+    if (!(cond)) {                                                                           \
+      std::ostringstream tandem_demand_os;                                                   \
+      tandem_demand_os << msg; /* NOLINT(bugprone-macro-parentheses): a << chain */          \
+      ::tandem::internal::ThrowInvariant(#cond, __FILE__, __LINE__, tandem_demand_os.str()); \
+    }                                                                                        \
   } while (false)

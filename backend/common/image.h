@@ -17,7 +17,9 @@ template <typename T>
 class Image {
  public:
   Image() = default;
-  Image(int width, int height, int channels, T fill = T{}) { Resize(width, height, channels, fill); }
+  Image(int width, int height, int channels, T fill = T{}) {
+    Resize(width, height, channels, fill);
+  }
 
   /** Sets the size; contents are `fill`. Throws InvariantError for negative sizes. */
   void Resize(int width, int height, int channels, T fill = T{}) {

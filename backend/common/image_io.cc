@@ -26,9 +26,12 @@ void PngFlush(png_structp) {}
 
 int PngColorType(int channels) {
   switch (channels) {
-    case 1: return PNG_COLOR_TYPE_GRAY;
-    case 3: return PNG_COLOR_TYPE_RGB;
-    case 4: return PNG_COLOR_TYPE_RGBA;
+    case 1:
+      return PNG_COLOR_TYPE_GRAY;
+    case 3:
+      return PNG_COLOR_TYPE_RGB;
+    case 4:
+      return PNG_COLOR_TYPE_RGBA;
     default:
       throw std::invalid_argument("EncodePng: channels must be 1, 3 or 4, got " +
                                   std::to_string(channels));
@@ -142,8 +145,8 @@ std::vector<uint8_t> EncodePng(const Image<uint8_t>& image, int level) {
 
 std::vector<uint8_t> EncodePng16(const ImageU16& image, int level) {
   if (image.channels() != 1) throw std::invalid_argument("EncodePng16: needs 1 channel");
-  return EncodePngRaw(reinterpret_cast<const uint8_t*>(image.data()), image.width(),
-                      image.height(), 1, 16, level);
+  return EncodePngRaw(reinterpret_cast<const uint8_t*>(image.data()), image.width(), image.height(),
+                      1, 16, level);
 }
 
 Image<uint8_t> DecodePng(const std::vector<uint8_t>& bytes) {
@@ -185,8 +188,8 @@ ImageRgb8 DecodeJpeg(const std::vector<uint8_t>& bytes) {
     throw std::runtime_error(std::string("DecodeJpeg: ") + tjGetErrorStr2(tj.get()));
   }
   ImageRgb8 image(width, height, 3);
-  if (tjDecompress2(tj.get(), bytes.data(), bytes.size(), image.data(), width, 0, height,
-                    TJPF_RGB, 0) != 0) {
+  if (tjDecompress2(tj.get(), bytes.data(), bytes.size(), image.data(), width, 0, height, TJPF_RGB,
+                    0) != 0) {
     throw std::runtime_error(std::string("DecodeJpeg: ") + tjGetErrorStr2(tj.get()));
   }
   return image;
@@ -230,12 +233,15 @@ void WriteFileBytes(const std::filesystem::path& path, const std::vector<uint8_t
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw std::runtime_error("cannot open " + tmp.string() + " for writing");
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    out.write(reinterpret_cast<const char*>(bytes.data()),
+              static_cast<std::streamsize>(bytes.size()));
     if (!out) throw std::runtime_error("cannot write " + tmp.string());
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error("cannot rename " + tmp.string() + " to " + path.string() + ": " + ec.message());
+  if (ec)
+    throw std::runtime_error("cannot rename " + tmp.string() + " to " + path.string() + ": " +
+                             ec.message());
 }
 
 void WriteFileText(const std::filesystem::path& path, const std::string& text) {

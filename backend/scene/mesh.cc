@@ -45,7 +45,8 @@ void TriMesh::Transform(const Eigen::Isometry3f& X, const Eigen::Vector3f& scale
 
 void TriMesh::Append(const TriMesh& other) {
   const uint32_t base = static_cast<uint32_t>(positions.size());
-  const bool keep_uvs = (uvs.size() == positions.size()) && (other.uvs.size() == other.positions.size());
+  const bool keep_uvs =
+      (uvs.size() == positions.size()) && (other.uvs.size() == other.positions.size());
   positions.insert(positions.end(), other.positions.begin(), other.positions.end());
   normals.insert(normals.end(), other.normals.begin(), other.normals.end());
   if (keep_uvs) {

@@ -54,7 +54,8 @@ TEST(ImageIo, JpegRoundTripIsClose) {
   const ImageRgb8 back = DecodeJpeg(jpg);
   ASSERT_EQ(back.width(), 64);
   double err = 0;
-  for (size_t i = 0; i < img.size(); ++i) err += std::abs(int(img.vector()[i]) - int(back.vector()[i]));
+  for (size_t i = 0; i < img.size(); ++i)
+    err += std::abs(int(img.vector()[i]) - int(back.vector()[i]));
   EXPECT_LT(err / img.size(), 3.0);  // mean absolute error in gray levels at quality 95
 }
 
