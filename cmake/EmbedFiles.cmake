@@ -9,6 +9,7 @@ function(tandem_embed_files target ns)
     COMMAND ${CMAKE_COMMAND} -DOUT=${out_cc} -DNS=${ns} "-DINPUTS=${inputs}"
             -P ${PROJECT_SOURCE_DIR}/cmake/embed_files_script.cmake
     DEPENDS ${inputs} ${PROJECT_SOURCE_DIR}/cmake/embed_files_script.cmake
-    COMMENT "Embedding ${ns} files into ${target}")
+    COMMENT "Embedding ${ns} files into ${target}"
+    VERBATIM)
   target_sources(${target} PRIVATE ${out_cc})
 endfunction()

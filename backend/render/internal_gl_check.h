@@ -25,8 +25,8 @@ void CheckGlError(const char* call);
 }  // namespace tandem::render::internal
 
 /** Runs one GL call and throws, naming the call as written, if it raised a GL error. */
-#define TANDEM_GL(call)                                     \
-  do {                                                      \
-    call;                                                   \
-    ::tandem::render::internal::CheckGlError(#call);        \
+#define TANDEM_GL(call)                              \
+  do {                                               \
+    call;                                            \
+    ::tandem::render::internal::CheckGlError(#call); \
   } while (false)

@@ -2,6 +2,8 @@
 /** @file Off-screen rendering of color, metric depth and object labels with EGL + OpenGL. */
 
 #include <Eigen/Geometry>
+#include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,7 +19,8 @@ struct DrawItem {
   scene::MeshPtr mesh;  // uploaded once per distinct mesh and cached by pointer
   Eigen::Isometry3d X_WM = Eigen::Isometry3d::Identity();
   Eigen::Vector4f rgba{0.8f, 0.8f, 0.8f, 1.0f};  // a < 1 is drawn blended, after opaque items
-  bool textured = false;  // sample mesh->texture (needs uvs) instead of rgba's color
+  bool textured = false;  // sample mesh->texture (needs uvs) instead of rgba's color; falls
+                          // back to rgba when the mesh has no texture. Alpha is rgba[3].
   uint16_t label = 0;     // written to the label image; 0 = none
 };
 
@@ -48,7 +51,7 @@ struct RenderOutput {
 /** Timing of the last Render() call, milliseconds. */
 struct RenderTiming {
   double draw_ms = 0;      // submit + glFinish
-  double readback_ms = 0;  // glReadPixels and row flips
+  double readback_ms = 0;  // glReadPixels of the wanted outputs (no row flips are needed)
 };
 
 /** Which EGL platform / device to use. */
@@ -74,7 +77,12 @@ class Renderer {
   static std::unique_ptr<Renderer> Create(const RendererParams& params = {});
   virtual ~Renderer() = default;
 
-  /** Renders items from request.camera into out; reuses out's buffers. */
+  /**
+   * Renders items from request.camera into out; reuses out's buffers. Outputs not wanted
+   * are left empty (0 x 0). Items with a null or empty mesh are skipped. Throws
+   * std::invalid_argument naming the field for a bad camera (intrinsics, near_m, far_m),
+   * ambient or light_dir_W; std::runtime_error naming the GL call on a GL error.
+   */
   virtual void Render(const std::vector<DrawItem>& items, const RenderRequest& request,
                       RenderOutput& out) = 0;
   virtual const RenderTiming& last_timing() const = 0;
@@ -82,6 +90,8 @@ class Renderer {
   virtual std::string device_description() const = 0;
   /** Drops cached GPU buffers of meshes no longer referenced elsewhere. */
   virtual void TrimMeshCache() = 0;
+  /** Number of meshes held on the GPU (for tests and stats). */
+  virtual size_t cached_mesh_count() const = 0;
 };
 
 }  // namespace tandem::render
