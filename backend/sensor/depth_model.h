@@ -114,7 +114,7 @@ DepthErrorAt DepthErrorModel(const DepthNoiseParams& params, double z_m);
  * vector's end are opaque. Deterministic for a given seed (a counter-based hash RNG per
  * pixel, so the result does not depend on evaluation order). Does nothing when
  * params.enabled is false. Throws std::invalid_argument for invalid params or a labels
- * image of another size. Allocates one byte per pixel of scratch per call.
+ * image of another size. Allocates two bytes per pixel of scratch per call.
  */
 void ApplyDepthModel(const DepthNoiseParams& params, const LabelImage& labels,
                      const std::vector<bool>& translucent_by_label, uint64_t seed,
