@@ -67,6 +67,19 @@ Rgb Hue(double h, double s, double v) {
 
 }  // namespace
 
+std::pair<double, double> ValidDepthRange(const DepthImage& depth_m) {
+  float mn = INFINITY, mx = 0;
+  const float* z = depth_m.data();
+  for (size_t i = 0; i < depth_m.size(); ++i) {
+    if (z[i] > 0 && std::isfinite(z[i])) {
+      mn = std::min(mn, z[i]);
+      mx = std::max(mx, z[i]);
+    }
+  }
+  const double lo = std::isfinite(mn) ? mn : 0.0;
+  return {lo, mx > lo ? mx : lo + 1.0};
+}
+
 ImageRgb8 FalseColorDepth(const DepthImage& depth_m, double min_m, double max_m) {
   if (!(min_m >= 0 && max_m > min_m)) {
     throw std::invalid_argument("FalseColorDepth: need 0 <= min_m < max_m, got min_m = " +

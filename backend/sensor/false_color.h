@@ -1,6 +1,8 @@
 #pragma once
 /** @file False-colour views of depth and label images, for people (never for processing). */
 
+#include <utility>
+
 #include "common/image.h"
 
 namespace tandem::sensor {
@@ -11,6 +13,12 @@ namespace tandem::sensor {
  * black. Throws std::invalid_argument unless 0 <= min_m < max_m.
  */
 ImageRgb8 FalseColorDepth(const DepthImage& depth_m, double min_m, double max_m);
+
+/**
+ * The (min, max) of the valid (> 0, finite) readings, for FalseColorDepth's range; (0, 1)
+ * for an image without any, and max = min + 1 when all readings are equal.
+ */
+std::pair<double, double> ValidDepthRange(const DepthImage& depth_m);
 
 /**
  * Colours each label id with a distinct, saturated colour (stable for an id: neighbouring ids

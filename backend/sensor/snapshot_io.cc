@@ -5,6 +5,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include "common/image_io.h"
 #include "sensor/false_color.h"
@@ -44,18 +45,6 @@ void CheckSnapshotSizes(const Snapshot& s) {
 }
 
 // Range of the valid depths, for an automatic false-colour scale.
-void DepthRange(const DepthImage& depth, double& lo, double& hi) {
-  float mn = INFINITY, mx = 0;
-  for (size_t i = 0; i < depth.size(); ++i) {
-    const float z = depth.data()[i];
-    if (z > 0 && std::isfinite(z)) {
-      mn = std::min(mn, z), mx = std::max(mx, z);
-    }
-  }
-  lo = std::isfinite(mn) ? mn : 0.0;
-  hi = mx > lo ? mx : lo + 1.0;
-}
-
 nlohmann::json SnapshotJson(const Snapshot& s, bool wrote_cloud) {
   nlohmann::json files = {"color.png", "depth.png", "depth_color.png"};
   if (s.labels) {
@@ -176,7 +165,7 @@ void WriteSnapshotFiles(const Snapshot& s, const fs::path& dir, const SnapshotWr
   WriteFileBytes(dir / "depth.png", EncodePng16(DepthToMillimetres(s.depth_m), level));
   double lo = params.depth_color_min_m, hi = params.depth_color_max_m;
   if (!(hi > lo)) {
-    DepthRange(s.depth_m, lo, hi);
+    std::tie(lo, hi) = ValidDepthRange(s.depth_m);
   }
   WriteFileBytes(dir / "depth_color.png", EncodePng(FalseColorDepth(s.depth_m, lo, hi), level));
   if (s.labels) {

@@ -4,3 +4,13 @@ add_executable(render_bench render_bench.cc)
 target_link_libraries(render_bench PRIVATE tandem::render OpenGL::OpenGL)
 target_compile_definitions(render_bench PRIVATE GL_GLEXT_PROTOTYPES)
 tandem_target_warnings(render_bench)
+
+# TCP_NODELAY on vs off, measured in the same run.
+add_executable(http_bench http_bench.cc)
+target_link_libraries(http_bench PRIVATE tandem::server PkgConfig::HTTPLIB)
+tandem_target_warnings(http_bench)
+
+# Snapshot cost, 3D view and live stream rates of the default scene.
+add_executable(workstation_bench workstation_bench.cc)
+target_link_libraries(workstation_bench PRIVATE tandem::app)
+tandem_target_warnings(workstation_bench)

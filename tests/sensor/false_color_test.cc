@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <set>
 #include <stdexcept>
 #include <tuple>
@@ -50,6 +51,25 @@ TEST(LabelColors, ZeroIsBlackOthersDistinct) {
     EXPECT_GT(c.at(u, 0, 0) + c.at(u, 0, 1) + c.at(u, 0, 2), 100) << "label " << u << " too dark";
   }
   EXPECT_EQ(seen.size(), 63u);
+}
+
+}  // namespace
+}  // namespace tandem::sensor
+
+namespace tandem::sensor {
+namespace {
+
+TEST(ValidDepthRange, IgnoresMissingReadings) {
+  DepthImage d(4, 1, 1, 0.0f);
+  d.at(1, 0) = 1.25f;
+  d.at(2, 0) = 3.5f;
+  d.at(3, 0) = std::numeric_limits<float>::quiet_NaN();
+  const auto [lo, hi] = ValidDepthRange(d);
+  EXPECT_FLOAT_EQ(lo, 1.25f);
+  EXPECT_FLOAT_EQ(hi, 3.5f);
+  const auto [elo, ehi] = ValidDepthRange(DepthImage(3, 3, 1, 0.0f));
+  EXPECT_EQ(elo, 0.0);
+  EXPECT_EQ(ehi, 1.0);
 }
 
 }  // namespace

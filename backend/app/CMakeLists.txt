@@ -1,0 +1,20 @@
+# tandem_app: the wiring (workstation, routes, commands) as a library so tests can drive it;
+# tandem: the executable.
+add_library(tandem_app
+  api_routes.cc
+  cli_args.cc
+  live_camera_source.cc
+  robot_command.cc
+  serve_command.cc
+  snapshot_command.cc
+  workstation.cc
+)
+add_library(tandem::app ALIAS tandem_app)
+target_link_libraries(tandem_app
+  PUBLIC tandem::common tandem::scene tandem::render tandem::sensor tandem::store tandem::server
+  PRIVATE nlohmann_json::nlohmann_json)
+tandem_target_warnings(tandem_app)
+
+add_executable(tandem main.cc)
+target_link_libraries(tandem PRIVATE tandem_app)
+tandem_target_warnings(tandem)

@@ -1,0 +1,27 @@
+#pragma once
+/** @file The `tandem` subcommands. Each returns the process exit code. */
+
+#include <string>
+#include <vector>
+
+namespace tandem::app {
+
+/** Exit codes scripts can rely on. */
+enum ExitCode : int { kExitOk = 0, kExitFailure = 1, kExitUsage = 2 };
+
+/** A subcommand: its name, one line of help, its usage text, and its body. */
+struct Command {
+  const char* name;
+  const char* summary;
+  const char* usage;
+  int (*run)(const std::vector<std::string>& args);
+};
+
+int RunServe(const std::vector<std::string>& args);
+int RunSnapshot(const std::vector<std::string>& args);
+int RunRobot(const std::vector<std::string>& args);
+
+/** Every subcommand, in the order `tandem --help` lists them. */
+const std::vector<Command>& Commands();
+
+}  // namespace tandem::app

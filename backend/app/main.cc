@@ -1,0 +1,94 @@
+/** @file The `tandem` executable: subcommand dispatch, and errors turned into exit codes. */
+
+#include <malloc.h>
+
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "app/cli_args.h"
+#include "app/commands.h"
+
+namespace tandem::app {
+
+const std::vector<Command>& Commands() {
+  static const std::vector<Command> kCommands = {
+      {"serve", "start the workstation: HTTP API + operator page",
+       "tandem serve [--scene FILE] [--port N (8080; 0 = any)] [--bind ADDR --allow-remote]\n"
+       "             [--data-dir DIR] [--replay PCD|DIR] [--token T] [--web-root DIR]\n"
+       "             [--width W --height H] [--seed N] [--egl-platform auto|device|surfaceless]\n"
+       "Prints 'Tandem ready: URL' (the URL carries the access token) and serves until\n"
+       "SIGINT/SIGTERM. Listens on 127.0.0.1 unless --bind with --allow-remote is given.",
+       RunServe},
+      {"snapshot", "render one RGB-D snapshot of a scene to files",
+       "tandem snapshot --out DIR [--scene FILE] [--no-noise] [--width W --height H | "
+       "--prosilica]\n"
+       "                [--replay PCD|DIR] [--pan RAD --tilt RAD] [--seed N]\n"
+       "Writes color.png, depth.png (16-bit mm), depth_color.png, labels.png, labels16.png,\n"
+       "cloud.pcd and snapshot.json into DIR and prints a JSON summary with timings.",
+       RunSnapshot},
+      {"robot", "load any URDF, print its joints and links, render it",
+       "tandem robot URDF [--package-path DIR]... [--joint NAME=VALUE]... [--render PNG]\n"
+       "                  [--width W --height H] [--strict]\n"
+       "package:// URIs resolve through --package-path folders (and TANDEM_PACKAGE_PATH).\n"
+       "--strict makes a missing mesh an error instead of a warning.",
+       RunRobot},
+  };
+  return kCommands;
+}
+
+namespace {
+
+void PrintHelp() {
+  std::printf(
+      "tandem - shared-autonomy operator workstation\n\nusage: tandem <command> [options]\n\n");
+  for (const auto& c : Commands()) std::printf("  %-10s %s\n", c.name, c.summary);
+  std::printf(
+      "\n'tandem <command> --help' shows a command's options.\n"
+      "Exit codes: 0 success, 1 failure (message on stderr), 2 usage error.\n");
+}
+
+}  // namespace
+}  // namespace tandem::app
+
+int main(int argc, char** argv) {
+  using namespace tandem::app;
+  // Keep freed large blocks in the heap instead of returning them to the kernel: snapshots
+  // allocate several MB each, and on these VMs every first-touched page costs ~10 us.
+  // Benchmarks run under the same settings (tests/bench).
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    PrintHelp();
+    return args.empty() ? kExitUsage : kExitOk;
+  }
+  const Command* command = nullptr;
+  for (const auto& c : Commands()) {
+    if (args[0] == c.name) command = &c;
+  }
+  if (command == nullptr) {
+    std::fprintf(stderr, "tandem: unknown command '%s'\n\n", args[0].c_str());
+    PrintHelp();
+    return kExitUsage;
+  }
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  for (const auto& a : rest) {
+    if (a == "--help" || a == "-h") {
+      std::printf("%s\n\n%s\n", command->summary, command->usage);
+      return kExitOk;
+    }
+  }
+  try {
+    return command->run(rest);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "tandem %s: %s\n\nusage:\n%s\n", command->name, e.what(), command->usage);
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tandem %s: error: %s\n", command->name, e.what());
+    return kExitFailure;
+  }
+}

@@ -1,0 +1,110 @@
+#include <csignal>
+#include <iostream>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "app/api_routes.h"
+#include "app/cli_args.h"
+#include "app/commands.h"
+#include "app/live_camera_source.h"
+#include "app/workstation.h"
+#include "common/log.h"
+#include "server/event_hub.h"
+#include "server/http_server.h"
+#include "store/store.h"
+
+namespace tandem::app {
+namespace {
+
+volatile std::sig_atomic_t g_stop_signal = 0;  // set by the signal handler only
+void OnSignal(int sig) { g_stop_signal = sig; }
+
+// Writes every answered /api request to the store before the client sees the answer (the
+// server calls the hook inside the handler), so killing the process loses nothing answered.
+server::CompletionHook StoreHook(store::Store& db) {
+  auto seen = std::make_shared<std::pair<std::mutex, std::set<std::string>>>();
+  return [&db, seen](const server::RequestLog& log) {
+    if (log.session_id) {
+      std::lock_guard<std::mutex> lock(seen->first);
+      if (seen->second.insert(*log.session_id).second) {
+        db.RecordSession({*log.session_id, log.time_unix_ms, "", ""});
+      }
+    }
+    store::RequestRecord r;
+    r.session_id = log.session_id;
+    r.time_unix_ms = log.time_unix_ms;
+    r.method = std::string(server::MethodName(log.method));
+    r.path = log.path;
+    for (const auto& [k, v] : log.query) r.query += (r.query.empty() ? "" : "&") + k + "=" + v;
+    r.request_body = log.request_body;
+    r.status = log.status;
+    r.response_content_type = log.response_content_type;
+    r.response_body = log.response_body;
+    r.duration_ms = log.duration_ms;
+    db.RecordRequest(r);
+  };
+}
+
+}  // namespace
+
+int RunServe(const std::vector<std::string>& argv) {
+  CliArgs args;
+  args.Option("scene")
+      .Option("port")
+      .Option("bind")
+      .Flag("allow-remote")
+      .Option("data-dir")
+      .Option("replay")
+      .Option("token")
+      .Option("web-root")
+      .Option("width")
+      .Option("height")
+      .Option("seed")
+      .Option("egl-platform");
+  args.Parse(argv);
+  if (!args.positional().empty())
+    throw UsageError("unexpected argument '" + args.positional()[0] + "'");
+
+  const std::filesystem::path data_dir = args.GetOr("data-dir", store::DefaultDataDir().string());
+  auto db = store::Store::Open(data_dir);
+
+  WorkstationParams wp;
+  wp.scene_path = args.GetOr("scene", "");
+  if (auto r = args.Get("replay")) wp.replay_path = *r;
+  wp.camera = sensor::RgbdCameraParams::WithSize(args.GetInt("width", 640, 64, 4096),
+                                                 args.GetInt("height", 480, 48, 4096));
+  wp.store = db.get();
+  wp.seed = static_cast<uint64_t>(args.GetInt("seed", 1, 0, 1 << 30));
+  wp.egl_platform = args.GetOr("egl-platform", "auto");
+  Workstation workstation(wp);
+
+  server::ServerParams sp;
+  sp.bind_address = args.GetOr("bind", "127.0.0.1");
+  sp.allow_remote = args.Has("allow-remote");
+  sp.port = args.GetInt("port", 8080, 0, 65535);
+  sp.token = args.GetOr("token", "");
+  sp.web_root = args.GetOr("web-root", "");
+  server::HttpServer http(sp);
+  server::EventHub events;
+  LiveCameraSource live(workstation, 20.0);
+  RegisterApiRoutes(http, workstation, events, live);
+  http.SetCompletionHook(StoreHook(*db));
+
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  std::signal(SIGPIPE, SIG_IGN);  // a client that hangs up must not kill the server
+  http.Start();
+  std::cout << "data: " << db->data_dir().string() << std::endl;
+  std::cout << "Tandem ready: " << http.PageUrl() << std::endl;
+  while (g_stop_signal == 0) {
+    // Signal-handler polling: handlers may not touch the server, so main wakes to check.
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  TANDEM_LOG(kInfo, "stopping on signal " << g_stop_signal);
+  events.CloseAll();
+  http.Stop();
+  return kExitOk;
+}
+
+}  // namespace tandem::app

@@ -1,0 +1,326 @@
+#include "app/workstation.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "common/image_io.h"
+#include "common/log.h"
+#include "scene/kinematics.h"
+#include "sensor/snapshot_io.h"
+
+namespace tandem::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+int64_t NowUnixMs() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+std::string PoseJson(const Eigen::Isometry3d& X) {
+  const Eigen::Quaterniond q(X.linear());
+  std::ostringstream os;
+  os.precision(9);
+  os << "{\"xyz\":[" << X.translation().x() << "," << X.translation().y() << ","
+     << X.translation().z() << "],\"quat_wxyz\":[" << q.w() << "," << q.x() << "," << q.y() << ","
+     << q.z() << "]}";
+  return os.str();
+}
+
+std::string IntrinsicsJson(const CameraIntrinsics& k) {
+  std::ostringstream os;
+  os.precision(9);
+  os << "{\"width\":" << k.width << ",\"height\":" << k.height << ",\"fx_px\":" << k.fx_px
+     << ",\"fy_px\":" << k.fy_px << ",\"cx_px\":" << k.cx_px << ",\"cy_px\":" << k.cy_px << "}";
+  return os.str();
+}
+
+void CheckRange(const char* field, double value, double lo, double hi) {
+  if (!std::isfinite(value) || value < lo || value > hi) {
+    std::ostringstream os;
+    os << field << " = " << value << " is out of range [" << lo << ", " << hi << "]";
+    throw std::invalid_argument(os.str());
+  }
+}
+
+}  // namespace
+
+Workstation::Workstation(const WorkstationParams& params) : params_(params) {
+  const auto scene_path =
+      params_.scene_path.empty() ? scene::DefaultScenePath() : params_.scene_path;
+  scene_ = scene::LoadSceneFile(scene_path, &mesh_cache_);
+
+  scene::RobotLoadOptions options;
+  for (const auto& dir : scene_.robot.package_paths) options.resolver.AddSearchPath(dir);
+  robot_ = std::make_unique<scene::RobotModel>(
+      scene::RobotModel::LoadUrdfFile(scene_.robot.urdf, options, &mesh_cache_));
+  for (const auto& w : robot_->warnings()) TANDEM_LOG(kWarning, robot_->name() << ": " << w);
+
+  q_ = robot_->DefaultPositions();
+  for (const auto& [joint, value] : scene_.robot.joint_positions) {
+    scene::SetJointPosition(*robot_, joint, value, q_);
+  }
+  auto q_index = [&](const char* joint) -> std::optional<int> {
+    const auto j = robot_->FindJoint(joint);
+    if (!j || robot_->joints()[*j].q_index < 0) return std::nullopt;
+    return robot_->joints()[*j].q_index;
+  };
+  head_pan_q_ = q_index("head_pan_joint");
+  head_tilt_q_ = q_index("head_tilt_joint");
+  const auto cam = robot_->FindLink(scene_.robot.camera_frame);
+  if (!cam) {
+    throw std::invalid_argument(scene_path.string() + ": robot.camera_frame '" +
+                                scene_.robot.camera_frame + "' is not a link of " + robot_->name());
+  }
+  camera_link_ = *cam;
+
+  // Label k names object k; the table comes after the objects.
+  label_names_.assign(1, "");
+  translucent_by_label_.assign(1, false);
+  for (const auto& obj : scene_.objects) {
+    label_names_.resize(std::max<size_t>(label_names_.size(), obj.label + 1));
+    translucent_by_label_.resize(label_names_.size(), false);
+    label_names_[obj.label] = obj.name;
+    translucent_by_label_[obj.label] = obj.material == scene::Material::kTranslucent;
+  }
+  label_names_.resize(std::max<size_t>(label_names_.size(), scene_.table.label + 1));
+  translucent_by_label_.resize(label_names_.size(), false);
+  label_names_[scene_.table.label] = "table";
+
+  geometry_ = render::BuildSceneGeometry(scene_);
+  render::RendererParams render_params;
+  render_params.platform = params_.egl_platform;
+  render_ = std::make_unique<render::RenderThread>(render_params);
+  camera_ = std::make_unique<sensor::SimulatedRgbdCamera>(*render_, params_.camera);
+  if (params_.replay_path) {
+    recorded_ = std::make_unique<sensor::RecordedSource>(*params_.replay_path);
+    for (const auto& s : recorded_->skipped()) TANDEM_LOG(kWarning, "replay: skipped " << s);
+  }
+  id_prefix_ = "snap-" + std::to_string(NowUnixMs()) + "-";
+  TANDEM_LOG(kInfo, "scene '" << scene_.name << "': " << scene_.objects.size() << " objects, robot "
+                              << robot_->name() << " (" << robot_->TotalVisualTriangles()
+                              << " triangles), renderer " << render_->device_description());
+}
+
+Workstation::~Workstation() = default;
+
+std::vector<double> Workstation::joint_positions() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return q_;
+}
+
+HeadState Workstation::head() const {
+  HeadState h;
+  if (!head_pan_q_ || !head_tilt_q_) return h;
+  h.available = true;
+  const auto& joints = robot_->joints();
+  for (const auto& j : joints) {
+    if (j.q_index == *head_pan_q_) {
+      h.pan_lower_rad = j.lower;
+      h.pan_upper_rad = j.upper;
+    }
+    if (j.q_index == *head_tilt_q_) {
+      h.tilt_lower_rad = j.lower;
+      h.tilt_upper_rad = j.upper;
+    }
+  }
+  std::lock_guard<std::mutex> lock(mu_);
+  h.pan_rad = q_[*head_pan_q_];
+  h.tilt_rad = q_[*head_tilt_q_];
+  return h;
+}
+
+HeadState Workstation::SetHead(double pan_rad, double tilt_rad) {
+  HeadState h = head();
+  if (!h.available)
+    throw std::invalid_argument("head: robot " + robot_->name() + " has no pan/tilt head");
+  CheckRange("pan_rad", pan_rad, h.pan_lower_rad, h.pan_upper_rad);
+  CheckRange("tilt_rad", tilt_rad, h.tilt_lower_rad, h.tilt_upper_rad);
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    q_[*head_pan_q_] = pan_rad;
+    q_[*head_tilt_q_] = tilt_rad;
+  }
+  return head();
+}
+
+Eigen::Isometry3d Workstation::CameraPose() const {
+  const std::vector<double> q = joint_positions();
+  return scene::ForwardKinematics(*robot_, q, scene_.robot.X_WB)[camera_link_];
+}
+
+std::vector<render::DrawItem> Workstation::CurrentDrawList() const {
+  const std::vector<double> q = joint_positions();
+  const auto X_WL = scene::ForwardKinematics(*robot_, q, scene_.robot.X_WB);
+  return render::BuildSceneDrawList(scene_, robot_.get(), &X_WL, {}, &geometry_);
+}
+
+std::string Workstation::NextSnapshotId() {
+  std::lock_guard<std::mutex> lock(mu_);
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%04llu", static_cast<unsigned long long>(++snapshot_counter_));
+  return id_prefix_ + buf;
+}
+
+std::shared_ptr<const sensor::Snapshot> Workstation::TakeSnapshot(
+    bool noise, const std::optional<std::string>& session_id, SnapshotTiming* timing) {
+  const std::string id = NextSnapshotId();
+  sensor::Snapshot snap;
+  if (recorded_) {
+    const auto t0 = Clock::now();
+    {
+      std::lock_guard<std::mutex> lock(recorded_mu_);
+      snap = recorded_->Next();
+    }
+    if (timing != nullptr) timing->capture.total_ms = MsSince(t0);
+  } else {
+    uint64_t seed;
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      seed = params_.seed + snapshot_counter_;
+    }
+    snap = camera_->Capture(CurrentDrawList(), CameraPose(), translucent_by_label_, label_names_,
+                            noise, seed, timing != nullptr ? &timing->capture : nullptr);
+  }
+  snap.id = id;
+  auto shared = std::make_shared<const sensor::Snapshot>(std::move(snap));
+  const auto t_persist = Clock::now();
+  Persist(*shared, session_id);
+  if (timing != nullptr) timing->persist_ms = MsSince(t_persist);
+  std::lock_guard<std::mutex> lock(mu_);
+  snapshots_.push_front(shared);
+  while (static_cast<int>(snapshots_.size()) > params_.memory_snapshots) snapshots_.pop_back();
+  return shared;
+}
+
+void Workstation::Persist(const sensor::Snapshot& snap,
+                          const std::optional<std::string>& session_id) {
+  if (params_.store == nullptr) return;
+  // Files first, record last: a record always points at complete files.
+  sensor::WriteSnapshotFiles(snap, params_.store->SnapshotDir(snap.id));
+  store::SnapshotRecord rec;
+  rec.id = snap.id;
+  rec.session_id = session_id;
+  rec.time_unix_ms = snap.time_unix_ms;
+  rec.source = snap.source;
+  rec.width = snap.intrinsics.width;
+  rec.height = snap.intrinsics.height;
+  rec.intrinsics_json = IntrinsicsJson(snap.intrinsics);
+  rec.X_WC_json = PoseJson(snap.X_WC);
+  rec.files_dir = store::Store::SnapshotFilesDir(snap.id);
+  params_.store->RecordSnapshot(rec);
+}
+
+std::shared_ptr<const sensor::Snapshot> Workstation::FindSnapshot(const std::string& id) const {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    for (const auto& s : snapshots_) {
+      if (s->id == id) return s;
+    }
+  }
+  if (params_.store == nullptr) return nullptr;
+  const auto rec = params_.store->GetSnapshot(id);
+  if (!rec) return nullptr;
+  return std::make_shared<const sensor::Snapshot>(
+      sensor::ReadSnapshotFiles(params_.store->data_dir() / rec->files_dir));
+}
+
+std::vector<SnapshotSummary> Workstation::ListSnapshots(int limit) const {
+  std::vector<SnapshotSummary> out;
+  if (params_.store != nullptr) {
+    for (const auto& r : params_.store->ListSnapshots("", 1 << 30)) {
+      out.push_back({r.id, r.time_unix_ms, r.source, r.width, r.height});
+    }
+  } else {
+    std::lock_guard<std::mutex> lock(mu_);
+    for (auto it = snapshots_.rbegin(); it != snapshots_.rend(); ++it) {
+      const auto& s = **it;
+      out.push_back({s.id, s.time_unix_ms, s.source, s.intrinsics.width, s.intrinsics.height});
+    }
+  }
+  if (static_cast<int>(out.size()) > limit) out.erase(out.begin(), out.end() - limit);
+  return out;
+}
+
+std::vector<uint8_t> Workstation::RenderViewJpeg(const OrbitViewRequest& request,
+                                                 FrameTiming* timing) {
+  CheckRange("azimuth_deg", request.azimuth_deg, -3600, 3600);
+  CheckRange("elevation_deg", request.elevation_deg, -89, 89);
+  CheckRange("distance_m", request.distance_m, 0.2, 20);
+  CheckRange("width", request.width, 64, 1920);
+  CheckRange("height", request.height, 48, 1440);
+  CheckRange("quality", request.jpeg_quality, 1, 100);
+  const auto t0 = Clock::now();
+  const Eigen::Vector3d target = request.target_W.value_or(scene_.table.X_WT.translation());
+  render::RenderRequest rr;
+  rr.camera.intrinsics =
+      CameraIntrinsics::FromHorizontalFov(request.width, request.height, 55.0 * M_PI / 180);
+  rr.camera.X_WC = OrbitPose(target, request.azimuth_deg * M_PI / 180,
+                             request.elevation_deg * M_PI / 180, request.distance_m);
+  rr.camera.near_m = 0.02;
+  rr.camera.far_m = 50;
+  rr.want_depth = false;
+  rr.want_labels = false;
+  return RenderJpeg(rr, request.jpeg_quality, t0, timing);
+}
+
+std::vector<uint8_t> Workstation::RenderLiveJpeg(int jpeg_quality, FrameTiming* timing) {
+  const auto t0 = Clock::now();
+  if (recorded_) {
+    sensor::Snapshot snap;
+    {
+      std::lock_guard<std::mutex> lock(recorded_mu_);
+      snap = recorded_->Load(0);
+    }
+    std::vector<uint8_t> jpeg = EncodeJpeg(snap.color, jpeg_quality);
+    if (timing != nullptr) timing->total_ms = MsSince(t0);
+    return jpeg;
+  }
+  render::RenderRequest rr;
+  rr.camera.intrinsics = camera_->params().intrinsics;
+  rr.camera.X_WC = CameraPose();
+  rr.camera.near_m = camera_->params().near_m;
+  rr.camera.far_m = camera_->params().far_m;
+  rr.want_depth = false;
+  rr.want_labels = false;
+  return RenderJpeg(rr, jpeg_quality, t0, timing);
+}
+
+std::vector<uint8_t> Workstation::RenderJpeg(const render::RenderRequest& request, int quality,
+                                             std::chrono::steady_clock::time_point t0,
+                                             FrameTiming* timing) {
+  const std::vector<render::DrawItem> items = CurrentDrawList();
+  struct Result {
+    std::vector<uint8_t> jpeg;
+    render::RenderTiming timing;
+    double encode_ms = 0;
+  };
+  // Encode on the render thread, from an output buffer it keeps: one hop and no image copy.
+  Result result = render_
+                      ->Submit([&](render::Renderer& r) {
+                        thread_local render::RenderOutput out;
+                        r.Render(items, request, out);
+                        const auto t_enc = Clock::now();
+                        Result res{EncodeJpeg(out.color, quality), r.last_timing()};
+                        res.encode_ms = MsSince(t_enc);
+                        return res;
+                      })
+                      .get();
+  if (timing != nullptr) {
+    timing->render_ms = result.timing.draw_ms;
+    timing->readback_ms = result.timing.readback_ms;
+    timing->encode_ms = result.encode_ms;
+    timing->total_ms = MsSince(t0);
+  }
+  return std::move(result.jpeg);
+}
+
+}  // namespace tandem::app

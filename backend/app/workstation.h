@@ -1,0 +1,155 @@
+#pragma once
+/**
+ * @file The workstation: one scene, one robot, one sensor (simulated or recorded), the
+ * render thread, and the snapshots taken so far. Everything the HTTP routes and the CLI
+ * commands do goes through here, in domain types; routes.cc converts to and from JSON.
+ */
+
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "render/draw_list.h"
+#include "render/render_thread.h"
+#include "scene/robot_model.h"
+#include "scene/world.h"
+#include "sensor/recorded_source.h"
+#include "sensor/simulated_camera.h"
+#include "sensor/snapshot.h"
+#include "store/store.h"
+
+namespace tandem::app {
+
+struct WorkstationParams {
+  std::filesystem::path scene_path;  ///< empty = scene::DefaultScenePath()
+  /** Replay recorded frames (an organized PCD, or a folder of frames) instead of simulating. */
+  std::optional<std::filesystem::path> replay_path;
+  sensor::RgbdCameraParams camera = sensor::RgbdCameraParams::Kinect();
+  /** Persist snapshots and requests here; nullptr = keep snapshots in memory only. */
+  store::Store* store = nullptr;
+  uint64_t seed = 1;  ///< snapshot k uses seed + k for its depth noise
+  std::string egl_platform = "auto";
+  /** Snapshots kept in memory (older ones are read back from the store's files). */
+  int memory_snapshots = 8;
+};
+
+/** The head's pan/tilt and their limits, rad. available = the robot has both joints. */
+struct HeadState {
+  bool available = false;
+  double pan_rad = 0, tilt_rad = 0;
+  double pan_lower_rad = 0, pan_upper_rad = 0;
+  double tilt_lower_rad = 0, tilt_upper_rad = 0;
+};
+
+/** A free view of robot and scene from an orbit around `target_W`. */
+struct OrbitViewRequest {
+  double azimuth_deg = 200;   ///< about world z, from +x
+  double elevation_deg = 35;  ///< above the horizontal, in (-89, 89)
+  double distance_m = 2.6;    ///< (0.2, 20]
+  int width = 640, height = 480;
+  std::optional<Eigen::Vector3d> target_W;  ///< default: the table's center
+  int jpeg_quality = 80;
+};
+
+/** Where the time of one rendered JPEG frame went, milliseconds. */
+struct FrameTiming {
+  double render_ms = 0, readback_ms = 0, encode_ms = 0, total_ms = 0;
+};
+
+/** What a list of snapshots shows of each, without loading its images. */
+struct SnapshotSummary {
+  std::string id;
+  int64_t time_unix_ms = 0;
+  std::string source;
+  int width = 0, height = 0;
+};
+
+/** Snapshot cost broken down, milliseconds (CaptureTiming plus persistence). */
+struct SnapshotTiming {
+  sensor::CaptureTiming capture;
+  double persist_ms = 0;
+};
+
+/**
+ * Thread-safe: any HTTP handler thread may call any method. Rendering is serialised on the
+ * one render thread; robot state is guarded by a mutex and copied out.
+ */
+class Workstation {
+ public:
+  /** Loads the scene and robot, starts the render thread. Throws with the file and field. */
+  explicit Workstation(const WorkstationParams& params);
+  ~Workstation();
+
+  const scene::Scene& scene() const { return scene_; }
+  const scene::RobotModel& robot() const { return *robot_; }
+  const sensor::RgbdCameraParams& camera() const { return camera_->params(); }
+  bool replaying() const { return recorded_ != nullptr; }
+  const std::string& renderer_description() const { return render_->device_description(); }
+
+  std::vector<double> joint_positions() const;
+  HeadState head() const;
+  /**
+   * Moves the head. Throws std::invalid_argument naming "pan_rad" or "tilt_rad" and the
+   * limits when out of range, or "head" when the robot has none.
+   */
+  HeadState SetHead(double pan_rad, double tilt_rad);
+  /** Pose of the head camera's optical frame in the world now. */
+  Eigen::Isometry3d CameraPose() const;
+
+  /**
+   * Takes a snapshot (rendered, or the next recorded frame), stores it (files + record when
+   * a store is set) and returns it. `session_id` is recorded with it.
+   */
+  std::shared_ptr<const sensor::Snapshot> TakeSnapshot(bool noise,
+                                                       const std::optional<std::string>& session_id,
+                                                       SnapshotTiming* timing = nullptr);
+  /** A snapshot by id from memory or the store's files; nullptr if unknown. */
+  std::shared_ptr<const sensor::Snapshot> FindSnapshot(const std::string& id) const;
+  /** The latest `limit` snapshots taken (kept in the store, or in memory), oldest first. */
+  std::vector<SnapshotSummary> ListSnapshots(int limit) const;
+
+  /** JPEG of a free orbit view. Throws std::invalid_argument naming the bad field. */
+  std::vector<uint8_t> RenderViewJpeg(const OrbitViewRequest& request,
+                                      FrameTiming* timing = nullptr);
+  /** JPEG of the head camera's color image now (live view; no depth, no labels). */
+  std::vector<uint8_t> RenderLiveJpeg(int jpeg_quality, FrameTiming* timing = nullptr);
+
+  /** Draw items of the current state (scene + robot at its joint positions). */
+  std::vector<render::DrawItem> CurrentDrawList() const;
+
+ private:
+  std::vector<uint8_t> RenderJpeg(const render::RenderRequest& request, int quality,
+                                  std::chrono::steady_clock::time_point t0, FrameTiming* timing);
+  std::string NextSnapshotId();
+  void Persist(const sensor::Snapshot& snap, const std::optional<std::string>& session_id);
+
+  WorkstationParams params_;
+  scene::MeshCache mesh_cache_;
+  scene::Scene scene_;
+  std::unique_ptr<scene::RobotModel> robot_;
+  render::SceneGeometry geometry_;
+  std::vector<bool> translucent_by_label_;
+  std::vector<std::string> label_names_;
+  std::optional<int> head_pan_q_, head_tilt_q_;
+  int camera_link_ = -1;
+
+  std::unique_ptr<render::RenderThread> render_;
+  std::unique_ptr<sensor::SimulatedRgbdCamera> camera_;
+  std::unique_ptr<sensor::RecordedSource> recorded_;
+  std::mutex recorded_mu_;  // RecordedSource::Next is not reentrant with Load
+
+  mutable std::mutex mu_;
+  std::vector<double> q_;                                          // guarded by mu_
+  std::deque<std::shared_ptr<const sensor::Snapshot>> snapshots_;  // newest first, guarded
+  uint64_t snapshot_counter_ = 0;                                  // guarded
+  std::string id_prefix_;
+};
+
+}  // namespace tandem::app

@@ -1,0 +1,15 @@
+tandem_add_test(workstation_test LABELS integration
+  SOURCES workstation_test.cc
+  LIBS tandem::app)
+target_compile_definitions(workstation_test PRIVATE TANDEM_BIN="$<TARGET_FILE:tandem>")
+add_dependencies(workstation_test tandem)
+
+tandem_add_test(api_test LABELS integration
+  SOURCES api_test.cc
+  LIBS tandem::app PkgConfig::HTTPLIB)
+
+tandem_add_test(crash_test LABELS integration
+  SOURCES crash_test.cc
+  LIBS tandem::store PkgConfig::HTTPLIB)
+target_compile_definitions(crash_test PRIVATE TANDEM_BIN="$<TARGET_FILE:tandem>")
+add_dependencies(crash_test tandem)

@@ -1,0 +1,206 @@
+// Integration tests of the workstation: real scene files, real EGL rendering, the sensor
+// model, and the `tandem` CLI on them.
+#include "app/workstation.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "scene/object_generator.h"
+#include "sensor/depth_model.h"
+#include "sensor/snapshot_io.h"
+
+namespace tandem::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("tandem_ws_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// URDF roll-pitch-yaw of a rotation: R = Rz(yaw) Ry(pitch) Rx(roll).
+Eigen::Vector3d Rpy(const Eigen::Matrix3d& R) {
+  const double pitch = std::asin(-std::clamp(R(2, 0), -1.0, 1.0));
+  return {std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0))};
+}
+
+// Camera pose of the default robot, from a workstation on the default scene.
+Eigen::Isometry3d DefaultCameraPose() {
+  WorkstationParams p;
+  p.scene_path = fs::path(TANDEM_SOURCE_DIR) / "scenes/default.json";
+  return Workstation(p).CameraPose();
+}
+
+// A scene with the default robot and one cereal box whose bottom face (the plane z_O = 0)
+// faces the head camera, square to its optical axis at depth `distance_m`.
+fs::path WriteBoxScene(const fs::path& dir, double distance_m) {
+  const Eigen::Isometry3d X_WC = DefaultCameraPose();
+  const Eigen::Isometry3d X_WO = X_WC * Eigen::Translation3d(0, 0, distance_m);
+  const Eigen::Vector3d rpy = Rpy(X_WO.linear()) * 180 / M_PI;
+  const Eigen::Vector3d p = X_WO.translation();
+  const std::string src = TANDEM_SOURCE_DIR;
+  std::ofstream(dir / "box.json")
+      << R"({"name": "box", "table": {"size_m": [0.6, 0.6], "height_m": 0.4, "pose": {"xy": [3.5, 3.5]}},
+    "objects": [{"name": "box", "mesh": "builtin:cereal_box", "material": "opaque",
+                 "pose": {"xyz": [)"
+      << p.x() << "," << p.y() << "," << p.z() << R"(], "rpy_deg": [)" << rpy.x() << "," << rpy.y()
+      << "," << rpy.z() << R"(]}}],
+    "robot": {"urdf": ")"
+      << src << R"(/robots/tandem_mm/urdf/tandem_mm.urdf", "package_paths": [")" << src
+      << R"(/robots"],
+              "joints": {"head_tilt_joint": 0.78, "shoulder_pan_joint": -1.5, "shoulder_lift_joint": 1.1,
+                         "elbow_flex_joint": -2.0, "wrist_flex_joint": -1.0}}})";
+  return dir / "box.json";
+}
+
+TEST(Workstation, NoiseFreeBoxDepthWithin2mm) {
+  const fs::path dir = TempDir("box");
+  for (const double d : {0.8, 1.5}) {
+    WorkstationParams p;
+    p.scene_path = WriteBoxScene(dir, d);
+    Workstation ws(p);
+    const auto snap = ws.TakeSnapshot(/*noise=*/false, std::nullopt);
+    const auto& k = snap->intrinsics;
+    // The face covers the image center; check a 21x21 window around it.
+    int checked = 0;
+    for (int v = int(k.cy_px) - 10; v <= int(k.cy_px) + 10; ++v) {
+      for (int u = int(k.cx_px) - 10; u <= int(k.cx_px) + 10; ++u) {
+        ASSERT_EQ(snap->labels->at(u, v), 1) << "pixel " << u << "," << v << " at d=" << d;
+        EXPECT_NEAR(snap->depth_m.at(u, v), d, 0.002) << "pixel " << u << "," << v;
+        const auto& pt = snap->cloud_C.at(u, v);
+        EXPECT_NEAR(pt.z, d, 0.002);
+        ++checked;
+      }
+    }
+    EXPECT_EQ(checked, 441);
+  }
+}
+
+TEST(Workstation, NoisyDepthErrorsMatchTheSensorModel) {
+  const fs::path dir = TempDir("noise");
+  const double d = 1.5;
+  WorkstationParams p;
+  p.scene_path = WriteBoxScene(dir, d);
+  Workstation ws(p);
+  const auto clean = ws.TakeSnapshot(false, std::nullopt);
+  const auto noisy = ws.TakeSnapshot(true, std::nullopt);
+  // Errors over the face's interior (edges have dropouts by design).
+  double sum = 0, sum2 = 0;
+  int n = 0, missing = 0;
+  const auto& k = clean->intrinsics;
+  auto interior = [&](int u, int v) {  // 5x5 on the face: away from its edge dropouts
+    for (int dv = -2; dv <= 2; ++dv) {
+      for (int du = -2; du <= 2; ++du) {
+        if (!clean->labels->Contains(u + du, v + dv) || clean->labels->at(u + du, v + dv) != 1) return false;
+      }
+    }
+    return true;
+  };
+  for (int v = 0; v < k.height; ++v) {
+    for (int u = 0; u < k.width; ++u) {
+      if (!interior(u, v)) continue;
+      const float z = noisy->depth_m.at(u, v);
+      if (z == 0) {
+        ++missing;
+        continue;
+      }
+      const double e = z - clean->depth_m.at(u, v);
+      sum += e;
+      sum2 += e * e;
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 1000);
+  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  sensor::DepthNoiseParams model = ws.camera().noise;
+  model.image_focal_px = k.fx_px;
+  const double expected = sensor::DepthErrorModel(model, d).total_sigma_m;
+  EXPECT_NEAR(sd, expected, 0.15 * expected) << "measured sd " << sd << " model " << expected;
+  EXPECT_LT(std::abs(mean), 0.2 * expected);
+  EXPECT_LT(missing, n / 50);  // only speckle dropouts inside a flat face
+}
+
+TEST(Workstation, DefaultSceneSnapshotSeesEveryObject) {
+  WorkstationParams p;
+  Workstation ws(p);
+  const auto snap = ws.TakeSnapshot(true, std::nullopt);
+  ASSERT_TRUE(snap->labels.has_value());
+  std::vector<int> pixels(snap->label_names.size(), 0);
+  for (const uint16_t l : snap->labels->vector()) {
+    if (l < pixels.size()) ++pixels[l];
+  }
+  for (const auto& obj : ws.scene().objects) {
+    EXPECT_GT(pixels[obj.label], 200) << obj.name << " is not in view of the head camera";
+  }
+  // The wine glass is translucent: the sensor gives few points on it (paper 000, Fig. 4).
+  int glass_pixels = 0, glass_points = 0;
+  const auto glass = std::find_if(ws.scene().objects.begin(), ws.scene().objects.end(),
+                                  [](const auto& o) { return o.name == "wine_glass"; });
+  ASSERT_NE(glass, ws.scene().objects.end());
+  for (size_t i = 0; i < snap->labels->size(); ++i) {
+    if (snap->labels->vector()[i] != glass->label) continue;
+    ++glass_pixels;
+    glass_points += snap->depth_m.vector()[i] > 0 ? 1 : 0;
+  }
+  EXPECT_LT(glass_points, glass_pixels / 5);
+}
+
+TEST(Workstation, HeadLimitsAreEnforcedWithTheFieldName) {
+  Workstation ws(WorkstationParams{});
+  const HeadState h = ws.head();
+  ASSERT_TRUE(h.available);
+  const Eigen::Isometry3d before = ws.CameraPose();
+  ws.SetHead(0.3, h.tilt_rad);
+  EXPECT_FALSE(ws.CameraPose().isApprox(before));
+  try {
+    ws.SetHead(h.pan_upper_rad + 0.1, h.tilt_rad);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("pan_rad"), std::string::npos) << e.what();
+  }
+  EXPECT_NEAR(ws.head().pan_rad, 0.3, 1e-12);  // a refused move changes nothing
+}
+
+TEST(Workstation, ViewRendersAJpeg) {
+  Workstation ws(WorkstationParams{});
+  FrameTiming t;
+  const auto jpeg = ws.RenderViewJpeg({}, &t);
+  ASSERT_GT(jpeg.size(), 1000u);
+  EXPECT_EQ(jpeg[0], 0xFF);
+  EXPECT_GT(t.render_ms, 0);
+  OrbitViewRequest bad;
+  bad.elevation_deg = 95;
+  EXPECT_THROW(ws.RenderViewJpeg(bad), std::invalid_argument);
+}
+
+TEST(SnapshotCommand, WritesAllFilesAndFailsCleanlyOnBadInput) {
+  const fs::path out = TempDir("cli");
+  const std::string bin = TANDEM_BIN;
+  const std::string cmd = bin + " snapshot --out " + (out / "snap").string() + " > " +
+                          (out / "stdout.txt").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  for (const char* f : {"color.png", "depth.png", "depth_color.png", "labels.png", "labels16.png",
+                        "cloud.pcd", "snapshot.json"}) {
+    EXPECT_TRUE(fs::exists(out / "snap" / f)) << f;
+  }
+  const sensor::Snapshot back = sensor::ReadSnapshotFiles(out / "snap");
+  EXPECT_EQ(back.intrinsics.width, 640);
+  EXPECT_GT(back.cloud_C.CountValid(), 100000u);
+  // Usage errors exit with 2, run-time errors with 1.
+  EXPECT_EQ(WEXITSTATUS(std::system((bin + " snapshot > /dev/null 2>&1").c_str())), 2);
+  EXPECT_EQ(
+      WEXITSTATUS(std::system((bin + " snapshot --bogus 1 --out x > /dev/null 2>&1").c_str())), 2);
+  EXPECT_EQ(WEXITSTATUS(std::system(
+                (bin + " snapshot --scene /nonexistent.json --out x > /dev/null 2>&1").c_str())),
+            1);
+}
+
+}  // namespace
+}  // namespace tandem::app

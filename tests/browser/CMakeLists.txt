@@ -1,0 +1,35 @@
+# Browser tests: node's test runner drives Debian's Chromium through playwright-core
+# (`npm install` here first; nothing is downloaded at test time). Each test exits 77, which
+# ctest reports as skipped, when node packages, Chromium or the server binary are missing.
+find_program(NODE_EXECUTABLE node)
+if(NOT NODE_EXECUTABLE)
+  message(STATUS "node not found: browser tests are not registered")
+  return()
+endif()
+
+set(browser_dir ${CMAKE_CURRENT_SOURCE_DIR})
+
+# tandem_add_browser_test(<name> <server target> <artifacts subfolder>)
+function(tandem_add_browser_test name server_target artifacts)
+  add_test(NAME ${name}
+    COMMAND ${NODE_EXECUTABLE} run.js page.test.js api.test.js
+    WORKING_DIRECTORY ${browser_dir})
+  set_tests_properties(${name} PROPERTIES
+    LABELS browser
+    SKIP_RETURN_CODE 77
+    TIMEOUT 300
+    RUN_SERIAL TRUE
+    ENVIRONMENT "TANDEM_BIN=$<TARGET_FILE:${server_target}>;TANDEM_BROWSER_ARTIFACTS=${CMAKE_BINARY_DIR}/${artifacts}")
+endfunction()
+
+# Against the real executable once the app module provides it.
+if(TARGET tandem)
+  tandem_add_browser_test(browser_page tandem browser-artifacts)
+endif()
+# Against tests/server/fake_workstation: the page and the server library end to end.
+if(TARGET fake_workstation)
+  tandem_add_browser_test(browser_page_fake fake_workstation browser-artifacts/fake)
+endif()
+
+add_test(NAME web_typecheck COMMAND ${NODE_EXECUTABLE} typecheck.js WORKING_DIRECTORY ${browser_dir})
+set_tests_properties(web_typecheck PROPERTIES LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 120)

@@ -1,0 +1,19 @@
+// Development aid: opens the page against a running server and saves a screenshot.
+//   node screenshot.js URL OUT.png [width height]
+import { launchBrowser } from './harness.js';
+
+const [url, out, w = '1440', h = '900'] = process.argv.slice(2);
+const b = await launchBrowser({ width: Number(w), height: Number(h) });
+const page = await b.context.newPage();
+page.on('console', (m) => console.log('console:', m.type(), m.text()));
+page.on('pageerror', (e) => console.log('pageerror:', e.message));
+await page.goto(url);
+await page.waitForSelector('#live-badge[data-state="live"]', { timeout: 20000 }).catch(() => console.log('live not ready'));
+if (process.env.SNAP) {
+  await page.keyboard.press('Space');
+  await page.waitForFunction(() => document.querySelector('#snapshot-canvas')?.getAttribute('data-drawn'), null, { timeout: 10000 });
+}
+if (process.env.HELP) await page.keyboard.press('?');
+await page.waitForTimeout(800);
+await page.screenshot({ path: out });
+await b.close();

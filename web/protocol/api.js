@@ -1,0 +1,77 @@
+// @ts-check
+/**
+ * @file The typed API client: one method per route of protocol/wire.js. Transport concerns
+ * (token, timeouts, JSON errors, latency) live in transport/http.js.
+ */
+import { API_PREFIX } from './wire.js';
+
+/** @typedef {import('./wire.js').WorkstationState} WorkstationState */
+/** @typedef {import('./wire.js').SnapshotInfo} SnapshotInfo */
+/** @typedef {import('./wire.js').SnapshotList} SnapshotList */
+/** @typedef {import('./wire.js').HeadState} HeadState */
+/** @typedef {import('./wire.js').ViewParams} ViewParams */
+/** @typedef {import('./wire.js').VersionInfo} VersionInfo */
+/** @typedef {import('../transport/http.js').HttpClient} HttpClient */
+
+export class TandemApi {
+  /** @param {HttpClient} http */
+  constructor(http) {
+    this.http = http;
+  }
+
+  /** @returns {Promise<VersionInfo>} */
+  version() {
+    return this.http.json('GET', `${API_PREFIX}/version`);
+  }
+
+  /** @returns {Promise<WorkstationState>} */
+  state() {
+    return this.http.json('GET', `${API_PREFIX}/state`);
+  }
+
+  /** @param {{ noise?: boolean }} [options] @returns {Promise<SnapshotInfo>} */
+  takeSnapshot(options = {}) {
+    return this.http.json('POST', `${API_PREFIX}/snapshots`, options);
+  }
+
+  /** @returns {Promise<SnapshotList>} */
+  listSnapshots() {
+    return this.http.json('GET', `${API_PREFIX}/snapshots`);
+  }
+
+  /** @param {string} id @returns {Promise<SnapshotInfo>} */
+  snapshot(id) {
+    return this.http.json('GET', `${API_PREFIX}/snapshots/${encodeURIComponent(id)}`);
+  }
+
+  /**
+   * Moves the head; the answer is the new head state.
+   * @param {number} panRad @param {number} tiltRad @returns {Promise<HeadState>}
+   */
+  setHead(panRad, tiltRad) {
+    return this.http.json('POST', `${API_PREFIX}/head`, { pan_rad: panRad, tilt_rad: tiltRad });
+  }
+
+  /** URL of an orbit view image. @param {ViewParams} p @returns {string} */
+  viewUrl(p) {
+    const q = new URLSearchParams({
+      azimuth_deg: p.azimuth_deg.toFixed(1),
+      elevation_deg: p.elevation_deg.toFixed(1),
+      distance_m: p.distance_m.toFixed(3),
+      width: String(Math.round(p.width)),
+      height: String(Math.round(p.height)),
+    });
+    if (p.target) q.set('target', p.target.map((v) => v.toFixed(3)).join(','));
+    return `${API_PREFIX}/view.jpg?${q}`;
+  }
+
+  /** URL of the head camera's MJPEG stream. */
+  liveUrl() {
+    return `${API_PREFIX}/live.mjpg`;
+  }
+
+  /** URL of the server-sent event stream. */
+  eventsUrl() {
+    return `${API_PREFIX}/events`;
+  }
+}

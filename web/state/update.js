@@ -1,0 +1,169 @@
+// @ts-check
+/**
+ * @file The page's state and the pure functions that change it. Views read AppState and
+ * dispatch Actions; nothing here touches the DOM or the network.
+ */
+import { INITIAL_CONNECTION } from '../transport/connection.js';
+
+/** @typedef {import('../protocol/wire.js').WorkstationState} WorkstationState */
+/** @typedef {import('../protocol/wire.js').HeadState} HeadState */
+/** @typedef {import('../protocol/wire.js').SnapshotInfo} SnapshotInfo */
+/** @typedef {import('../transport/connection.js').ConnectionState} ConnectionState */
+
+/** @typedef {'color' | 'depth' | 'labels'} SnapshotMode */
+/** @typedef {{ azimuth_deg: number, elevation_deg: number, distance_m: number }} Orbit */
+
+/**
+ * @typedef {object} AppState
+ * @property {ConnectionState} connection
+ * @property {{ server: string | null, session: string | null }} hello
+ * @property {WorkstationState | null} workstation
+ * @property {HeadState | null} head        As the server last confirmed it.
+ * @property {{ pan_rad: number, tilt_rad: number } | null} headTarget  What the operator asked for.
+ * @property {string | null} headError
+ * @property {SnapshotInfo | null} snapshot     The one shown.
+ * @property {SnapshotInfo[]} snapshots        This session's, oldest first.
+ * @property {LogEntry[]} log                  Activity, newest last (at most LOG_LIMIT).
+ * @property {SnapshotMode} snapshotMode
+ * @property {boolean} snapshotBusy
+ * @property {Orbit} orbit
+ * @property {'loading' | 'live' | 'lost'} live
+ * @property {{ action: string, latencyMs: number | null, error: string | null }} status
+ * @property {boolean} helpOpen
+ */
+
+/** @typedef {{ time_ms: number, text: string, tone: 'info' | 'ok' | 'warn' | 'bad' }} LogEntry */
+export const LOG_LIMIT = 200;
+
+/** @type {Orbit} */
+export const DEFAULT_ORBIT = { azimuth_deg: 215, elevation_deg: 28, distance_m: 3.2 };
+export const ORBIT_LIMITS = { elevation_deg: [-10, 85], distance_m: [0.6, 12] };
+
+/** @type {AppState} */
+export const INITIAL_STATE = {
+  connection: INITIAL_CONNECTION,
+  hello: { server: null, session: null },
+  workstation: null,
+  head: null,
+  headTarget: null,
+  headError: null,
+  snapshot: null,
+  snapshots: [],
+  log: [],
+  snapshotMode: 'color',
+  snapshotBusy: false,
+  orbit: DEFAULT_ORBIT,
+  live: 'loading',
+  status: { action: 'starting', latencyMs: null, error: null },
+  helpOpen: false,
+};
+
+/**
+ * @typedef {{ type: 'connection', connection: ConnectionState }
+ *   | { type: 'hello', server: string, session: string }
+ *   | { type: 'workstation', workstation: WorkstationState }
+ *   | { type: 'head/confirmed', head: HeadState }
+ *   | { type: 'head/target', pan_rad: number, tilt_rad: number }
+ *   | { type: 'head/failed', message: string }
+ *   | { type: 'snapshot/requested' }
+ *   | { type: 'snapshot/taken', snapshot: SnapshotInfo }
+ *   | { type: 'snapshot/failed', message: string }
+ *   | { type: 'snapshot/list', snapshots: SnapshotInfo[] }
+ *   | { type: 'snapshot/select', id: string }
+ *   | { type: 'log', entry: LogEntry }
+ *   | { type: 'snapshot/mode', mode: SnapshotMode }
+ *   | { type: 'orbit', orbit: Orbit }
+ *   | { type: 'live', live: AppState['live'] }
+ *   | { type: 'action', action: string }
+ *   | { type: 'latency', latencyMs: number }
+ *   | { type: 'error', message: string }
+ *   | { type: 'help', open: boolean }} Action
+ */
+
+/** @param {number} v @param {number} lo @param {number} hi */
+export const clamp = (v, lo, hi) => Math.min(hi, Math.max(lo, v));
+
+/** Wraps degrees to [0, 360). @param {number} deg */
+export const wrapDeg = (deg) => ((deg % 360) + 360) % 360;
+
+/**
+ * The orbit after a drag of (dx, dy) pixels: 0.4 degrees per pixel, elevation clamped.
+ * @param {Orbit} o @param {number} dxPx @param {number} dyPx @returns {Orbit}
+ */
+export function orbitDrag(o, dxPx, dyPx) {
+  const [lo, hi] = ORBIT_LIMITS.elevation_deg;
+  return {
+    ...o,
+    azimuth_deg: wrapDeg(o.azimuth_deg - 0.4 * dxPx),
+    elevation_deg: clamp(o.elevation_deg + 0.4 * dyPx, lo, hi),
+  };
+}
+
+/**
+ * The orbit zoomed by `factor` (>1 moves away), distance clamped.
+ * @param {Orbit} o @param {number} factor @returns {Orbit}
+ */
+export function orbitZoom(o, factor) {
+  const [lo, hi] = ORBIT_LIMITS.distance_m;
+  return { ...o, distance_m: clamp(o.distance_m * factor, lo, hi) };
+}
+
+/**
+ * A head target moved by (dPan, dTilt) radians and clamped to the limits.
+ * @param {HeadState} head @param {{ pan_rad: number, tilt_rad: number } | null} target
+ * @param {number} dPan @param {number} dTilt
+ */
+export function nudgeHead(head, target, dPan, dTilt) {
+  const from = target ?? head;
+  return {
+    pan_rad: clamp(from.pan_rad + dPan, head.pan_limits_rad[0], head.pan_limits_rad[1]),
+    tilt_rad: clamp(from.tilt_rad + dTilt, head.tilt_limits_rad[0], head.tilt_limits_rad[1]),
+  };
+}
+
+/**
+ * @param {AppState} s @param {Action} a @returns {AppState}
+ */
+export function reduce(s, a) {
+  switch (a.type) {
+    case 'connection': return { ...s, connection: a.connection };
+    case 'hello': return { ...s, hello: { server: a.server, session: a.session } };
+    case 'workstation':
+      return { ...s, workstation: a.workstation, head: a.workstation.robot.head };
+    case 'head/confirmed': {
+      // Keep the operator's newer target if one is pending beyond this confirmation.
+      const t = s.headTarget;
+      const reached = t !== null && Math.abs(t.pan_rad - a.head.pan_rad) < 1e-6 &&
+        Math.abs(t.tilt_rad - a.head.tilt_rad) < 1e-6;
+      return { ...s, head: a.head, headTarget: reached ? null : t, headError: null };
+    }
+    case 'head/target': return { ...s, headTarget: { pan_rad: a.pan_rad, tilt_rad: a.tilt_rad } };
+    case 'head/failed':
+      return { ...s, headTarget: null, headError: a.message, status: { ...s.status, error: a.message } };
+    case 'snapshot/requested':
+      return { ...s, snapshotBusy: true, status: { ...s.status, action: 'taking snapshot…', error: null } };
+    case 'snapshot/taken': {
+      const known = s.snapshots.some((x) => x.id === a.snapshot.id);
+      return {
+        ...s, snapshot: a.snapshot, snapshotBusy: false,
+        snapshots: known ? s.snapshots : [...s.snapshots, a.snapshot],
+        status: { ...s.status, action: `snapshot ${a.snapshot.id}` },
+      };
+    }
+    case 'snapshot/list': return { ...s, snapshots: a.snapshots };
+    case 'snapshot/select': {
+      const snap = s.snapshots.find((x) => x.id === a.id);
+      return snap ? { ...s, snapshot: snap } : s;
+    }
+    case 'log': return { ...s, log: [...s.log, a.entry].slice(-LOG_LIMIT) };
+    case 'snapshot/failed':
+      return { ...s, snapshotBusy: false, status: { ...s.status, action: 'snapshot failed', error: a.message } };
+    case 'snapshot/mode': return { ...s, snapshotMode: a.mode };
+    case 'orbit': return { ...s, orbit: a.orbit };
+    case 'live': return s.live === a.live ? s : { ...s, live: a.live };
+    case 'action': return { ...s, status: { ...s.status, action: a.action, error: null } };
+    case 'latency': return { ...s, status: { ...s.status, latencyMs: a.latencyMs } };
+    case 'error': return { ...s, status: { ...s.status, error: a.message } };
+    case 'help': return { ...s, helpOpen: a.open };
+  }
+}

@@ -1,0 +1,33 @@
+// @ts-check
+/** @file The '?' overlay listing every shortcut (from views/shortcuts.js). */
+import { byId, make } from './dom.js';
+import { SHORTCUTS } from './shortcuts.js';
+
+export class HelpOverlay {
+  /** @param {(open: boolean) => void} onToggle */
+  constructor(onToggle) {
+    this.root = byId('help', HTMLElement);
+    const body = byId('help-body', HTMLElement);
+    /** @type {string | null} */
+    let group = null;
+    for (const s of SHORTCUTS) {
+      if (s.group !== group) {
+        group = s.group;
+        body.append(make('h3', '', group));
+      }
+      const row = make('div', 'help-row');
+      const keys = make('span');
+      for (const k of (s.shown ?? s.keys.join(' / ')).split(' / ')) keys.append(make('kbd', '', k));
+      row.append(make('span', '', s.label), keys);
+      body.append(row);
+    }
+    byId('help-btn', HTMLButtonElement).addEventListener('click', () => onToggle(this.root.hidden));
+    byId('help-close', HTMLButtonElement).addEventListener('click', () => onToggle(false));
+    this.root.addEventListener('pointerdown', (e) => { if (e.target === this.root) onToggle(false); });
+  }
+
+  /** @param {boolean} open */
+  render(open) {
+    this.root.hidden = !open;
+  }
+}

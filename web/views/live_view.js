@@ -1,0 +1,73 @@
+// @ts-check
+/**
+ * @file The live head camera: an <img> on the MJPEG stream. The browser decodes the stream
+ * itself; when it fails we retry with a backoff, and the app restarts it on every reconnect.
+ */
+import { backoffMs } from '../transport/connection.js';
+import { byId, formatDeg } from './dom.js';
+
+/** @typedef {import('../state/update.js').AppState} AppState */
+
+export class LiveView {
+  /**
+   * @param {string} url  MJPEG stream URL.
+   * @param {(live: AppState['live']) => void} onLive
+   */
+  constructor(url, onLive) {
+    this.url = url;
+    this.onLive = onLive;
+    this.img = byId('live-img', HTMLImageElement);
+    this.msg = byId('live-msg', HTMLElement);
+    this.badge = byId('live-badge', HTMLElement);
+    this.meta = byId('live-meta', HTMLElement);
+    this.foot = byId('live-foot', HTMLElement);
+    this.attempt = 0;
+    /** @type {ReturnType<typeof setTimeout> | null} */
+    this.retry = null;
+    /** @type {ReturnType<typeof setInterval> | null} */
+    this.watch = null;
+    this.img.addEventListener('load', () => this.onFrame());
+    this.img.addEventListener('error', () => this.onError());
+  }
+
+  /** (Re)opens the stream now. */
+  restart() {
+    if (this.retry) clearTimeout(this.retry);
+    this.retry = null;
+    this.onLive('loading');
+    // A fresh URL makes the browser open a new connection instead of reusing a dead one.
+    this.img.src = `${this.url}?t=${Date.now()}`;
+    // Not every browser fires 'load' for a multipart stream: also watch for the first frame.
+    if (this.watch) clearInterval(this.watch);
+    this.watch = setInterval(() => { if (this.img.naturalWidth > 0) this.onFrame(); }, 250);
+  }
+
+  onFrame() {
+    if (this.watch) clearInterval(this.watch);
+    this.watch = null;
+    this.attempt = 0;
+    this.meta.textContent = `${this.img.naturalWidth}×${this.img.naturalHeight} · MJPEG`;
+    this.onLive('live');
+  }
+
+  onError() {
+    this.onLive('lost');
+    this.attempt += 1;
+    if (this.retry) clearTimeout(this.retry);
+    this.retry = setTimeout(() => this.restart(), backoffMs(this.attempt));
+  }
+
+  /** @param {AppState} s */
+  render(s) {
+    this.badge.dataset.state = s.live;
+    this.badge.textContent = s.live === 'lost' ? 'NO SIGNAL' : 'LIVE';
+    this.msg.hidden = s.live === 'live';
+    this.msg.textContent = s.live === 'lost' ? 'Camera stream lost · retrying…' : 'Connecting to the camera…';
+    const c = s.workstation?.camera;
+    const h = s.head;
+    if (c && h) {
+      this.foot.textContent = `pan ${formatDeg(h.pan_rad)} · tilt ${formatDeg(h.tilt_rad)} · ` +
+        `f ${c.fx_px.toFixed(0)} px · c ${c.cx_px.toFixed(0)}, ${c.cy_px.toFixed(0)} px`;
+    }
+  }
+}

@@ -1,0 +1,121 @@
+// @ts-check
+/**
+ * @file The 3D view: a server-rendered image of robot and scene from an orbit camera. Drag
+ * (mouse, pen or one finger) orbits, wheel or two-finger pinch zooms; images are requested
+ * with at most one in flight, the newest pose winning.
+ */
+import { LatestWins } from '../transport/http.js';
+import { DEFAULT_ORBIT, orbitDrag, orbitZoom } from '../state/update.js';
+import { byId } from './dom.js';
+
+/** @typedef {import('../state/update.js').AppState} AppState */
+/** @typedef {import('../state/update.js').Orbit} Orbit */
+
+export class OrbitView {
+  /**
+   * @param {(orbit: Orbit, width: number, height: number) => Promise<Blob>} fetchView
+   * @param {() => Orbit} getOrbit
+   * @param {(orbit: Orbit) => void} setOrbit
+   * @param {(message: string) => void} onError
+   */
+  constructor(fetchView, getOrbit, setOrbit, onError) {
+    this.getOrbit = getOrbit;
+    this.setOrbit = setOrbit;
+    this.area = byId('orbit-area', HTMLElement);
+    this.canvas = byId('orbit-canvas', HTMLCanvasElement);
+    this.msg = byId('orbit-msg', HTMLElement);
+    this.readout = byId('orbit-readout', HTMLElement);
+    this.frames = 0;
+    /** @type {Map<number, { x: number, y: number }>} */
+    this.pointers = new Map();
+    this.pinchPx = 0;
+    /** @type {Orbit | null} */
+    this.shown = null;
+    this.loader = new LatestWins(async (/** @type {Orbit} */ orbit) => {
+      const { w, h } = this.requestSize();
+      try {
+        const bitmap = await createImageBitmap(await fetchView(orbit, w, h));
+        this.paint(bitmap);
+      } catch (e) {
+        onError(`3D view: ${e instanceof Error ? e.message : e}`);
+      }
+    });
+    this.bindPointer();
+    byId('orbit-reset', HTMLButtonElement).addEventListener('click', () => setOrbit(DEFAULT_ORBIT));
+  }
+
+  /** Pixel size to request: the canvas's CSS size times the device pixel ratio (max 2). */
+  requestSize() {
+    const r = this.area.getBoundingClientRect();
+    const dpr = Math.min(2, window.devicePixelRatio || 1);
+    const w = Math.max(160, Math.min(1280, Math.round(r.width * dpr)));
+    return { w, h: Math.round((w * 3) / 4) };
+  }
+
+  /** @param {ImageBitmap} bitmap */
+  paint(bitmap) {
+    this.canvas.width = bitmap.width;
+    this.canvas.height = bitmap.height;
+    this.canvas.getContext('2d')?.drawImage(bitmap, 0, 0);
+    bitmap.close();
+    this.frames += 1;
+    this.canvas.dataset.frames = String(this.frames);
+    this.msg.hidden = true;
+  }
+
+  bindPointer() {
+    const a = this.area;
+    a.addEventListener('pointerdown', (e) => {
+      a.setPointerCapture(e.pointerId);
+      this.pointers.set(e.pointerId, { x: e.clientX, y: e.clientY });
+      this.pinchPx = this.spread();
+      a.classList.add('dragging');
+    });
+    a.addEventListener('pointermove', (e) => this.onMove(e));
+    const end = (/** @type {PointerEvent} */ e) => {
+      this.pointers.delete(e.pointerId);
+      this.pinchPx = this.spread();
+      if (this.pointers.size === 0) a.classList.remove('dragging');
+    };
+    a.addEventListener('pointerup', end);
+    a.addEventListener('pointercancel', end);
+    a.addEventListener('wheel', (e) => {
+      e.preventDefault();
+      this.setOrbit(orbitZoom(this.getOrbit(), Math.exp(e.deltaY * 0.0015)));
+    }, { passive: false });
+    a.addEventListener('dblclick', () => this.setOrbit(DEFAULT_ORBIT));
+  }
+
+  /** Distance between the first two pointers (0 with fewer). */
+  spread() {
+    const p = [...this.pointers.values()];
+    return p.length < 2 ? 0 : Math.hypot(p[0].x - p[1].x, p[0].y - p[1].y);
+  }
+
+  /** @param {PointerEvent} e */
+  onMove(e) {
+    const last = this.pointers.get(e.pointerId);
+    if (!last) return;
+    const dx = e.clientX - last.x;
+    const dy = e.clientY - last.y;
+    this.pointers.set(e.pointerId, { x: e.clientX, y: e.clientY });
+    if (this.pointers.size === 1) {
+      this.setOrbit(orbitDrag(this.getOrbit(), dx, dy));
+    } else if (this.pointers.size === 2) {
+      const now = this.spread();
+      if (this.pinchPx > 0 && now > 0) this.setOrbit(orbitZoom(this.getOrbit(), this.pinchPx / now));
+      this.pinchPx = now;
+    }
+  }
+
+  /** @param {AppState} s */
+  render(s) {
+    const o = s.orbit;
+    this.readout.textContent =
+      `az ${o.azimuth_deg.toFixed(0)}°  el ${o.elevation_deg.toFixed(0)}°  ${o.distance_m.toFixed(2)} m`;
+    if (this.shown !== o) {
+      this.shown = o;
+      this.loader.push(o);
+    }
+  }
+}
