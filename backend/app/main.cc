@@ -30,9 +30,10 @@ const std::vector<Command>& Commands() {
        "cloud.pcd and snapshot.json into DIR and prints a JSON summary with timings.",
        RunSnapshot},
       {"robot", "load any URDF, print its joints and links, render it",
-       "tandem robot URDF [--package-path DIR]... [--joint NAME=VALUE]... [--render PNG]\n"
-       "                  [--width W --height H] [--strict]\n"
-       "package:// URIs resolve through --package-path folders (and TANDEM_PACKAGE_PATH).\n"
+       "tandem robot URDF [--package-path DIR]... [--package NAME=DIR]... [--joint NAME=VALUE]...\n"
+       "                  [--render PNG] [--width W --height H] [--strict]\n"
+       "package://NAME/ URIs resolve through --package mappings, then folders named NAME in\n"
+       "--package-path folders (and TANDEM_PACKAGE_PATH).\n"
        "--strict makes a missing mesh an error instead of a warning.",
        RunRobot},
   };

@@ -84,11 +84,17 @@ int RunRobot(const std::vector<std::string>& argv) {
       .Option("width")
       .Option("height")
       .Option("joint", true)
+      .Option("package", true)
       .Flag("strict");
   args.Parse(argv);
   if (args.positional().size() != 1) throw UsageError("expected exactly one URDF file");
   scene::RobotLoadOptions options;
   for (const auto& dir : args.GetAll("package-path")) options.resolver.AddSearchPath(dir);
+  for (const auto& spec : args.GetAll("package")) {
+    const size_t eq = spec.find('=');
+    if (eq == std::string::npos || eq == 0) throw UsageError("--package expects NAME=DIR, got '" + spec + "'");
+    options.resolver.MapPackage(spec.substr(0, eq), spec.substr(eq + 1));
+  }
   options.strict_meshes = args.Has("strict");
   const auto model = scene::RobotModel::LoadUrdfFile(args.positional()[0], options);
 

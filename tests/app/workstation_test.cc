@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "common/image_io.h"
 #include "scene/object_generator.h"
 #include "sensor/depth_model.h"
 #include "sensor/snapshot_io.h"
@@ -200,6 +201,46 @@ TEST(SnapshotCommand, WritesAllFilesAndFailsCleanlyOnBadInput) {
   EXPECT_EQ(WEXITSTATUS(std::system(
                 (bin + " snapshot --scene /nonexistent.json --out x > /dev/null 2>&1").c_str())),
             1);
+}
+
+}  // namespace
+}  // namespace tandem::app
+
+namespace tandem::app {
+namespace {
+
+// `tandem robot` on each real robot of shared/data: loads with all meshes, prints its
+// joints, and renders a picture with the robot in it (not a blank background).
+TEST(RobotCommand, RealRobotsLoadAndRender) {
+  const fs::path data = fs::path(TANDEM_SHARED_DATA_DIR) / "robots-example-robot-data";
+  const fs::path out = TempDir("robots");
+  const std::vector<std::pair<std::string, std::string>> robots = {
+      {"panda", "robots/panda_description/urdf/panda.urdf"},
+      {"ur5", "robots/ur_description/urdf/ur5_robot.urdf"},
+      {"pr2", "robots/pr2_description/urdf/pr2.urdf"},
+      {"jaco", "robots/kinova_description/robots/kinova.urdf"}};
+  for (const auto& [name, urdf] : robots) {
+    const fs::path png = out / (name + ".png");
+    const std::string cmd = std::string(TANDEM_BIN) + " robot " + (data / urdf).string() +
+                            " --strict --package example-robot-data=" + data.string() +
+                            " --render " + png.string() + " --width 320 --height 240 > " +
+                            (out / (name + ".txt")).string() + " 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << name << ": " << cmd;
+    const ImageRgb8 img = ReadColorImage(png);
+    ASSERT_EQ(img.width(), 320);
+    // The background is one flat color; the robot covers a good share of the frame.
+    const uint8_t* bg = img.data();
+    int robot_pixels = 0;
+    for (int i = 0; i < img.width() * img.height(); ++i) {
+      const uint8_t* p = img.data() + 3 * i;
+      robot_pixels += (std::abs(p[0] - bg[0]) + std::abs(p[1] - bg[1]) + std::abs(p[2] - bg[2])) > 12;
+    }
+    EXPECT_GT(robot_pixels, img.width() * img.height() / 20) << name;
+    std::ifstream txt(out / (name + ".txt"));
+    const std::string listing((std::istreambuf_iterator<char>(txt)), std::istreambuf_iterator<char>());
+    EXPECT_NE(listing.find("joints:"), std::string::npos) << listing;
+    EXPECT_EQ(listing.find("warning:"), std::string::npos) << listing;
+  }
 }
 
 }  // namespace
