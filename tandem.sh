@@ -20,7 +20,7 @@ DEBIAN_PACKAGES=(
   libcpp-httplib-dev libssl-dev zlib1g-dev libbrotli-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format clang-tidy
-  nodejs npm chromium
+  chromium
 )
 
 log() { printf '\033[1;34m[tandem]\033[0m %s\n' "$*" >&2; }
@@ -34,6 +34,10 @@ install_packages() {
   for p in "${DEBIAN_PACKAGES[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
+  # Node.js may come from elsewhere than Debian (nodesource bundles npm, and conflicts with
+  # Debian's npm package): install Debian's only when the commands are missing.
+  command -v node >/dev/null || missing+=(nodejs)
+  command -v npm >/dev/null || missing+=(npm)
   if [ "${#missing[@]}" -gt 0 ]; then
     log "installing Debian packages: ${missing[*]}"
     as_root apt-get update -q
