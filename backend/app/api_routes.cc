@@ -131,7 +131,8 @@ void RegisterSnapshotRoutes(server::HttpServer& srv, Workstation& ws, server::Ev
     const auto [valid_lo, valid_hi] = sensor::ValidDepthRange(s->depth_m);
     const double lo = server::QueryNumber(req, "min_m", valid_lo, 0, 100);
     const double hi = server::QueryNumber(req, "max_m", valid_hi, 0, 100);
-    if (!(hi > lo)) throw HttpError(400, "bad_request", "max_m must be greater than min_m", "max_m");
+    if (!(hi > lo))
+      throw HttpError(400, "bad_request", "max_m must be greater than min_m", "max_m");
     return Response::Bytes("image/png",
                            ToString(EncodePng(sensor::FalseColorDepth(s->depth_m, lo, hi))));
   });

@@ -92,7 +92,8 @@ int RunRobot(const std::vector<std::string>& argv) {
   for (const auto& dir : args.GetAll("package-path")) options.resolver.AddSearchPath(dir);
   for (const auto& spec : args.GetAll("package")) {
     const size_t eq = spec.find('=');
-    if (eq == std::string::npos || eq == 0) throw UsageError("--package expects NAME=DIR, got '" + spec + "'");
+    if (eq == std::string::npos || eq == 0)
+      throw UsageError("--package expects NAME=DIR, got '" + spec + "'");
     options.resolver.MapPackage(spec.substr(0, eq), spec.substr(eq + 1));
   }
   options.strict_meshes = args.Has("strict");

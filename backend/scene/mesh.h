@@ -31,7 +31,8 @@ struct TriMesh {
   /** Recomputes per-vertex normals as area-weighted face normals. */
   void ComputeNormals();
   /** Applies X (and its rotation to normals) and a uniform or per-axis scale first. */
-  void Transform(const Eigen::Isometry3f& X, const Eigen::Vector3f& scale = Eigen::Vector3f::Ones());
+  void Transform(const Eigen::Isometry3f& X,
+                 const Eigen::Vector3f& scale = Eigen::Vector3f::Ones());
   /** Appends other (geometry only; the texture of `this` is kept). */
   void Append(const TriMesh& other);
   /** Throws std::invalid_argument if indices are out of range or arrays disagree in size. */

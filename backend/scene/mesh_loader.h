@@ -22,7 +22,8 @@ class PackageResolver {
   void AddSearchPath(const std::filesystem::path& dir);
   void MapPackage(const std::string& package, const std::filesystem::path& dir);
   /** Throws std::runtime_error naming the URI and the places looked in if not found. */
-  std::filesystem::path Resolve(const std::string& uri, const std::filesystem::path& base_dir) const;
+  std::filesystem::path Resolve(const std::string& uri,
+                                const std::filesystem::path& base_dir) const;
   const std::vector<std::filesystem::path>& search_paths() const { return search_paths_; }
 
  private:

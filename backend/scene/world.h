@@ -52,7 +52,7 @@ struct RobotPlacement {
   std::filesystem::path urdf;  // resolved, absolute
   std::vector<std::filesystem::path> package_paths;
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
-  std::map<std::string, double> joint_positions;  // rad / m by joint name
+  std::map<std::string, double> joint_positions;           // rad / m by joint name
   std::string camera_frame = "head_camera_optical_frame";  // link the sensor is mounted on
 };
 

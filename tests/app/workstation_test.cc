@@ -99,7 +99,8 @@ TEST(Workstation, NoisyDepthErrorsMatchTheSensorModel) {
   auto interior = [&](int u, int v) {  // 5x5 on the face: away from its edge dropouts
     for (int dv = -2; dv <= 2; ++dv) {
       for (int du = -2; du <= 2; ++du) {
-        if (!clean->labels->Contains(u + du, v + dv) || clean->labels->at(u + du, v + dv) != 1) return false;
+        if (!clean->labels->Contains(u + du, v + dv) || clean->labels->at(u + du, v + dv) != 1)
+          return false;
       }
     }
     return true;
@@ -233,11 +234,13 @@ TEST(RobotCommand, RealRobotsLoadAndRender) {
     int robot_pixels = 0;
     for (int i = 0; i < img.width() * img.height(); ++i) {
       const uint8_t* p = img.data() + 3 * i;
-      robot_pixels += (std::abs(p[0] - bg[0]) + std::abs(p[1] - bg[1]) + std::abs(p[2] - bg[2])) > 12;
+      robot_pixels +=
+          (std::abs(p[0] - bg[0]) + std::abs(p[1] - bg[1]) + std::abs(p[2] - bg[2])) > 12;
     }
     EXPECT_GT(robot_pixels, img.width() * img.height() / 20) << name;
     std::ifstream txt(out / (name + ".txt"));
-    const std::string listing((std::istreambuf_iterator<char>(txt)), std::istreambuf_iterator<char>());
+    const std::string listing((std::istreambuf_iterator<char>(txt)),
+                              std::istreambuf_iterator<char>());
     EXPECT_NE(listing.find("joints:"), std::string::npos) << listing;
     EXPECT_EQ(listing.find("warning:"), std::string::npos) << listing;
   }

@@ -14,3 +14,12 @@ tandem_target_warnings(http_bench)
 add_executable(workstation_bench workstation_bench.cc)
 target_link_libraries(workstation_bench PRIVATE tandem::app)
 tandem_target_warnings(workstation_bench)
+
+# Interactive segmentation (issue 3) against cv::grabCut on the GrabCut benchmark.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+add_executable(segmentation_bench segmentation_bench.cc)
+target_link_libraries(segmentation_bench PRIVATE tandem::perception ${OpenCV_LIBS})
+target_include_directories(segmentation_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(segmentation_bench PRIVATE
+  TANDEM_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+tandem_target_warnings(segmentation_bench)

@@ -20,6 +20,7 @@ RobotLoadOptions ExampleRobotData() {
 }
 
 struct RealRobot {
+  const char* name;
   const char* urdf;
   size_t links, joints;
   int positions;
@@ -54,10 +55,11 @@ TEST_P(RealRobotTest, LoadsWithAllMeshes) {
 // Counts from the URDFs (PROVENANCE.md; PR2: 30 movable joints of which 10 mimic).
 INSTANTIATE_TEST_SUITE_P(
     ExampleRobotData, RealRobotTest,
-    ::testing::Values(RealRobot{"robots/panda_description/urdf/panda.urdf", 13, 12, 8},
-                      RealRobot{"robots/ur_description/urdf/ur5_robot.urdf", 11, 10, 6},
-                      RealRobot{"robots/pr2_description/urdf/pr2.urdf", 82, 81, 20},
-                      RealRobot{"robots/kinova_description/robots/kinova.urdf", 13, 12, 6}));
+    ::testing::Values(RealRobot{"panda", "robots/panda_description/urdf/panda.urdf", 13, 12, 8},
+                      RealRobot{"ur5", "robots/ur_description/urdf/ur5_robot.urdf", 11, 10, 6},
+                      RealRobot{"pr2", "robots/pr2_description/urdf/pr2.urdf", 82, 81, 20},
+                      RealRobot{"jaco", "robots/kinova_description/robots/kinova.urdf", 13, 12, 6}),
+    [](const ::testing::TestParamInfo<RealRobot>& info) { return std::string(info.param.name); });
 
 constexpr char kTwoLinks[] = R"(<?xml version="1.0"?>
 <robot name="two">

@@ -1,0 +1,177 @@
+#include "perception/internal_graph_level.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tandem::perception::internal {
+namespace {
+
+PixelRect Union(const PixelRect& a, const PixelRect& b) {
+  const int x0 = std::min(a.x, b.x), y0 = std::min(a.y, b.y);
+  const int x1 = std::max(a.x + a.width, b.x + b.width);
+  const int y1 = std::max(a.y + a.height, b.y + b.height);
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+PixelRect Clip(const PixelRect& r, int width, int height) {
+  const int x0 = std::clamp(r.x, 0, width), y0 = std::clamp(r.y, 0, height);
+  const int x1 = std::clamp(r.x + r.width, 0, width), y1 = std::clamp(r.y + r.height, 0, height);
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+bool Inside(const PixelRect& r, double u, double v) {
+  return u >= r.x && v >= r.y && u < r.x + r.width && v < r.y + r.height;
+}
+
+// Squared distance from (u, v) to the segment a-b.
+double SegmentDistanceSq(double u, double v, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a, ap = Eigen::Vector2d(u, v) - a;
+  const double len_sq = ab.squaredNorm();
+  const double t = len_sq > 0.0 ? std::clamp(ap.dot(ab) / len_sq, 0.0, 1.0) : 0.0;
+  return (ap - t * ab).squaredNorm();
+}
+
+// Paints one stroke segment (level coordinates) into `hard`.
+void PaintSegment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius, uint8_t value,
+                  GraphLevel* level) {
+  const int u0 = std::max(0, static_cast<int>(std::floor(std::min(a.x(), b.x()) - radius)));
+  const int v0 = std::max(0, static_cast<int>(std::floor(std::min(a.y(), b.y()) - radius)));
+  const int u1 =
+      std::min(level->width - 1, static_cast<int>(std::ceil(std::max(a.x(), b.x()) + radius)));
+  const int v1 =
+      std::min(level->height - 1, static_cast<int>(std::ceil(std::max(a.y(), b.y()) + radius)));
+  const double r_sq = radius * radius;
+  for (int v = v0; v <= v1; ++v) {
+    for (int u = u0; u <= u1; ++u) {
+      if (SegmentDistanceSq(u, v, a, b) <= r_sq) level->hard[v * level->width + u] = value;
+    }
+  }
+}
+
+void PaintStroke(const Stroke& stroke, GraphLevel* level) {
+  const double s = level->scale;
+  const double radius = std::max(stroke.radius_px / s, 0.5);
+  const uint8_t value = stroke.label == StrokeLabel::kForeground ? kHardFg : kHardBg;
+  auto to_level = [&](const Eigen::Vector2d& p) {
+    return Eigen::Vector2d((p.x() - level->x0 + 0.5) / s - 0.5,
+                           (p.y() - level->y0 + 0.5) / s - 0.5);
+  };
+  const auto& pts = stroke.points_px;
+  if (pts.size() == 1) PaintSegment(to_level(pts[0]), to_level(pts[0]), radius, value, level);
+  for (size_t k = 0; k + 1 < pts.size(); ++k) {
+    PaintSegment(to_level(pts[k]), to_level(pts[k + 1]), radius, value, level);
+  }
+}
+
+// Full-resolution coordinates of the center of level pixel (x, y), clamped into its block.
+Eigen::Vector2d BlockCenter(const GraphLevel& level, const PixelRect& graph, int x, int y) {
+  const double u = std::min(level.x0 + (x + 0.5) * level.scale - 0.5, graph.x + graph.width - 1.0);
+  const double v = std::min(level.y0 + (y + 0.5) * level.scale - 0.5, graph.y + graph.height - 1.0);
+  return {std::floor(u), std::floor(v)};
+}
+
+}  // namespace
+
+GraphRegion ComputeRegion(const ImageRgb8& color, const SegmentationRequest& request, int ring_px) {
+  GraphRegion region;
+  region.unknown = request.rect;
+  for (const Stroke& stroke : request.strokes) {
+    if (stroke.label != StrokeLabel::kForeground) continue;
+    const int r = static_cast<int>(std::ceil(stroke.radius_px));
+    for (const Eigen::Vector2d& p : stroke.points_px) {
+      const PixelRect disc{static_cast<int>(std::floor(p.x())) - r,
+                           static_cast<int>(std::floor(p.y())) - r, 2 * r + 2, 2 * r + 2};
+      region.unknown = Union(region.unknown, Clip(disc, color.width(), color.height()));
+    }
+  }
+  const PixelRect& u = region.unknown;
+  region.graph = Clip({u.x - ring_px, u.y - ring_px, u.width + 2 * ring_px, u.height + 2 * ring_px},
+                      color.width(), color.height());
+  return region;
+}
+
+std::vector<int> RasterizeHard(const GraphRegion& region, const std::vector<Stroke>& strokes,
+                               GraphLevel* level) {
+  std::vector<uint8_t> old;
+  old.swap(level->hard);
+  level->hard.assign(level->size(), kSoft);
+  for (int y = 0; y < level->height; ++y) {
+    for (int x = 0; x < level->width; ++x) {
+      const Eigen::Vector2d c = BlockCenter(*level, region.graph, x, y);
+      if (!Inside(region.unknown, c.x(), c.y())) level->hard[y * level->width + x] = kHardBg;
+    }
+  }
+  for (const Stroke& stroke : strokes) PaintStroke(stroke, level);
+  std::vector<int> changed;
+  for (size_t i = 0; i < level->size(); ++i) {
+    if (old.size() != level->size() || old[i] != level->hard[i])
+      changed.push_back(static_cast<int>(i));
+  }
+  return changed;
+}
+
+void BuildLevel(const ImageRgb8& color, const DepthImage& depth, const GraphRegion& region,
+                const SegmentationRequest& request, int scale, GraphLevel* level) {
+  const PixelRect& g = region.graph;
+  level->scale = scale;
+  level->x0 = g.x;
+  level->y0 = g.y;
+  level->width = (g.width + scale - 1) / scale;
+  level->height = (g.height + scale - 1) / scale;
+  level->mode = request.mode;
+  level->use_range = request.mode != SegmentationMode::kColor && !depth.empty();
+  const size_t n = level->size();
+  level->rgb.assign(3 * n, 0.0f);
+  level->depth_m.assign(level->use_range ? n : 0, 0.0f);
+  level->fg.assign(n, 0);
+  for (int y = 0; y < level->height; ++y) {
+    const int v0 = g.y + y * scale, v1 = std::min(v0 + scale, g.y + g.height);
+    for (int x = 0; x < level->width; ++x) {
+      const int u0 = g.x + x * scale, u1 = std::min(u0 + scale, g.x + g.width);
+      float sum[3] = {0, 0, 0};
+      for (int v = v0; v < v1; ++v) {
+        const uint8_t* px = &color.at(u0, v);
+        for (int u = u0; u < u1; ++u, px += 3) {
+          sum[0] += px[0];
+          sum[1] += px[1];
+          sum[2] += px[2];
+        }
+      }
+      const float inv = 1.0f / static_cast<float>((v1 - v0) * (u1 - u0));
+      const size_t i = static_cast<size_t>(y) * level->width + x;
+      for (int c = 0; c < 3; ++c) level->rgb[3 * i + c] = sum[c] * inv;
+      const Eigen::Vector2d center = BlockCenter(*level, g, x, y);
+      if (level->use_range) level->depth_m[i] = depth.at(int(center.x()), int(center.y()));
+      level->fg[i] = Inside(region.unknown, center.x(), center.y()) ? 1 : 0;
+    }
+  }
+  level->hard.clear();
+  RasterizeHard(region, request.strokes, level);
+  for (size_t i = 0; i < n; ++i) {
+    if (level->hard[i] != kSoft) level->fg[i] = level->hard[i] == kHardFg ? 1 : 0;
+  }
+}
+
+void SampleOutside(const ImageRgb8& color, const DepthImage& depth, const PixelRect& graph,
+                   int max_samples, GraphLevel* level) {
+  level->outside_rgb.clear();
+  level->outside_depth_m.clear();
+  const double total = static_cast<double>(color.width()) * color.height() -
+                       static_cast<double>(graph.width) * graph.height;
+  if (total <= 0.0) return;
+  const int step = std::max(1, static_cast<int>(std::ceil(std::sqrt(total / max_samples))));
+  for (int v = step / 2; v < color.height(); v += step) {
+    for (int u = step / 2; u < color.width(); u += step) {
+      if (Inside(graph, u, v)) continue;
+      const uint8_t* px = &color.at(u, v);
+      level->outside_rgb.insert(level->outside_rgb.end(),
+                                {float(px[0]), float(px[1]), float(px[2])});
+      if (level->use_range) level->outside_depth_m.push_back(depth.at(u, v));
+    }
+  }
+  const double count = static_cast<double>(level->outside_rgb.size() / 3);
+  level->outside_weight =
+      count > 0 ? static_cast<float>(total / count / (level->scale * level->scale)) : 1.0f;
+}
+
+}  // namespace tandem::perception::internal

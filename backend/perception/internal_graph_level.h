@@ -1,0 +1,98 @@
+#pragma once
+/**
+ * @file The segmenter's state at one resolution: the graph's pixels (the unknown region plus
+ * a one-pixel ring of known background), their labels, hard constraints, regional and
+ * boundary weights, the models, and the max-flow graph kept for refinement.
+ */
+
+#include <cstdint>
+#include <vector>
+
+#include "common/image.h"
+#include "perception/color_model.h"
+#include "perception/internal_grid_max_flow.h"
+#include "perception/range_model.h"
+#include "perception/segmentation_params.h"
+#include "perception/segmentation_types.h"
+
+namespace tandem::perception::internal {
+
+enum HardLabel : uint8_t { kSoft = 0, kHardFg = 1, kHardBg = 2 };
+
+/** Foreground and background models of eqs. (2) and (3). */
+struct Models {
+  ColorGmm fg_color, bg_color;
+  RangeHistogram fg_range, bg_range;
+};
+
+/** One resolution of the graph. Level pixel (x, y) covers full-resolution pixels
+ * [x0 + x * scale, x0 + (x + 1) * scale) in u, likewise in v. */
+struct GraphLevel {
+  int width = 0, height = 0;
+  int x0 = 0, y0 = 0;
+  int scale = 1;
+  SegmentationMode mode = SegmentationMode::kColor;
+  bool use_range = false;                 // mode needs depth and depth is present
+  std::vector<float> rgb;                 // 3 per pixel, 8-bit units (block means)
+  std::vector<float> depth_m;             // per pixel, 0 = none; empty when !use_range
+  std::vector<uint8_t> hard;              // HardLabel
+  std::vector<uint8_t> fg;                // current label, 1 = foreground
+  std::vector<float> cost_fg, cost_bg;    // regional term R of eq. (4) per label
+  std::vector<uint8_t> comp_fg, comp_bg;  // component assignment k_i per label
+  std::vector<float> nlink;  // 4 per pixel: weights to directions 4..7 (eq. (8) * gamma)
+  // Background pixels outside the graph, sampled; each stands for `outside_weight` pixels.
+  std::vector<float> outside_rgb, outside_depth_m;
+  float outside_weight = 1.0f;
+  float hard_cap = 0.0f;  // terminal capacity of a hard constraint
+  GridMaxFlow graph;
+  size_t size() const { return static_cast<size_t>(width) * height; }
+};
+
+/** Where the graph goes in the full-resolution image. */
+struct GraphRegion {
+  PixelRect unknown;  // rectangle plus foreground strokes: the free pixels
+  PixelRect graph;    // unknown grown by the ring, clipped to the image
+};
+
+// --- internal_graph_level.cc ---
+/** The unknown region (rect and fg-stroke discs) and the graph rectangle with a ring of
+ * `ring_px` pixels. */
+GraphRegion ComputeRegion(const ImageRgb8& color, const SegmentationRequest& request, int ring_px);
+/** Fills level's pixels (block means of `scale` x `scale`), initial labels (inside the
+ * unknown region = foreground) and hard constraints from the ring and the strokes. */
+void BuildLevel(const ImageRgb8& color, const DepthImage& depth, const GraphRegion& region,
+                const SegmentationRequest& request, int scale, GraphLevel* level);
+/** Writes level.hard from the ring and the strokes; returns the pixels whose value changed. */
+std::vector<int> RasterizeHard(const GraphRegion& region, const std::vector<Stroke>& strokes,
+                               GraphLevel* level);
+/** Samples background pixels outside `graph` (at most `max_samples`) into level. */
+void SampleOutside(const ImageRgb8& color, const DepthImage& depth, const PixelRect& graph,
+                   int max_samples, GraphLevel* level);
+
+// --- internal_energy.cc ---
+/** Sets level.nlink and the max-flow graph's n-links (eqs. (5)-(8), 8-neighbourhood). */
+void BuildBoundaryTerms(double smoothness, GraphLevel* level);
+/** Regional terms (eqs. (2)-(4)) and component assignments of every pixel under `models`;
+ * `mixture`: the color term over the whole mixture instead of the assigned component. */
+void ComputeRegional(const Models& models, bool mixture, GraphLevel* level);
+/** Terminal capacities of pixel i from its regional terms or hard constraint. */
+void SetTerminal(int i, GraphLevel* level);
+/** E(alpha) of eq. (1) over the graph's free pixels and all its pairs. */
+double Energy(const GraphLevel& level);
+
+// --- internal_model_fit.cc ---
+/** Depth limits of the whole depth image (valid pixels), for the histograms' range. */
+struct DepthRange {
+  double min_m = 0.0, max_m = 0.0;
+  bool any = false;
+};
+DepthRange FindDepthRange(const DepthImage& depth);
+/** Initial models from the current labels: Orchard-Bouman clusters, then one fit. */
+void InitModels(const SegmentationParams& params, const DepthRange& range, GraphLevel* level,
+                Models* models);
+/** Refits models to the current labels and component assignments (GrabCut's learn step).
+ * Returns false if a label has no pixels (its color model would be empty). */
+bool LearnModels(const SegmentationParams& params, const DepthRange& range, const GraphLevel& level,
+                 Models* models);
+
+}  // namespace tandem::perception::internal

@@ -1,0 +1,303 @@
+#include "perception/internal_grid_max_flow.h"
+
+#include <algorithm>
+#include <climits>
+
+#include "common/check.h"
+
+namespace tandem::perception::internal {
+
+void GridMaxFlow::Reset(int width, int height) {
+  TANDEM_DEMAND(width > 0 && height > 0);
+  width_ = width;
+  height_ = height;
+  stride_ = width + 2;
+  const size_t n = static_cast<size_t>(stride_) * (height + 2);
+  for (int d = 0; d < 8; ++d) offset_[d] = kDy[d] * stride_ + kDx[d];
+  cap_.assign(n * 8, 0.0f);
+  tr_.assign(n, 0.0f);
+  net_.assign(n, 0.0f);
+  direct_.assign(n, 0.0f);
+  tree_.assign(n, kFree);
+  parent_.assign(n, kNone);
+  ts_.assign(n, 0);
+  dist_.assign(n, 0);
+  active_.assign(n, 0);
+  queue_.resize(n);
+  orphans_.clear();
+  flow_ = 0.0;
+}
+
+void GridMaxFlow::SetEdge(int x, int y, int d, float cap, float reverse_cap) {
+  const int p = Index(x, y);
+  cap_[static_cast<size_t>(p) * 8 + d] = cap;
+  cap_[static_cast<size_t>(p + offset_[d]) * 8 + 7 - d] = reverse_cap;
+}
+
+void GridMaxFlow::SetTerminal(int x, int y, float source_cap, float sink_cap) {
+  const int p = Index(x, y);
+  const float net = source_cap - sink_cap;
+  const float direct = std::min(source_cap, sink_cap);
+  // Kohli-Torr: changing both terminal capacities by the same amount shifts the energy by a
+  // constant, so only the net change touches the residual and the pushed flow stays valid.
+  tr_[p] += net - net_[p];
+  flow_ += direct - direct_[p];
+  net_[p] = net;
+  direct_[p] = direct;
+}
+
+void GridMaxFlow::Activate(int p) {
+  if (active_[p]) return;
+  active_[p] = 1;
+  size_t slot = queue_head_ + queue_size_;
+  if (slot >= queue_.size()) slot -= queue_.size();
+  queue_[slot] = p;
+  ++queue_size_;
+}
+
+int GridMaxFlow::NextActive() {
+  while (queue_size_ > 0) {
+    const int p = queue_[queue_head_];
+    if (++queue_head_ == queue_.size()) queue_head_ = 0;
+    --queue_size_;
+    active_[p] = 0;
+    if (tree_[p] != kFree) return p;
+  }
+  return -1;
+}
+
+void GridMaxFlow::InitTrees() {
+  queue_head_ = queue_size_ = 0;
+  orphans_.clear();
+  time_ = 0;
+  for (int y = 0; y < height_; ++y) {
+    for (int x = 0; x < width_; ++x) {
+      const int p = Index(x, y);
+      active_[p] = 0;
+      ts_[p] = 0;
+      dist_[p] = 1;
+      if (tr_[p] == 0.0f) {
+        tree_[p] = kFree;
+        parent_[p] = kNone;
+        continue;
+      }
+      tree_[p] = tr_[p] > 0.0f ? kSourceTree : kSinkTree;
+      parent_[p] = kTerminal;
+      Activate(p);
+    }
+  }
+}
+
+bool GridMaxFlow::Solve(const CancelToken& cancel) {
+  InitTrees();
+  int p = -1;
+  unsigned steps = 0;
+  while (true) {
+    if (p < 0 || tree_[p] == kFree) {
+      p = NextActive();
+      if (p < 0) break;
+    }
+    if ((++steps & 1023u) == 0 && cancel.cancelled()) return false;
+    int s = 0, d = 0;
+    if (!Grow(p, &s, &d)) {
+      p = -1;
+      continue;
+    }
+    ++time_;
+    Augment(s, d);
+    Adopt();
+  }
+  return true;
+}
+
+// Grows the tree of p by one layer; on meeting the other tree returns the joining edge as
+// (source-tree node s, direction d from s to the sink-tree node).
+bool GridMaxFlow::Grow(int p, int* s, int* d_out) {
+  const bool source = tree_[p] == kSourceTree;
+  const size_t p8 = static_cast<size_t>(p) * 8;
+  for (int d = 0; d < 8; ++d) {
+    const int q = p + offset_[d];
+    const float residual = source ? cap_[p8 + d] : cap_[static_cast<size_t>(q) * 8 + 7 - d];
+    if (residual <= 0.0f) continue;
+    if (tree_[q] == kFree) {
+      tree_[q] = tree_[p];
+      parent_[q] = static_cast<int8_t>(7 - d);
+      ts_[q] = ts_[p];
+      dist_[q] = dist_[p] + 1;
+      Activate(q);
+    } else if (tree_[q] != tree_[p]) {
+      *s = source ? p : q;
+      *d_out = source ? d : 7 - d;
+      return true;
+    } else if (ts_[q] <= ts_[p] && dist_[q] > dist_[p]) {
+      parent_[q] = static_cast<int8_t>(7 - d);
+      ts_[q] = ts_[p];
+      dist_[q] = dist_[p] + 1;
+    }
+  }
+  return false;
+}
+
+double GridMaxFlow::Bottleneck(int s, int d) const {
+  float b = cap_[static_cast<size_t>(s) * 8 + d];
+  int p = s;
+  for (int pd = parent_[p]; pd != kTerminal; pd = parent_[p]) {
+    const int q = p + offset_[pd];
+    b = std::min(b, cap_[static_cast<size_t>(q) * 8 + 7 - pd]);
+    p = q;
+  }
+  b = std::min(b, tr_[p]);
+  p = s + offset_[d];
+  for (int pd = parent_[p]; pd != kTerminal; pd = parent_[p]) {
+    b = std::min(b, cap_[static_cast<size_t>(p) * 8 + pd]);
+    p += offset_[pd];
+  }
+  return std::min(b, -tr_[p]);
+}
+
+void GridMaxFlow::Augment(int s, int d) {
+  const float b = static_cast<float>(Bottleneck(s, d));
+  const int t = s + offset_[d];
+  cap_[static_cast<size_t>(s) * 8 + d] -= b;
+  cap_[static_cast<size_t>(t) * 8 + 7 - d] += b;
+  int p = s;
+  for (int pd = parent_[p]; pd != kTerminal; pd = parent_[p]) {
+    const int q = p + offset_[pd];
+    float& forward = cap_[static_cast<size_t>(q) * 8 + 7 - pd];
+    forward -= b;
+    cap_[static_cast<size_t>(p) * 8 + pd] += b;
+    if (forward == 0.0f) {
+      parent_[p] = kOrphan;
+      orphans_.push_back(p);
+    }
+    p = q;
+  }
+  tr_[p] -= b;
+  if (tr_[p] == 0.0f) {
+    parent_[p] = kOrphan;
+    orphans_.push_back(p);
+  }
+  p = t;
+  for (int pd = parent_[p]; pd != kTerminal; pd = parent_[p]) {
+    const int q = p + offset_[pd];
+    float& forward = cap_[static_cast<size_t>(p) * 8 + pd];
+    forward -= b;
+    cap_[static_cast<size_t>(q) * 8 + 7 - pd] += b;
+    if (forward == 0.0f) {
+      parent_[p] = kOrphan;
+      orphans_.push_back(p);
+    }
+    p = q;
+  }
+  tr_[p] += b;
+  if (tr_[p] == 0.0f) {
+    parent_[p] = kOrphan;
+    orphans_.push_back(p);
+  }
+  flow_ += b;
+}
+
+void GridMaxFlow::Adopt() {
+  for (size_t k = 0; k < orphans_.size(); ++k) {
+    const int p = orphans_[k];
+    if (tree_[p] == kSourceTree) {
+      AdoptSource(p);
+    } else {
+      AdoptSink(p);
+    }
+  }
+  orphans_.clear();
+}
+
+// Length of q's path to its terminal, or INT_MAX if it runs through an orphan. Caches the
+// distances found on the path under the current time stamp (BK's heuristic).
+int GridMaxFlow::OriginDistance(int q) {
+  int d = 0;
+  for (int r = q;;) {
+    if (ts_[r] == time_) {
+      d += dist_[r];
+      break;
+    }
+    const int pd = parent_[r];
+    if (pd == kTerminal) {
+      ts_[r] = time_;
+      dist_[r] = 1;
+      d += 1;
+      break;
+    }
+    if (pd == kOrphan || pd == kNone) return INT_MAX;
+    ++d;
+    r += offset_[pd];
+  }
+  int dd = d;
+  for (int r = q; ts_[r] != time_; r += offset_[parent_[r]]) {
+    ts_[r] = time_;
+    dist_[r] = dd--;
+  }
+  return d;
+}
+
+void GridMaxFlow::AdoptSource(int p) {
+  int best_d = kNone;
+  int best = INT_MAX;
+  for (int d = 0; d < 8; ++d) {
+    const int q = p + offset_[d];
+    if (tree_[q] != kSourceTree || cap_[static_cast<size_t>(q) * 8 + 7 - d] <= 0.0f) continue;
+    const int dist = OriginDistance(q);
+    if (dist < best) {
+      best = dist;
+      best_d = d;
+    }
+  }
+  if (best_d != kNone) {
+    parent_[p] = static_cast<int8_t>(best_d);
+    ts_[p] = time_;
+    dist_[p] = best + 1;
+    return;
+  }
+  for (int d = 0; d < 8; ++d) {
+    const int q = p + offset_[d];
+    if (tree_[q] != kSourceTree) continue;
+    if (cap_[static_cast<size_t>(q) * 8 + 7 - d] > 0.0f) Activate(q);
+    if (parent_[q] == 7 - d) {
+      parent_[q] = kOrphan;
+      orphans_.push_back(q);
+    }
+  }
+  tree_[p] = kFree;
+  parent_[p] = kNone;
+}
+
+void GridMaxFlow::AdoptSink(int p) {
+  int best_d = kNone;
+  int best = INT_MAX;
+  const size_t p8 = static_cast<size_t>(p) * 8;
+  for (int d = 0; d < 8; ++d) {
+    const int q = p + offset_[d];
+    if (tree_[q] != kSinkTree || cap_[p8 + d] <= 0.0f) continue;
+    const int dist = OriginDistance(q);
+    if (dist < best) {
+      best = dist;
+      best_d = d;
+    }
+  }
+  if (best_d != kNone) {
+    parent_[p] = static_cast<int8_t>(best_d);
+    ts_[p] = time_;
+    dist_[p] = best + 1;
+    return;
+  }
+  for (int d = 0; d < 8; ++d) {
+    const int q = p + offset_[d];
+    if (tree_[q] != kSinkTree) continue;
+    if (cap_[p8 + d] > 0.0f) Activate(q);
+    if (parent_[q] == 7 - d) {
+      parent_[q] = kOrphan;
+      orphans_.push_back(q);
+    }
+  }
+  tree_[p] = kFree;
+  parent_[p] = kNone;
+}
+
+}  // namespace tandem::perception::internal

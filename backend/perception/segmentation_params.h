@@ -1,0 +1,54 @@
+#pragma once
+/** @file Tuning parameters of the graph-cut segmenter (paper 000, section V, eqs. (1)-(8)). */
+
+namespace tandem::perception {
+
+/**
+ * Parameters of GraphCutSegmenter / SegmentationSession. Defaults were chosen on the GrabCut
+ * benchmark (tests/bench/segmentation_bench.cc; numbers in backend/perception/README.md).
+ */
+struct SegmentationParams {
+  /** Gaussians per color model (foreground and background each), K in eq. (2). >= 1. */
+  int gmm_components = 5;
+  /**
+   * Most GrabCut iterations (assign components, learn models, cut) for a new rectangle.
+   * Stops earlier once fewer than `convergence_fraction` of the graph's pixels change label.
+   * >= 1.
+   */
+  int iterations = 8;
+  /** Early stop: fraction of graph pixels that changed label in the last cut, [0, 1]. */
+  double convergence_fraction = 0.001;
+  /** gamma of eq. (1): weight of the boundary term against the regional term. > 0. */
+  double smoothness = 50.0;
+  /**
+   * Added to the diagonal of every color covariance, in (8-bit units)^2. At >= 1/(2 pi) it
+   * keeps -log p of eq. (2) non-negative, which the L2 combination of eq. (4) needs. > 0.
+   */
+  double color_variance_floor = 1.0;
+  /**
+   * Color regional term: false = eq. (2), the pixel's assigned component only; true = the whole
+   * mixture, -log sum_k pi_k N(c | k) (as cv::grabCut). The assignment k_i is the same.
+   */
+  bool color_mixture_cost = false;
+  /** Bin width of the depth histograms of eq. (3), meters. > 0. */
+  double range_bin_m = 0.01;
+  /** Pseudo-count added to every depth-histogram bin (Laplace smoothing), so -log is finite. */
+  double range_prior_count = 1.0;
+  /**
+   * The iterations of a new rectangle run on the image block-averaged down to about this many
+   * graph pixels; one full-resolution iteration and the exact cut follow. 0 = all iterations at
+   * full resolution.
+   */
+  int coarse_target_px = 40000;
+  /** GrabCut iterations at full resolution after the coarse ones (>= 1). */
+  int fine_iterations = 1;
+  /**
+   * After strokes change: model iterations (re-learn models from the new labels, cut again) on
+   * top of the cut with the new hard constraints. 0 = keep the models, only re-cut.
+   */
+  int refine_model_iterations = 1;
+  /** Most background pixels outside the graph sampled for the background models. >= 100. */
+  int max_background_samples = 40000;
+};
+
+}  // namespace tandem::perception
