@@ -36,7 +36,10 @@ server::CompletionHook StoreHook(store::Store& db) {
     r.time_unix_ms = log.time_unix_ms;
     r.method = std::string(server::MethodName(log.method));
     r.path = log.path;
-    for (const auto& [k, v] : log.query) r.query += (r.query.empty() ? "" : "&") + k + "=" + v;
+    for (const auto& [k, v] : log.query) {
+      if (!r.query.empty()) r.query += '&';
+      r.query.append(k).append("=").append(v);
+    }
     r.request_body = log.request_body;
     r.status = log.status;
     r.response_content_type = log.response_content_type;

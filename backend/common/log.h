@@ -17,11 +17,11 @@ void LogLine(LogLevel level, std::string_view message);
 
 }  // namespace tandem
 
-#define TANDEM_LOG(level, msg)                                           \
-  do {                                                                   \
-    if (::tandem::LogLevel::level >= ::tandem::log_level()) {            \
-      std::ostringstream tandem_log_os;                                  \
-      tandem_log_os << msg;                                              \
-      ::tandem::LogLine(::tandem::LogLevel::level, tandem_log_os.str()); \
-    }                                                                    \
+#define TANDEM_LOG(level, msg)                                                   \
+  do {                                                                           \
+    if (::tandem::LogLevel::level >= ::tandem::log_level()) {                    \
+      std::ostringstream tandem_log_os;                                          \
+      tandem_log_os << msg; /* NOLINT(bugprone-macro-parentheses): a << chain */ \
+      ::tandem::LogLine(::tandem::LogLevel::level, tandem_log_os.str());         \
+    }                                                                            \
   } while (false)

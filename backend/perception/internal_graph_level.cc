@@ -169,7 +169,7 @@ void SampleOutside(const ImageRgb8& color, const DepthImage& depth, const PixelR
       if (level->use_range) level->outside_depth_m.push_back(depth.at(u, v));
     }
   }
-  const double count = static_cast<double>(level->outside_rgb.size() / 3);
+  const double count = static_cast<double>(level->outside_rgb.size()) / 3;
   level->outside_weight =
       count > 0 ? static_cast<float>(total / count / (level->scale * level->scale)) : 1.0f;
 }

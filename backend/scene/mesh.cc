@@ -135,7 +135,8 @@ TriMesh MakeLathe(const std::vector<Eigen::Vector2f>& profile_rz, int segments) 
   // Each profile edge becomes its own ring band with duplicated vertices, so that creases
   // (the bottom rim of a cup) stay sharp; normals are computed per band.
   for (size_t e = 0; e + 1 < profile_rz.size(); ++e) {
-    const Eigen::Vector2f a = profile_rz[e], b = profile_rz[e + 1];
+    const Eigen::Vector2f& a = profile_rz[e];
+    const Eigen::Vector2f& b = profile_rz[e + 1];
     const Eigen::Vector2f d = b - a;
     if (d.norm() < 1e-9f) continue;
     // Outward normal of the edge in the (r, z) plane for a profile going bottom-up.

@@ -48,8 +48,10 @@ void Router::Add(Method method, const std::string& pattern, Handler handler) {
   for (const std::string& s : segments) {
     const bool has_brace = s.find_first_of("{}") != std::string::npos;
     if (has_brace && !IsParam(s)) {
-      throw std::invalid_argument("route pattern '" + pattern + "': segment '" + s +
-                                  "' must be a whole {name} or contain no braces");
+      std::string message = "route pattern '";
+      message.append(pattern).append("': segment '").append(s);
+      message += "' must be a whole {name} or contain no braces";
+      throw std::invalid_argument(message);
     }
   }
   for (const Route& r : routes_) {
