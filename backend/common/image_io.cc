@@ -4,6 +4,7 @@
 #include <turbojpeg.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <memory>
@@ -82,20 +83,40 @@ void PngRead(png_structp png, png_bytep data, png_size_t length) {
   state->offset += length;
 }
 
+// libpng's error callback: keeps the message (instead of printing it) and jumps back.
+struct PngError {
+  char message[200] = "";
+};
+void PngOnError(png_structp png, png_const_charp message) {
+  auto* err = static_cast<PngError*>(png_get_error_ptr(png));
+  std::snprintf(err->message, sizeof err->message, "%s", message);
+  png_longjmp(png, 1);
+}
+void PngOnWarning(png_structp, png_const_charp) {}
+
+// Reads the image rows; false if libpng reported an error. Only trivially destructible
+// locals live between the setjmp and libpng's longjmp.
+bool PngReadRows(png_structp png, png_infop info, png_bytep* rows) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  png_read_image(png, rows);
+  png_read_end(png, info);
+  return true;
+}
+
 // Decodes to 8-bit (want16 = false) or 16-bit gray (want16 = true).
 template <typename T>
 Image<T> DecodePngRaw(const std::vector<uint8_t>& bytes, bool want16) {
   if (bytes.size() < 8 || png_sig_cmp(bytes.data(), 0, 8) != 0) {
     throw std::runtime_error("DecodePng: not a PNG (bad signature)");
   }
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  PngError err;
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &err, PngOnError, PngOnWarning);
   if (png == nullptr) throw std::runtime_error("libpng: png_create_read_struct failed");
   png_infop info = png_create_info_struct(png);
   Image<T> image;
-  std::string problem;
   if (info == nullptr || setjmp(png_jmpbuf(png))) {
     png_destroy_read_struct(&png, &info, nullptr);
-    throw std::runtime_error("DecodePng: corrupt PNG" + (problem.empty() ? "" : ": " + problem));
+    throw std::runtime_error(std::string("DecodePng: corrupt PNG header: ") + err.message);
   }
   PngReadState state{&bytes, 0};
   png_set_read_fn(png, &state, PngRead);
@@ -126,9 +147,11 @@ Image<T> DecodePngRaw(const std::vector<uint8_t>& bytes, bool want16) {
   for (int v = 0; v < height; ++v) {
     rows[v] = reinterpret_cast<png_bytep>(image.data() + v * stride);
   }
-  png_read_image(png, rows.data());
-  png_read_end(png, nullptr);
+  // rows and image were made after this function's setjmp, so a longjmp back to it would
+  // skip their destructors: the pixel rows are read under a jump target of their own.
+  const bool ok = PngReadRows(png, info, rows.data());
   png_destroy_read_struct(&png, &info, nullptr);
+  if (!ok) throw std::runtime_error(std::string("DecodePng: corrupt PNG data: ") + err.message);
   return image;
 }
 

@@ -63,7 +63,12 @@ TEST(ImageIo, BadDataIsAnError) {
   EXPECT_THROW(DecodePng({1, 2, 3}), std::runtime_error);
   std::vector<uint8_t> truncated = EncodePng(Gradient(32, 32));
   truncated.resize(truncated.size() / 2);
-  EXPECT_THROW(DecodePng(truncated), std::runtime_error);
+  try {
+    DecodePng(truncated);
+    FAIL() << "truncated PNG decoded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+  }
   EXPECT_THROW(DecodeJpeg({0xFF, 0xD8, 0}), std::runtime_error);
   EXPECT_THROW(EncodePng(Image<uint8_t>(4, 4, 2)), std::invalid_argument);
 }
