@@ -1,0 +1,14 @@
+# Bullet 3.24 (Debian libbullet-dev, single precision): its pkg-config file gives an imported
+# target whose include paths are SYSTEM; only .cc files and internal_* headers include it.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
+
+add_library(tandem_sim
+  internal_bullet_shapes.cc
+  collision_checker.cc
+  sim_world.cc
+)
+add_library(tandem::sim ALIAS tandem_sim)
+target_link_libraries(tandem_sim
+  PUBLIC tandem::scene
+  PRIVATE PkgConfig::BULLET)
+tandem_target_warnings(tandem_sim)

@@ -1,0 +1,365 @@
+#include "sim/collision_checker.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "common/check.h"
+#include "scene/kinematics.h"
+#include "sim/internal_bullet_shapes.h"
+
+namespace tandem::sim {
+namespace {
+
+/** Keys: robot links 0..L-1, then the floor, the table and each object (L + 2 + i). */
+struct Keys {
+  int links = 0;
+  int floor() const { return links; }
+  int table() const { return links + 1; }
+  int object(int i) const { return links + 2 + i; }
+  int count(int objects) const { return links + 2 + objects; }
+};
+
+/** The nearest ancestor of `link` that has geometry, or -1. */
+int GeometricAncestor(const scene::RobotModel& robot, int link, const std::vector<bool>& has_geom) {
+  int l = link;
+  while (true) {
+    const int j = robot.links()[l].parent_joint;
+    if (j < 0) return -1;
+    l = robot.joints()[j].parent_link;
+    if (has_geom[l]) return l;
+  }
+}
+
+}  // namespace
+
+struct CollisionChecker::Impl : public btOverlapFilterCallback {
+  struct Body {
+    std::string name;
+    int key = 0;      // which link or scene body it belongs to (filter matrix index)
+    int link = -1;    // robot link (or carrying link of an attached object), -1 for scene
+    int object = -1;  // scene object index, -1 otherwise
+    Eigen::Isometry3d X_LG = Eigen::Isometry3d::Identity();  // in the link frame
+    std::unique_ptr<btConvexHullShape> shape;
+    std::unique_ptr<btCollisionObject> co;
+    bool enabled = true;
+  };
+
+  const scene::RobotModel* robot = nullptr;
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  CollisionCheckerParams params;
+  Keys keys;
+  std::vector<std::string> key_names;
+  std::vector<char> disabled;  // key x key
+  std::vector<Body> bodies;
+  std::vector<std::vector<int>> object_bodies;  // bodies of each scene object
+  double margin = -1;
+  long checks = 0;
+
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btCollisionWorld world{&dispatcher, &broadphase, &config};
+
+  bool IsRobot(int key) const { return key < keys.links; }
+  bool Disabled(int a, int b) const {
+    return disabled[static_cast<size_t>(a) * key_names.size() + b] != 0;
+  }
+  void Disable(int a, int b) {
+    disabled[static_cast<size_t>(a) * key_names.size() + b] = 1;
+    disabled[static_cast<size_t>(b) * key_names.size() + a] = 1;
+  }
+
+  bool needBroadphaseCollision(btBroadphaseProxy* p0, btBroadphaseProxy* p1) const override {
+    const auto* a = static_cast<const btCollisionObject*>(p0->m_clientObject);
+    const auto* b = static_cast<const btCollisionObject*>(p1->m_clientObject);
+    const int ka = a->getUserIndex(), kb = b->getUserIndex();
+    if (ka == kb || (!IsRobot(ka) && !IsRobot(kb))) return false;
+    if (!bodies[a->getUserIndex2()].enabled || !bodies[b->getUserIndex2()].enabled) return false;
+    return !Disabled(ka, kb);
+  }
+
+  void AddBody(Body body, const Eigen::Isometry3d& X_W) {
+    body.co = std::make_unique<btCollisionObject>();
+    body.co->setCollisionShape(body.shape.get());
+    body.co->setWorldTransform(internal::ToBt(X_W));
+    body.co->setUserIndex(body.key);
+    body.co->setUserIndex2(static_cast<int>(bodies.size()));
+    if (body.link < 0) {
+      body.co->setCollisionFlags(body.co->getCollisionFlags() |
+                                 btCollisionObject::CF_STATIC_OBJECT);
+    }
+    bodies.push_back(std::move(body));  // added to the world once the filter rules exist
+  }
+
+  /** Re-inserts a body so that the broadphase forgets pairs formed under old rules. */
+  void Reinsert(Body& body) {
+    world.removeCollisionObject(body.co.get());
+    body.co->setUserIndex(body.key);
+    const int flags = body.co->getCollisionFlags() & ~btCollisionObject::CF_STATIC_OBJECT;
+    body.co->setCollisionFlags(body.link < 0 ? flags | btCollisionObject::CF_STATIC_OBJECT : flags);
+    world.addCollisionObject(body.co.get());
+  }
+
+  void AddRobot();
+  void AddScene(const scene::Scene& scene);
+  void DisableAdjacent();
+  void DisableAtHome(const std::vector<std::vector<double>>& homes);
+  void SetMargin(double m);
+  void Pose(const std::vector<double>& q);
+  bool Detect(double self_threshold, double scene_threshold, CollisionReport* report);
+};
+
+void CollisionChecker::Impl::AddRobot() {
+  const auto& links = robot->links();
+  keys.links = static_cast<int>(links.size());
+  for (int l = 0; l < keys.links; ++l) {
+    key_names.push_back(links[l].name);
+    const auto& geoms = links[l].collisions.empty() ? links[l].visuals : links[l].collisions;
+    for (const auto& g : geoms) {
+      if (!g.mesh) continue;
+      Body b;
+      b.name = links[l].name;
+      b.key = l;
+      b.link = l;
+      b.X_LG = g.X_LG;
+      b.shape = internal::ReducedHull(*g.mesh, Eigen::Isometry3d::Identity());
+      if (b.shape) AddBody(std::move(b), Eigen::Isometry3d::Identity());
+    }
+  }
+}
+
+void CollisionChecker::Impl::AddScene(const scene::Scene& scene) {
+  key_names.push_back("floor");
+  key_names.push_back("table");
+  for (const auto& o : scene.objects) key_names.push_back(o.name);
+  disabled.assign(key_names.size() * key_names.size(), 0);
+  auto add_static = [&](const std::string& name, int key, std::unique_ptr<btConvexHullShape> s,
+                        const Eigen::Isometry3d& X_W) {
+    Body b;
+    b.name = name;
+    b.key = key;
+    b.shape = std::move(s);
+    AddBody(std::move(b), X_W);
+  };
+  if (params.include_floor) {
+    const double f = scene.floor_size_m;
+    add_static("floor", keys.floor(),
+               internal::BoxHull({f, f, 0.02}, Eigen::Isometry3d::Identity()),
+               Eigen::Isometry3d(Eigen::Translation3d(0, 0, -0.01)));
+  }
+  const scene::Table& t = scene.table;
+  add_static(
+      "table", keys.table(),
+      internal::BoxHull({t.size_m.x(), t.size_m.y(), t.thickness_m}, Eigen::Isometry3d::Identity()),
+      t.X_WT * Eigen::Translation3d(0, 0, -0.5 * t.thickness_m));
+  const double w = params.table_leg_width_m, leg = t.height_m - t.thickness_m;
+  const double hx = std::max(0.0, 0.5 * t.size_m.x() - w),
+               hy = std::max(0.0, 0.5 * t.size_m.y() - w);
+  for (const double sx : {-1.0, 1.0}) {
+    for (const double sy : {-1.0, 1.0}) {
+      if (leg <= 0) break;
+      add_static("table", keys.table(),
+                 internal::BoxHull({w, w, leg}, Eigen::Isometry3d::Identity()),
+                 t.X_WT * Eigen::Translation3d(sx * hx, sy * hy, -t.thickness_m - 0.5 * leg));
+    }
+  }
+  object_bodies.resize(scene.objects.size());
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    const auto& o = scene.objects[i];
+    if (!o.mesh) continue;
+    Body b;
+    b.name = o.name;
+    b.key = keys.object(static_cast<int>(i));
+    b.object = static_cast<int>(i);
+    b.shape = internal::ReducedHull(*o.mesh, Eigen::Isometry3d::Identity());
+    if (!b.shape) continue;
+    object_bodies[i].push_back(static_cast<int>(bodies.size()));
+    AddBody(std::move(b), o.X_WO);
+  }
+}
+
+void CollisionChecker::Impl::DisableAdjacent() {
+  std::vector<bool> has_geom(keys.links, false);
+  for (const auto& b : bodies) {
+    if (b.link >= 0) has_geom[b.link] = true;
+  }
+  for (int l = 0; l < keys.links; ++l) {
+    if (!has_geom[l]) continue;
+    const int a = GeometricAncestor(*robot, l, has_geom);
+    if (a >= 0) Disable(l, a);
+  }
+}
+
+void CollisionChecker::Impl::SetMargin(double m) {
+  if (m == margin) return;
+  margin = m;
+  for (auto& b : bodies) {
+    if (b.link >= 0) b.shape->setMargin(btScalar(m));
+  }
+}
+
+void CollisionChecker::Impl::Pose(const std::vector<double>& q) {
+  const auto X_WL = scene::ForwardKinematics(*robot, q, X_WB);
+  for (auto& b : bodies) {
+    if (b.link >= 0) b.co->setWorldTransform(internal::ToBt(X_WL[b.link] * b.X_LG));
+  }
+}
+
+bool CollisionChecker::Impl::Detect(double self_threshold, double scene_threshold,
+                                    CollisionReport* report) {
+  // Fresh contacts only: persistent manifolds would carry points from the previous query.
+  for (int i = 0; i < dispatcher.getNumManifolds(); ++i) {
+    dispatcher.getManifoldByIndexInternal(i)->clearManifold();
+  }
+  world.performDiscreteCollisionDetection();
+  bool hit = false;
+  for (int i = 0; i < dispatcher.getNumManifolds(); ++i) {
+    const btPersistentManifold* m = dispatcher.getManifoldByIndexInternal(i);
+    const int ka = m->getBody0()->getUserIndex(), kb = m->getBody1()->getUserIndex();
+    const double threshold = IsRobot(ka) && IsRobot(kb) ? self_threshold : scene_threshold;
+    double closest = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < m->getNumContacts(); ++c) {
+      closest = std::min(closest, static_cast<double>(m->getContactPoint(c).getDistance()));
+    }
+    if (closest >= threshold) continue;
+    hit = true;
+    if (!report) return true;
+    report->pairs.push_back({key_names[ka], key_names[kb], closest - threshold});
+  }
+  return hit;
+}
+
+void CollisionChecker::Impl::DisableAtHome(const std::vector<std::vector<double>>& homes) {
+  const double h = params.home_contact_distance_m;
+  SetMargin(h);
+  for (const auto& q : homes) {
+    Pose(q);
+    CollisionReport report;
+    Detect(0.0, 0.0, &report);
+    for (const auto& p : report.pairs) {
+      const int a =
+          static_cast<int>(std::find(key_names.begin(), key_names.end(), p.a) - key_names.begin());
+      const int b =
+          static_cast<int>(std::find(key_names.begin(), key_names.end(), p.b) - key_names.begin());
+      // Robot-robot pairs, and the floor under the robot; never the table or an object.
+      if ((IsRobot(a) && IsRobot(b)) || a == keys.floor() || b == keys.floor()) Disable(a, b);
+    }
+  }
+}
+
+CollisionChecker::CollisionChecker(const scene::Scene& scene, const scene::RobotModel& robot,
+                                   const std::vector<std::vector<double>>& home_configurations,
+                                   const CollisionCheckerParams& params)
+    : impl_(std::make_unique<Impl>()) {
+  if (!(params.home_contact_distance_m >= 0) || !(params.self_padding_m >= 0)) {
+    throw std::invalid_argument("CollisionCheckerParams: home_contact_distance_m = " +
+                                std::to_string(params.home_contact_distance_m) +
+                                " and self_padding_m = " + std::to_string(params.self_padding_m) +
+                                " must be >= 0");
+  }
+  std::vector<std::vector<double>> homes = home_configurations;
+  if (homes.empty()) homes.push_back(robot.DefaultPositions());
+  for (const auto& q : homes) {
+    if (static_cast<int>(q.size()) != robot.num_positions()) {
+      throw std::invalid_argument("CollisionChecker: a home configuration has " +
+                                  std::to_string(q.size()) + " entries, robot '" + robot.name() +
+                                  "' " + std::to_string(robot.num_positions()));
+    }
+  }
+  Impl& m = *impl_;
+  m.robot = &robot;
+  m.X_WB = scene.robot.X_WB;
+  m.params = params;
+  m.broadphase.getOverlappingPairCache()->setOverlapFilterCallback(&m);
+  m.world.setForceUpdateAllAabbs(false);
+  m.AddRobot();
+  m.AddScene(scene);
+  m.DisableAdjacent();
+  for (auto& b : m.bodies) m.world.addCollisionObject(b.co.get());
+  m.DisableAtHome(homes);
+  for (auto& b : m.bodies) m.Reinsert(b);  // forget the pairs formed before the home rules
+}
+
+CollisionChecker::~CollisionChecker() {
+  for (auto& b : impl_->bodies) impl_->world.removeCollisionObject(b.co.get());
+}
+
+bool CollisionChecker::InCollision(const std::vector<double>& q, double padding_m,
+                                   CollisionReport* report) {
+  Impl& m = *impl_;
+  if (static_cast<int>(q.size()) != m.robot->num_positions() || !(padding_m >= 0)) {
+    throw std::invalid_argument("CollisionChecker::InCollision: q has " + std::to_string(q.size()) +
+                                " entries (robot " + std::to_string(m.robot->num_positions()) +
+                                "), padding_m = " + std::to_string(padding_m) + " (must be >= 0)");
+  }
+  ++m.checks;
+  m.SetMargin(padding_m);
+  m.Pose(q);
+  // Robot shapes grow by the padding: robot-scene distances read padding_m short, robot-robot
+  // distances twice that.
+  return m.Detect(m.params.self_padding_m - 2 * padding_m, 0.0, report);
+}
+
+void CollisionChecker::SetObjectPose(int index, const Eigen::Isometry3d& X_WO) {
+  Impl& m = *impl_;
+  TANDEM_DEMAND(index >= 0 && index < static_cast<int>(m.object_bodies.size()));
+  for (const int b : m.object_bodies[index]) {
+    if (m.bodies[b].link >= 0) continue;  // attached: follows its link
+    m.bodies[b].co->setWorldTransform(internal::ToBt(X_WO));
+    m.world.updateSingleAabb(m.bodies[b].co.get());
+  }
+}
+
+void CollisionChecker::SetObjectEnabled(int index, bool enabled) {
+  Impl& m = *impl_;
+  TANDEM_DEMAND(index >= 0 && index < static_cast<int>(m.object_bodies.size()));
+  for (const int b : m.object_bodies[index]) {
+    m.bodies[b].enabled = enabled;
+    m.Reinsert(m.bodies[b]);
+  }
+}
+
+void CollisionChecker::AttachObject(int index, const std::string& link,
+                                    const Eigen::Isometry3d& X_LO) {
+  Impl& m = *impl_;
+  TANDEM_DEMAND(index >= 0 && index < static_cast<int>(m.object_bodies.size()));
+  const auto l = m.robot->FindLink(link);
+  if (!l) throw std::invalid_argument("AttachObject: robot has no link '" + link + "'");
+  for (const int b : m.object_bodies[index]) {
+    Impl::Body& body = m.bodies[b];
+    body.link = *l;
+    body.key = *l;
+    body.X_LG = X_LO;
+    body.shape->setMargin(btScalar(std::max(0.0, m.margin)));
+    m.Reinsert(body);
+  }
+}
+
+void CollisionChecker::DetachObject(int index) {
+  Impl& m = *impl_;
+  TANDEM_DEMAND(index >= 0 && index < static_cast<int>(m.object_bodies.size()));
+  for (const int b : m.object_bodies[index]) {
+    Impl::Body& body = m.bodies[b];
+    body.link = -1;
+    body.key = m.keys.object(index);
+    body.shape->setMargin(0);
+    m.Reinsert(body);
+  }
+}
+
+std::vector<std::pair<std::string, std::string>> CollisionChecker::DisabledPairs() const {
+  const Impl& m = *impl_;
+  std::vector<std::pair<std::string, std::string>> out;
+  for (size_t a = 0; a < m.key_names.size(); ++a) {
+    for (size_t b = a + 1; b < m.key_names.size(); ++b) {
+      if (m.Disabled(static_cast<int>(a), static_cast<int>(b))) {
+        out.emplace_back(m.key_names[a], m.key_names[b]);
+      }
+    }
+  }
+  return out;
+}
+
+long CollisionChecker::num_checks() const { return impl_->checks; }
+
+}  // namespace tandem::sim

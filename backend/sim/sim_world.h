@@ -1,0 +1,127 @@
+#pragma once
+/** @file The physics world: table and objects as rigid bodies, the robot kinematic (Bullet). */
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "scene/robot_model.h"
+#include "scene/world.h"
+
+namespace tandem::sim {
+
+/** Parameters of a SimWorld; defaults suit the household objects and tandem_mm's gripper. */
+struct SimParams {
+  /** Fixed physics step, s (> 0). Step() advances in whole steps of this size. */
+  double time_step_s = 1.0 / 240.0;
+  /** Sequential-impulse solver iterations per step (>= 1). */
+  int solver_iterations = 30;
+  /** Coulomb friction coefficients (Bullet multiplies the two bodies' values). */
+  double object_friction = 0.9;
+  double table_friction = 0.7;
+  double finger_friction = 1.2;
+  /** Rolling friction of objects, so that round ones do not roll forever. */
+  double object_rolling_friction = 0.002;
+  /** Convex pieces per object: the mesh cut into this many horizontal slabs (>= 1). */
+  int object_slabs = 4;
+  /** Collision margin of object hulls, m (Bullet's default 4 cm is too much for a glass). */
+  double object_margin_m = 0.001;
+  /** Finger joint (prismatic) the gripper command drives; its mimic follows. */
+  std::string finger_joint = "gripper_left_finger_joint";
+  /** Links whose contacts load the wrist sensor and count as "in the gripper". */
+  std::string wrist_ft_link = "wrist_ft_frame";
+  std::string left_finger_link = "gripper_left_finger_link";
+  std::string right_finger_link = "gripper_right_finger_link";
+  /** Contact stiffness and damping of the finger pads (rubber), N/m and N s/m (> 0). */
+  double finger_pad_stiffness_N_per_m = 3000.0;
+  double finger_pad_damping_Ns_per_m = 30.0;
+  /** Finger speed, m/s (> 0). */
+  double finger_speed_mps = 0.05;
+  /** Closing stops when each finger pushes with at least this normal force, N (> 0). */
+  double grip_force_limit_N = 15.0;
+  /** Settle(): objects at rest below these speeds (m/s, rad/s) for settle_rest_steps steps. */
+  double settle_linear_mps = 0.005;
+  double settle_angular_radps = 0.05;
+  int settle_rest_steps = 24;
+  /** Table legs' side, m (as render::DrawListOptions). */
+  double table_leg_width_m = 0.05;
+};
+
+/** A wrench in the wrist F/T frame: force on the gripper from contacts, and torque about the frame
+ * origin. */
+struct Wrench {
+  Eigen::Vector3d force_N = Eigen::Vector3d::Zero();
+  Eigen::Vector3d torque_Nm = Eigen::Vector3d::Zero();
+};
+
+/** A contact of a robot link with a scene body ("table", "floor" or an object's name). */
+struct RobotContact {
+  std::string link;
+  std::string body;
+  /** Normal force over the last Step(), N (average over its physics steps). */
+  double normal_force_N = 0;
+};
+
+/**
+ * A Bullet dynamics world built from a scene: the table (a static top and four legs), the floor
+ * (a plane at z = 0), each object a dynamic body (a compound of convex slab hulls of its mesh,
+ * its mass from the scene, its center of mass at the mesh's bounding-box center), and the
+ * robot's links as kinematic bodies (convex hulls of their collision geometry) that follow the
+ * commanded joint positions. The fingers are kinematic too: they move toward the gripper
+ * command at finger_speed_mps and stop closing once both push with grip_force_limit_N, which
+ * is the force limit; friction then holds the object.
+ * Not thread-safe; the robot model must outlive it.
+ */
+class SimWorld {
+ public:
+  /** Throws std::invalid_argument for q of the wrong size, a bad parameter or missing links. */
+  SimWorld(const scene::Scene& scene, const scene::RobotModel& robot, const std::vector<double>& q,
+           const SimParams& params = {});
+  ~SimWorld();
+  SimWorld(const SimWorld&) = delete;
+  SimWorld& operator=(const SimWorld&) = delete;
+
+  /**
+   * Joint positions (model order) the robot reaches at the end of the next Step(), moving
+   * linearly from where it is; the finger joint is left to the gripper command.
+   */
+  void SetJointTargets(const std::vector<double>& q);
+  /** Gripper opening (finger joint position, m), clamped to its limits. */
+  void SetGripperTarget(double finger_position_m);
+  /** Advances by round(duration_s / time_step_s) (at least one) fixed physics steps. */
+  void Step(double duration_s);
+  /** Steps until every object is at rest (see SimParams) or max_s; returns the time taken, s. */
+  double Settle(double max_s = 3.0);
+
+  double time_s() const;
+  /** Current robot positions, the fingers as they are (blocked or not). */
+  const std::vector<double>& joint_positions() const;
+  /** Object poses X_WO (Scene::objects order, the mesh frame O), from the physics state. */
+  std::vector<Eigen::Isometry3d> ObjectPoses() const;
+  /** Writes the object poses into `scene` (the renderer then draws the physics state). */
+  void ApplyToScene(scene::Scene& scene) const;
+
+  /** Contact wrench on the gripper in the wrist F/T frame, averaged over the last Step(). */
+  Wrench WristWrench() const;
+  /** Normal force of each finger on whatever it touches, over the last Step(), N. */
+  double left_finger_force_N() const;
+  double right_finger_force_N() const;
+  /** Every robot-scene contact of the last physics step. */
+  std::vector<RobotContact> RobotContacts() const;
+
+  /** True if object i touches robot link `link` now. */
+  bool ObjectTouchesLink(int i, const std::string& link) const;
+  /** Object i at least lift_m above the table top and touched by both fingers (paper 000). */
+  bool ObjectLifted(int i, double lift_m = 0.05) const;
+  /** Object i's up axis tilted more than max_tilt_rad (45 deg) from the world's z. */
+  bool ObjectToppled(int i, double max_tilt_rad = 0.7853981633974483) const;
+  /** Object i below the table top by more than 5 cm (fell off, on the floor or falling). */
+  bool ObjectFellOffTable(int i) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace tandem::sim

@@ -1,0 +1,6 @@
+# The planning tests wire sim's Bullet collision checker in as the validity function, as the
+# app does; the planning library itself does not link sim.
+tandem_add_test(planning_test LABELS unit
+  SOURCES ik_test.cc joint_space_planner_test.cc thin_board_test.cc trajectory_test.cc
+  LIBS tandem::planning tandem::sim)
+target_include_directories(planning_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)

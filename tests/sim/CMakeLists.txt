@@ -1,0 +1,5 @@
+# sim_world_test drives grasps with planning's IK (a test-only dependency).
+tandem_add_test(sim_test LABELS unit
+  SOURCES collision_checker_test.cc sim_world_test.cc
+  LIBS tandem::sim tandem::planning)
+target_include_directories(sim_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
