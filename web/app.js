@@ -20,10 +20,15 @@ import { HistoryView } from './views/history_view.js';
 import { ActivityLog } from './views/activity_log.js';
 import { formatDeg } from './views/dom.js';
 import { actionForKey } from './views/shortcuts.js';
+import { SelectionView } from './views/selection_view.js';
+import { MODES, currentDoc, needsResync, shownMode } from './state/selection.js';
 
 /** @typedef {import('./state/update.js').AppState} AppState */
 /** @typedef {import('./state/update.js').Action} Action */
 /** @typedef {import('./views/shortcuts.js').ActionId} ActionId */
+/** @typedef {import('./protocol/wire.js').SelectionAnswer} SelectionAnswer */
+/** @typedef {import('./protocol/wire.js').SegmentationMode} SegmentationMode */
+/** @typedef {import('./state/selection.js').SelectionOp} SelectionOp */
 
 const DEG = Math.PI / 180;
 
@@ -96,12 +101,22 @@ const help = new HelpOverlay((open) => dispatch({ type: 'help', open }));
 const objects = new ObjectsList();
 const historyView = new HistoryView((id) => dispatch({ type: 'snapshot/select', id }));
 const activity = new ActivityLog();
+const selectionView = new SelectionView({
+  onRect: (rect, releasedAt) => void startSelection(rect, releasedAt),
+  onStroke: (stroke, releasedAt) => void sendSelectionOp({ op: 'stroke', stroke }, releasedAt),
+  onTool: (tool) => dispatch({ type: 'selection/tool', tool }),
+  onBrush: (brushPx) => dispatch({ type: 'selection/brush', brushPx }),
+  onEdit: (op) => void sendSelectionOp({ op }, performance.now()),
+  onMode: (mode) => setSelectionMode(mode),
+  fetchBlob: (url) => http.blob(url),
+});
 
 /** @param {AppState} s */
 function render(s) {
   topBar.render(s, performance.now());
   live.render(s);
   snapshotView.render(s);
+  selectionView.render(s);
   orbitView.render(s);
   head.render(s);
   status.render(s);
@@ -111,6 +126,13 @@ function render(s) {
   activity.render(s);
 }
 store.subscribe(render);
+// The snapshot list has summaries; projecting the fit needs the full JSON (intrinsics, X_WC).
+store.subscribe((s, prev) => {
+  const snap = s.snapshot;
+  if (snap && snap !== prev.snapshot && !snap.intrinsics) {
+    api.snapshot(snap.id).then((d) => dispatch({ type: 'snapshot/detail', snapshot: d }), () => {});
+  }
+});
 // The reconnect countdown ticks without state changes.
 setInterval(() => topBar.render(store.get(), performance.now()), 500);
 
@@ -166,6 +188,99 @@ async function takeSnapshot() {
   }
 }
 
+// --- Object selection ----------------------------------------------------------------------
+
+/** The start request in flight, so strokes drawn meanwhile wait for the selection's id. */
+/** @type {Promise<void> | null} */
+let starting = null;
+
+/**
+ * Draws an answer and, for the operator's own gesture, records release -> overlay drawn
+ * (render() runs synchronously inside dispatch, so the overlay is drawn when it returns).
+ * @param {SelectionAnswer} a @param {number} releasedAt @param {number} revisionBefore
+ */
+function drawAnswer(a, releasedAt, revisionBefore) {
+  const drawn = store.get().selection.answer;
+  if (drawn !== a || a.revision === revisionBefore) return;
+  const t = a.timing_ms;
+  dispatch({ type: 'selection/latency', pageMs: performance.now() - releasedAt, serverMs: t.total, flowMs: t.flow });
+}
+
+/** @param {import('./protocol/wire.js').PixelRect} rect @param {number} releasedAt */
+async function startSelection(rect, releasedAt) {
+  const snap = store.get().snapshot;
+  if (!snap) return;
+  dispatch({ type: 'selection/starting', snapshotId: snap.id, rect });
+  const seq = store.get().selection.startSeq;
+  const mode = store.get().selection.wantedMode;
+  const run = (async () => {
+    try {
+      const a = await api.startSelection(snap.id, mode ? { rect, mode } : { rect });
+      dispatch({ type: 'selection/started', answer: a, startSeq: seq });
+      drawAnswer(a, releasedAt, 0);
+      log(`selection ${a.id} · ${a.mode} · ${a.area_px} px · ${Math.round(a.timing_ms.total)} ms`, 'ok');
+    } catch (e) {
+      if (store.get().selection.startSeq === seq) dispatch({ type: 'selection/failed', message: messageOf(e) });
+      log(`selection: ${messageOf(e)}`, 'bad');
+    } finally {
+      dispatch({ type: 'selection/settled' });
+    }
+  })();
+  starting = run;
+  await run;
+  if (starting === run) starting = null;
+}
+
+/**
+ * Sends one operation; its change shows at once (the mirror), its answer when it arrives.
+ * A 409 "superseded" answer is expected when the operator is faster than the segmenter: the
+ * newer request's answer includes this change, so it is dropped quietly.
+ * @param {SelectionOp} op @param {number} releasedAt
+ */
+async function sendSelectionOp(op, releasedAt) {
+  if (starting) await starting;
+  const sel = store.get().selection;
+  const id = sel.id;
+  if (!id) return;
+  if (op.op === 'undo' && sel.cursor === 0) return;
+  if (op.op === 'redo' && sel.cursor + 1 >= sel.history.length) return;
+  if (op.op === 'clear' && !currentDoc(sel)?.strokes.length) return;
+  const before = sel.answer?.revision ?? 0;
+  dispatch({ type: 'selection/sent', op });
+  try {
+    const a = op.op === 'stroke' ? await api.addStroke(id, op.stroke)
+      : op.op === 'mode' ? await api.setSelectionMode(id, op.mode)
+        : await api.editSelection(id, op.op);
+    dispatch({ type: 'selection/answer', answer: a });
+    drawAnswer(a, releasedAt, before);
+  } catch (e) {
+    const stale = e instanceof ApiError && e.status === 409;
+    if (!stale) {
+      dispatch({ type: 'selection/failed', message: messageOf(e) });
+      log(`selection ${op.op}: ${messageOf(e)}`, 'bad');
+    }
+  } finally {
+    dispatch({ type: 'selection/settled' });
+  }
+  // Requests can overtake each other on the way, or one may have been refused: when all are
+  // answered and the page's copy disagrees with the server's, take the server's.
+  const now = store.get().selection;
+  if (now.id === id && needsResync(now)) {
+    try {
+      dispatch({ type: 'selection/answer', answer: await api.selection(id), resync: true });
+    } catch (e) {
+      log(`selection: ${messageOf(e)}`, 'bad');
+    }
+  }
+}
+
+/** @param {SegmentationMode} mode */
+function setSelectionMode(mode) {
+  const sel = store.get().selection;
+  if (!sel.id) return dispatch({ type: 'selection/wanted-mode', mode });
+  if (currentDoc(sel)?.mode !== mode) void sendSelectionOp({ op: 'mode', mode }, performance.now());
+}
+
 /** @param {number} pan @param {number} tilt */
 function setHeadTarget(pan, tilt) {
   const h = store.get().head;
@@ -208,6 +323,19 @@ function perform(id, fine) {
     case 'zoom-out': return orbit(orbitZoom(o, 1.15));
     case 'orbit-reset': return orbit(DEFAULT_ORBIT);
     case 'reconnect': return events.retryNow();
+    case 'sel-rect': return dispatch({ type: 'selection/tool', tool: 'rect' });
+    case 'sel-fg': return dispatch({ type: 'selection/tool', tool: 'fg' });
+    case 'sel-bg': return dispatch({ type: 'selection/tool', tool: 'bg' });
+    case 'brush-smaller': return dispatch({ type: 'selection/brush', brushPx: store.get().selection.brushPx - (fine ? 1 : 2) });
+    case 'brush-larger': return dispatch({ type: 'selection/brush', brushPx: store.get().selection.brushPx + (fine ? 1 : 2) });
+    case 'sel-undo': return void sendSelectionOp({ op: 'undo' }, performance.now());
+    case 'sel-redo': return void sendSelectionOp({ op: 'redo' }, performance.now());
+    case 'sel-clear': return void sendSelectionOp({ op: 'clear' }, performance.now());
+    case 'sel-mode': {
+      const m = shownMode(store.get().selection) ?? 'color+range';
+      return setSelectionMode(MODES[(MODES.indexOf(m) + 1) % MODES.length]);
+    }
+    case 'sel-overlay': return dispatch({ type: 'selection/overlay', overlay: !store.get().selection.overlay });
     case 'help': return dispatch({ type: 'help', open: !store.get().helpOpen });
     case 'close': return dispatch({ type: 'help', open: false });
   }
@@ -218,7 +346,7 @@ document.addEventListener('keydown', (e) => {
   if (!id) return;
   // Buttons would also "click" on Space; the shortcut is the one action.
   e.preventDefault();
-  if (e.repeat && id === 'snapshot') return;
+  if (e.repeat && (id === 'snapshot' || id === 'sel-mode' || id === 'sel-clear')) return;
   perform(id, e.shiftKey);
 });
 

@@ -5,14 +5,22 @@ add_library(tandem_app
   cli_args.cc
   live_camera_source.cc
   robot_command.cc
+  selection_migrations.cc
+  selection_outline.cc
+  selection_record.cc
+  selection_routes.cc
+  selection_service.cc
+  selection_wire.cc
+  selection_worker.cc
   serve_command.cc
   snapshot_command.cc
   workstation.cc
 )
 add_library(tandem::app ALIAS tandem_app)
 target_link_libraries(tandem_app
-  PUBLIC tandem::common tandem::scene tandem::render tandem::sensor tandem::store tandem::server
-  PRIVATE nlohmann_json::nlohmann_json)
+  PUBLIC tandem::common tandem::scene tandem::render tandem::sensor tandem::perception
+         tandem::store tandem::server
+  PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3)
 tandem_target_warnings(tandem_app)
 
 add_executable(tandem main.cc)

@@ -92,6 +92,8 @@ class Workstation {
   const sensor::RgbdCameraParams& camera() const { return camera_->params(); }
   bool replaying() const { return recorded_ != nullptr; }
   const std::string& renderer_description() const { return render_->device_description(); }
+  /** The store snapshots and requests go to; nullptr when kept in memory only. */
+  store::Store* store() const { return params_.store; }
 
   std::vector<double> joint_positions() const;
   HeadState head() const;

@@ -1,33 +1,18 @@
 # tandem_server: the generic HTTP layer (routes, auth, JSON errors, SSE, MJPEG, the page).
 # Domain-free by design (ARCHITECTURE.md): the app registers the domain routes.
 
-# The operator page, compiled in. Paths are relative to web/; their file names must be
-# unique because tandem_embed_files keys by name (checked below).
-set(TANDEM_WEB_FILES
-  index.html
-  style.css
-  app.js
-  favicon.svg
-  protocol/wire.js
-  protocol/api.js
-  transport/http.js
-  transport/events.js
-  transport/connection.js
-  state/store.js
-  state/update.js
-  views/dom.js
-  views/top_bar.js
-  views/live_view.js
-  views/snapshot_view.js
-  views/orbit_view.js
-  views/head_controls.js
-  views/status_bar.js
-  views/help_overlay.js
-  views/shortcuts.js
-  views/objects_list.js
-  views/history_view.js
-  views/activity_log.js
-)
+# The operator page, compiled in: the top-level files and every module under the page's
+# folders (globbed, so a new module cannot be left out; CONFIGURE_DEPENDS re-globs on build).
+# File names must be unique because tandem_embed_files keys by name (checked below).
+file(GLOB TANDEM_WEB_FILES CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/web
+  ${PROJECT_SOURCE_DIR}/web/index.html
+  ${PROJECT_SOURCE_DIR}/web/style.css
+  ${PROJECT_SOURCE_DIR}/web/app.js
+  ${PROJECT_SOURCE_DIR}/web/favicon.svg
+  ${PROJECT_SOURCE_DIR}/web/protocol/*.js
+  ${PROJECT_SOURCE_DIR}/web/transport/*.js
+  ${PROJECT_SOURCE_DIR}/web/state/*.js
+  ${PROJECT_SOURCE_DIR}/web/views/*.js)
 
 set(web_abs "")
 set(web_names "")

@@ -13,3 +13,7 @@ tandem_add_test(crash_test LABELS integration
   LIBS tandem::store PkgConfig::HTTPLIB)
 target_compile_definitions(crash_test PRIVATE TANDEM_BIN="$<TARGET_FILE:tandem>")
 add_dependencies(crash_test tandem)
+
+tandem_add_test(selection_api_test LABELS integration
+  SOURCES selection_api_test.cc
+  LIBS tandem::app PkgConfig::HTTPLIB)

@@ -9,10 +9,10 @@ endif()
 
 set(browser_dir ${CMAKE_CURRENT_SOURCE_DIR})
 
-# tandem_add_browser_test(<name> <server target> <artifacts subfolder>)
+# tandem_add_browser_test(<name> <server target> <artifacts subfolder> <test file>...)
 function(tandem_add_browser_test name server_target artifacts)
   add_test(NAME ${name}
-    COMMAND ${NODE_EXECUTABLE} run.js page.test.js api.test.js
+    COMMAND ${NODE_EXECUTABLE} run.js ${ARGN}
     WORKING_DIRECTORY ${browser_dir})
   set_tests_properties(${name} PROPERTIES
     LABELS browser
@@ -24,11 +24,15 @@ endfunction()
 
 # Against the real executable once the app module provides it.
 if(TARGET tandem)
-  tandem_add_browser_test(browser_page tandem browser-artifacts)
+  tandem_add_browser_test(browser_page tandem browser-artifacts page.test.js api.test.js)
+  # Interactive selection (issue 3): rectangle, strokes, undo/redo, mask IoU, stroke latency.
+  tandem_add_browser_test(browser_selection tandem browser-artifacts
+    selection.test.js selection_state.test.js camera.test.js)
 endif()
 # Against tests/server/fake_workstation: the page and the server library end to end.
 if(TARGET fake_workstation)
-  tandem_add_browser_test(browser_page_fake fake_workstation browser-artifacts/fake)
+  tandem_add_browser_test(browser_page_fake fake_workstation browser-artifacts/fake
+    page.test.js api.test.js)
 endif()
 
 add_test(NAME web_typecheck COMMAND ${NODE_EXECUTABLE} typecheck.js WORKING_DIRECTORY ${browser_dir})

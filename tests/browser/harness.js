@@ -31,7 +31,10 @@ const READY = /^Tandem ready: (http:\/\/\S+)$/m;
 export async function startServer(extraArgs = []) {
   const dataDir = mkdtempSync(path.join(tmpdir(), 'tandem-browser-'));
   const bin = tandemBin();
-  const proc = spawn(bin, ['serve', '--port', '0', '--data-dir', dataDir, ...extraArgs], {
+  // $TANDEM_WEB_ROOT serves the page from a folder (web/ while editing) instead of the copy
+  // embedded at build time.
+  const webRoot = process.env.TANDEM_WEB_ROOT ? ['--web-root', process.env.TANDEM_WEB_ROOT] : [];
+  const proc = spawn(bin, ['serve', '--port', '0', '--data-dir', dataDir, ...webRoot, ...extraArgs], {
     stdio: ['ignore', 'pipe', 'pipe'],
   });
   let out = '';

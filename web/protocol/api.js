@@ -11,6 +11,10 @@ import { API_PREFIX } from './wire.js';
 /** @typedef {import('./wire.js').HeadState} HeadState */
 /** @typedef {import('./wire.js').ViewParams} ViewParams */
 /** @typedef {import('./wire.js').VersionInfo} VersionInfo */
+/** @typedef {import('./wire.js').SelectionAnswer} SelectionAnswer */
+/** @typedef {import('./wire.js').SelectionRequest} SelectionRequest */
+/** @typedef {import('./wire.js').SegmentationMode} SegmentationMode */
+/** @typedef {import('./wire.js').Stroke} Stroke */
 /** @typedef {import('../transport/http.js').HttpClient} HttpClient */
 
 export class TandemApi {
@@ -50,6 +54,40 @@ export class TandemApi {
    */
   setHead(panRad, tiltRad) {
     return this.http.json('POST', `${API_PREFIX}/head`, { pan_rad: panRad, tilt_rad: tiltRad });
+  }
+
+  /**
+   * Starts a selection on a snapshot with a rectangle (outside = background).
+   * @param {string} snapshotId @param {SelectionRequest} request @returns {Promise<SelectionAnswer>}
+   */
+  startSelection(snapshotId, request) {
+    return this.http.json('POST', `${API_PREFIX}/snapshots/${encodeURIComponent(snapshotId)}/selections`, request);
+  }
+
+  /**
+   * Adds a stroke; a newer request on the same selection may answer this one with 409.
+   * @param {string} id @param {Stroke} stroke @returns {Promise<SelectionAnswer>}
+   */
+  addStroke(id, stroke) {
+    return this.http.json('POST', `${API_PREFIX}/selections/${encodeURIComponent(id)}/strokes`, stroke);
+  }
+
+  /**
+   * Undo, redo or clear the strokes (each undoable itself except undo/redo).
+   * @param {string} id @param {'undo' | 'redo' | 'clear'} op @returns {Promise<SelectionAnswer>}
+   */
+  editSelection(id, op) {
+    return this.http.json('POST', `${API_PREFIX}/selections/${encodeURIComponent(id)}/${op}`, {});
+  }
+
+  /** @param {string} id @param {SegmentationMode} mode @returns {Promise<SelectionAnswer>} */
+  setSelectionMode(id, mode) {
+    return this.http.json('POST', `${API_PREFIX}/selections/${encodeURIComponent(id)}/mode`, { mode });
+  }
+
+  /** The latest answer, with its strokes. @param {string} id @returns {Promise<SelectionAnswer>} */
+  selection(id) {
+    return this.http.json('GET', `${API_PREFIX}/selections/${encodeURIComponent(id)}`);
   }
 
   /** URL of an orbit view image. @param {ViewParams} p @returns {string} */

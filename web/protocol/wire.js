@@ -27,7 +27,7 @@ export const API_PREFIX = '/api/v1';
 /**
  * @typedef {object} Scene
  * @property {string} name
- * @property {{ height_m: number, size_m: [number, number] }} table
+ * @property {{ height_m: number, size_m: [number, number], center_m?: [number, number, number] }} table
  * @property {SceneObject[]} objects
  */
 
@@ -41,7 +41,12 @@ export const API_PREFIX = '/api/v1';
  * @property {[number, number]} tilt_limits_rad
  */
 
-/** @typedef {{ name: string, joints: Joint[], head: HeadState }} RobotState */
+/**
+ * A rigid pose: position in meters and unit quaternion (w, x, y, z). `X_AB` is frame B in A.
+ * @typedef {{ xyz: [number, number, number], quat_wxyz: [number, number, number, number] }} Pose
+ */
+
+/** @typedef {{ name: string, joints: Joint[], head: HeadState, X_WC?: Pose }} RobotState */
 
 /**
  * Pinhole intrinsics of the head camera, pixels.
@@ -76,6 +81,9 @@ export const API_PREFIX = '/api/v1';
  * @property {number} height
  * @property {'sim' | 'recorded'} source
  * @property {SnapshotUrls} urls
+ * @property {{ fx_px: number, fy_px: number, cx_px: number, cy_px: number }} [intrinsics]
+ *   Only in the full answer (POST, GET by id), not in the list.
+ * @property {Pose} [X_WC]  The camera's optical frame in the world (x right, y down, z forward).
  */
 
 /** @typedef {{ snapshots: SnapshotInfo[] }} SnapshotList  GET /api/v1/snapshots */
@@ -93,6 +101,88 @@ export const API_PREFIX = '/api/v1';
  * @property {number} width          Pixels.
  * @property {number} height         Pixels.
  * @property {[number, number, number]=} target  World point looked at, meters.
+ */
+
+// --- Interactive selection (issue 3) ------------------------------------------------------
+
+/** @typedef {'color' | 'range' | 'color+range'} SegmentationMode */
+
+/** Pixels, integers, x/y the top-left corner. @typedef {{ x: number, y: number, width: number, height: number }} PixelRect */
+
+/**
+ * A brush stroke: pixel centers at integers; radius 0 paints single pixels.
+ * @typedef {{ label: 'fg' | 'bg', radius_px: number, points: [number, number][] }} Stroke
+ */
+
+/**
+ * One ring of the mask's outline in pixel-edge coordinates (pixel (u, v) spans
+ * [u, u + 1] x [v, v + 1]); holes run inside outer rings.
+ * @typedef {{ hole: boolean, points: [number, number][] }} OutlineRing
+ */
+
+/**
+ * Where the server's time went, milliseconds.
+ * @typedef {object} SelectionTiming
+ * @property {number} queue    Waiting for the worker.
+ * @property {number} prepare  Segmenter: graph set-up.
+ * @property {number} model    Segmenter: color/range models.
+ * @property {number} flow     Segmenter: max-flow.
+ * @property {number} segment  Segmenter in all.
+ * @property {number} outline  Contour, area, bbox.
+ * @property {number} fit      Model fit.
+ * @property {number} total    Service call to answer.
+ */
+
+/**
+ * A grasp of the fitted model, in the world.
+ * @typedef {object} WireGrasp
+ * @property {Pose} X_WG  Gripper frame: +x approach, +y closing axis.
+ * @property {[number, number, number]} approach  Unit approach direction in W.
+ * @property {number} width_m
+ * @property {number} score
+ */
+
+/**
+ * The object model fitted to the selection's 3D points.
+ * @typedef {object} SelectionFit
+ * @property {'ok' | 'no_fit' | 'error'} status
+ * @property {string} model  Name in the object database; empty without a fit.
+ * @property {Pose} X_WO
+ * @property {number} fitness  Higher is better.
+ * @property {WireGrasp[]} grasps
+ * @property {string} [message]  Why, when status is not "ok".
+ */
+
+/**
+ * Every selection route's answer: POST /api/v1/snapshots/{id}/selections (201),
+ * POST /api/v1/selections/{id}/strokes | undo | redo | clear | mode, GET /api/v1/selections/{id}.
+ * @typedef {object} SelectionAnswer
+ * @property {string} id
+ * @property {string} snapshot_id
+ * @property {number} revision     1 after start, +1 per operation.
+ * @property {'start' | 'stroke' | 'undo' | 'redo' | 'clear' | 'mode'} operation
+ * @property {PixelRect} rect
+ * @property {SegmentationMode} mode
+ * @property {number} stroke_count
+ * @property {boolean} can_undo
+ * @property {boolean} can_redo
+ * @property {'ok' | 'cancelled' | 'no_background' | 'empty'} status
+ * @property {number} area_px
+ * @property {PixelRect | null} bbox
+ * @property {OutlineRing[]} outline
+ * @property {boolean} outline_truncated  When true, draw mask_url instead.
+ * @property {string} mask_url  PNG, 255 = object.
+ * @property {boolean} refined    Reused the previous models and flow.
+ * @property {number} iterations
+ * @property {boolean} from_history  Undo/redo answered without segmenting.
+ * @property {SelectionTiming} timing_ms
+ * @property {SelectionFit | null} fit
+ * @property {Stroke[]} [strokes]  Only from start and GET.
+ */
+
+/**
+ * POST /api/v1/snapshots/{id}/selections body.
+ * @typedef {{ rect: PixelRect, mode?: SegmentationMode, strokes?: Stroke[] }} SelectionRequest
  */
 
 /** SSE "hello": sent first on each connection. @typedef {{ server: string, session: string }} HelloEvent */

@@ -4,11 +4,14 @@
  * dispatch Actions; nothing here touches the DOM or the network.
  */
 import { INITIAL_CONNECTION } from '../transport/connection.js';
+import { INITIAL_SELECTION, reduceSelection } from './selection.js';
 
 /** @typedef {import('../protocol/wire.js').WorkstationState} WorkstationState */
 /** @typedef {import('../protocol/wire.js').HeadState} HeadState */
 /** @typedef {import('../protocol/wire.js').SnapshotInfo} SnapshotInfo */
 /** @typedef {import('../transport/connection.js').ConnectionState} ConnectionState */
+/** @typedef {import('./selection.js').SelectionState} SelectionState */
+/** @typedef {import('./selection.js').SelectionAction} SelectionAction */
 
 /** @typedef {'color' | 'depth' | 'labels'} SnapshotMode */
 /** @typedef {{ azimuth_deg: number, elevation_deg: number, distance_m: number }} Orbit */
@@ -30,6 +33,7 @@ import { INITIAL_CONNECTION } from '../transport/connection.js';
  * @property {'loading' | 'live' | 'lost'} live
  * @property {{ action: string, latencyMs: number | null, error: string | null }} status
  * @property {boolean} helpOpen
+ * @property {SelectionState} selection  The object selection on the shown snapshot.
  */
 
 /** @typedef {{ time_ms: number, text: string, tone: 'info' | 'ok' | 'warn' | 'bad' }} LogEntry */
@@ -56,6 +60,7 @@ export const INITIAL_STATE = {
   live: 'loading',
   status: { action: 'starting', latencyMs: null, error: null },
   helpOpen: false,
+  selection: INITIAL_SELECTION,
 };
 
 /**
@@ -77,7 +82,9 @@ export const INITIAL_STATE = {
  *   | { type: 'action', action: string }
  *   | { type: 'latency', latencyMs: number }
  *   | { type: 'error', message: string }
- *   | { type: 'help', open: boolean }} Action
+ *   | { type: 'snapshot/detail', snapshot: SnapshotInfo }
+ *   | { type: 'help', open: boolean }
+ *   | SelectionAction} Action
  */
 
 /** @param {number} v @param {number} lo @param {number} hi */
@@ -145,7 +152,7 @@ export function reduce(s, a) {
     case 'snapshot/taken': {
       const known = s.snapshots.some((x) => x.id === a.snapshot.id);
       return {
-        ...s, snapshot: a.snapshot, snapshotBusy: false,
+        ...s, snapshot: a.snapshot, snapshotBusy: false, selection: selectionFor(s, a.snapshot.id),
         snapshots: known ? s.snapshots : [...s.snapshots, a.snapshot],
         status: { ...s.status, action: `snapshot ${a.snapshot.id}` },
       };
@@ -153,7 +160,16 @@ export function reduce(s, a) {
     case 'snapshot/list': return { ...s, snapshots: a.snapshots };
     case 'snapshot/select': {
       const snap = s.snapshots.find((x) => x.id === a.id);
-      return snap ? { ...s, snapshot: snap } : s;
+      return snap ? { ...s, snapshot: snap, selection: selectionFor(s, snap.id) } : s;
+    }
+    case 'snapshot/detail': {
+      // The full answer (intrinsics, X_WC) replaces the list's summary.
+      const d = a.snapshot;
+      return {
+        ...s,
+        snapshot: s.snapshot?.id === d.id ? d : s.snapshot,
+        snapshots: s.snapshots.map((x) => (x.id === d.id ? d : x)),
+      };
     }
     case 'log': return { ...s, log: [...s.log, a.entry].slice(-LOG_LIMIT) };
     case 'snapshot/failed':
@@ -165,5 +181,18 @@ export function reduce(s, a) {
     case 'latency': return { ...s, status: { ...s.status, latencyMs: a.latencyMs } };
     case 'error': return { ...s, status: { ...s.status, error: a.message } };
     case 'help': return { ...s, helpOpen: a.open };
+    default: {
+      const selection = reduceSelection(s.selection, a);
+      return selection === s.selection ? s : { ...s, selection };
+    }
   }
+}
+
+/**
+ * The selection once `snapshotId` is shown: kept when it belongs to that snapshot, else reset.
+ * @param {AppState} s @param {string} snapshotId
+ */
+function selectionFor(s, snapshotId) {
+  const sel = s.selection;
+  return sel.snapshotId === null || sel.snapshotId === snapshotId ? sel : reduceSelection(sel, { type: 'selection/reset' });
 }

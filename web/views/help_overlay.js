@@ -11,6 +11,7 @@ export class HelpOverlay {
     /** @type {string | null} */
     let group = null;
     for (const s of SHORTCUTS) {
+      if (s.help === false) continue;
       if (s.group !== group) {
         group = s.group;
         body.append(make('h3', '', group));

@@ -6,10 +6,14 @@
  */
 import { LatestWins } from '../transport/http.js';
 import { DEFAULT_ORBIT, orbitDrag, orbitZoom } from '../state/update.js';
+import { orbitCamera, project as orbitProject } from '../state/camera.js';
+import { fitMarkers } from '../state/selection.js';
 import { byId } from './dom.js';
+import { drawMarkers } from './selection_view.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 /** @typedef {import('../state/update.js').Orbit} Orbit */
+/** @typedef {import('../protocol/wire.js').SelectionFit} SelectionFit */
 
 export class OrbitView {
   /**
@@ -25,6 +29,13 @@ export class OrbitView {
     this.canvas = byId('orbit-canvas', HTMLCanvasElement);
     this.msg = byId('orbit-msg', HTMLElement);
     this.readout = byId('orbit-readout', HTMLElement);
+    this.overlay = byId('orbit-overlay', HTMLCanvasElement);
+    /** The orbit of the image on screen (the overlay projects with its camera). @type {Orbit | null} */
+    this.painted = null;
+    /** World point the server's orbit looks at: the table's center. @type {[number, number, number] | null} */
+    this.target = null;
+    /** @type {SelectionFit | null} */
+    this.fit = null;
     this.frames = 0;
     /** @type {Map<number, { x: number, y: number }>} */
     this.pointers = new Map();
@@ -35,7 +46,7 @@ export class OrbitView {
       const { w, h } = this.requestSize();
       try {
         const bitmap = await createImageBitmap(await fetchView(orbit, w, h));
-        this.paint(bitmap);
+        this.paint(bitmap, orbit);
       } catch (e) {
         onError(`3D view: ${e instanceof Error ? e.message : e}`);
       }
@@ -52,15 +63,36 @@ export class OrbitView {
     return { w, h: Math.round((w * 3) / 4) };
   }
 
-  /** @param {ImageBitmap} bitmap */
-  paint(bitmap) {
+  /** @param {ImageBitmap} bitmap @param {Orbit} orbit */
+  paint(bitmap, orbit) {
     this.canvas.width = bitmap.width;
     this.canvas.height = bitmap.height;
     this.canvas.getContext('2d')?.drawImage(bitmap, 0, 0);
     bitmap.close();
+    this.painted = orbit;
+    this.drawOverlay();
     this.frames += 1;
     this.canvas.dataset.frames = String(this.frames);
     this.msg.hidden = true;
+  }
+
+  /** The fitted model and its grasps over the image, with the camera that rendered it. */
+  drawOverlay() {
+    const c = this.overlay;
+    const w = this.canvas.width, h = this.canvas.height;
+    if (c.width !== w || c.height !== h) { c.width = w; c.height = h; }
+    const ctx = c.getContext('2d');
+    if (!ctx) return;
+    ctx.clearRect(0, 0, w, h);
+    const m = this.fit ? fitMarkers(this.fit) : null;
+    c.dataset.markers = String(m ? m.grasps.length + 1 : 0);
+    if (!m || !this.painted || !this.target) return;
+    const cam = orbitCamera(this.target, this.painted, w, h);
+    const cssPx = w / Math.max(1, this.canvas.clientWidth);
+    drawMarkers(ctx, m, (p) => {
+      const uv = orbitProject(cam, p);
+      return uv ? [uv[0] + 0.5, uv[1] + 0.5] : null;
+    }, cssPx);
   }
 
   bindPointer() {
@@ -110,6 +142,13 @@ export class OrbitView {
 
   /** @param {AppState} s */
   render(s) {
+    const fit = s.selection.overlay ? s.selection.answer?.fit ?? null : null;
+    const center = s.workstation?.scene.table.center_m ?? null;
+    if (fit !== this.fit || center !== this.target) {
+      this.fit = fit;
+      this.target = center;
+      this.drawOverlay();
+    }
     const o = s.orbit;
     this.readout.textContent =
       `az ${o.azimuth_deg.toFixed(0)}°  el ${o.elevation_deg.toFixed(0)}°  ${o.distance_m.toFixed(2)} m`;

@@ -7,7 +7,9 @@
 /**
  * @typedef {'snapshot' | 'mode-color' | 'mode-depth' | 'mode-labels' | 'pan-left' | 'pan-right'
  *   | 'tilt-up' | 'tilt-down' | 'head-center' | 'orbit-left' | 'orbit-right' | 'orbit-up'
- *   | 'orbit-down' | 'zoom-in' | 'zoom-out' | 'orbit-reset' | 'reconnect' | 'help' | 'close'} ActionId
+ *   | 'orbit-down' | 'zoom-in' | 'zoom-out' | 'orbit-reset' | 'reconnect' | 'help' | 'close'
+ *   | 'sel-rect' | 'sel-fg' | 'sel-bg' | 'brush-smaller' | 'brush-larger' | 'sel-undo' | 'sel-redo'
+ *   | 'sel-clear' | 'sel-mode' | 'sel-overlay'} ActionId
  */
 
 /**
@@ -17,6 +19,9 @@
  * @property {string} label    Shown in the help.
  * @property {string} group
  * @property {string} [shown]  How the keys are written in the help, when not just the keys.
+ * @property {boolean} [mod]   Needs Ctrl (or ⌘); `shift` then says whether Shift must be down.
+ * @property {boolean} [shift]
+ * @property {false} [help]    Not listed in the help (another row already shows its keys).
  */
 
 /** @type {Shortcut[]} */
@@ -37,20 +42,33 @@ export const SHORTCUTS = [
   { id: 'zoom-in', keys: ['+', '='], label: 'Zoom in', group: '3D view', shown: '+' },
   { id: 'zoom-out', keys: ['-', '_'], label: 'Zoom out', group: '3D view', shown: '−' },
   { id: 'orbit-reset', keys: ['0'], label: 'Reset the view', group: '3D view' },
+  { id: 'sel-rect', keys: ['n', 'N'], label: 'New rectangle around an object', group: 'Selection', shown: 'N' },
+  { id: 'sel-fg', keys: ['f', 'F'], label: 'Paint the object (red)', group: 'Selection', shown: 'F' },
+  { id: 'sel-bg', keys: ['b', 'B'], label: 'Paint background (blue); or right-drag', group: 'Selection', shown: 'B' },
+  { id: 'brush-smaller', keys: ['['], label: 'Smaller brush', group: 'Selection' },
+  { id: 'brush-larger', keys: [']'], label: 'Larger brush', group: 'Selection' },
+  { id: 'sel-undo', keys: ['z', 'Z'], mod: true, shift: false, label: 'Undo', group: 'Selection', shown: 'Ctrl Z' },
+  { id: 'sel-redo', keys: ['z', 'Z'], mod: true, shift: true, label: 'Redo', group: 'Selection', shown: 'Ctrl Shift Z / Ctrl Y' },
+  { id: 'sel-redo', keys: ['y', 'Y'], mod: true, label: 'Redo', group: 'Selection', help: false },
+  { id: 'sel-clear', keys: ['x', 'X', 'Delete'], label: 'Clear the strokes (undoable)', group: 'Selection', shown: 'X / Del' },
+  { id: 'sel-mode', keys: ['m', 'M'], label: 'Cycle cues: RGB, range, RGB+D', group: 'Selection', shown: 'M' },
+  { id: 'sel-overlay', keys: ['v', 'V'], label: 'Show / hide the mask overlay', group: 'Selection', shown: 'V' },
   { id: 'reconnect', keys: ['r', 'R'], label: 'Reconnect now', group: 'Page', shown: 'R' },
   { id: 'help', keys: ['?'], label: 'Show / hide this help', group: 'Page' },
   { id: 'close', keys: ['Escape'], label: 'Close the help', group: 'Page', shown: 'Esc' },
 ];
 
 /**
- * The action for a key press, or null. Ignores presses with Ctrl/Alt/Meta (browser keys) and
- * those typed into text fields.
+ * The action for a key press, or null. Presses with Alt, and with Ctrl/⌘ other than the `mod`
+ * shortcuts, are left to the browser; so are keys typed into text fields.
  * @param {KeyboardEvent} e @returns {ActionId | null}
  */
 export function actionForKey(e) {
-  if (e.ctrlKey || e.altKey || e.metaKey) return null;
+  if (e.altKey) return null;
   const t = e.target;
   if (t instanceof HTMLInputElement && t.type !== 'range') return null;
-  const hit = SHORTCUTS.find((s) => s.keys.includes(e.key));
+  const mod = e.ctrlKey || e.metaKey;
+  const hit = SHORTCUTS.find((s) => s.keys.includes(e.key) && (s.mod === true) === mod &&
+    (s.shift === undefined || s.shift === e.shiftKey));
   return hit ? hit.id : null;
 }

@@ -3,6 +3,7 @@
  * @file The snapshot canvas: draws the chosen channel (color / depth / labels) of the current
  * snapshot, fetched as a blob and decoded off the main thread with createImageBitmap.
  */
+import { containFit } from '../state/camera.js';
 import { byId } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
@@ -36,8 +37,10 @@ export class SnapshotView {
       const mode = /** @type {SnapshotMode} */ (/** @type {HTMLElement} */ (b).dataset.mode);
       b.addEventListener('click', () => onMode(mode));
     }
-    this.canvas.addEventListener('pointermove', (e) => this.showReadout(e));
-    this.canvas.addEventListener('pointerleave', () => { this.readout.hidden = true; });
+    // The selection layer lies on top; its pointer events bubble to the viewport.
+    const area = byId('snapshot-area', HTMLElement);
+    area.addEventListener('pointermove', (e) => this.showReadout(e));
+    area.addEventListener('pointerleave', () => { this.readout.hidden = true; });
   }
 
   /** @param {() => void} onSnapshot */
@@ -92,8 +95,10 @@ export class SnapshotView {
   showReadout(e) {
     if (!this.drawn) return;
     const r = this.canvas.getBoundingClientRect();
-    const u = Math.floor(((e.clientX - r.left) / r.width) * this.canvas.width);
-    const v = Math.floor(((e.clientY - r.top) / r.height) * this.canvas.height);
+    const f = containFit(r.width, r.height, this.canvas.width, this.canvas.height);
+    const u = Math.floor((e.clientX - r.left - f.x) / f.scale);
+    const v = Math.floor((e.clientY - r.top - f.y) / f.scale);
+    if (u < 0 || v < 0 || u >= this.canvas.width || v >= this.canvas.height) { this.readout.hidden = true; return; }
     this.readout.hidden = false;
     this.readout.textContent = `u ${u}  v ${v}`;
   }

@@ -1,0 +1,450 @@
+#include "app/selection_service.h"
+
+#include <chrono>
+#include <future>
+#include <limits>
+#include <utility>
+
+#include "common/log.h"
+#include "perception/graph_cut_segmenter.h"
+
+namespace tandem::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Kind = SelectionError::Kind;
+using perception::SegmentationMode;
+using perception::SegmentationStatus;
+using perception::Stroke;
+
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+int64_t NowUnixMs() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+bool HasValidDepth(const DepthImage& depth) {
+  for (float d : depth.vector()) {
+    if (d > 0) return true;
+  }
+  return false;
+}
+
+void RequireDepthFor(SegmentationMode mode, bool has_depth, const std::string& snapshot_id) {
+  if (mode == SegmentationMode::kColor || has_depth) return;
+  throw SelectionError(Kind::kBadInput, "mode",
+                       std::string("mode: \"") + ModeName(mode) + "\" needs depth, and snapshot '" +
+                           snapshot_id + "' has no valid depth; use \"color\"");
+}
+
+// Area and bounding box of the nonzero pixels.
+void Measure(const Image<uint8_t>& mask, int64_t* area,
+             std::optional<perception::PixelRect>* bbox) {
+  int x0 = mask.width(), y0 = mask.height(), x1 = -1, y1 = -1;
+  *area = 0;
+  for (int v = 0; v < mask.height(); ++v) {
+    const uint8_t* row = mask.data() + static_cast<size_t>(v) * mask.width();
+    for (int u = 0; u < mask.width(); ++u) {
+      if (!row[u]) continue;
+      ++*area;
+      x0 = std::min(x0, u);
+      x1 = std::max(x1, u);
+      y0 = std::min(y0, v);
+      y1 = std::max(y1, v);
+    }
+  }
+  if (*area > 0) *bbox = perception::PixelRect{x0, y0, x1 - x0 + 1, y1 - y0 + 1};
+}
+
+void CheckParams(const SelectionServiceParams& p) {
+  const auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("SelectionServiceParams." + what);
+  };
+  require(p.max_history >= 1, "max_history must be >= 1");
+  require(p.max_selections >= 1, "max_selections must be >= 1");
+  require(p.worker_threads >= 1 && p.worker_threads <= 64, "worker_threads must be in [1, 64]");
+  require(p.limits.max_strokes >= 0, "limits.max_strokes must be >= 0");
+  require(p.limits.max_points_per_stroke >= 1, "limits.max_points_per_stroke must be >= 1");
+  require(p.limits.max_radius_px >= 0, "limits.max_radius_px must be >= 0");
+  perception::ValidateParams(p.segmentation);
+}
+
+}  // namespace
+
+// What one segmentation of one document produced; kept in the history for undo/redo.
+struct SelectionService::Computed {
+  SegmentationStatus status = SegmentationStatus::kOk;
+  std::shared_ptr<const Image<uint8_t>> mask;
+  int64_t area_px = 0;
+  std::optional<perception::PixelRect> bbox;
+  std::shared_ptr<const Outline> outline;
+  perception::SegmentationStats stats;
+  std::optional<SelectionFit> fit;
+  SelectionTiming timing;
+};
+
+// One state of the document; `computed` is guarded by Selection::mu.
+struct SelectionService::Entry {
+  SegmentationMode mode = SegmentationMode::kColor;
+  std::vector<Stroke> strokes;
+  std::shared_ptr<const Computed> computed;
+};
+
+struct SelectionService::Selection {
+  Selection(std::string id_in, std::shared_ptr<const sensor::Snapshot> snap,
+            const perception::PixelRect& rect_in, perception::SegmentationSession session_in)
+      : id(std::move(id_in)),
+        snapshot(std::move(snap)),
+        rect(rect_in),
+        has_depth(HasValidDepth(snapshot->depth_m)),
+        session(std::move(session_in)) {}
+
+  const std::string id;
+  const std::shared_ptr<const sensor::Snapshot> snapshot;
+  const perception::PixelRect rect;
+  const bool has_depth;
+  uint64_t last_used = 0;  // guarded by the service's mu_
+
+  std::mutex mu;  // guards the members below, up to session_mu
+  std::vector<std::shared_ptr<Entry>> history;
+  size_t cursor = 0;
+  int revision = 0;
+  CancelToken running;
+  std::optional<SelectionResult> latest;
+
+  std::mutex session_mu;  // one segmentation at a time
+  perception::SegmentationSession session;
+
+  int width() const { return snapshot->color.width(); }
+  int height() const { return snapshot->color.height(); }
+  const Entry& current() const { return *history[cursor]; }
+};
+
+SelectionService::SelectionService(SnapshotLookup lookup, SelectionServiceParams params,
+                                   FitHook fit)
+    : lookup_(std::move(lookup)),
+      params_((CheckParams(params), std::move(params))),
+      fit_(std::move(fit)),
+      id_prefix_("sel-" + std::to_string(NowUnixMs()) + "-"),
+      worker_(params_.worker_threads) {
+  if (!params_.record_dir.empty())
+    recorder_ = std::make_unique<SelectionRecorder>(params_.record_dir);
+}
+
+SelectionService::~SelectionService() = default;
+
+std::shared_ptr<SelectionService::Selection> SelectionService::Find(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  const auto it = selections_.find(id);
+  if (it == selections_.end()) {
+    throw SelectionError(Kind::kUnknownSelection, "id",
+                         "id: no selection '" + id + "' (unknown, or forgotten after " +
+                             std::to_string(params_.max_selections) + " newer ones)");
+  }
+  it->second->last_used = ++clock_;
+  return it->second;
+}
+
+void SelectionService::Keep(const std::shared_ptr<Selection>& selection) {
+  std::lock_guard<std::mutex> lock(mu_);
+  while (selections_.size() >= static_cast<size_t>(params_.max_selections)) {
+    auto oldest = selections_.begin();
+    for (auto it = selections_.begin(); it != selections_.end(); ++it) {
+      if (it->second->last_used < oldest->second->last_used) oldest = it;
+    }
+    {
+      std::lock_guard<std::mutex> sel_lock(oldest->second->mu);
+      oldest->second->running.Cancel();
+    }
+    selections_.erase(oldest);
+  }
+  selection->last_used = ++clock_;
+  selections_.emplace(selection->id, selection);
+}
+
+SelectionResult SelectionService::Start(const std::string& snapshot_id,
+                                        const perception::PixelRect& rect,
+                                        std::optional<SegmentationMode> requested_mode,
+                                        std::vector<Stroke> strokes) {
+  const auto t0 = Clock::now();
+  auto snap = lookup_(snapshot_id);
+  if (!snap) {
+    throw SelectionError(Kind::kUnknownSnapshot, "id", "id: no snapshot '" + snapshot_id + "'");
+  }
+  const int w = snap->color.width(), h = snap->color.height();
+  ValidateRect(rect, w, h);
+  if (strokes.size() > static_cast<size_t>(params_.limits.max_strokes)) {
+    throw SelectionError(Kind::kTooLarge, "strokes",
+                         "strokes: " + std::to_string(strokes.size()) +
+                             " strokes exceed the limit of " +
+                             std::to_string(params_.limits.max_strokes));
+  }
+  for (size_t i = 0; i < strokes.size(); ++i) {
+    ValidateStroke(strokes[i], "strokes[" + std::to_string(i) + "].", w, h);
+  }
+  const bool has_depth = HasValidDepth(snap->depth_m);
+  const SegmentationMode mode =
+      requested_mode.value_or(has_depth ? SegmentationMode::kColorRange : SegmentationMode::kColor);
+  RequireDepthFor(mode, has_depth, snapshot_id);
+  perception::SegmentationSession session(snap->color, has_depth ? snap->depth_m : DepthImage{},
+                                          params_.segmentation);
+  std::string id;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "%04llu", static_cast<unsigned long long>(++counter_));
+    id = id_prefix_ + buf;
+  }
+  auto sel = std::make_shared<Selection>(id, std::move(snap), rect, std::move(session));
+  SelectionResult result = Run(sel, "start", t0, [&](Selection& s) {
+    s.history.push_back(std::make_shared<Entry>(Entry{mode, std::move(strokes), nullptr}));
+  });
+  if (result.status == SegmentationStatus::kNoBackground) {
+    throw SelectionError(Kind::kNoBackground, "rect",
+                         "rect: covers the whole " + std::to_string(w) + "x" + std::to_string(h) +
+                             " image and no stroke marks background, so nothing is known to be "
+                             "background; leave a margin or add a \"bg\" stroke");
+  }
+  Keep(sel);
+  return result;
+}
+
+SelectionResult SelectionService::Apply(const std::string& selection_id, const char* operation,
+                                        const Mutation& mutate) {
+  const auto t0 = Clock::now();
+  return Run(Find(selection_id), operation, t0, mutate);
+}
+
+// Changes the document and bumps the revision under one lock (so operations apply in call
+// order), cancels the older segmentation, then answers from the history or segments anew.
+SelectionResult SelectionService::Run(const std::shared_ptr<Selection>& sel, const char* operation,
+                                      Clock::time_point t0, const Mutation& mutate) {
+  std::shared_ptr<Entry> entry;
+  std::shared_ptr<const Computed> computed;
+  CancelToken token = CancelToken::Make();
+  int revision = 0;
+  {
+    std::lock_guard<std::mutex> lock(sel->mu);
+    mutate(*sel);
+    revision = ++sel->revision;
+    sel->running.Cancel();
+    sel->running = token;
+    entry = sel->history[sel->cursor];
+    computed = entry->computed;
+  }
+  const bool from_history = computed != nullptr;
+  double queue_ms = 0;
+  if (!from_history) computed = Compute(sel, entry, revision, token, &queue_ms);
+  SelectionResult result;
+  {
+    std::lock_guard<std::mutex> lock(sel->mu);
+    if (sel->revision != revision) {
+      throw SelectionError(Kind::kSuperseded, "",
+                           "selection " + sel->id + ": revision " + std::to_string(revision) +
+                               " was superseded by revision " + std::to_string(sel->revision));
+    }
+    result = Answer(*sel, *computed, operation);
+    result.revision = revision;
+    result.from_history = from_history;
+    if (from_history) result.timing = SelectionTiming{};
+    result.timing.queue_ms = queue_ms;
+    result.timing.total_ms = MsSince(t0);
+    sel->latest = result;
+  }
+  Record(result);
+  return result;
+}
+
+// Segments `entry` on the worker and waits. The job skips work that is already stale: a newer
+// revision means this answer would be superseded anyway.
+std::shared_ptr<const SelectionService::Computed> SelectionService::Compute(
+    const std::shared_ptr<Selection>& sel, const std::shared_ptr<Entry>& entry, int revision,
+    const CancelToken& cancel, double* queue_ms) {
+  auto promise = std::make_shared<std::promise<std::shared_ptr<const Computed>>>();
+  auto future = promise->get_future();
+  const auto posted = Clock::now();
+  const auto superseded = [sel, revision] {
+    return SelectionError(Kind::kSuperseded, "",
+                          "selection " + sel->id + ": revision " + std::to_string(revision) +
+                              " was superseded by a newer request");
+  };
+  worker_.Post([this, sel, entry, revision, cancel, promise, posted, queue_ms, superseded] {
+    try {
+      std::lock_guard<std::mutex> session_lock(sel->session_mu);
+      *queue_ms = MsSince(posted);
+      perception::SegmentationRequest request;
+      {
+        std::lock_guard<std::mutex> lock(sel->mu);
+        if (sel->revision != revision) throw superseded();
+        request = {sel->rect, entry->strokes, entry->mode};
+      }
+      perception::SegmentationResult segmented = sel->session.Segment(request, cancel);
+      if (segmented.status == SegmentationStatus::kCancelled) throw superseded();
+      auto computed = Finish(*sel, std::move(segmented), cancel);
+      if (cancel.cancelled()) throw superseded();
+      {
+        std::lock_guard<std::mutex> lock(sel->mu);
+        entry->computed = computed;
+      }
+      promise->set_value(std::move(computed));
+    } catch (...) {
+      promise->set_exception(std::current_exception());
+    }
+  });
+  return future.get();
+}
+
+std::shared_ptr<const SelectionService::Computed> SelectionService::Finish(
+    const Selection& sel, perception::SegmentationResult segmented,
+    const CancelToken& cancel) const {
+  auto c = std::make_shared<Computed>();
+  c->status = segmented.status;
+  c->stats = segmented.stats;
+  c->timing.segment_ms = segmented.stats.total_ms;
+  auto t0 = Clock::now();
+  auto mask = std::make_shared<Image<uint8_t>>(std::move(segmented.mask));
+  Measure(*mask, &c->area_px, &c->bbox);
+  c->outline = std::make_shared<Outline>(TraceOutline(*mask));
+  c->mask = std::move(mask);
+  c->timing.outline_ms = MsSince(t0);
+  if (fit_ && c->status == SegmentationStatus::kOk) {
+    t0 = Clock::now();
+    try {
+      c->fit = fit_(*sel.snapshot, *c->mask, cancel);
+    } catch (const std::exception& e) {
+      TANDEM_LOG(kWarning, "selection " << sel.id << ": fit failed: " << e.what());
+      c->fit = SelectionFit{};
+      c->fit->status = "error";
+      c->fit->message = e.what();
+    }
+    c->timing.fit_ms = MsSince(t0);
+  }
+  return c;
+}
+
+SelectionResult SelectionService::Answer(const Selection& sel, const Computed& c,
+                                         const char* operation) const {
+  SelectionResult r;
+  r.id = sel.id;
+  r.snapshot_id = sel.snapshot->id;
+  r.operation = operation;
+  r.rect = sel.rect;
+  r.mode = sel.current().mode;
+  r.strokes = sel.current().strokes;
+  r.can_undo = sel.cursor > 0;
+  r.can_redo = sel.cursor + 1 < sel.history.size();
+  r.status = c.status;
+  r.mask = c.mask;
+  r.area_px = c.area_px;
+  r.bbox = c.bbox;
+  r.outline = c.outline;
+  r.stats = c.stats;
+  r.timing = c.timing;
+  r.fit = c.fit;
+  return r;
+}
+
+void SelectionService::Record(const SelectionResult& r) {
+  if (!recorder_) return;
+  SelectionRecord rec;
+  rec.selection_id = r.id;
+  rec.snapshot_id = r.snapshot_id;
+  rec.revision = r.revision;
+  rec.operation = r.operation;
+  rec.time_unix_ms = NowUnixMs();
+  rec.rect_json = RectJson(r.rect).dump();
+  rec.strokes_json = StrokesJson(r.strokes).dump();
+  rec.mode = ModeName(r.mode);
+  rec.status = StatusName(r.status);
+  rec.area_px = r.area_px;
+  rec.timings_json = TimingJson(r.timing, r.stats).dump();
+  recorder_->Record(rec);
+}
+
+std::vector<SelectionRecord> SelectionService::Records(const std::string& selection_id) {
+  return recorder_ ? recorder_->List(selection_id) : std::vector<SelectionRecord>{};
+}
+
+// --- Operations ----------------------------------------------------------------------------
+
+namespace {
+
+template <typename EntryT>
+void Push(std::vector<std::shared_ptr<EntryT>>* history, size_t* cursor, EntryT entry,
+          int max_history) {
+  history->resize(*cursor + 1);
+  history->push_back(std::make_shared<EntryT>(std::move(entry)));
+  *cursor = history->size() - 1;
+  while (history->size() > static_cast<size_t>(max_history)) {
+    history->erase(history->begin());
+    --*cursor;
+  }
+}
+
+}  // namespace
+
+SelectionResult SelectionService::AddStroke(const std::string& id, Stroke stroke) {
+  return Apply(id, "stroke", [&](Selection& s) {
+    ValidateStroke(stroke, "", s.width(), s.height());
+    if (stroke.points_px.size() > static_cast<size_t>(params_.limits.max_points_per_stroke)) {
+      throw SelectionError(Kind::kTooLarge, "points",
+                           "points: " + std::to_string(stroke.points_px.size()) +
+                               " points exceed the limit of " +
+                               std::to_string(params_.limits.max_points_per_stroke));
+    }
+    Entry next{s.current().mode, s.current().strokes, nullptr};
+    if (next.strokes.size() >= static_cast<size_t>(params_.limits.max_strokes)) {
+      throw SelectionError(Kind::kTooLarge, "strokes",
+                           "strokes: the selection has " + std::to_string(next.strokes.size()) +
+                               " strokes, the limit is " +
+                               std::to_string(params_.limits.max_strokes) +
+                               "; clear or undo some first");
+    }
+    next.strokes.push_back(std::move(stroke));
+    Push(&s.history, &s.cursor, std::move(next), params_.max_history);
+  });
+}
+
+SelectionResult SelectionService::Undo(const std::string& id) {
+  return Apply(id, "undo", [&](Selection& s) {
+    if (s.cursor == 0) {
+      throw SelectionError(Kind::kNothingToUndo, "", "selection " + s.id + ": nothing to undo");
+    }
+    --s.cursor;
+  });
+}
+
+SelectionResult SelectionService::Redo(const std::string& id) {
+  return Apply(id, "redo", [&](Selection& s) {
+    if (s.cursor + 1 >= s.history.size()) {
+      throw SelectionError(Kind::kNothingToRedo, "", "selection " + s.id + ": nothing to redo");
+    }
+    ++s.cursor;
+  });
+}
+
+SelectionResult SelectionService::ClearStrokes(const std::string& id) {
+  return Apply(id, "clear", [&](Selection& s) {
+    Push(&s.history, &s.cursor, Entry{s.current().mode, {}, nullptr}, params_.max_history);
+  });
+}
+
+SelectionResult SelectionService::SetMode(const std::string& id, SegmentationMode mode) {
+  return Apply(id, "mode", [&](Selection& s) {
+    RequireDepthFor(mode, s.has_depth, s.snapshot->id);
+    Push(&s.history, &s.cursor, Entry{mode, s.current().strokes, nullptr}, params_.max_history);
+  });
+}
+
+SelectionResult SelectionService::Get(const std::string& id) {
+  const auto sel = Find(id);
+  std::lock_guard<std::mutex> lock(sel->mu);
+  TANDEM_DEMAND(sel->latest.has_value());
+  return *sel->latest;
+}
+
+}  // namespace tandem::app
