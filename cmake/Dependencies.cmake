@@ -11,7 +11,9 @@ find_package(SQLite3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 # Only the PCL components we use: naming them keeps VTK's visualisation stack out.
-find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+# kdtree ... registration: model fitting (perception/object_fitter.cc).
+find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search filters sample_consensus
+             features segmentation registration)
 find_package(GTest REQUIRED)
 find_package(benchmark QUIET)
 

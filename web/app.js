@@ -21,7 +21,7 @@ import { ActivityLog } from './views/activity_log.js';
 import { formatDeg } from './views/dom.js';
 import { actionForKey } from './views/shortcuts.js';
 import { SelectionView } from './views/selection_view.js';
-import { MODES, currentDoc, needsResync, shownMode } from './state/selection.js';
+import { MODES, currentDoc, fitPending, needsResync, shownMode } from './state/selection.js';
 
 /** @typedef {import('./state/update.js').AppState} AppState */
 /** @typedef {import('./state/update.js').Action} Action */
@@ -170,6 +170,7 @@ function onEvent(name, data) {
     dispatch({ type: 'snapshot/taken', snapshot: data });
     if (!ours) log(`snapshot ${data.id} (another session)`, 'ok');
   }
+  if (name === 'selection_fit') dispatch({ type: 'selection/fit', event: data });
   // Missed events: the state may be stale, so refetch it.
   if (name === 'dropped') void onConnected();
 }
@@ -189,6 +190,48 @@ async function takeSnapshot() {
 }
 
 // --- Object selection ----------------------------------------------------------------------
+
+/** Without an SSE "selection_fit" this long after a pending answer, GET the selection. */
+const FIT_FALLBACK_MS = 3000;
+/** Fallback GETs per revision while the fit is still pending (the first one builds the model database). */
+const FIT_FALLBACK_TRIES = 20;
+/** @type {ReturnType<typeof setTimeout> | null} */
+let fitTimer = null;
+
+/**
+ * Arms the fallback for the drawn answer's pending fit: the event normally comes first; if
+ * not (stream reconnecting, events dropped), one GET brings the stored fit.
+ * @param {number} [tries]
+ */
+function watchFit(tries = FIT_FALLBACK_TRIES) {
+  if (fitTimer) clearTimeout(fitTimer);
+  fitTimer = null;
+  const a = store.get().selection.answer;
+  if (!a || !fitPending(store.get().selection) || tries <= 0) return;
+  const { id, revision } = a;
+  fitTimer = setTimeout(async () => {
+    fitTimer = null;
+    const now = store.get().selection.answer;
+    if (!now || now.id !== id || now.revision !== revision || !fitPending(store.get().selection)) return;
+    try {
+      const got = await api.selection(id);
+      const fit = got.fit;
+      if (got.revision !== revision) return;
+      if (fit === null || fit.status !== 'pending') {
+        dispatch({ type: 'selection/fit', event: { id, snapshot_id: got.snapshot_id, revision, fit } });
+      } else {
+        watchFit(tries - 1);
+      }
+    } catch (e) {
+      log(`selection fit: ${messageOf(e)}`, 'bad');
+    }
+  }, FIT_FALLBACK_MS);
+}
+// Any newly drawn answer re-arms (or clears) the fallback.
+store.subscribe((s, prev) => {
+  const a = s.selection.answer, b = prev.selection.answer;
+  if (a?.id !== b?.id || a?.revision !== b?.revision) watchFit();
+});
 
 /** The start request in flight, so strokes drawn meanwhile wait for the selection's id. */
 /** @type {Promise<void> | null} */

@@ -5,6 +5,10 @@ add_library(tandem_app
   cli_args.cc
   live_camera_source.cc
   robot_command.cc
+  segment_command.cc
+  segment_inputs.cc
+  select_command.cc
+  selection_fitter.cc
   selection_migrations.cc
   selection_outline.cc
   selection_record.cc

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "app/selection_fitter.h"
 #include "app/selection_routes.h"
 #include "common/image_io.h"
 #include "sensor/false_color.h"
@@ -237,7 +238,7 @@ void RegisterApiRoutes(server::HttpServer& srv, Workstation& ws, server::EventHu
     return r;
   });
   RegisterSnapshotRoutes(srv, ws, events);
-  RegisterSelectionRoutes(srv, ws);
+  RegisterSelectionRoutes(srv, ws, events, MakeSceneFitHook(ws));
   srv.Handle(Method::kGet, "/api/v1/events",
              server::EventStreamHandler(events, {}, [&ws](const Request& req) {
                json hello = {{"server", "tandem 0.1"}, {"state", StateJson(ws)}};

@@ -20,6 +20,8 @@ struct Command {
 int RunServe(const std::vector<std::string>& args);
 int RunSnapshot(const std::vector<std::string>& args);
 int RunRobot(const std::vector<std::string>& args);
+int RunSegment(const std::vector<std::string>& args);
+int RunSelect(const std::vector<std::string>& args);
 
 /** Every subcommand, in the order `tandem --help` lists them. */
 const std::vector<Command>& Commands();

@@ -36,6 +36,35 @@ const std::vector<Command>& Commands() {
        "--package-path folders (and TANDEM_PACKAGE_PATH).\n"
        "--strict makes a missing mesh an error instead of a warning.",
        RunRobot},
+      {"segment", "segment an object in a color (+ depth) image by rectangle and strokes",
+       "tandem segment (--color IMG [--depth PNG_mm --intrinsics JSON] | --cloud PCD [--color "
+       "IMG]\n"
+       "                | --snapshot DIR)\n"
+       "               --rect x,y,width,height [--strokes JSON] [--mode color|range|color+range]\n"
+       "               --out MASK.png\n"
+       "Graph cut on color and range (paper 000, sec. V). --strokes: a JSON list, possibly\n"
+       "empty, of {\"label\": \"fg\"|\"bg\", \"radius_px\": R, \"points\": [[x, y], ...]}\n"
+       "(pixel centers at integers). --cloud: an organized PCD (gives color and depth; --color\n"
+       "then overrides its color). --snapshot: a folder `tandem snapshot` wrote. --mode\n"
+       "defaults to color+range with depth, else color.\n"
+       "Writes the mask (255 = object, 0 elsewhere) and prints a JSON summary with timings.\n"
+       "Exit 1 when the rectangle leaves no background or a file is bad (message names it).",
+       RunSegment},
+      {"select", "segment an object, fit an object model to its points, print pose and grasps",
+       "tandem select (--snapshot DIR | --color IMG --depth PNG_mm --intrinsics JSON | --cloud "
+       "PCD)\n"
+       "              (--rect x,y,width,height [--strokes JSON] [--mode M] | --mask MASK.png)\n"
+       "              [--scene FILE | --models NAME|MESH,...] [--grasp-cache DIR] [--max-grasps "
+       "N]\n"
+       "Segments as `tandem segment` does (or takes --mask, 255 = object), fits the models of\n"
+       "the scene's objects (default scenes/default.json; or --models: built-in names or mesh\n"
+       "files such as YCB textured.obj) by upright alignment + ICP and prints JSON: status\n"
+       "(ok | no_fit), model, pose {xyz, quat_wxyz} of the model in the world, fitness,\n"
+       "grasps [{pose, approach, width_m, score}] in the world, timings. World poses need\n"
+       "the camera pose: --snapshot DIR (a `tandem snapshot` folder) or an intrinsics JSON\n"
+       "with \"X_WC\" (snapshot.json works). Grasps are cached per mesh in --grasp-cache\n"
+       "(default <temp>/tandem-grasps). Exit 0 for ok and no_fit; 1 for a bad file.",
+       RunSelect},
   };
   return kCommands;
 }

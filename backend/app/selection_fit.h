@@ -26,23 +26,28 @@ struct SelectionGrasp {
 
 /** The object model fitted to a selection's 3D points. */
 struct SelectionFit {
-  std::string status;  ///< "ok", "no_fit" (no model fits well enough), "error"
-  std::string model;   ///< model name in the object database; empty without a fit
+  /**
+   * "ok", "no_fit" (no model fits well enough), "error", or "pending": SelectionService
+   * answers before the fit; it then runs in the background (the other fields are empty).
+   */
+  std::string status;
+  std::string model;  ///< model name in the object database; empty without a fit
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();  ///< model frame O in world W
   double fitness = 0;                                      ///< fit score, higher is better
   std::vector<SelectionGrasp> grasps;                      ///< the model's grasps, in W
   std::string message;                                     ///< why, when status is not "ok"
+  double fit_ms = 0;  ///< wall-clock time of the FitHook call; 0 while pending
 };
 
 /**
  * Fits an object model to the pixels of `mask` (255 = object, the snapshot's size) using the
- * snapshot's organized cloud and X_WC. Runs on the selection worker after every segmentation
- * with status ok; must poll `cancel` (a newer request on the selection fires it) and may then
- * return anything (the answer is superseded). nullopt = no fit attempted (the answer's `fit`
+ * snapshot's organized cloud and X_WC. SelectionService calls it on its fit pool after every
+ * segmentation with status ok, once the answer (with fit "pending") has been returned; must
+ * poll `cancel` (a newer request on the selection fires it) and may then return anything (the
+ * result is dropped). nullopt = no fit attempted (the answer's `fit`
  * is null). An exception becomes fit {status: "error", message}. Must be thread-safe: two
- * selections may fit at once.
- * TODO(lead): connect to perception::FitObject + the grasp DB when backend/perception/
- * object_fitter.h lands (RegisterSelectionRoutes takes the hook).
+ * selections may fit at once. app/selection_fitter.h makes one over perception::FitObject and
+ * the object database of the workstation's scene (MakeSceneFitHook).
  */
 using FitHook = std::function<std::optional<SelectionFit>(
     const sensor::Snapshot& snapshot, const Image<uint8_t>& mask, const CancelToken& cancel)>;

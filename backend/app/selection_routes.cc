@@ -137,14 +137,23 @@ void RegisterReadRoutes(server::HttpServer& srv, const std::shared_ptr<Selection
   });
 }
 
+json FitEventJson(const SelectionFitEvent& e) {
+  return {{"id", e.id},
+          {"snapshot_id", e.snapshot_id},
+          {"revision", e.revision},
+          {"fit", FitJson(e.fit)}};
+}
+
 }  // namespace
 
-void RegisterSelectionRoutes(server::HttpServer& srv, Workstation& ws, FitHook fit) {
+void RegisterSelectionRoutes(server::HttpServer& srv, Workstation& ws, server::EventHub& events,
+                             FitHook fit) {
   SelectionServiceParams params;
   if (ws.store() != nullptr) params.record_dir = ws.store()->data_dir();
   // Shared by the handlers, which the server keeps until it is destroyed.
   auto svc = std::make_shared<SelectionService>(
-      [&ws](const std::string& id) { return ws.FindSnapshot(id); }, params, std::move(fit));
+      [&ws](const std::string& id) { return ws.FindSnapshot(id); }, params, std::move(fit),
+      [&events](const SelectionFitEvent& e) { events.Publish("selection_fit", FitEventJson(e)); });
   srv.Handle(Method::kPost, "/api/v1/snapshots/{id}/selections", [svc](const Request& req) {
     const json body = req.JsonBody();
     const SelectionLimits limits;

@@ -67,6 +67,7 @@ void CheckParams(const SelectionServiceParams& p) {
   require(p.max_history >= 1, "max_history must be >= 1");
   require(p.max_selections >= 1, "max_selections must be >= 1");
   require(p.worker_threads >= 1 && p.worker_threads <= 64, "worker_threads must be in [1, 64]");
+  require(p.fit_threads >= 1 && p.fit_threads <= 64, "fit_threads must be in [1, 64]");
   require(p.limits.max_strokes >= 0, "limits.max_strokes must be >= 0");
   require(p.limits.max_points_per_stroke >= 1, "limits.max_points_per_stroke must be >= 1");
   require(p.limits.max_radius_px >= 0, "limits.max_radius_px must be >= 0");
@@ -83,15 +84,19 @@ struct SelectionService::Computed {
   std::optional<perception::PixelRect> bbox;
   std::shared_ptr<const Outline> outline;
   perception::SegmentationStats stats;
-  std::optional<SelectionFit> fit;
   SelectionTiming timing;
 };
 
-// One state of the document; `computed` is guarded by Selection::mu.
+// One state of the document; `computed`, `fit_done` and `fit` are guarded by Selection::mu.
 struct SelectionService::Entry {
+  Entry(SegmentationMode mode_in, std::vector<Stroke> strokes_in)
+      : mode(mode_in), strokes(std::move(strokes_in)) {}
+
   SegmentationMode mode = SegmentationMode::kColor;
   std::vector<Stroke> strokes;
   std::shared_ptr<const Computed> computed;
+  bool fit_done = false;            // an uncancelled fit finished (its result may be nullopt)
+  std::optional<SelectionFit> fit;  // when fit_done
 };
 
 struct SelectionService::Selection {
@@ -125,17 +130,26 @@ struct SelectionService::Selection {
 };
 
 SelectionService::SelectionService(SnapshotLookup lookup, SelectionServiceParams params,
-                                   FitHook fit)
+                                   FitHook fit, FitListener on_fit)
     : lookup_(std::move(lookup)),
       params_((CheckParams(params), std::move(params))),
       fit_(std::move(fit)),
+      on_fit_(std::move(on_fit)),
       id_prefix_("sel-" + std::to_string(NowUnixMs()) + "-"),
-      worker_(params_.worker_threads) {
+      worker_(params_.worker_threads),
+      fit_worker_(params_.fit_threads) {
   if (!params_.record_dir.empty())
     recorder_ = std::make_unique<SelectionRecorder>(params_.record_dir);
 }
 
-SelectionService::~SelectionService() = default;
+SelectionService::~SelectionService() {
+  // Queued fits would otherwise each run to the end before the workers join.
+  std::lock_guard<std::mutex> lock(mu_);
+  for (auto& [id, sel] : selections_) {
+    std::lock_guard<std::mutex> sel_lock(sel->mu);
+    sel->running.Cancel();
+  }
+}
 
 std::shared_ptr<SelectionService::Selection> SelectionService::Find(const std::string& id) {
   std::lock_guard<std::mutex> lock(mu_);
@@ -201,7 +215,7 @@ SelectionResult SelectionService::Start(const std::string& snapshot_id,
   }
   auto sel = std::make_shared<Selection>(id, std::move(snap), rect, std::move(session));
   SelectionResult result = Run(sel, "start", t0, [&](Selection& s) {
-    s.history.push_back(std::make_shared<Entry>(Entry{mode, std::move(strokes), nullptr}));
+    s.history.push_back(std::make_shared<Entry>(Entry{mode, std::move(strokes)}));
   });
   if (result.status == SegmentationStatus::kNoBackground) {
     throw SelectionError(Kind::kNoBackground, "rect",
@@ -250,12 +264,19 @@ SelectionResult SelectionService::Run(const std::shared_ptr<Selection>& sel, con
     result = Answer(*sel, *computed, operation);
     result.revision = revision;
     result.from_history = from_history;
-    if (from_history) result.timing = SelectionTiming{};
+    if (from_history) {
+      const double fit_ms = result.timing.fit_ms;
+      result.timing = SelectionTiming{};
+      result.timing.fit_ms = fit_ms;
+    }
     result.timing.queue_ms = queue_ms;
     result.timing.total_ms = MsSince(t0);
     sel->latest = result;
   }
   Record(result);
+  if (result.fit && result.fit->status == "pending") {
+    StartFit(sel, entry, std::move(computed), revision, std::move(token));
+  }
   return result;
 }
 
@@ -272,7 +293,7 @@ std::shared_ptr<const SelectionService::Computed> SelectionService::Compute(
                           "selection " + sel->id + ": revision " + std::to_string(revision) +
                               " was superseded by a newer request");
   };
-  worker_.Post([this, sel, entry, revision, cancel, promise, posted, queue_ms, superseded] {
+  worker_.Post([sel, entry, revision, cancel, promise, posted, queue_ms, superseded] {
     try {
       std::lock_guard<std::mutex> session_lock(sel->session_mu);
       *queue_ms = MsSince(posted);
@@ -284,7 +305,7 @@ std::shared_ptr<const SelectionService::Computed> SelectionService::Compute(
       }
       perception::SegmentationResult segmented = sel->session.Segment(request, cancel);
       if (segmented.status == SegmentationStatus::kCancelled) throw superseded();
-      auto computed = Finish(*sel, std::move(segmented), cancel);
+      auto computed = Finish(std::move(segmented));
       if (cancel.cancelled()) throw superseded();
       {
         std::lock_guard<std::mutex> lock(sel->mu);
@@ -299,8 +320,7 @@ std::shared_ptr<const SelectionService::Computed> SelectionService::Compute(
 }
 
 std::shared_ptr<const SelectionService::Computed> SelectionService::Finish(
-    const Selection& sel, perception::SegmentationResult segmented,
-    const CancelToken& cancel) const {
+    perception::SegmentationResult segmented) {
   auto c = std::make_shared<Computed>();
   c->status = segmented.status;
   c->stats = segmented.stats;
@@ -311,19 +331,55 @@ std::shared_ptr<const SelectionService::Computed> SelectionService::Finish(
   c->outline = std::make_shared<Outline>(TraceOutline(*mask));
   c->mask = std::move(mask);
   c->timing.outline_ms = MsSince(t0);
-  if (fit_ && c->status == SegmentationStatus::kOk) {
-    t0 = Clock::now();
-    try {
-      c->fit = fit_(*sel.snapshot, *c->mask, cancel);
-    } catch (const std::exception& e) {
-      TANDEM_LOG(kWarning, "selection " << sel.id << ": fit failed: " << e.what());
-      c->fit = SelectionFit{};
-      c->fit->status = "error";
-      c->fit->message = e.what();
-    }
-    c->timing.fit_ms = MsSince(t0);
-  }
   return c;
+}
+
+// Queues the fit of `entry` (answered at `revision` with fit "pending"). It stores its result
+// only while `cancel` has not fired: checked under Selection::mu, where every newer operation
+// fires it, so an uncancelled result is still the selection's latest revision.
+void SelectionService::StartFit(const std::shared_ptr<Selection>& sel,
+                                const std::shared_ptr<Entry>& entry,
+                                std::shared_ptr<const Computed> computed, int revision,
+                                CancelToken cancel) {
+  fit_worker_.Post(
+      [this, sel, entry, computed = std::move(computed), revision, cancel = std::move(cancel)] {
+        if (cancel.cancelled()) return;
+        std::optional<SelectionFit> fit = RunFit(*sel, *computed, cancel);
+        SelectionFitEvent event{sel->id, sel->snapshot->id, revision, fit};
+        {
+          std::lock_guard<std::mutex> lock(sel->mu);
+          if (cancel.cancelled()) return;
+          entry->fit_done = true;
+          entry->fit = fit;
+          if (sel->latest && sel->latest->revision == revision) {
+            sel->latest->fit = fit;
+            sel->latest->timing.fit_ms = fit ? fit->fit_ms : 0;
+          }
+        }
+        if (!on_fit_) return;
+        try {
+          on_fit_(event);
+        } catch (const std::exception& e) {
+          TANDEM_LOG(kWarning, "selection " << sel->id << ": fit listener failed: " << e.what());
+        }
+      });
+}
+
+// Calls the hook; an exception becomes status "error". Runs on the fit pool.
+std::optional<SelectionFit> SelectionService::RunFit(const Selection& sel, const Computed& c,
+                                                     const CancelToken& cancel) const {
+  const auto t0 = Clock::now();
+  std::optional<SelectionFit> fit;
+  try {
+    fit = fit_(*sel.snapshot, *c.mask, cancel);
+  } catch (const std::exception& e) {
+    TANDEM_LOG(kWarning, "selection " << sel.id << ": fit failed: " << e.what());
+    fit = SelectionFit{};
+    fit->status = "error";
+    fit->message = e.what();
+  }
+  if (fit) fit->fit_ms = MsSince(t0);
+  return fit;
 }
 
 SelectionResult SelectionService::Answer(const Selection& sel, const Computed& c,
@@ -344,7 +400,16 @@ SelectionResult SelectionService::Answer(const Selection& sel, const Computed& c
   r.outline = c.outline;
   r.stats = c.stats;
   r.timing = c.timing;
-  r.fit = c.fit;
+  const Entry& e = sel.current();
+  if (!fit_ || c.status != SegmentationStatus::kOk) {
+    r.fit = std::nullopt;
+  } else if (e.fit_done) {
+    r.fit = e.fit;
+    r.timing.fit_ms = e.fit ? e.fit->fit_ms : 0;
+  } else {
+    r.fit = SelectionFit{};
+    r.fit->status = "pending";
+  }
   return r;
 }
 
@@ -396,7 +461,7 @@ SelectionResult SelectionService::AddStroke(const std::string& id, Stroke stroke
                                " points exceed the limit of " +
                                std::to_string(params_.limits.max_points_per_stroke));
     }
-    Entry next{s.current().mode, s.current().strokes, nullptr};
+    Entry next{s.current().mode, s.current().strokes};
     if (next.strokes.size() >= static_cast<size_t>(params_.limits.max_strokes)) {
       throw SelectionError(Kind::kTooLarge, "strokes",
                            "strokes: the selection has " + std::to_string(next.strokes.size()) +
@@ -429,14 +494,14 @@ SelectionResult SelectionService::Redo(const std::string& id) {
 
 SelectionResult SelectionService::ClearStrokes(const std::string& id) {
   return Apply(id, "clear", [&](Selection& s) {
-    Push(&s.history, &s.cursor, Entry{s.current().mode, {}, nullptr}, params_.max_history);
+    Push(&s.history, &s.cursor, Entry{s.current().mode, {}}, params_.max_history);
   });
 }
 
 SelectionResult SelectionService::SetMode(const std::string& id, SegmentationMode mode) {
   return Apply(id, "mode", [&](Selection& s) {
     RequireDepthFor(mode, s.has_depth, s.snapshot->id);
-    Push(&s.history, &s.cursor, Entry{mode, s.current().strokes, nullptr}, params_.max_history);
+    Push(&s.history, &s.cursor, Entry{mode, s.current().strokes}, params_.max_history);
   });
 }
 

@@ -35,6 +35,11 @@ struct SelectionServiceParams {
   int max_selections = 32;
   /** Segmentation worker threads (selections segment in parallel, each one at a time). */
   int worker_threads = 2;
+  /**
+   * Model-fit threads, apart from the segmentation workers so that a fit (0.3-1 s) never
+   * queues a stroke's segmentation; one leaves the other cores to segmentation. [1, 64].
+   */
+  int fit_threads = 1;
   perception::SegmentationParams segmentation;
   /** Record each answer in <data_dir>/tandem.sqlite's `selections` table; empty = don't. */
   std::filesystem::path record_dir;
@@ -59,9 +64,25 @@ struct SelectionResult {
   perception::SegmentationStats stats;
   /** True when undo/redo answered from the history without segmenting again. */
   bool from_history = false;
+  /** Segmentation only: timing.fit_ms is the stored fit's time (0 while pending). */
   SelectionTiming timing;
+  /**
+   * null without a FitHook or when the status is not ok; status "pending" while the fit of
+   * this revision runs in the background (SelectionFitEvent and Get() bring the result).
+   */
   std::optional<SelectionFit> fit;
 };
+
+/** A background fit finished for one revision of a selection. */
+struct SelectionFitEvent {
+  std::string id;
+  std::string snapshot_id;
+  int revision = 0;
+  std::optional<SelectionFit> fit;  ///< nullopt: the hook attempted none
+};
+
+/** Told about each finished fit, on a fit thread; must be thread-safe and not block long. */
+using FitListener = std::function<void(const SelectionFitEvent& event)>;
 
 /** Finds a snapshot by id; nullptr when unknown. Must be thread-safe. */
 using SnapshotLookup =
@@ -77,13 +98,21 @@ using SnapshotLookup =
  * so undo restores the previous mask exactly and without segmenting. A refinement reuses the
  * segmenter's models, graph and flow (perception::SegmentationSession).
  *
+ * Model fit: answers do not wait for the FitHook. An answer whose document has no stored fit
+ * yet carries fit "pending" and queues the fit on the fit pool; the next operation on the
+ * selection cancels it (the same CancelToken as its segmentation). A fit that finishes
+ * uncancelled is stored with its history entry (undo/redo onto it answer with it; onto an
+ * entry whose fit was cancelled they answer "pending" and fit again), shows in Get(), and is
+ * passed to the FitListener.
+ *
  * Errors: SelectionError with the field (see its kinds); std::runtime_error for a broken
  * environment. Threading: every method may be called from any thread.
  */
 class SelectionService {
  public:
   /** Throws std::invalid_argument naming a params field out of range. */
-  SelectionService(SnapshotLookup lookup, SelectionServiceParams params = {}, FitHook fit = {});
+  SelectionService(SnapshotLookup lookup, SelectionServiceParams params = {}, FitHook fit = {},
+                   FitListener on_fit = {});
   ~SelectionService();
   SelectionService(const SelectionService&) = delete;
   SelectionService& operator=(const SelectionService&) = delete;
@@ -107,7 +136,7 @@ class SelectionService {
   SelectionResult ClearStrokes(const std::string& selection_id);
   /** Switches the energy's cues (undoable). Range modes need depth: kBadInput "mode". */
   SelectionResult SetMode(const std::string& selection_id, perception::SegmentationMode mode);
-  /** The latest completed answer. Throws kUnknownSelection. */
+  /** The latest completed answer, with its fit once done. Throws kUnknownSelection. */
   SelectionResult Get(const std::string& selection_id);
 
   /** Rows recorded so far (empty without record_dir); for tests and tools. */
@@ -126,11 +155,13 @@ class SelectionService {
   std::shared_ptr<const Computed> Compute(const std::shared_ptr<Selection>& selection,
                                           const std::shared_ptr<Entry>& entry, int revision,
                                           const CancelToken& cancel, double* queue_ms);
-  std::shared_ptr<const Computed> Finish(const Selection& selection,
-                                         perception::SegmentationResult segmented,
-                                         const CancelToken& cancel) const;
+  static std::shared_ptr<const Computed> Finish(perception::SegmentationResult segmented);
   SelectionResult Answer(const Selection& selection, const Computed& computed,
                          const char* operation) const;
+  void StartFit(const std::shared_ptr<Selection>& selection, const std::shared_ptr<Entry>& entry,
+                std::shared_ptr<const Computed> computed, int revision, CancelToken cancel);
+  std::optional<SelectionFit> RunFit(const Selection& selection, const Computed& computed,
+                                     const CancelToken& cancel) const;
   std::shared_ptr<Selection> Find(const std::string& selection_id);
   void Keep(const std::shared_ptr<Selection>& selection);
   void Record(const SelectionResult& result);
@@ -138,6 +169,7 @@ class SelectionService {
   SnapshotLookup lookup_;
   SelectionServiceParams params_;
   FitHook fit_;
+  FitListener on_fit_;
   std::unique_ptr<SelectionRecorder> recorder_;
   std::string id_prefix_;
 
@@ -146,8 +178,10 @@ class SelectionService {
   uint64_t counter_ = 0;                                          // guarded by mu_
   uint64_t clock_ = 0;  // guarded by mu_; last-use stamps for eviction
 
-  // Last member: its destructor runs the queued jobs (which use the members above) and joins.
+  // Last members: their destructors run the queued jobs (which use the members above) and
+  // join; ~SelectionService cancels every selection first, so queued fits end at once.
   SelectionWorker worker_;
+  SelectionWorker fit_worker_;
 };
 
 }  // namespace tandem::app

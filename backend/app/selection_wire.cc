@@ -203,6 +203,7 @@ json WirePoseJson(const Eigen::Isometry3d& X) {
 
 json FitJson(const std::optional<SelectionFit>& fit) {
   if (!fit) return nullptr;
+  if (fit->status == "pending") return {{"status", "pending"}};
   json grasps = json::array();
   for (const SelectionGrasp& g : fit->grasps) {
     grasps.push_back({{"X_WG", WirePoseJson(g.X_WG)},
@@ -210,11 +211,9 @@ json FitJson(const std::optional<SelectionFit>& fit) {
                       {"width_m", g.width_m},
                       {"score", g.score}});
   }
-  json out = {{"status", fit->status},
-              {"model", fit->model},
-              {"X_WO", WirePoseJson(fit->X_WO)},
-              {"fitness", fit->fitness},
-              {"grasps", std::move(grasps)}};
+  json out = {{"status", fit->status},           {"model", fit->model},
+              {"X_WO", WirePoseJson(fit->X_WO)}, {"fitness", fit->fitness},
+              {"grasps", std::move(grasps)},     {"fit_ms", fit->fit_ms}};
   if (!fit->message.empty()) out["message"] = fit->message;
   return out;
 }

@@ -53,7 +53,7 @@ struct SelectionTiming {
   double queue_ms = 0;    ///< waiting for the worker (and for an older request to stop)
   double segment_ms = 0;  ///< SegmentationSession::Segment (stats split it further)
   double outline_ms = 0;  ///< contour tracing, area, bbox
-  double fit_ms = 0;      ///< the FitHook
+  double fit_ms = 0;      ///< the FitHook, run after the answer (not part of total_ms)
   double total_ms = 0;    ///< from the service call to the answer being ready
 };
 
@@ -98,7 +98,10 @@ nlohmann::json StrokesJson(const std::vector<perception::Stroke>& strokes);
 nlohmann::json OutlineJson(const Outline& outline);
 /** {"xyz": [..], "quat_wxyz": [..]}. */
 nlohmann::json WirePoseJson(const Eigen::Isometry3d& X);
-/** null, or {status, model, X_WO, fitness, grasps: [{X_WG, approach, width_m, score}]}. */
+/**
+ * null; {"status": "pending"} while the fit runs; or {status, model, X_WO, fitness, grasps:
+ * [{X_WG, approach, width_m, score}], fit_ms, message (when not empty)}.
+ */
 nlohmann::json FitJson(const std::optional<SelectionFit>& fit);
 
 }  // namespace tandem::app

@@ -11,6 +11,8 @@ add_library(tandem_perception
   internal_energy.cc
   internal_model_fit.cc
   internal_validate.cc
+  object_database.cc
+  object_fitter.cc
 )
 add_library(tandem::perception ALIAS tandem_perception)
 target_link_libraries(tandem_perception
@@ -18,3 +20,11 @@ target_link_libraries(tandem_perception
   PRIVATE ${OpenCV_LIBS})
 target_include_directories(tandem_perception SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 tandem_target_warnings(tandem_perception)
+# Model fitting (issue 3, item 2): the object database and its grasps; PCL (ICP, RANSAC,
+# clustering) is included by object_fitter.cc only.
+target_link_libraries(tandem_perception
+  PUBLIC tandem::grasp tandem::scene tandem::sensor
+  PRIVATE tandem_pcl)
+# GCC 12 reports a false -Warray-bounds inside Eigen's umeyama (instantiated by PCL's ICP,
+# Eigen 3.4's SSE load of a 3-float vector); only this file instantiates it.
+set_source_files_properties(object_fitter.cc PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)

@@ -29,6 +29,11 @@ bool AnyBackgroundStroke(const SegmentationRequest& request) {
   return false;
 }
 
+// Block size that brings `area` pixels down to about `target_px` graph pixels (1 if 0).
+int ScaleFor(double area, int target_px) {
+  return target_px > 0 ? std::max(1, static_cast<int>(std::ceil(std::sqrt(area / target_px)))) : 1;
+}
+
 enum class Outcome { kOk, kCancelled, kEmpty };
 
 // What the first of a run of GrabCut iterations does before its cut: nothing (the models fit
@@ -67,8 +72,9 @@ void SegmentationSession::State::PrepareLevel(const SegmentationRequest& request
                                               GraphLevel* level) {
   const auto t0 = Clock::now();
   internal::BuildLevel(color, depth, level_region, request, scale, level);
-  internal::SampleOutside(color, depth, level_region.graph, params.max_background_samples, level);
-  internal::BuildBoundaryTerms(params.smoothness, level);
+  internal::SampleOutside(color, depth, level_region.graph, params, level);
+  internal::BuildBoundaryTerms(level->use_range ? params.range_smoothness : params.smoothness,
+                               level);
   stats->prepare_ms += MsSince(t0);
 }
 
@@ -119,11 +125,13 @@ Outcome SegmentationSession::State::Iterate(GraphLevel* level, int iterations, F
 
 void SegmentationSession::State::UpsampleLabels(const GraphLevel& from, GraphLevel* to) const {
   for (int y = 0; y < to->height; ++y) {
-    const int cy = std::min(from.height - 1, std::max(0, (to->y0 + y - from.y0) / from.scale));
+    const int v = to->y0 + y * to->scale + to->scale / 2;
+    const int cy = std::min(from.height - 1, std::max(0, (v - from.y0) / from.scale));
     for (int x = 0; x < to->width; ++x) {
       const size_t i = static_cast<size_t>(y) * to->width + x;
       if (to->hard[i] != internal::kSoft) continue;
-      const int cx = std::min(from.width - 1, std::max(0, (to->x0 + x - from.x0) / from.scale));
+      const int u = to->x0 + x * to->scale + to->scale / 2;
+      const int cx = std::min(from.width - 1, std::max(0, (u - from.x0) / from.scale));
       to->fg[i] = from.fg[static_cast<size_t>(cy) * from.width + cx];
     }
   }
@@ -132,34 +140,25 @@ void SegmentationSession::State::UpsampleLabels(const GraphLevel& from, GraphLev
 Outcome SegmentationSession::State::Initialise(const SegmentationRequest& request,
                                                const CancelToken& cancel) {
   valid = false;
-  region = internal::ComputeRegion(color, request, 1);
-  const double area = static_cast<double>(region.unknown.width) * region.unknown.height;
-  const int scale =
-      params.coarse_target_px > 0
-          ? std::max(1, static_cast<int>(std::ceil(std::sqrt(area / params.coarse_target_px))))
-          : 1;
-  FirstStep fine_first = FirstStep::kCut;
-  int fine_iterations = params.iterations;
-  if (scale > 1) {
-    PrepareLevel(request, internal::ComputeRegion(color, request, scale), scale, &coarse);
-    const auto t0 = Clock::now();
-    internal::InitModels(params, range, &coarse, &models);
-    stats->model_ms += MsSince(t0);
-    const Outcome o = Iterate(&coarse, params.iterations, FirstStep::kCut, cancel);
-    if (o != Outcome::kOk) return o;
-    fine_first = FirstStep::kAssignAndLearn;
-    fine_iterations = params.fine_iterations;
+  const PixelRect u = internal::ComputeRegion(color, request, 1).unknown;
+  const double area = static_cast<double>(u.width) * u.height;
+  const int fine_scale = ScaleFor(area, params.fine_max_px);
+  const int scale = std::max(fine_scale, ScaleFor(area, params.coarse_target_px));
+  region = internal::ComputeRegion(color, request, fine_scale);
+  GraphLevel* first = scale > fine_scale ? &coarse : &fine;
+  PrepareLevel(request, internal::ComputeRegion(color, request, scale), scale, first);
+  const auto t0 = Clock::now();
+  internal::InitModels(params, range, first, &models);
+  stats->model_ms += MsSince(t0);
+  Outcome o = models.fg_color.empty() ? Outcome::kEmpty
+                                      : Iterate(first, params.iterations, FirstStep::kCut, cancel);
+  if (o != Outcome::kOk || first == &fine) {
+    valid = o == Outcome::kOk;
+    return o;
   }
-  PrepareLevel(request, region, 1, &fine);
-  if (scale > 1) {
-    UpsampleLabels(coarse, &fine);
-  } else {
-    const auto t0 = Clock::now();
-    internal::InitModels(params, range, &fine, &models);
-    stats->model_ms += MsSince(t0);
-  }
-  if (models.fg_color.empty()) return Outcome::kEmpty;
-  const Outcome o = Iterate(&fine, fine_iterations, fine_first, cancel);
+  PrepareLevel(request, region, fine_scale, &fine);
+  UpsampleLabels(coarse, &fine);
+  o = Iterate(&fine, params.fine_iterations, FirstStep::kAssignAndLearn, cancel);
   if (o == Outcome::kOk) valid = true;
   return o;
 }
@@ -189,9 +188,16 @@ Outcome SegmentationSession::State::Refine(const SegmentationRequest& request,
 
 void SegmentationSession::State::WriteMask() {
   mask.Resize(color.width(), color.height(), 1, 0);
+  const int s = fine.scale;
+  const int u_end = std::min(color.width(), region.graph.x + region.graph.width);
+  const int v_end = std::min(color.height(), region.graph.y + region.graph.height);
   for (int y = 0; y < fine.height; ++y) {
     for (int x = 0; x < fine.width; ++x) {
-      if (fine.fg[static_cast<size_t>(y) * fine.width + x]) mask.at(fine.x0 + x, fine.y0 + y) = 255;
+      if (!fine.fg[static_cast<size_t>(y) * fine.width + x]) continue;
+      const int u0 = fine.x0 + x * s, v0 = fine.y0 + y * s;
+      for (int v = v0; v < std::min(v0 + s, v_end); ++v) {
+        for (int u = u0; u < std::min(u0 + s, u_end); ++u) mask.at(u, v) = 255;
+      }
     }
   }
 }

@@ -153,25 +153,30 @@ void BuildLevel(const ImageRgb8& color, const DepthImage& depth, const GraphRegi
 }
 
 void SampleOutside(const ImageRgb8& color, const DepthImage& depth, const PixelRect& graph,
-                   int max_samples, GraphLevel* level) {
+                   const SegmentationParams& params, GraphLevel* level) {
   level->outside_rgb.clear();
   level->outside_depth_m.clear();
+  level->outside_weight.clear();
   const double total = static_cast<double>(color.width()) * color.height() -
                        static_cast<double>(graph.width) * graph.height;
   if (total <= 0.0) return;
-  const int step = std::max(1, static_cast<int>(std::ceil(std::sqrt(total / max_samples))));
+  const int step =
+      std::max(1, static_cast<int>(std::ceil(std::sqrt(total / params.max_background_samples))));
+  const int b =
+      static_cast<int>(std::lround(params.background_band * 0.5 * (graph.width + graph.height)));
+  const PixelRect band{graph.x - b, graph.y - b, graph.width + 2 * b, graph.height + 2 * b};
+  const float near_w = static_cast<float>(step * step) / (level->scale * level->scale);
+  const float far_w = b > 0 ? near_w * static_cast<float>(params.far_background_weight) : near_w;
   for (int v = step / 2; v < color.height(); v += step) {
     for (int u = step / 2; u < color.width(); u += step) {
       if (Inside(graph, u, v)) continue;
       const uint8_t* px = &color.at(u, v);
       level->outside_rgb.insert(level->outside_rgb.end(),
                                 {float(px[0]), float(px[1]), float(px[2])});
+      level->outside_weight.push_back(Inside(band, u, v) ? near_w : far_w);
       if (level->use_range) level->outside_depth_m.push_back(depth.at(u, v));
     }
   }
-  const double count = static_cast<double>(level->outside_rgb.size()) / 3;
-  level->outside_weight =
-      count > 0 ? static_cast<float>(total / count / (level->scale * level->scale)) : 1.0f;
 }
 
 }  // namespace tandem::perception::internal

@@ -40,9 +40,9 @@ struct GraphLevel {
   std::vector<float> cost_fg, cost_bg;    // regional term R of eq. (4) per label
   std::vector<uint8_t> comp_fg, comp_bg;  // component assignment k_i per label
   std::vector<float> nlink;  // 4 per pixel: weights to directions 4..7 (eq. (8) * gamma)
-  // Background pixels outside the graph, sampled; each stands for `outside_weight` pixels.
-  std::vector<float> outside_rgb, outside_depth_m;
-  float outside_weight = 1.0f;
+  // Background pixels outside the graph, sampled; sample j stands for outside_weight[j]
+  // level pixels (times far_background_weight beyond the band).
+  std::vector<float> outside_rgb, outside_depth_m, outside_weight;
   float hard_cap = 0.0f;  // terminal capacity of a hard constraint
   GridMaxFlow graph;
   size_t size() const { return static_cast<size_t>(width) * height; }
@@ -65,9 +65,11 @@ void BuildLevel(const ImageRgb8& color, const DepthImage& depth, const GraphRegi
 /** Writes level.hard from the ring and the strokes; returns the pixels whose value changed. */
 std::vector<int> RasterizeHard(const GraphRegion& region, const std::vector<Stroke>& strokes,
                                GraphLevel* level);
-/** Samples background pixels outside `graph` (at most `max_samples`) into level. */
+/** Samples background pixels outside `graph` (about params.max_background_samples) into
+ * level: those within the band (params.background_band) around `graph` weigh the pixels they stand
+ * for, those beyond it that times params.far_background_weight. */
 void SampleOutside(const ImageRgb8& color, const DepthImage& depth, const PixelRect& graph,
-                   int max_samples, GraphLevel* level);
+                   const SegmentationParams& params, GraphLevel* level);
 
 // --- internal_energy.cc ---
 /** Sets level.nlink and the max-flow graph's n-links (eqs. (5)-(8), 8-neighbourhood). */

@@ -26,12 +26,16 @@ void GridMaxFlow::Reset(int width, int height) {
   queue_.resize(n);
   orphans_.clear();
   flow_ = 0.0;
+  trees_valid_ = false;
+  changed_.clear();
+  marked_.assign(n, 0);
 }
 
 void GridMaxFlow::SetEdge(int x, int y, int d, float cap, float reverse_cap) {
   const int p = Index(x, y);
   cap_[static_cast<size_t>(p) * 8 + d] = cap;
   cap_[static_cast<size_t>(p + offset_[d]) * 8 + 7 - d] = reverse_cap;
+  trees_valid_ = false;
 }
 
 void GridMaxFlow::SetTerminal(int x, int y, float source_cap, float sink_cap) {
@@ -42,6 +46,10 @@ void GridMaxFlow::SetTerminal(int x, int y, float source_cap, float sink_cap) {
   // constant, so only the net change touches the residual and the pushed flow stays valid.
   tr_[p] += net - net_[p];
   flow_ += direct - direct_[p];
+  if (trees_valid_ && net != net_[p] && !marked_[p]) {
+    marked_[p] = 1;
+    changed_.push_back(p);
+  }
   net_[p] = net;
   direct_[p] = direct;
 }
@@ -69,6 +77,8 @@ int GridMaxFlow::NextActive() {
 void GridMaxFlow::InitTrees() {
   queue_head_ = queue_size_ = 0;
   orphans_.clear();
+  for (int p : changed_) marked_[p] = 0;
+  changed_.clear();
   time_ = 0;
   for (int y = 0; y < height_; ++y) {
     for (int x = 0; x < width_; ++x) {
@@ -88,8 +98,58 @@ void GridMaxFlow::InitTrees() {
   }
 }
 
+// p gets a terminal parent in `tree`. Leaving its old tree orphans its children there. A
+// node new to `tree` is activated, and so are its neighbours in either tree: a passive
+// neighbour may now have a residual edge into the other tree (or, should p be freed later,
+// into a free node) that only its own growth would find.
+void GridMaxFlow::AttachToTerminal(int p, uint8_t tree) {
+  if (tree_[p] != tree) {
+    for (int d = 0; d < 8; ++d) {
+      const int q = p + offset_[d];
+      if (tree_[q] == kFree) continue;
+      if (tree_[q] == tree_[p] && parent_[q] == 7 - d) {
+        parent_[q] = kOrphan;
+        orphans_.push_back(q);
+      }
+      Activate(q);
+    }
+    tree_[p] = tree;
+    Activate(p);
+  }
+  parent_[p] = kTerminal;
+  ts_[p] = time_;
+  dist_[p] = 1;
+}
+
+// Re-attaches the nodes whose terminal residual changed since the last completed Solve():
+// a source (sink) residual makes the node a child of the source (sink); a node whose terminal
+// link was its tree's root and has no residual left becomes an orphan. The rest of the trees
+// stay valid, so growth starts only from the re-attached nodes and the adopted orphans.
+void GridMaxFlow::ReuseTrees() {
+  queue_head_ = queue_size_ = 0;
+  ++time_;
+  for (int p : changed_) {
+    marked_[p] = 0;
+    if (tr_[p] > 0.0f) {
+      AttachToTerminal(p, kSourceTree);
+    } else if (tr_[p] < 0.0f) {
+      AttachToTerminal(p, kSinkTree);
+    } else if (parent_[p] == kTerminal) {
+      parent_[p] = kOrphan;
+      orphans_.push_back(p);
+    }
+  }
+  changed_.clear();
+  Adopt();
+}
+
 bool GridMaxFlow::Solve(const CancelToken& cancel) {
-  InitTrees();
+  if (trees_valid_) {
+    ReuseTrees();
+  } else {
+    InitTrees();
+  }
+  trees_valid_ = false;
   int p = -1;
   unsigned steps = 0;
   while (true) {
@@ -107,6 +167,7 @@ bool GridMaxFlow::Solve(const CancelToken& cancel) {
     Augment(s, d);
     Adopt();
   }
+  trees_valid_ = true;
   return true;
 }
 
@@ -200,6 +261,7 @@ void GridMaxFlow::Augment(int s, int d) {
 void GridMaxFlow::Adopt() {
   for (size_t k = 0; k < orphans_.size(); ++k) {
     const int p = orphans_[k];
+    if (parent_[p] != kOrphan) continue;  // re-attached to a terminal meanwhile
     if (tree_[p] == kSourceTree) {
       AdoptSource(p);
     } else {

@@ -18,7 +18,9 @@ namespace tandem::perception::internal {
  * Edges live in fixed arrays (8 residual capacities per node on a grid padded by one dead
  * node on every side), so building a graph allocates nothing after the first time and the
  * solver never follows pointers. Solve() can be called again after SetTerminal() changes:
- * the residual graph is kept and only the new flow is pushed (the search trees are rebuilt).
+ * the residual graph and the search trees are kept (Kohli-Torr; Kolmogorov's tree reuse),
+ * only the nodes whose terminal capacity changed are re-attached, and only the new flow is
+ * pushed, so a re-solve after a stroke costs about the work near the changed pixels.
  * Not thread-safe; one instance per graph.
  */
 class GridMaxFlow {
@@ -61,6 +63,8 @@ class GridMaxFlow {
 
   int Index(int x, int y) const { return (y + 1) * stride_ + x + 1; }
   void InitTrees();
+  void ReuseTrees();
+  void AttachToTerminal(int p, uint8_t tree);
   void Activate(int p);
   int NextActive();
   bool Grow(int p, int* s, int* d_out);
@@ -86,6 +90,11 @@ class GridMaxFlow {
   std::vector<int> orphans_;
   int time_ = 0;
   double flow_ = 0.0;
+  // After a completed Solve(): the trees are valid for the residual graph, and the nodes whose
+  // terminal residual changed since are listed in changed_ (marked_ keeps the list unique).
+  bool trees_valid_ = false;
+  std::vector<int> changed_;
+  std::vector<uint8_t> marked_;
 };
 
 }  // namespace tandem::perception::internal

@@ -16,8 +16,11 @@ void LearnRange(const SegmentationParams& params, const DepthRange& range, const
     if (level.depth_m[i] <= 0.0f) continue;
     (level.fg[i] ? models->fg_range : models->bg_range).Add(level.depth_m[i]);
   }
-  for (float d : level.outside_depth_m) {
-    if (d > 0.0f) models->bg_range.Add(d, level.outside_weight);
+  for (size_t j = 0; j < level.outside_depth_m.size(); ++j) {
+    const float d = level.outside_depth_m[j];
+    if (d > 0.0f && level.outside_weight[j] > 0.0f) {
+      models->bg_range.Add(d, level.outside_weight[j]);
+    }
   }
   models->fg_range.Finalize();
   models->bg_range.Finalize();
@@ -57,7 +60,7 @@ void InitModels(const SegmentationParams& params, const DepthRange& range, Graph
     (level->fg[i] ? fg_w : bg_w).push_back(1.0f);
   }
   bg_rgb.insert(bg_rgb.end(), level->outside_rgb.begin(), level->outside_rgb.end());
-  bg_w.resize(bg_rgb.size() / 3, level->outside_weight);
+  bg_w.insert(bg_w.end(), level->outside_weight.begin(), level->outside_weight.end());
   models->fg_color = InitialGmm(params, fg_rgb, fg_w);
   models->bg_color = InitialGmm(params, bg_rgb, bg_w);
   LearnRange(params, range, *level, models);
@@ -77,10 +80,12 @@ bool LearnModels(const SegmentationParams& params, const DepthRange& range, cons
     }
   }
   for (size_t j = 0; j < level.outside_rgb.size() / 3; ++j) {
+    const float w = level.outside_weight[j];
+    if (w <= 0.0f) continue;
     uint8_t k = 0;
     models->bg_color.Cost(&level.outside_rgb[3 * j], &k);
-    bg.Add(k, &level.outside_rgb[3 * j], level.outside_weight);
-    bg_total += level.outside_weight;
+    bg.Add(k, &level.outside_rgb[3 * j], w);
+    bg_total += w;
   }
   if (fg_total <= 0.0 || bg_total <= 0.0) return false;
   models->fg_color = ColorGmm::Fit(fg, params.color_variance_floor);

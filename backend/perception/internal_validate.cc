@@ -34,13 +34,17 @@ void ValidateParams(const SegmentationParams& p) {
   RequireRange("iterations", p.iterations, 1, 100);
   RequireRange("convergence_fraction", p.convergence_fraction, 0.0, 1.0);
   RequireRange("smoothness", p.smoothness, 1e-6, 1e6);
+  RequireRange("range_smoothness", p.range_smoothness, 1e-6, 1e6);
   RequireRange("color_variance_floor", p.color_variance_floor, 1e-6, 1e6);
   RequireRange("range_bin_m", p.range_bin_m, 1e-6, 1e3);
   RequireRange("range_prior_count", p.range_prior_count, 1e-9, 1e9);
   RequireRange("coarse_target_px", p.coarse_target_px, 0, 1 << 30);
+  RequireRange("fine_max_px", p.fine_max_px, 0, 1 << 30);
   RequireRange("fine_iterations", p.fine_iterations, 1, 100);
   RequireRange("refine_model_iterations", p.refine_model_iterations, 0, 100);
   RequireRange("max_background_samples", p.max_background_samples, 100, 1 << 30);
+  RequireRange("background_band", p.background_band, 0.0, 100.0);
+  RequireRange("far_background_weight", p.far_background_weight, 0.0, 1.0);
 }
 
 namespace internal {

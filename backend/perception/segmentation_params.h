@@ -21,6 +21,12 @@ struct SegmentationParams {
   /** gamma of eq. (1): weight of the boundary term against the regional term. > 0. */
   double smoothness = 50.0;
   /**
+   * gamma of eq. (1) in the range and color+range modes (with depth). Lower than `smoothness`:
+   * depth histograms separate an object from the table at its distance by only a few nats,
+   * and eq. (8) keeps n-links strong wherever depth is smooth. > 0.
+   */
+  double range_smoothness = 15.0;
+  /**
    * Added to the diagonal of every color covariance, in (8-bit units)^2. At >= 1/(2 pi) it
    * keeps -log p of eq. (2) non-negative, which the L2 combination of eq. (4) needs. > 0.
    */
@@ -40,7 +46,13 @@ struct SegmentationParams {
    * full resolution.
    */
   int coarse_target_px = 40000;
-  /** GrabCut iterations at full resolution after the coarse ones (>= 1). */
+  /**
+   * Most pixels of the final graph: a larger rectangle is cut on block means of the smallest
+   * block size that fits (2x2 for a 2448x2050 frame), and the mask filled block-wise (its
+   * boundary then has that block's precision). 0 = always full resolution. >= 0.
+   */
+  int fine_max_px = 1 << 20;
+  /** GrabCut iterations at the final resolution after the coarse ones (>= 1). */
   int fine_iterations = 1;
   /**
    * After strokes change: model iterations (re-learn models from the new labels, cut again) on
@@ -49,6 +61,15 @@ struct SegmentationParams {
   int refine_model_iterations = 1;
   /** Most background pixels outside the graph sampled for the background models. >= 100. */
   int max_background_samples = 40000;
+  /**
+   * Width of the "near" background band around the graph, as a fraction of the rectangle's
+   * mean side ((width + height) / 2): background samples within it weigh the pixels they
+   * stand for, those beyond it `far_background_weight` times that. 0 = no band (every
+   * outside pixel weighs the same, as cv::grabCut). >= 0.
+   */
+  double background_band = 0.1;
+  /** Weight of an outside sample beyond the band relative to one inside it, [0, 1]. */
+  double far_background_weight = 0.1;
 };
 
 }  // namespace tandem::perception

@@ -17,3 +17,9 @@ add_dependencies(crash_test tandem)
 tandem_add_test(selection_api_test LABELS integration
   SOURCES selection_api_test.cc
   LIBS tandem::app PkgConfig::HTTPLIB)
+
+tandem_add_test(select_test LABELS integration
+  SOURCES select_test.cc
+  LIBS tandem::app nlohmann_json::nlohmann_json)
+target_compile_definitions(select_test PRIVATE TANDEM_BIN="$<TARGET_FILE:tandem>")
+add_dependencies(select_test tandem)

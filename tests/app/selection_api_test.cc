@@ -1,8 +1,10 @@
 // The selection routes (issue 3, item 3) over real HTTP on 127.0.0.1 against a simulated
 // workstation with a store: the round trip, every bad input as 4xx JSON naming the field,
-// concurrent strokes superseding each other, and the rows recorded in tandem.sqlite.
+// concurrent strokes superseding each other, the rows recorded in tandem.sqlite, and the model
+// fit that follows each answer in the background (event "selection_fit", then GET).
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -57,6 +59,7 @@ class Served {
     return c;
   }
   const fs::path& dir() const { return dir_; }
+  server::EventHub& events() { return events_; }
 
  private:
   fs::path dir_;
@@ -381,6 +384,96 @@ TEST(SelectionApi, ConcurrentStrokesSupersedeOrBothAnswer) {
     EXPECT_EQ(newest, now["revision"].get<int>());
   }
   std::cout << "# superseded " << superseded << " of " << 2 * kRounds << " concurrent strokes\n";
+}
+
+// The first fit also builds the scene's object database (grasps cached on disk), so the
+// deadline is generous; it bounds a hang, it does not time anything.
+constexpr auto kFitDeadline = std::chrono::seconds(240);
+
+// Waits for the "selection_fit" event of selection `id` at `revision`; every selection_fit
+// event seen on the way is appended to `seen`. Null when none came before the deadline.
+json WaitFitEvent(server::EventSubscription& sub, const std::string& id, int revision,
+                  std::vector<json>* seen) {
+  const auto deadline = std::chrono::steady_clock::now() + kFitDeadline;
+  while (std::chrono::steady_clock::now() < deadline) {
+    const auto e = sub.Next(std::chrono::milliseconds(500));
+    if (!e || e->name != "selection_fit") continue;
+    json data = json::parse(e->data);
+    seen->push_back(data);
+    if (data["id"] == id && data["revision"] == revision) return data;
+  }
+  return nullptr;
+}
+
+void ExpectFitOfTarget(const json& fit) {
+  ASSERT_TRUE(fit.is_object()) << fit.dump();
+  EXPECT_EQ(fit["status"], "ok") << fit.dump();
+  EXPECT_EQ(fit["model"], kTarget) << fit.dump();
+  EXPECT_FALSE(fit["grasps"].empty()) << fit.dump();
+  EXPECT_GT(fit["fit_ms"].get<double>(), 0) << fit.dump();
+}
+
+TEST(SelectionApi, FitFollowsTheAnswerAndANewerStrokeSupersedesIt) {
+  Served srv("fit");
+  auto c = srv.Client();
+  const Scene s = TakeSnapshot(c);
+  const auto sub = srv.events().Subscribe();
+  std::vector<json> seen;
+
+  // The answers come back before the fit: pending, and no fit time in them.
+  const json start = Post(c, SelectionsPath(s), {{"rect", s.rect}}, 201);
+  const std::string id = start["id"];
+  EXPECT_EQ(start["fit"], json({{"status", "pending"}}));
+  EXPECT_EQ(start["timing_ms"]["fit"], 0);
+  const std::string base = "/api/v1/selections/" + id;
+  const json stroke = Post(c, base + "/strokes", MarginStroke(s.rect), 200);
+  ASSERT_EQ(stroke["revision"], 2);
+  EXPECT_EQ(stroke["fit"]["status"], "pending");
+
+  // The fit of revision 2 arrives as an event, and GET then shows it.
+  const json event = WaitFitEvent(*sub, id, 2, &seen);
+  ASSERT_FALSE(event.is_null()) << "no selection_fit event for revision 2";
+  EXPECT_EQ(event["snapshot_id"], s.snapshot_id);
+  ExpectFitOfTarget(event["fit"]);
+  const json got = json::parse(c.Get(base)->body);
+  EXPECT_EQ(got["revision"], 2);
+  ExpectFitOfTarget(got["fit"]);
+  EXPECT_EQ(got["fit"], event["fit"]);
+  EXPECT_EQ(got["timing_ms"]["fit"], got["fit"]["fit_ms"]);
+
+  // Two strokes in a row: the second supersedes the first one's fit (cancelled, or done just
+  // before), and its own fit follows; neither is an error.
+  const json third = Post(c, base + "/strokes", MarginStroke(s.rect, 5), 200);
+  const json fourth = Post(c, base + "/strokes", MarginStroke(s.rect, 7), 200);
+  EXPECT_EQ(third["fit"]["status"], "pending");
+  EXPECT_EQ(fourth["fit"]["status"], "pending");
+  ASSERT_EQ(fourth["revision"], 4);
+  const json last = WaitFitEvent(*sub, id, 4, &seen);
+  ASSERT_FALSE(last.is_null()) << "no selection_fit event for revision 4";
+  ExpectFitOfTarget(last["fit"]);
+  for (const json& e : seen) EXPECT_NE(e["fit"]["status"], "error") << e.dump();
+  const json now = json::parse(c.Get(base)->body);
+  EXPECT_EQ(now["revision"], 4);
+  ExpectFitOfTarget(now["fit"]);
+
+  // Undo onto revision 3's document: its fit again when it was cancelled, else the stored one.
+  const json undo = Post(c, base + "/undo", json::object(), 200);
+  ASSERT_EQ(undo["revision"], 5);
+  EXPECT_TRUE(undo["from_history"]);
+  if (undo["fit"]["status"] != "pending") {
+    ExpectFitOfTarget(undo["fit"]);
+  } else {
+    const json refit = WaitFitEvent(*sub, id, 5, &seen);
+    ASSERT_FALSE(refit.is_null()) << "no selection_fit event for revision 5";
+    ExpectFitOfTarget(refit["fit"]);
+  }
+  // Onto revision 2's document, fitted above: the stored fit, nothing pending.
+  const json undo2 = Post(c, base + "/undo", json::object(), 200);
+  EXPECT_EQ(undo2["revision"], 6);
+  EXPECT_EQ(undo2["fit"], got["fit"]);
+  std::cout << "# fit of revision 2 took " << got["fit"]["fit_ms"].get<double>()
+            << " ms in the background; the stroke answer " << stroke["timing_ms"]["total"]
+            << " ms\n";
 }
 
 }  // namespace

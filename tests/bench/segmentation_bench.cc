@@ -53,6 +53,8 @@ void SetParam(Options* o, const std::string& kv) {
     p.iterations = static_cast<int>(v);
   else if (k == "coarse_target_px")
     p.coarse_target_px = static_cast<int>(v);
+  else if (k == "fine_max_px")
+    p.fine_max_px = static_cast<int>(v);
   else if (k == "fine_iterations")
     p.fine_iterations = static_cast<int>(v);
   else if (k == "refine_model_iterations")
@@ -67,6 +69,10 @@ void SetParam(Options* o, const std::string& kv) {
     p.max_background_samples = static_cast<int>(v);
   else if (k == "color_mixture_cost")
     p.color_mixture_cost = v != 0;
+  else if (k == "background_band")
+    p.background_band = v;
+  else if (k == "far_background_weight")
+    p.far_background_weight = v;
   else if (k == "click_radius_px")
     o->click_radius_px = v;
   else
@@ -305,7 +311,7 @@ void SpeedRow(const Sample& base, double scale, int reps, const Options& o) {
     st2 = res.stats;
   }
   std::vector<double> gc5, gc1;
-  for (int r = 0; r < (scale == 1.0 ? reps : 1); ++r) {
+  for (int r = 0; r < (!o.grabcut ? 0 : scale == 1.0 ? reps : 1); ++r) {
     cv::Mat mask(s.bgr.size(), CV_8UC1, cv::Scalar(cv::GC_BGD)), bgd, fgd;
     auto t0 = Clock::now();
     cv::grabCut(s.bgr, mask, s.rect, bgd, fgd, 5, cv::GC_INIT_WITH_RECT);
@@ -316,6 +322,7 @@ void SpeedRow(const Sample& base, double scale, int reps, const Options& o) {
     cv::grabCut(s.bgr, mask, s.rect, bgd, fgd, 1, cv::GC_EVAL);
     gc1.push_back(Ms(t0));
   }
+  if (gc5.empty()) gc5 = gc1 = {0.0};
   const double f = Median(first), rf = Median(refine), g5 = Median(gc5), g1 = Median(gc1);
   std::printf(
       "%4dx%-4d %-9s | %8.1f %8.1f | %9.1f %9.1f | %6.1fx %6.1fx | %2d it, prep %.0f model %.0f "
@@ -355,7 +362,7 @@ void MaxFlowTable(const std::vector<Sample>& samples, const Options& o) {
     ti::GraphLevel level;
     ti::Models models;
     ti::BuildLevel(rgb, {}, region, req, 1, &level);
-    ti::SampleOutside(rgb, {}, region.graph, o.params.max_background_samples, &level);
+    ti::SampleOutside(rgb, {}, region.graph, o.params, &level);
     auto t0 = Clock::now();
     ti::BuildBoundaryTerms(o.params.smoothness, &level);
     ti::InitModels(o.params, {}, &level, &models);

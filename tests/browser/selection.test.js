@@ -1,7 +1,8 @@
 // Interactive object selection in Chromium against the real server (issue 3, item 3): drag a
 // rectangle around an object of the default scene, see the mask overlay, add a background
-// stroke, undo and redo it, and check the mask against the label image (IoU >= 0.9). Also
-// prints stroke release -> overlay drawn latency over 20 strokes (no timed assertion).
+// stroke, undo and redo it, and check the mask against the label image (IoU >= 0.9); the
+// model fit follows in the background and its chip names the object. Also prints stroke
+// release -> overlay drawn latency over 20 strokes (no timed assertion).
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
 import path from 'node:path';
@@ -174,6 +175,24 @@ test('rectangle, background stroke, undo and redo; the mask matches the label im
   assert.deepEqual(sel.rect, rect, 'the page sent a different rectangle');
   const iouRect = await maskIou(first.id, labels, label);
   await page.screenshot({ path: path.join(shots, '10-selection-rect.png') });
+
+  // The answer did not wait for the model fit: the chip says "fitting…" until the fit's event
+  // (or the page's fallback GET) names the object. The first fit also builds the scene's
+  // model database, hence the long wait (a bound on a hang, not a timing).
+  const model = TARGET.replaceAll('_', ' ');
+  const chip0 = await page.textContent('#fit-chip');
+  assert.ok(chip0 === 'fitting…' || chip0?.startsWith(model), `fit chip shows "${chip0}"`);
+  await page.waitForFunction((m) => {
+    const c = document.querySelector('#fit-chip');
+    return c && !c.hasAttribute('hidden') && c.getAttribute('data-status') === 'ok' && c.textContent?.startsWith(m);
+  }, model, { timeout: 240000 });
+  const chip = await page.textContent('#fit-chip');
+  assert.match(chip ?? '', /grasp/, `fit chip without grasps: "${chip}"`);
+  const fitted = await (await get(`/api/v1/selections/${first.id}`)).json();
+  assert.equal(fitted.fit.status, 'ok');
+  assert.equal(fitted.fit.model, TARGET);
+  console.log(`# fit ${TARGET}: ${fitted.fit.fit_ms.toFixed(0)} ms on the server after an answer of ${sel.timing_ms.total.toFixed(0)} ms; chip "${chip}"`);
+  await page.screenshot({ path: path.join(shots, '10b-selection-fit.png') });
 
   // Background stroke (B, then drag) along the rectangle's top margin, off the object.
   const v = rect.y + 3;

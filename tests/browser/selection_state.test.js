@@ -1,9 +1,10 @@
 // The page's selection state (web/state/selection.js) without a browser: the history mirror,
-// late and superseded answers, the resync after a disagreement, and the percentile.
+// late and superseded answers, the resync after a disagreement, the background fit arriving
+// for its revision, and the percentile.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  INITIAL_SELECTION, canRedo, canUndo, currentDoc, needsResync, percentile, reduceSelection as reduce,
+  INITIAL_SELECTION, canRedo, canUndo, currentDoc, fitPending, needsResync, percentile, reduceSelection as reduce,
 } from '../../web/state/selection.js';
 
 const RECT = { x: 10, y: 10, width: 50, height: 40 };
@@ -91,4 +92,39 @@ test('brush radius is clamped and percentile uses the nearest rank', () => {
   assert.equal(percentile([5, 1, 3, 2, 4], 95), 5);
   assert.equal(percentile(Array.from({ length: 20 }, (_, i) => i + 1), 95), 19);
   assert.ok(Number.isNaN(percentile([], 95)));
+});
+
+const PENDING = /** @type {const} */ ({ status: 'pending' });
+/** A finished fit event. @param {number} revision @param {string} [id] @returns {any} */
+const fitEvent = (revision, id = 'sel-1') => ({
+  id, snapshot_id: 'snap-1', revision,
+  fit: { status: 'ok', model: 'soup_can', X_WO: { xyz: [0, 0, 0], quat_wxyz: [1, 0, 0, 0] }, fitness: 0.9, grasps: [], fit_ms: 420 },
+});
+
+test('a pending fit is filled in by the event for its revision; older and other events are ignored', () => {
+  let s = started();
+  s = reduce(s, { type: 'selection/answer', answer: answer({ revision: 2, operation: 'stroke', stroke_count: 1, can_undo: true, fit: PENDING, timing_ms: { fit: 0, total: 30 } }) });
+  assert.ok(fitPending(s));
+  const pending = s;
+  assert.equal(reduce(s, { type: 'selection/fit', event: fitEvent(1) }), pending, 'an older revision');
+  assert.equal(reduce(s, { type: 'selection/fit', event: fitEvent(2, 'sel-0') }), pending, 'another selection');
+  s = reduce(s, { type: 'selection/fit', event: fitEvent(2) });
+  assert.ok(!fitPending(s));
+  assert.equal(s.answer?.fit?.status, 'ok');
+  assert.equal(s.answer?.timing_ms.fit, 420);
+  assert.equal(s.answer?.timing_ms.total, 30, 'the fit is not part of the answer time');
+  assert.equal(s.answer?.revision, 2);
+});
+
+test('a fit that overtakes its answer waits for it; a newer answer drops an older early fit', () => {
+  let s = started();
+  s = reduce(s, { type: 'selection/fit', event: fitEvent(2) });
+  assert.equal(s.answer?.revision, 1);
+  s = reduce(s, { type: 'selection/answer', answer: answer({ revision: 2, stroke_count: 1, can_undo: true, fit: PENDING, timing_ms: {} }) });
+  assert.equal(s.answer?.fit?.status, 'ok');
+  assert.equal(s.earlyFit, null);
+  s = reduce(s, { type: 'selection/fit', event: fitEvent(3) });
+  s = reduce(s, { type: 'selection/answer', answer: answer({ revision: 4, stroke_count: 2, can_undo: true, fit: PENDING, timing_ms: {} }) });
+  assert.ok(fitPending(s));
+  assert.equal(s.earlyFit, null);
 });

@@ -110,6 +110,7 @@ struct TwoObjects {
   SegmentationParams params;
   TwoObjects() {
     params.smoothness = 5.0;
+    params.range_smoothness = 5.0;
     for (int v = 0; v < 40; ++v)
       for (int u = 0; u < 80; ++u) {
         if (a.Contains(u, v)) depth.at(u, v) = 1.0f;

@@ -122,6 +122,33 @@ TEST(GridMaxFlow, ReusedFlowAfterTerminalChangesGivesTheNewMinimumCut) {
   }
 }
 
+TEST(GridMaxFlow, ReusedTreesAfterAFewTerminalChangesGiveTheNewMinimumCut) {
+  // Strokes change a few terminal links at a time; the kept search trees must still give
+  // the minimum cut after each of a series of such changes.
+  std::mt19937 rng(23);
+  std::uniform_int_distribution<int> node(0, 15);
+  std::uniform_real_distribution<float> u(0.0f, 10.0f);
+  for (int trial = 0; trial < 30; ++trial) {
+    Caps c = RandomCaps(&rng, 4, 4);
+    G g;
+    Load(c, &g, true);
+    ASSERT_TRUE(g.Solve({}));
+    for (int step = 0; step < 6; ++step) {
+      for (int k = 0; k < 3; ++k) {
+        const int i = node(rng);
+        const int kind = static_cast<int>(u(rng)) % 3;  // source only, sink only, or none
+        c.src[i] = kind == 0 ? u(rng) : 0.0f;
+        c.snk[i] = kind == 1 ? u(rng) : 0.0f;
+        g.SetTerminal(i % c.w, i / c.w, c.src[i], c.snk[i]);
+      }
+      ASSERT_TRUE(g.Solve({}));
+      const double best = BruteForceMinCut(c);
+      EXPECT_NEAR(CutCost(c, SolverCut(g, c)), best, 1e-3 * (1.0 + best))
+          << "trial " << trial << " step " << step;
+    }
+  }
+}
+
 TEST(GridMaxFlow, CancelledTokenStopsALargeSolve) {
   G g;
   g.Reset(200, 200);

@@ -129,7 +129,7 @@ export const API_PREFIX = '/api/v1';
  * @property {number} flow     Segmenter: max-flow.
  * @property {number} segment  Segmenter in all.
  * @property {number} outline  Contour, area, bbox.
- * @property {number} fit      Model fit.
+ * @property {number} fit      Model fit, run after the answer (0 while pending; not in total).
  * @property {number} total    Service call to answer.
  */
 
@@ -144,13 +144,20 @@ export const API_PREFIX = '/api/v1';
 
 /**
  * The object model fitted to the selection's 3D points.
- * @typedef {object} SelectionFit
+ * @typedef {object} FittedModel
  * @property {'ok' | 'no_fit' | 'error'} status
  * @property {string} model  Name in the object database; empty without a fit.
  * @property {Pose} X_WO
  * @property {number} fitness  Higher is better.
  * @property {WireGrasp[]} grasps
+ * @property {number} fit_ms  Time of the fit on the server.
  * @property {string} [message]  Why, when status is not "ok".
+ */
+
+/**
+ * The answers do not wait for the fit: "pending" until the SSE event "selection_fit" (or a
+ * later GET /api/v1/selections/{id}) brings the FittedModel.
+ * @typedef {FittedModel | { status: 'pending' }} SelectionFit
  */
 
 /**
@@ -189,6 +196,11 @@ export const API_PREFIX = '/api/v1';
 /** SSE "state": a partial state change. @typedef {{ robot?: { head?: HeadState } }} StateEvent */
 /** SSE "dropped": events this client missed. @typedef {{ count: number }} DroppedEvent */
 /** SSE "snapshot": a snapshot was taken. @typedef {SnapshotInfo} SnapshotEvent */
+/**
+ * SSE "selection_fit": the background fit of one revision of a selection finished (null: no
+ * fit was attempted).
+ * @typedef {{ id: string, snapshot_id: string, revision: number, fit: FittedModel | null }} SelectionFitEvent
+ */
 
 /** Names of the server-sent events. */
-export const EVENTS = /** @type {const} */ (['hello', 'state', 'snapshot', 'dropped']);
+export const EVENTS = /** @type {const} */ (['hello', 'state', 'snapshot', 'selection_fit', 'dropped']);

@@ -8,6 +8,10 @@
  * Ordering: every operation bumps the server's revision by one; an answer is drawn only when
  * its revision is newer than the one drawn, so a late or superseded (409) answer never
  * overwrites a newer mask.
+ *
+ * Model fit: answers come back with fit "pending"; the fit arrives later for that revision
+ * (SSE "selection_fit", or the fallback GET) and replaces the answer's fit only while that
+ * revision is the one drawn. A fit that overtakes its own answer waits in `earlyFit`.
  */
 import { add, axis, rigidFromPose, scale } from './camera.js';
 
@@ -16,6 +20,7 @@ import { add, axis, rigidFromPose, scale } from './camera.js';
 /** @typedef {import('../protocol/wire.js').Stroke} Stroke */
 /** @typedef {import('../protocol/wire.js').PixelRect} PixelRect */
 /** @typedef {import('../protocol/wire.js').SelectionFit} SelectionFit */
+/** @typedef {import('../protocol/wire.js').SelectionFitEvent} SelectionFitEvent */
 /** @typedef {import('./camera.js').Vec3} Vec3 */
 
 /** @typedef {'rect' | 'fg' | 'bg'} SelectionTool */
@@ -39,6 +44,7 @@ import { add, axis, rigidFromPose, scale } from './camera.js';
  * @property {{ pageMs: number, serverMs: number, flowMs: number } | null} last  Of the newest answer drawn.
  * @property {string | null} error
  * @property {number} startSeq             Counts rectangles, so a slow older start is ignored.
+ * @property {SelectionFitEvent | null} earlyFit  A fit for a revision not answered yet.
  */
 
 export const BRUSH_LIMITS_PX = /** @type {const} */ ([1, 60]);
@@ -62,6 +68,7 @@ export const INITIAL_SELECTION = {
   last: null,
   error: null,
   startSeq: 0,
+  earlyFit: null,
 };
 
 /**
@@ -75,6 +82,7 @@ export const INITIAL_SELECTION = {
  *   | { type: 'selection/sent', op: SelectionOp }
  *   | { type: 'selection/started', answer: SelectionAnswer, startSeq: number }
  *   | { type: 'selection/answer', answer: SelectionAnswer, resync?: boolean }
+ *   | { type: 'selection/fit', event: SelectionFitEvent }
  *   | { type: 'selection/settled' }
  *   | { type: 'selection/failed', message: string }
  *   | { type: 'selection/latency', pageMs: number, serverMs: number, flowMs: number }
@@ -92,6 +100,33 @@ export const currentDoc = (s) => s.history[s.cursor] ?? null;
 export const canUndo = (s) => s.id !== null && s.cursor > 0;
 /** @param {SelectionState} s */
 export const canRedo = (s) => s.id !== null && s.cursor + 1 < s.history.length;
+
+/** True while the drawn answer waits for its fit. @param {SelectionState} s */
+export const fitPending = (s) => s.answer?.fit?.status === 'pending';
+
+/**
+ * The answer with a finished fit in place of "pending".
+ * @param {SelectionAnswer} a @param {SelectionFitEvent} e @returns {SelectionAnswer}
+ */
+function withFit(a, e) {
+  return { ...a, fit: e.fit, timing_ms: { ...a.timing_ms, fit: e.fit?.fit_ms ?? 0 } };
+}
+
+/**
+ * A finished fit: applied to the drawn answer when it is for that revision and still pending,
+ * kept for later when it is for a newer one, ignored when older.
+ * @param {SelectionState} s @param {SelectionFitEvent} e @returns {SelectionState}
+ */
+function takeFit(s, e) {
+  const a = s.answer;
+  if (a && a.id === e.id) {
+    if (e.revision < a.revision) return s;
+    if (e.revision === a.revision) return a.fit?.status === 'pending' ? { ...s, answer: withFit(a, e) } : s;
+  } else if (s.id !== null && s.id !== e.id) {
+    return s;
+  }
+  return { ...s, earlyFit: e };
+}
 
 /** The mode shown on the mode switch. @param {SelectionState} s @returns {SegmentationMode | null} */
 export const shownMode = (s) => currentDoc(s)?.mode ?? s.wantedMode;
@@ -123,7 +158,10 @@ function takeAnswer(s, a, resync) {
   if (a.id !== s.id) return s;
   const drawn = s.answer && s.answer.id === a.id ? s.answer.revision : 0;
   if (a.revision < drawn || (a.revision === drawn && !resync)) return s;
-  let next = { ...s, id: a.id, rect: a.rect, answer: a, error: null };
+  const early = s.earlyFit;
+  if (early && early.id === a.id && early.revision === a.revision && a.fit?.status === 'pending') a = withFit(a, early);
+  const keep = early && early.id === a.id && early.revision > a.revision ? early : null;
+  let next = { ...s, id: a.id, rect: a.rect, answer: a, error: null, earlyFit: keep };
   if (a.strokes) {
     // Start and GET carry the strokes: the server's document replaces the mirror's.
     const doc = { strokes: a.strokes, mode: a.mode };
@@ -162,13 +200,14 @@ export function reduceSelection(s, a) {
     case 'selection/starting':
       return {
         ...s, id: null, snapshotId: a.snapshotId, rect: a.rect, answer: null, history: [], cursor: 0,
-        inFlight: s.inFlight + 1, error: null, startSeq: s.startSeq + 1,
+        inFlight: s.inFlight + 1, error: null, startSeq: s.startSeq + 1, earlyFit: null,
       };
     case 'selection/started':
       if (a.startSeq !== s.startSeq) return s;
       return takeAnswer({ ...s, id: a.answer.id, tool: s.tool === 'rect' ? 'fg' : s.tool }, a.answer, false);
     case 'selection/sent': return { ...mirror(s, a.op), inFlight: s.inFlight + 1 };
     case 'selection/answer': return takeAnswer(s, a.answer, a.resync === true);
+    case 'selection/fit': return takeFit(s, a.event);
     case 'selection/settled': return { ...s, inFlight: Math.max(0, s.inFlight - 1) };
     case 'selection/failed': return { ...s, error: a.message };
     case 'selection/latency':
@@ -187,6 +226,7 @@ export function reduceSelection(s, a) {
       return {
         ...INITIAL_SELECTION, brushPx: s.brushPx, wantedMode: s.wantedMode, overlay: s.overlay,
         latencies: s.latencies, last: s.last, startSeq: s.startSeq + 1, inFlight: s.inFlight,
+        earlyFit: null,
       };
   }
 }

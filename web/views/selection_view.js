@@ -255,7 +255,9 @@ export class SelectionView {
     }
     this.chip.hidden = false;
     this.chip.dataset.status = fit.status;
-    if (fit.status === 'ok') {
+    if (fit.status === 'pending') {
+      this.chip.textContent = 'fitting…';
+    } else if (fit.status === 'ok') {
       this.chip.textContent = `${fit.model.replaceAll('_', ' ')} · fit ${fit.fitness.toFixed(2)} · ${fit.grasps.length} grasp${fit.grasps.length === 1 ? '' : 's'}`;
     } else {
       this.chip.textContent = fit.status === 'no_fit' ? 'no model fits' : `fit failed${fit.message ? `: ${fit.message}` : ''}`;

@@ -1,0 +1,243 @@
+// Model fitting on rendered snapshots of the default scene (issue 3: "tandem select on a
+// snapshot of each of the eight household objects fits the right model with a pose error
+// under 1 cm and 10 degrees, and returns its grasps"), through the library and the CLI.
+//
+// Pose error: position = distance between the fitted and the true origin of frame O (the
+// center of the object's base). Rotation: for a model without symmetry the angle of
+// R_true^T R_fit; for a rotationally symmetric model (a surface of revolution about z_O,
+// ModelSymmetry::kRotationalZ) any yaw about z_O is the same object, so only the angle
+// between the true and fitted z_O axes counts.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "app/selection_fitter.h"
+#include "app/workstation.h"
+#include "common/image_io.h"
+#include "perception/object_fitter.h"
+#include "sensor/snapshot_io.h"
+
+namespace tandem::app {
+namespace {
+
+namespace fs = std::filesystem;
+using perception::ModelSymmetry;
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("tandem_select_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+fs::path GraspCache() { return fs::temp_directory_path() / "tandem_select_test_grasps"; }
+
+Image<uint8_t> LabelMask(const sensor::Snapshot& snap, uint16_t label, int* area) {
+  Image<uint8_t> mask(snap.labels->width(), snap.labels->height(), 1, 0);
+  *area = 0;
+  for (int v = 0; v < mask.height(); ++v)
+    for (int u = 0; u < mask.width(); ++u)
+      if (snap.labels->at(u, v) == label) mask.at(u, v) = 255, ++*area;
+  return mask;
+}
+
+double AngleError(const Eigen::Isometry3d& truth, const Eigen::Isometry3d& fit,
+                  ModelSymmetry symmetry) {
+  if (symmetry == ModelSymmetry::kRotationalZ) {
+    const double c = truth.linear().col(2).dot(fit.linear().col(2));
+    return std::acos(std::clamp(c, -1.0, 1.0));
+  }
+  return Eigen::AngleAxisd(truth.linear().transpose() * fit.linear()).angle();
+}
+
+struct Fixture {
+  std::unique_ptr<Workstation> ws;
+  std::shared_ptr<const sensor::Snapshot> clean, noisy;
+  std::shared_ptr<const perception::ObjectDatabase> db;
+};
+
+const Fixture& Scene() {
+  static const Fixture f = [] {
+    Fixture f;
+    WorkstationParams p;
+    p.scene_path = fs::path(TANDEM_SOURCE_DIR) / "scenes/default.json";
+    f.ws = std::make_unique<Workstation>(p);
+    f.clean = f.ws->TakeSnapshot(/*noise=*/false, std::nullopt);
+    f.noisy = f.ws->TakeSnapshot(/*noise=*/true, std::nullopt);
+    perception::ObjectDatabaseParams dp;
+    dp.grasp_cache_dir = GraspCache();
+    f.db = std::make_shared<const perception::ObjectDatabase>(
+        perception::ObjectDatabase::FromScene(f.ws->scene(), dp));
+    return f;
+  }();
+  return f;
+}
+
+TEST(Select, DatabaseHasTheEightHouseholdModels) {
+  const auto& f = Scene();
+  ASSERT_EQ(f.db->size(), 8u);
+  for (const auto& o : f.ws->scene().objects) EXPECT_NE(f.db->Find(o.name), nullptr) << o.name;
+}
+
+// Noise-free snapshot, ground-truth masks from the label image.
+TEST(Select, EachHouseholdObjectFitsWithin1cmAnd10Degrees) {
+  const auto& f = Scene();
+  for (const auto& obj : f.ws->scene().objects) {
+    int area = 0;
+    const Image<uint8_t> mask = LabelMask(*f.clean, obj.label, &area);
+    ASSERT_GT(area, 300) << obj.name << " is not in view of the head camera";
+    const perception::ObjectFit fit = perception::FitObject(*f.clean, mask, *f.db);
+    ASSERT_EQ(fit.status, perception::ObjectFitStatus::kOk) << obj.name << ": " << fit.message;
+    EXPECT_EQ(fit.best.model, obj.name);
+    const perception::ObjectModel* model = f.db->Find(fit.best.model);
+    const double dp = (fit.best.X_WO.translation() - obj.X_WO.translation()).norm();
+    const double da = AngleError(obj.X_WO, fit.best.X_WO, model->symmetry) * 180 / M_PI;
+    EXPECT_LT(dp, 0.01) << obj.name;
+    EXPECT_LT(da, 10.0) << obj.name;
+    const SelectionFit sel = ToSelectionFit(fit, *f.db);
+    EXPECT_EQ(sel.status, "ok");
+    EXPECT_EQ(sel.grasps.size(), model->grasps.size()) << obj.name;
+    EXPECT_FALSE(sel.grasps.empty()) << obj.name << " has no grasps";
+    for (const auto& g : sel.grasps) EXPECT_NEAR(g.approach_W.norm(), 1.0, 1e-9);
+    std::printf(
+        "[select] %-15s area %6d px, points %5d/%5d, fitness %.3f (next %.3f), "
+        "error %.1f mm %.2f deg (%s), %zu grasps, %.0f ms\n",
+        obj.name.c_str(), area, fit.used_points, fit.mask_points, fit.best.fitness,
+        fit.scores.size() > 1 ? fit.scores[1].fitness : 0.0, dp * 1000, da,
+        perception::SymmetryName(model->symmetry), sel.grasps.size(), fit.timing.total_ms);
+  }
+}
+
+// The same with the Kinect depth model: opaque objects fit as well; the glasses keep ~5% of
+// their readings (translucent), so only a fit or a no_fit status is asked of them.
+TEST(Select, NoisyDepthOpaqueObjectsFit) {
+  const auto& f = Scene();
+  for (const auto& obj : f.ws->scene().objects) {
+    int area = 0;
+    const Image<uint8_t> mask = LabelMask(*f.noisy, obj.label, &area);
+    const perception::ObjectFit fit = perception::FitObject(*f.noisy, mask, *f.db);
+    const bool glass = obj.material == scene::Material::kTranslucent;
+    const double dp = (fit.best.X_WO.translation() - obj.X_WO.translation()).norm();
+    std::printf("[select noisy] %-15s %s %s fitness %.3f, error %.1f mm, %.0f ms\n",
+                obj.name.c_str(), perception::ObjectFitStatusName(fit.status),
+                fit.best.model.c_str(), fit.best.fitness, dp * 1000, fit.timing.total_ms);
+    if (glass) {
+      EXPECT_NE(fit.status, perception::ObjectFitStatus::kCancelled);
+      if (fit.status == perception::ObjectFitStatus::kOk) {
+        EXPECT_EQ(fit.best.model, obj.name) << "a wrong model must not pass as ok";
+      }
+      continue;
+    }
+    ASSERT_EQ(fit.status, perception::ObjectFitStatus::kOk) << obj.name << ": " << fit.message;
+    EXPECT_EQ(fit.best.model, obj.name);
+    EXPECT_LT(dp, 0.01) << obj.name;
+  }
+}
+
+TEST(Select, HookReturnsTheFitAndNoFitForTheTable) {
+  const auto& f = Scene();
+  const FitHook hook = MakeFitHook(f.db);
+  const auto& cup = f.ws->scene().objects[1];
+  int area = 0;
+  auto sel = hook(*f.clean, LabelMask(*f.clean, cup.label, &area), CancelToken{});
+  ASSERT_TRUE(sel.has_value());
+  EXPECT_EQ(sel->status, "ok");
+  EXPECT_EQ(sel->model, cup.name);
+  EXPECT_FALSE(sel->grasps.empty());
+  // A patch of bare table is no object: no_fit, a status.
+  Image<uint8_t> table(f.clean->color.width(), f.clean->color.height(), 1, 0);
+  const uint16_t table_label = f.ws->scene().table.label;
+  int n = 0;
+  for (int v = 0; v < table.height() && n < 3000; ++v)
+    for (int u = 0; u < table.width() && n < 3000; ++u)
+      if (f.clean->labels->at(u, v) == table_label) table.at(u, v) = 255, ++n;
+  sel = hook(*f.clean, table, CancelToken{});
+  ASSERT_TRUE(sel.has_value());
+  EXPECT_EQ(sel->status, "no_fit") << sel->model;
+  EXPECT_TRUE(sel->grasps.empty());
+  const CancelToken cancelled = CancelToken::Make();
+  cancelled.Cancel();
+  sel = hook(*f.clean, LabelMask(*f.clean, cup.label, &area), cancelled);
+  ASSERT_TRUE(sel.has_value());
+  EXPECT_NE(sel->status, "ok");
+}
+
+int RunShell(const std::string& cmd, std::string* out) {
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return -1;
+  char buf[4096];
+  out->clear();
+  for (size_t n; (n = fread(buf, 1, sizeof buf, pipe)) > 0;) out->append(buf, n);
+  const int status = pclose(pipe);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// `tandem snapshot` then `tandem select` on its folder with the cup's bounding rectangle.
+TEST(Select, CliSnapshotThenSelect) {
+  const fs::path dir = TempDir("cli");
+  const std::string bin = TANDEM_BIN;
+  std::string out;
+  ASSERT_EQ(RunShell(bin + " snapshot --no-noise --out " + (dir / "snap").string() + " 2>/dev/null",
+                     &out),
+            0);
+  const sensor::Snapshot snap = sensor::ReadSnapshotFiles(dir / "snap");
+  const auto& names = snap.label_names;
+  const uint16_t cup =
+      static_cast<uint16_t>(std::find(names.begin(), names.end(), "coffee_cup") - names.begin());
+  ASSERT_LT(cup, names.size());
+  int u0 = 1 << 30, v0 = 1 << 30, u1 = -1, v1 = -1;
+  for (int v = 0; v < snap.labels->height(); ++v)
+    for (int u = 0; u < snap.labels->width(); ++u)
+      if (snap.labels->at(u, v) == cup)
+        u0 = std::min(u0, u), v0 = std::min(v0, v), u1 = std::max(u1, u), v1 = std::max(v1, v);
+  ASSERT_GE(u1, 0);
+  const int m = 6;  // the rectangle a person drags: a few pixels around the object
+  const std::string rect = std::to_string(u0 - m) + "," + std::to_string(v0 - m) + "," +
+                           std::to_string(u1 - u0 + 1 + 2 * m) + "," +
+                           std::to_string(v1 - v0 + 1 + 2 * m);
+  const std::string cmd = bin + " select --snapshot " + (dir / "snap").string() + " --rect " +
+                          rect + " --grasp-cache " + GraspCache().string() + " 2>/dev/null";
+  ASSERT_EQ(RunShell(cmd, &out), 0) << cmd;
+  const nlohmann::json j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["status"], "ok") << out.substr(0, 2000);
+  EXPECT_EQ(j["model"], "coffee_cup");
+  ASSERT_TRUE(j["pose"].is_object());
+  EXPECT_EQ(j["pose"]["xyz"].size(), 3u);
+  EXPECT_EQ(j["pose"]["quat_wxyz"].size(), 4u);
+  EXPECT_GT(j["fitness"].get<double>(), 0.6);
+  ASSERT_GT(j["grasps"].size(), 0u);
+  const auto& g = j["grasps"][0];
+  for (const char* key : {"pose", "approach", "width_m", "score"}) EXPECT_TRUE(g.contains(key));
+  EXPECT_TRUE(j["timing_ms"].contains("fit"));
+  // The same frame through --color/--depth/--intrinsics (snapshot.json carries X_WC).
+  const std::string files = bin + " select --color " + (dir / "snap/color.png").string() +
+                            " --depth " + (dir / "snap/depth.png").string() + " --intrinsics " +
+                            (dir / "snap/snapshot.json").string() + " --rect " + rect +
+                            " --models coffee_cup,soup_can --grasp-cache " + GraspCache().string() +
+                            " 2>/dev/null";
+  ASSERT_EQ(RunShell(files, &out), 0) << files;
+  EXPECT_EQ(nlohmann::json::parse(out)["model"], "coffee_cup");
+  // Bad input: usage errors (2) and a bad file (1), never a crash.
+  EXPECT_EQ(RunShell(bin + " select --snapshot " + (dir / "snap").string() + " 2>/dev/null", &out),
+            2);
+  EXPECT_EQ(RunShell(bin + " select --snapshot " + (dir / "snap").string() + " --rect " + rect +
+                         " --models no_such_thing 2>/dev/null",
+                     &out),
+            2);
+  EXPECT_EQ(RunShell(bin + " select --color " + (dir / "snap/color.png").string() + " --rect " +
+                         rect + " 2>/dev/null",
+                     &out),
+            2);
+  EXPECT_EQ(RunShell(bin + " select --snapshot " + (dir / "missing").string() + " --rect 1,1,5,5" +
+                         " 2>/dev/null",
+                     &out),
+            1);
+}
+
+}  // namespace
+}  // namespace tandem::app

@@ -1,0 +1,319 @@
+// Selection cues benchmark (issue 3, item 5): IoU of the graph-cut segmenter with color only,
+// range only and color + range, with the same rectangle and the same strokes for each mode,
+//  (a) on rendered tabletop scenes whose objects are colored like the table (render + sensor
+//      stack with its depth noise; ground truth from the label image), and
+//  (b) on the labelled real Kinect clouds of shared/data/mosd-tabletop (organized ones only).
+// The rectangle is the object's ground-truth bounding box plus a margin. The strokes are the
+// standard click simulator's (a disc at the centre of the largest error region) run on the
+// color-only result, then replayed unchanged in every mode. Prints tables; asserts nothing.
+//
+//   build/tests/bench/selection_cues_bench [--mosd DIR] [--clicks N] [--margin PX]
+//       [--smoothness GAMMA] [--range-smoothness GAMMA]
+#include <malloc.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "common/camera.h"
+#include "perception/graph_cut_segmenter.h"
+#include "render/draw_list.h"
+#include "render/render_thread.h"
+#include "scene/world.h"
+#include "sensor/internal_pcl.h"
+#include "sensor/simulated_camera.h"
+
+namespace {
+
+namespace tp = tandem::perception;
+using tandem::DepthImage;
+using tandem::ImageRgb8;
+
+struct Options {
+  std::string mosd = TANDEM_SHARED_DATA_DIR "/mosd-tabletop";
+  int clicks = 3;
+  int margin_px = 10;
+  tp::SegmentationParams params;
+};
+
+// One object to select: the image, its depth and the object's ground-truth mask (1 = object).
+struct Case {
+  std::string name;
+  ImageRgb8 color;
+  DepthImage depth_m;
+  std::vector<uint8_t> truth;
+};
+
+constexpr tp::SegmentationMode kModes[3] = {
+    tp::SegmentationMode::kColor, tp::SegmentationMode::kRange, tp::SegmentationMode::kColorRange};
+
+double Iou(const tandem::Image<uint8_t>& mask, const std::vector<uint8_t>& truth) {
+  size_t inter = 0, uni = 0;
+  for (size_t i = 0; i < truth.size(); ++i) {
+    const bool p = mask.vector()[i] != 0, t = truth[i] != 0;
+    inter += p && t;
+    uni += p || t;
+  }
+  return uni ? static_cast<double>(inter) / uni : 1.0;
+}
+
+// Ground-truth bounding box grown by `margin`, clipped to the image.
+tp::PixelRect Rect(const std::vector<uint8_t>& truth, int w, int h, int margin) {
+  int x0 = w, y0 = h, x1 = -1, y1 = -1;
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      if (!truth[static_cast<size_t>(v) * w + u]) continue;
+      x0 = std::min(x0, u), y0 = std::min(y0, v), x1 = std::max(x1, u), y1 = std::max(y1, v);
+    }
+  }
+  x0 = std::max(0, x0 - margin), y0 = std::max(0, y0 - margin);
+  x1 = std::min(w - 1, x1 + margin), y1 = std::min(h - 1, y1 + margin);
+  return {x0, y0, x1 - x0 + 1, y1 - y0 + 1};
+}
+
+// The click simulator: the pixel farthest (chamfer distance) inside the larger of the false
+// negative and false positive regions; a foreground stroke for a missed object pixel.
+tp::Stroke NextClick(const tandem::Image<uint8_t>& mask, const std::vector<uint8_t>& truth, int w,
+                     int h) {
+  tp::Stroke best;
+  int best_d = -1;
+  for (int k = 0; k < 2; ++k) {
+    std::vector<int> d(truth.size(), 0);
+    auto error = [&](int u, int v) {
+      const size_t i = static_cast<size_t>(v) * w + u;
+      const bool p = mask.vector()[i] != 0, t = truth[i] != 0;
+      return k == 0 ? (t && !p) : (p && !t);
+    };
+    constexpr int kBig = 1 << 20;
+    for (int v = 0; v < h; ++v) {
+      for (int u = 0; u < w; ++u) {
+        if (!error(u, v)) continue;
+        int m = kBig;
+        m = std::min(m, u > 0 ? d[v * w + u - 1] + 1 : 1);
+        m = std::min(m, v > 0 ? d[(v - 1) * w + u] + 1 : 1);
+        d[v * w + u] = m;
+      }
+    }
+    for (int v = h - 1; v >= 0; --v) {
+      for (int u = w - 1; u >= 0; --u) {
+        if (!error(u, v)) continue;
+        int& m = d[v * w + u];
+        m = std::min(m, u + 1 < w ? d[v * w + u + 1] + 1 : 1);
+        m = std::min(m, v + 1 < h ? d[(v + 1) * w + u] + 1 : 1);
+        if (m > best_d) {
+          best_d = m;
+          best.label = k == 0 ? tp::StrokeLabel::kForeground : tp::StrokeLabel::kBackground;
+          best.radius_px = 5.0;
+          best.points_px = {Eigen::Vector2d(u, v)};
+        }
+      }
+    }
+  }
+  return best;
+}
+
+struct Row {
+  std::array<double, 3> rect_iou{}, stroke_iou{};
+};
+
+Row RunCase(const Case& c, const Options& o) {
+  const int w = c.color.width(), h = c.color.height();
+  tp::SegmentationRequest req;
+  req.rect = Rect(c.truth, w, h, o.margin_px);
+  // Strokes from the color-only session, then the same request in every mode.
+  {
+    tp::SegmentationSession s(c.color, c.depth_m, o.params);
+    tp::SegmentationResult r = s.Segment(req);
+    for (int k = 0; k < o.clicks; ++k) {
+      tp::Stroke click = NextClick(r.mask, c.truth, w, h);
+      if (click.points_px.empty()) break;  // no error left
+      req.strokes.push_back(std::move(click));
+      r = s.Segment(req);
+    }
+  }
+  Row row;
+  for (int m = 0; m < 3; ++m) {
+    tp::SegmentationSession s(c.color, c.depth_m, o.params);
+    tp::SegmentationRequest q = req;
+    q.mode = kModes[m];
+    q.strokes.clear();
+    const tp::SegmentationResult first = s.Segment(q);
+    row.rect_iou[m] = Iou(first.mask, c.truth);
+    for (const tp::Stroke& st : req.strokes) {
+      q.strokes.push_back(st);
+      const tp::SegmentationResult r = s.Segment(q);
+      if (q.strokes.size() == req.strokes.size()) row.stroke_iou[m] = Iou(r.mask, c.truth);
+    }
+    if (req.strokes.empty()) row.stroke_iou[m] = row.rect_iou[m];
+  }
+  return row;
+}
+
+void Table(const char* title, const std::vector<Case>& cases, const Options& o) {
+  std::printf(
+      "\n## %s: IoU, rectangle = ground-truth box + %d px; then + %d clicks (same for "
+      "every mode)\n",
+      title, o.margin_px, o.clicks);
+  std::printf("%-28s | %6s %6s %6s | %6s %6s %6s\n", "object", "color", "range", "c+r", "color",
+              "range", "c+r");
+  Row sum;
+  for (const Case& c : cases) {
+    const Row r = RunCase(c, o);
+    std::printf("%-28s | %6.3f %6.3f %6.3f | %6.3f %6.3f %6.3f\n", c.name.c_str(), r.rect_iou[0],
+                r.rect_iou[1], r.rect_iou[2], r.stroke_iou[0], r.stroke_iou[1], r.stroke_iou[2]);
+    for (int m = 0; m < 3; ++m) {
+      sum.rect_iou[m] += r.rect_iou[m];
+      sum.stroke_iou[m] += r.stroke_iou[m];
+    }
+    std::fflush(stdout);
+  }
+  const double n = std::max<size_t>(1, cases.size());
+  std::printf("%-28s | %6.3f %6.3f %6.3f | %6.3f %6.3f %6.3f\n", "MEAN", sum.rect_iou[0] / n,
+              sum.rect_iou[1] / n, sum.rect_iou[2] / n, sum.stroke_iou[0] / n,
+              sum.stroke_iou[1] / n, sum.stroke_iou[2] / n);
+}
+
+// Tabletop scenes whose objects are painted in (nearly) the table's wood color.
+constexpr const char* kScenes[] = {
+    R"({"name": "boxes", "table": {"size_m": [0.8, 1.2], "height_m": 0.75,
+        "pose": {"xy": [0.85, 0.0], "yaw_deg": 0}, "rgba": [0.55, 0.42, 0.30, 1]},
+      "objects": [
+        {"name": "cereal_box", "mesh": "builtin:cereal_box", "rgba": [0.57, 0.43, 0.31, 1],
+         "on_table": {"xy": [0.05, 0.18], "yaw_deg": 20}},
+        {"name": "juice_box", "mesh": "builtin:juice_box", "rgba": [0.53, 0.41, 0.29, 1],
+         "on_table": {"xy": [-0.10, -0.15], "yaw_deg": -30}}]})",
+    R"({"name": "bowls", "table": {"size_m": [0.8, 1.2], "height_m": 0.75,
+        "pose": {"xy": [0.85, 0.0], "yaw_deg": 0}, "rgba": [0.55, 0.42, 0.30, 1]},
+      "objects": [
+        {"name": "wood_bowl", "mesh": "builtin:wood_bowl", "rgba": [0.55, 0.42, 0.30, 1],
+         "on_table": {"xy": [0.0, 0.20]}},
+        {"name": "white_bowl", "mesh": "builtin:white_bowl", "rgba": [0.58, 0.44, 0.32, 1],
+         "on_table": {"xy": [-0.05, -0.05]}},
+        {"name": "soup_can", "mesh": "builtin:soup_can", "rgba": [0.52, 0.40, 0.28, 1],
+         "on_table": {"xy": [-0.12, -0.28]}}]})",
+    R"({"name": "cups", "table": {"size_m": [0.8, 1.2], "height_m": 0.75,
+        "pose": {"xy": [0.85, 0.0], "yaw_deg": 0}, "rgba": [0.55, 0.42, 0.30, 1]},
+      "objects": [
+        {"name": "coffee_cup", "mesh": "builtin:coffee_cup", "rgba": [0.56, 0.43, 0.31, 1],
+         "on_table": {"xy": [-0.10, 0.20], "yaw_deg": -60}},
+        {"name": "coffee_creamer", "mesh": "builtin:coffee_creamer",
+         "rgba": [0.54, 0.41, 0.30, 1], "on_table": {"xy": [-0.15, -0.05]}},
+        {"name": "saucer", "mesh": "builtin:saucer", "rgba": [0.55, 0.43, 0.30, 1],
+         "on_table": {"xy": [0.05, -0.25]}}]})",
+};
+
+std::vector<Case> RenderedCases() {
+  tandem::render::RenderThread render;
+  const tandem::sensor::RgbdCameraParams params = tandem::sensor::RgbdCameraParams::Kinect();
+  tandem::sensor::SimulatedRgbdCamera camera(render, params);
+  // A head camera's view: 0.7 m in front of the table's near edge, 0.7 m above its top.
+  const Eigen::Isometry3d X_WC =
+      tandem::LookAt(Eigen::Vector3d(0.15, 0.0, 1.45), Eigen::Vector3d(0.85, 0.0, 0.78));
+  std::vector<Case> cases;
+  uint64_t seed = 1;
+  for (const char* json : kScenes) {
+    const tandem::scene::Scene scene = tandem::scene::ParseScene(json, ".");
+    std::vector<std::string> names(1, "");
+    for (const auto& obj : scene.objects) {
+      names.resize(std::max<size_t>(names.size(), obj.label + 1));
+      names[obj.label] = obj.name;
+    }
+    names.resize(std::max<size_t>(names.size(), scene.table.label + 1));
+    const std::vector<bool> translucent(names.size(), false);
+    const auto items = tandem::render::BuildSceneDrawList(scene, nullptr, nullptr);
+    const tandem::sensor::Snapshot snap =
+        camera.Capture(items, X_WC, translucent, names, true, seed++);
+    for (const auto& obj : scene.objects) {
+      Case c{scene.name + "/" + obj.name, snap.color, snap.depth_m, {}};
+      c.truth.resize(snap.labels->vector().size());
+      for (size_t i = 0; i < c.truth.size(); ++i)
+        c.truth[i] = snap.labels->vector()[i] == obj.label;
+      if (std::count(c.truth.begin(), c.truth.end(), 1) < 50) {
+        std::printf("(skipped %s: under 50 visible pixels)\n", c.name.c_str());
+        continue;
+      }
+      cases.push_back(std::move(c));
+    }
+  }
+  return cases;
+}
+
+// mOSD: labels 1-9 table, 10k..10k+9 parts of object k (k >= 2); organized clouds only.
+std::vector<Case> MosdCases(const Options& o) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(o.mosd)) {
+    if (e.path().extension() == ".pcd") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<Case> cases;
+  for (const auto& f : files) {
+    const auto header = tandem::sensor::internal::ReadPcdHeader(f);
+    if (header.height <= 1) {
+      std::printf("(skipped %s: unorganized, %dx%d)\n", f.filename().c_str(), header.width,
+                  header.height);
+      continue;
+    }
+    const auto frame = tandem::sensor::internal::ReadOrganizedPcd(f);
+    const int w = frame.cloud.width, h = frame.cloud.height;
+    ImageRgb8 color(w, h, 3);
+    DepthImage depth(w, h, 1, 0.0f);
+    for (int v = 0; v < h; ++v) {
+      for (int u = 0; u < w; ++u) {
+        const auto& p = frame.cloud.at(u, v);
+        uint8_t* px = &color.at(u, v);
+        px[0] = p.r, px[1] = p.g, px[2] = p.b;
+        if (p.valid() && p.z > 0.0f) depth.at(u, v) = p.z;
+      }
+    }
+    std::vector<int> objects;
+    for (uint16_t l : frame.labels->vector()) {
+      if (l >= 20 && std::find(objects.begin(), objects.end(), l / 10) == objects.end())
+        objects.push_back(l / 10);
+    }
+    std::sort(objects.begin(), objects.end());
+    for (int k : objects) {
+      Case c{f.stem().string() + "/object" + std::to_string(k - 1), color, depth, {}};
+      c.truth.resize(frame.labels->vector().size());
+      for (size_t i = 0; i < c.truth.size(); ++i) c.truth[i] = frame.labels->vector()[i] / 10 == k;
+      if (std::count(c.truth.begin(), c.truth.end(), 1) < 50) continue;
+      cases.push_back(std::move(c));
+    }
+  }
+  return cases;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // The same allocator settings as the app (backend/app/main.cc).
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--mosd" && i + 1 < argc) {
+      o.mosd = argv[++i];
+    } else if (a == "--clicks" && i + 1 < argc) {
+      o.clicks = std::stoi(argv[++i]);
+    } else if (a == "--margin" && i + 1 < argc) {
+      o.margin_px = std::stoi(argv[++i]);
+    } else if (a == "--smoothness" && i + 1 < argc) {
+      o.params.smoothness = std::stod(argv[++i]);
+    } else if (a == "--range-smoothness" && i + 1 < argc) {
+      o.params.range_smoothness = std::stod(argv[++i]);
+    } else {
+      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+      return 2;
+    }
+  }
+  setvbuf(stdout, nullptr, _IOLBF, 0);
+  std::printf("# selection_cues_bench: color vs range vs color+range\n");
+  Table("Rendered scenes, objects colored like the table (Kinect model, depth noise on)",
+        RenderedCases(), o);
+  Table("mosd-tabletop (real Kinect clouds, per-point labels)", MosdCases(o), o);
+  return 0;
+}

@@ -1,0 +1,3 @@
+tandem_add_test(grasp_test LABELS unit
+  SOURCES surface_sampler_test.cc grasp_generator_test.cc grasp_cache_test.cc
+  LIBS tandem::grasp)
