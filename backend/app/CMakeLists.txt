@@ -30,3 +30,7 @@ tandem_target_warnings(tandem_app)
 add_executable(tandem main.cc)
 target_link_libraries(tandem PRIVATE tandem_app)
 tandem_target_warnings(tandem)
+
+# Issue 4: pick and place run in physics, `tandem pick` and `tandem plan` (robot_commands.h).
+target_sources(tandem_app PRIVATE pick_runner.cc pick_command.cc plan_command.cc)
+target_link_libraries(tandem_app PUBLIC tandem::planning tandem::sim tandem::grasp)

@@ -10,6 +10,7 @@
 
 #include "app/cli_args.h"
 #include "app/commands.h"
+#include "app/robot_commands.h"
 
 namespace tandem::app {
 
@@ -65,6 +66,9 @@ const std::vector<Command>& Commands() {
        "with \"X_WC\" (snapshot.json works). Grasps are cached per mesh in --grasp-cache\n"
        "(default <temp>/tandem-grasps). Exit 0 for ok and no_fit; 1 for a bad file.",
        RunSelect},
+      {"pick", "pick and place a scene object in physics, print the outcome JSON", kPickUsage,
+       RunPick},
+      {"plan", "plan a joint-space path between two joint vectors of a URDF", kPlanUsage, RunPlan},
   };
   return kCommands;
 }

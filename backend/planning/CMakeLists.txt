@@ -12,6 +12,7 @@ add_library(tandem_planning
   joint_space_planner.cc
   trajectory.cc
   path_check.cc
+  pick_place.cc
 )
 add_library(tandem::planning ALIAS tandem_planning)
 # planning knows nothing of physics: the validity check is injected as a std::function.

@@ -50,6 +50,7 @@ struct CollisionChecker::Impl : public btOverlapFilterCallback {
   Keys keys;
   std::vector<std::string> key_names;
   std::vector<char> disabled;  // key x key
+  std::vector<char> allowed;   // key x key: contacts the caller allows for now
   std::vector<Body> bodies;
   std::vector<std::vector<int>> object_bodies;  // bodies of each scene object
   double margin = -1;
@@ -75,7 +76,7 @@ struct CollisionChecker::Impl : public btOverlapFilterCallback {
     const int ka = a->getUserIndex(), kb = b->getUserIndex();
     if (ka == kb || (!IsRobot(ka) && !IsRobot(kb))) return false;
     if (!bodies[a->getUserIndex2()].enabled || !bodies[b->getUserIndex2()].enabled) return false;
-    return !Disabled(ka, kb);
+    return !Disabled(ka, kb) && !allowed[static_cast<size_t>(ka) * key_names.size() + kb];
   }
 
   void AddBody(Body body, const Eigen::Isometry3d& X_W) {
@@ -102,6 +103,7 @@ struct CollisionChecker::Impl : public btOverlapFilterCallback {
 
   void AddRobot();
   void AddScene(const scene::Scene& scene);
+  void AddObjectBodies(const scene::Scene& scene);
   void DisableAdjacent();
   void DisableAtHome(const std::vector<std::vector<double>>& homes);
   void SetMargin(double m);
@@ -133,6 +135,7 @@ void CollisionChecker::Impl::AddScene(const scene::Scene& scene) {
   key_names.push_back("table");
   for (const auto& o : scene.objects) key_names.push_back(o.name);
   disabled.assign(key_names.size() * key_names.size(), 0);
+  allowed.assign(key_names.size() * key_names.size(), 0);
   auto add_static = [&](const std::string& name, int key, std::unique_ptr<btConvexHullShape> s,
                         const Eigen::Isometry3d& X_W) {
     Body b;
@@ -148,6 +151,10 @@ void CollisionChecker::Impl::AddScene(const scene::Scene& scene) {
                Eigen::Isometry3d(Eigen::Translation3d(0, 0, -0.01)));
   }
   const scene::Table& t = scene.table;
+  if (!params.include_table) {
+    AddObjectBodies(scene);
+    return;
+  }
   add_static(
       "table", keys.table(),
       internal::BoxHull({t.size_m.x(), t.size_m.y(), t.thickness_m}, Eigen::Isometry3d::Identity()),
@@ -163,6 +170,10 @@ void CollisionChecker::Impl::AddScene(const scene::Scene& scene) {
                  t.X_WT * Eigen::Translation3d(sx * hx, sy * hy, -t.thickness_m - 0.5 * leg));
     }
   }
+  AddObjectBodies(scene);
+}
+
+void CollisionChecker::Impl::AddObjectBodies(const scene::Scene& scene) {
   object_bodies.resize(scene.objects.size());
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const auto& o = scene.objects[i];
@@ -345,6 +356,18 @@ void CollisionChecker::DetachObject(int index) {
     body.shape->setMargin(0);
     m.Reinsert(body);
   }
+}
+
+void CollisionChecker::SetContactAllowed(int index, const std::string& link, bool allowed) {
+  Impl& m = *impl_;
+  TANDEM_DEMAND(index >= 0 && index < static_cast<int>(m.object_bodies.size()));
+  const auto l = m.robot->FindLink(link);
+  if (!l) throw std::invalid_argument("SetContactAllowed: robot has no link '" + link + "'");
+  const size_t n = m.key_names.size(), o = static_cast<size_t>(m.keys.object(index));
+  const char value = allowed ? 1 : 0;
+  if (m.allowed[o * n + *l] == value) return;
+  m.allowed[o * n + *l] = m.allowed[*l * n + o] = value;
+  for (const int b : m.object_bodies[index]) m.Reinsert(m.bodies[b]);
 }
 
 std::vector<std::pair<std::string, std::string>> CollisionChecker::DisabledPairs() const {

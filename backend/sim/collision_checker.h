@@ -24,6 +24,8 @@ struct CollisionCheckerParams {
   double self_padding_m = 0.0;
   /** Include the floor (z = 0 plane as a thin slab) as an obstacle. */
   bool include_floor = true;
+  /** Include the table (top and legs); off for a robot alone (`tandem plan` without a scene). */
+  bool include_table = true;
   /** Square legs of the table, side in m, inset by one side (as render::DrawListOptions). */
   double table_leg_width_m = 0.05;
 };
@@ -84,6 +86,12 @@ class CollisionChecker {
    */
   void AttachObject(int index, const std::string& link, const Eigen::Isometry3d& X_LO);
   void DetachObject(int index);
+  /**
+   * Allows (or forbids again) contact between object `index` and robot link `link`: while
+   * allowed the pair is not checked (a target object between the fingers during a grasp).
+   * Throws std::invalid_argument for an unknown link.
+   */
+  void SetContactAllowed(int index, const std::string& link, bool allowed);
 
   /** The disabled pairs (by name), for diagnostics and the README. */
   std::vector<std::pair<std::string, std::string>> DisabledPairs() const;

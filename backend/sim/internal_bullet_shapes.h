@@ -38,4 +38,24 @@ std::unique_ptr<btConvexHullShape> BoxHull(const Eigen::Vector3d& size_m,
  */
 std::vector<std::unique_ptr<btConvexHullShape>> SlabHulls(const scene::TriMesh& mesh, int slabs);
 
+/**
+ * SlabHulls with each slab also cut into `sectors` angular sectors about the vertical axis
+ * through the bounds' center: the wall of a bowl or a cup becomes a ring of thin convex
+ * pieces (a 30 degree sector of an 8 cm ring sags 2.7 mm from its chord), so fingers can
+ * reach inside a vessel to pinch its rim, which one hull per slab would fill. The surface is
+ * sampled (vertices, and triangle points `sample_step_m` apart) so that every cell gets the
+ * points that fall in it. Slabs that are solid on the axis (a stem, a foot, a base: an odd
+ * number of surface crossings above their middle) stay whole. sectors <= 1 is SlabHulls.
+ */
+/**
+ * Whether the mesh is an open vessel (a cup, bowl or glass): the surface nearest the top on
+ * the vertical axis through its bounds' center lies more than 30 % of the height below the
+ * top (or there is none), i.e. the axis looks into a cavity.
+ */
+bool IsOpenVessel(const scene::TriMesh& mesh);
+
+std::vector<std::unique_ptr<btConvexHullShape>> SectorSlabHulls(const scene::TriMesh& mesh,
+                                                                int slabs, int sectors,
+                                                                double sample_step_m = 0.002);
+
 }  // namespace tandem::sim::internal

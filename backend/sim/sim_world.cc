@@ -142,7 +142,14 @@ void SimWorld::Impl::AddObjects(const scene::Scene& scene) {
     // The body frame C sits at the bounding-box center, a stand-in for the center of mass.
     const Eigen::Vector3d p_OC = o.mesh->Bounds().center().cast<double>();
     auto compound = std::make_unique<btCompoundShape>();
-    for (auto& hull : internal::SlabHulls(*o.mesh, p.object_slabs)) {
+    int sectors = 1;
+    if (internal::IsOpenVessel(*o.mesh)) {
+      const Eigen::Vector3f size = o.mesh->Bounds().sizes();
+      const double radius = 0.5 * std::max(size.x(), size.y());
+      const double half_angle = std::acos(std::max(-1.0, 1.0 - p.object_sector_sag_m / radius));
+      sectors = std::max(p.object_sectors, static_cast<int>(std::ceil(M_PI / half_angle)));
+    }
+    for (auto& hull : internal::SectorSlabHulls(*o.mesh, p.object_slabs, sectors)) {
       hull->setMargin(btScalar(p.object_margin_m));
       compound->addChildShape(internal::ToBt(Eigen::Isometry3d(Eigen::Translation3d(-p_OC))),
                               hull.get());
@@ -291,10 +298,12 @@ SimWorld::SimWorld(const scene::Scene& scene, const scene::RobotModel& robot,
   DemandPositive(params.finger_speed_mps, "finger_speed_mps");
   DemandPositive(params.grip_force_limit_N, "grip_force_limit_N");
   DemandPositive(params.object_margin_m, "object_margin_m");
-  if (params.solver_iterations < 1 || params.object_slabs < 1) {
+  DemandPositive(params.object_sector_sag_m, "object_sector_sag_m");
+  if (params.solver_iterations < 1 || params.object_slabs < 1 || params.object_sectors < 1) {
     throw std::invalid_argument(
         "SimParams: solver_iterations = " + std::to_string(params.solver_iterations) +
-        " and object_slabs = " + std::to_string(params.object_slabs) + " must be >= 1");
+        ", object_slabs = " + std::to_string(params.object_slabs) +
+        " and object_sectors = " + std::to_string(params.object_sectors) + " must be >= 1");
   }
   if (static_cast<int>(q.size()) != robot.num_positions()) {
     throw std::invalid_argument("SimWorld: q has " + std::to_string(q.size()) +

@@ -24,7 +24,16 @@ struct SimParams {
   /** Rolling friction of objects, so that round ones do not roll forever. */
   double object_rolling_friction = 0.002;
   /** Convex pieces per object: the mesh cut into this many horizontal slabs (>= 1). */
-  int object_slabs = 4;
+  int object_slabs = 8;
+  /**
+   * Angular sectors each slab of an open vessel (cup, bowl, glass, saucer) is cut into, so
+   * that its wall is a ring of thin pieces the fingers can pinch inside its rim
+   * (internal::SectorSlabHulls); closed objects keep one hull per slab. At least
+   * object_sectors (>= 1), more where a sector's chord would sag more than
+   * object_sector_sag_m inside the wall (R (1 - cos(pi / sectors)), R the vessel's radius).
+   */
+  int object_sectors = 8;
+  double object_sector_sag_m = 0.0015;
   /** Collision margin of object hulls, m (Bullet's default 4 cm is too much for a glass). */
   double object_margin_m = 0.001;
   /** Finger joint (prismatic) the gripper command drives; its mimic follows. */
@@ -34,7 +43,7 @@ struct SimParams {
   std::string left_finger_link = "gripper_left_finger_link";
   std::string right_finger_link = "gripper_right_finger_link";
   /** Contact stiffness and damping of the finger pads (rubber), N/m and N s/m (> 0). */
-  double finger_pad_stiffness_N_per_m = 3000.0;
+  double finger_pad_stiffness_N_per_m = 20000.0;
   double finger_pad_damping_Ns_per_m = 30.0;
   /** Finger speed, m/s (> 0). */
   double finger_speed_mps = 0.05;

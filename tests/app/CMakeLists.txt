@@ -18,6 +18,14 @@ tandem_add_test(selection_api_test LABELS integration
   SOURCES selection_api_test.cc
   LIBS tandem::app PkgConfig::HTTPLIB)
 
+# Issue 4: pick and place in physics, and the pick/plan commands called as main calls them.
+tandem_add_test(pick_runner_test LABELS integration slow
+  SOURCES pick_runner_test.cc
+  LIBS tandem::app)
+tandem_add_test(robot_commands_test LABELS integration
+  SOURCES robot_commands_test.cc
+  LIBS tandem::app nlohmann_json::nlohmann_json)
+
 tandem_add_test(select_test LABELS integration
   SOURCES select_test.cc
   LIBS tandem::app nlohmann_json::nlohmann_json)

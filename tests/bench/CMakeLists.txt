@@ -31,3 +31,9 @@ target_link_libraries(selection_cues_bench PRIVATE
 target_compile_definitions(selection_cues_bench PRIVATE
   TANDEM_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 tandem_target_warnings(selection_cues_bench)
+
+# Planning (issue 4): 100 random reachable grasp queries, several planners, Bullet collision
+# checks against a sphere-checker baseline in the same run, physics real-time factor.
+add_executable(planning_bench planning_bench.cc)
+target_link_libraries(planning_bench PRIVATE tandem::planning tandem::sim)
+tandem_target_warnings(planning_bench)

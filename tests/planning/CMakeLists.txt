@@ -4,3 +4,9 @@ tandem_add_test(planning_test LABELS unit
   SOURCES ik_test.cc joint_space_planner_test.cc thin_board_test.cc trajectory_test.cc
   LIBS tandem::planning tandem::sim)
 target_include_directories(planning_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+# Issue 4: pick-and-place stage planning (Bullet checker as the validity function).
+tandem_add_test(pick_place_test LABELS unit
+  SOURCES pick_place_test.cc
+  LIBS tandem::planning tandem::sim)
+target_include_directories(pick_place_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)

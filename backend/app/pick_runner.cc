@@ -1,0 +1,563 @@
+#include "app/pick_runner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <stdexcept>
+#include <utility>
+
+#include "common/check.h"
+#include "grasp/grasp_cache.h"
+#include "scene/kinematics.h"
+#include "sim/collision_checker.h"
+
+namespace tandem::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using planning::ContactMode;
+using planning::PickStage;
+
+double Since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+int StageIndex(PickStage s) { return static_cast<int>(s); }
+
+/** One grasp to try: the tool pose in the world and the opening to pre-shape to. */
+struct Candidate {
+  Eigen::Isometry3d X_WG;
+  double opening_m = 0;
+  int index = -1;
+  std::string kind;
+};
+
+std::string StatusOf(planning::StagePlanStatus s) {
+  return s == planning::StagePlanStatus::kPlanned ? "done" : planning::StagePlanStatusName(s);
+}
+
+}  // namespace
+
+struct PickRunner::Impl {
+  scene::Scene scene;
+  const scene::RobotModel* robot = nullptr;
+  std::vector<double> q_home;
+  PickRunnerParams p;
+  std::unique_ptr<sim::SimWorld> world;
+  std::unique_ptr<sim::CollisionChecker> checker;
+  std::unique_ptr<planning::PickPlacePlanner> planner;
+  int finger_q = -1;
+  double finger_upper = 0;
+  int carry_link = -1;
+  bool settled = false;
+  mutable std::vector<std::optional<std::vector<grasp::GraspCandidate>>> grasps;
+
+  // State of the run in progress.
+  int target = -1;
+  ContactMode mode = ContactMode::kFree;
+  bool attached = false;
+  std::set<std::pair<std::string, std::string>> baseline_contacts, touching;
+  PickOutcome* out = nullptr;
+  PickStage stage = PickStage::kPregrasp;
+  CancelToken cancel;
+  std::function<void(const PickProgress&)> progress;
+
+  StageOutcome& Stage(PickStage s) { return out->stages[StageIndex(s)]; }
+  void ApplyMode(ContactMode m, const Eigen::Isometry3d& X_PO = Eigen::Isometry3d::Identity());
+  void SyncChecker();
+  planning::StageValidityFn Validity();
+  bool Tick(const std::vector<double>& q_cmd);
+  void RecordContacts();
+  bool Execute(const planning::StagePlan& plan);
+  bool MoveGripper(double finger_m);
+  bool PlanFailed(const planning::StagePlan& plan);
+  std::vector<Candidate> Candidates(const PickRequest& r, std::string& error) const;
+  bool SelectAndApproach(const PickRequest& r, planning::GraspApproachPlan& plan, Candidate& used);
+  bool LiftAndCheck();
+  bool CarryAndPlace(const Eigen::Vector3d& p_W_target);
+  bool ReleaseRetreatHome(double open_finger_m);
+  void Judge(const Eigen::Vector3d& p_W_target, bool placing, const std::vector<bool>& toppled0,
+             const std::vector<bool>& fell0);
+  std::vector<double> Now() const { return world->joint_positions(); }
+  /**
+   * The place target for the frame origin such that the object's lowest point, as it hangs
+   * in the hand now (a pinched rim lets it swing), touches the table at p_W_target.z.
+   */
+  Eigen::Vector3d Lowest(const Eigen::Vector3d& p_W_target, const Eigen::Isometry3d& X_WO) const {
+    double min_z = 0;
+    for (const auto& p_O : scene.objects[target].mesh->positions) {
+      min_z = std::min(min_z, (X_WO.linear() * p_O.cast<double>()).z());
+    }
+    return p_W_target - Eigen::Vector3d(0, 0, min_z);
+  }
+};
+
+void PickRunner::Impl::ApplyMode(ContactMode m, const Eigen::Isometry3d& X_PO) {
+  const bool touch = m != ContactMode::kFree;
+  for (const auto& link : p.gripper_links) checker->SetContactAllowed(target, link, touch);
+  if (m == ContactMode::kCarrying && !attached) {
+    checker->AttachObject(target, p.carry_link, X_PO);
+    attached = true;
+  } else if (m != ContactMode::kCarrying && attached) {
+    checker->DetachObject(target);
+    attached = false;
+  }
+  mode = m;
+}
+
+void PickRunner::Impl::SyncChecker() {
+  const auto poses = world->ObjectPoses();
+  for (size_t i = 0; i < poses.size(); ++i) checker->SetObjectPose(static_cast<int>(i), poses[i]);
+}
+
+planning::StageValidityFn PickRunner::Impl::Validity() {
+  return [this](const std::vector<double>& q, ContactMode m, double padding_m) {
+    // Carrying needs the object's pose in the hand, so it is set up before planning starts;
+    // the other modes are switched here.
+    if (m != mode && m != ContactMode::kCarrying) ApplyMode(m);
+    return !checker->InCollision(q, padding_m);
+  };
+}
+
+void PickRunner::Impl::RecordContacts() {
+  std::set<std::pair<std::string, std::string>> now;
+  const std::string& target_name = scene.objects[target].name;
+  for (const auto& c : world->RobotContacts()) {
+    if (c.body == target_name) continue;
+    std::pair<std::string, std::string> key{c.link, c.body};
+    if (baseline_contacts.count(key)) continue;
+    if (!touching.count(key)) {
+      out->minor_collisions.push_back({c.link, c.body, PickStageName(stage), world->time_s()});
+    }
+    now.insert(std::move(key));
+  }
+  touching = std::move(now);
+}
+
+bool PickRunner::Impl::Tick(const std::vector<double>& q_cmd) {
+  if (cancel.cancelled()) {
+    // Freeze: the arm is commanded to stay where it is at this tick.
+    world->SetJointTargets(world->joint_positions());
+    return false;
+  }
+  world->SetJointTargets(q_cmd);
+  world->Step(p.tick_s);
+  RecordContacts();
+  return true;
+}
+
+bool PickRunner::Impl::Execute(const planning::StagePlan& plan) {
+  StageOutcome& so = Stage(plan.stage);
+  stage = plan.stage;
+  so.method = plan.method;
+  so.plan_s = plan.ik_time_s + plan.plan_time_s;
+  so.waypoints = static_cast<int>(plan.path.size());
+  const auto t0 = Clock::now();
+  const double sim0 = world->time_s();
+  const double duration = plan.trajectory.duration_s();
+  std::vector<double> q = Now();
+  const auto& space = planner->space();
+  for (double t = p.tick_s; t < duration + p.hold_s + 0.5 * p.tick_s; t += p.tick_s) {
+    space.Insert(plan.trajectory.Sample(std::min(t, duration)).q, q);
+    if (!Tick(q)) {
+      so.status = "cancelled";
+      so.reason = "cancelled during the motion";
+      so.execute_s = world->time_s() - sim0;
+      so.wall_s = Since(t0);
+      return false;
+    }
+    if (progress)
+      progress({plan.stage, std::min(1.0, t / std::max(duration, 1e-9)), world->time_s()});
+  }
+  so.status = "done";
+  so.execute_s = world->time_s() - sim0;
+  so.wall_s = Since(t0);
+  so.object_p_W = world->ObjectPoses()[target].translation();
+  return true;
+}
+
+bool PickRunner::Impl::MoveGripper(double finger_m) {
+  const auto t0 = Clock::now();
+  const double sim0 = world->time_s();
+  StageOutcome& so = Stage(stage);
+  if (so.method.empty()) so.method = "gripper";
+  world->SetGripperTarget(finger_m);
+  const std::vector<double> q = Now();
+  double last = world->joint_positions()[finger_q];
+  int still = 0;
+  // Done when the fingers reach the command or stop (the force limit) for a few ticks.
+  while (world->time_s() - sim0 < p.gripper_timeout_s && still < 6) {
+    if (!Tick(q)) {
+      so.status = "cancelled";
+      so.reason = "cancelled while the gripper moved";
+      return false;
+    }
+    const double f = world->joint_positions()[finger_q];
+    still = std::abs(f - last) < 1e-5 ? still + 1 : 0;
+    last = f;
+    if (progress)
+      progress({stage, (world->time_s() - sim0) / p.gripper_timeout_s, world->time_s()});
+  }
+  so.status = "done";
+  so.execute_s += world->time_s() - sim0;  // adds to a motion's time when it waits after one
+  so.wall_s += Since(t0);
+  so.object_p_W = world->ObjectPoses()[target].translation();
+  return true;
+}
+
+bool PickRunner::Impl::PlanFailed(const planning::StagePlan& plan) {
+  if (plan.ok()) return false;
+  StageOutcome& so = Stage(plan.stage);
+  so.status = StatusOf(plan.status);
+  so.reason = plan.reason;
+  so.method = plan.method;
+  so.plan_s = plan.ik_time_s + plan.plan_time_s;
+  if (!plan.q_blocked.empty()) {
+    // Name what the straight motion ran into.
+    ApplyMode(plan.mode == ContactMode::kCarrying ? mode : plan.mode);
+    sim::CollisionReport report;
+    checker->InCollision(plan.q_blocked, p.plan.linear_padding_m, &report);
+    for (const auto& pair : report.pairs) so.reason += " [" + pair.a + " - " + pair.b + "]";
+  }
+  out->status = so.status;
+  out->reason = std::string(PickStageName(plan.stage)) + ": " + so.reason;
+  return true;
+}
+
+std::vector<Candidate> PickRunner::Impl::Candidates(const PickRequest& r,
+                                                    std::string& error) const {
+  if (r.X_WG) return {{*r.X_WG, r.opening_m, -1, "explicit"}};
+  auto& list = grasps[target];
+  if (!list) {
+    const grasp::GraspCache cache(p.grasp_cache_dir, p.grasp);
+    list = cache.Get(*scene.objects[target].mesh, scene.objects[target].name);
+  }
+  const int n = static_cast<int>(list->size());
+  if (r.grasp_index && (*r.grasp_index < 0 || *r.grasp_index >= n)) {
+    error = "grasp: index " + std::to_string(*r.grasp_index) + " is out of range: '" +
+            scene.objects[target].name + "' has " + std::to_string(n) + " grasps (0.." +
+            std::to_string(n - 1) + ")";
+    return {};
+  }
+  const Eigen::Isometry3d X_WO = world->ObjectPoses()[target];
+  std::vector<Candidate> out;
+  for (int i = 0; i < n; ++i) {
+    if (r.grasp_index && i != *r.grasp_index) continue;
+    const auto& g = (*list)[i];
+    out.push_back({X_WO * g.X_OG, g.pregrasp_opening_m, i, g.kind});
+  }
+  if (out.empty()) error = "grasp: '" + scene.objects[target].name + "' has no grasps";
+  return out;
+}
+
+bool PickRunner::Impl::SelectAndApproach(const PickRequest& r, planning::GraspApproachPlan& plan,
+                                         Candidate& used) {
+  const auto t0 = Clock::now();
+  std::string error;
+  const std::vector<Candidate> cands = Candidates(r, error);
+  if (cands.empty()) {
+    out->status = "no_grasps";
+    out->reason = error;
+    out->select_s = Since(t0);
+    return false;
+  }
+  SyncChecker();
+  ApplyMode(ContactMode::kFree);
+  // Best first until one is reachable and plannable (paper 003: filters applied in rank order).
+  for (const Candidate& c : cands) {
+    ++out->grasps_tried;
+    std::vector<double> q = Now();
+    q[finger_q] = std::min(finger_upper, 0.5 * c.opening_m);
+    plan = planner->PlanGraspApproach(q, c.X_WG, Validity(), cancel);
+    used = c;
+    if (plan.ok() || cancel.cancelled()) break;
+  }
+  out->select_s = Since(t0);
+  out->grasp_index = used.index;
+  out->grasp_kind = used.kind;
+  if (PlanFailed(plan.approach) || PlanFailed(plan.pregrasp)) {
+    if (out->grasps_tried > 1) {
+      out->reason = "none of " + std::to_string(out->grasps_tried) +
+                    " grasps is reachable and plannable; the last: " + out->reason;
+    }
+    return false;
+  }
+  return true;
+}
+
+bool PickRunner::Impl::LiftAndCheck() {
+  stage = PickStage::kLift;
+  SyncChecker();
+  const auto lift = planner->PlanLinear(PickStage::kLift, Now(), {0, 0, p.plan.lift_m},
+                                        ContactMode::kTouchTarget, Validity(), cancel);
+  if (PlanFailed(lift) || !Execute(lift)) return false;
+  out->lifted = world->ObjectLifted(target, p.lift_success_m);
+  if (!out->lifted) {
+    const double dz =
+        world->ObjectPoses()[target].translation().z() - scene.table.X_WT.translation().z();
+    Stage(PickStage::kLift).status = "grasp_failed";
+    out->status = "grasp_failed";
+    out->reason = "lift: the object is " + std::to_string(dz * 100).substr(0, 5) +
+                  " cm above the table, fingers touching it: left " +
+                  (world->ObjectTouchesLink(target, p.sim.left_finger_link) ? "yes" : "no") +
+                  ", right " +
+                  (world->ObjectTouchesLink(target, p.sim.right_finger_link) ? "yes" : "no");
+    Stage(PickStage::kLift).reason = out->reason;
+  }
+  return out->lifted;
+}
+
+bool PickRunner::Impl::CarryAndPlace(const Eigen::Vector3d& p_W_target) {
+  // The object where physics holds it: its pose in the hand, carried with the palm.
+  const std::vector<double> q = Now();
+  const auto X_WL = scene::ForwardKinematics(*robot, q, scene.robot.X_WB);
+  const Eigen::Isometry3d X_WO = world->ObjectPoses()[target];
+  const Eigen::Isometry3d X_WG = planner->ToolPose(q);
+  SyncChecker();
+  ApplyMode(ContactMode::kCarrying, X_WL[carry_link].inverse() * X_WO);
+  const Eigen::Isometry3d X_place = planning::PlacePose(
+      Lowest(p_W_target, X_WO), X_WO, X_WG.inverse() * X_WO, p.plan.place_clearance_m);
+  Eigen::Isometry3d X_above = X_place;
+  X_above.translation().z() += p.plan.lift_m;
+  stage = PickStage::kCarry;
+  const auto carry = planner->PlanToPose(PickStage::kCarry, q, X_above, ContactMode::kCarrying,
+                                         Validity(), cancel);
+  if (PlanFailed(carry) || !Execute(carry)) return false;
+  stage = PickStage::kLower;
+  // Aim the lowering with the object where it now sits in the hand (it may have shifted).
+  const std::vector<double> q2 = Now();
+  const Eigen::Isometry3d X_WG2 = planner->ToolPose(q2);
+  const Eigen::Isometry3d X_WO2 = world->ObjectPoses()[target];
+  const Eigen::Isometry3d X_place2 = planning::PlacePose(
+      Lowest(p_W_target, X_WO2), X_WO2, X_WG2.inverse() * X_WO2, p.plan.place_clearance_m);
+  const Eigen::Vector3d d = X_place2.translation() - X_WG2.translation();
+  const auto lower =
+      planner->PlanLinear(PickStage::kLower, q2, d, ContactMode::kCarrying, Validity(), cancel);
+  return !PlanFailed(lower) && Execute(lower);
+}
+
+bool PickRunner::Impl::ReleaseRetreatHome(double open_finger_m) {
+  stage = PickStage::kRelease;
+  if (!MoveGripper(open_finger_m)) return false;
+  SyncChecker();
+  ApplyMode(ContactMode::kTouchTarget);
+  stage = PickStage::kRetreat;
+  const std::vector<double> q = Now();
+  const Eigen::Vector3d back = -p.plan.retreat_m * planner->ToolPose(q).linear().col(0);
+  const auto retreat = planner->PlanLinear(PickStage::kRetreat, q, back, ContactMode::kTouchTarget,
+                                           Validity(), cancel);
+  if (PlanFailed(retreat) || !Execute(retreat)) return false;
+  stage = PickStage::kHome;
+  SyncChecker();
+  ApplyMode(ContactMode::kFree);
+  std::vector<double> home = Now();
+  planner->space().Insert(planner->space().Extract(q_home), home);
+  // A released object that leans on a finger must not make the way home an invalid start.
+  const ContactMode home_mode = checker->InCollision(Now(), p.plan.linear_padding_m)
+                                    ? ContactMode::kTouchTarget
+                                    : ContactMode::kFree;
+  const auto go_home =
+      planner->PlanToJoints(PickStage::kHome, Now(), home, home_mode, Validity(), cancel);
+  return !PlanFailed(go_home) && Execute(go_home);
+}
+
+void PickRunner::Impl::Judge(const Eigen::Vector3d& p_W_target, bool placing,
+                             const std::vector<bool>& toppled0, const std::vector<bool>& fell0) {
+  const bool in_hand = world->ObjectTouchesLink(target, p.sim.left_finger_link) ||
+                       world->ObjectTouchesLink(target, p.sim.right_finger_link);
+  for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
+    if (i == target && in_hand) continue;
+    if ((world->ObjectToppled(i) && !toppled0[i]) || (world->ObjectFellOffTable(i) && !fell0[i])) {
+      out->major_collisions.push_back(scene.objects[i].name);
+    }
+  }
+  const Eigen::Vector3d p_WO = world->ObjectPoses()[target].translation();
+  out->upright = !world->ObjectToppled(target);
+  if (!placing) return;
+  out->place_error_m = (p_WO - p_W_target).head<2>().norm();
+  const bool on_table = std::abs(p_WO.z() - p_W_target.z()) < 0.02;
+  out->placed = out->place_error_m <= p.place_tolerance_m && on_table && !in_hand &&
+                (out->upright || !out->started_upright);
+  if (!out->placed && out->status == "success") {
+    out->status = "place_failed";
+    out->reason = "place: the object ended " + std::to_string(out->place_error_m * 100) +
+                  " cm from the target" + (on_table ? "" : ", not resting on the table") +
+                  (in_hand ? ", still in the hand" : "") +
+                  (out->upright || !out->started_upright ? "" : ", toppled");
+  }
+}
+
+PickRunner::PickRunner(const scene::Scene& scene, const scene::RobotModel& robot,
+                       const std::vector<double>& q_home, PickRunnerParams params)
+    : impl_(std::make_unique<Impl>()) {
+  if (!(params.tick_s > 0) || !(params.settle_s >= 0) || !(params.gripper_timeout_s > 0) ||
+      !(params.hold_s >= 0)) {
+    throw std::invalid_argument(
+        "PickRunnerParams: tick_s and gripper_timeout_s must be > 0, settle_s and hold_s >= 0");
+  }
+  Impl& m = *impl_;
+  m.scene = scene;
+  m.robot = &robot;
+  m.q_home = q_home;
+  m.p = std::move(params);
+  m.world = std::make_unique<sim::SimWorld>(m.scene, robot, q_home, m.p.sim);
+  m.checker = std::make_unique<sim::CollisionChecker>(m.scene, robot,
+                                                      std::vector<std::vector<double>>{q_home});
+  m.planner = std::make_unique<planning::PickPlacePlanner>(robot, scene.robot.X_WB, m.p.plan);
+  const auto j = robot.FindJoint(m.p.sim.finger_joint);
+  m.finger_q = robot.joints()[*j].q_index;  // SimWorld checked the finger links; the joint:
+  if (m.finger_q < 0) {
+    throw std::invalid_argument("PickRunner: finger joint '" + m.p.sim.finger_joint +
+                                "' has no position of its own");
+  }
+  m.finger_upper = robot.joints()[*j].upper;
+  const auto carry = robot.FindLink(m.p.carry_link);
+  if (!carry) throw std::invalid_argument("PickRunnerParams.carry_link: no link " + m.p.carry_link);
+  m.carry_link = *carry;
+  m.grasps.resize(scene.objects.size());
+}
+
+PickRunner::~PickRunner() = default;
+
+int PickRunner::FindObject(const std::string& name) const {
+  for (size_t i = 0; i < impl_->scene.objects.size(); ++i) {
+    if (impl_->scene.objects[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::vector<grasp::GraspCandidate> PickRunner::Grasps(int index) const {
+  Impl& m = *impl_;
+  TANDEM_DEMAND(index >= 0 && index < static_cast<int>(m.scene.objects.size()));
+  auto& list = m.grasps[index];
+  if (!list) {
+    const grasp::GraspCache cache(m.p.grasp_cache_dir, m.p.grasp);
+    list = cache.Get(*m.scene.objects[index].mesh, m.scene.objects[index].name);
+  }
+  return *list;
+}
+
+const sim::SimWorld& PickRunner::world() const { return *impl_->world; }
+const scene::Scene& PickRunner::scene() const { return impl_->scene; }
+
+PickOutcome PickRunner::Run(const PickRequest& request, const CancelToken& cancel,
+                            const std::function<void(const PickProgress&)>& progress) {
+  Impl& m = *impl_;
+  const auto t0 = Clock::now();
+  PickOutcome out;
+  out.object = request.object;
+  for (const PickStage s : planning::kPickStages) {
+    StageOutcome so;
+    so.name = PickStageName(s);
+    out.stages.push_back(so);
+  }
+  m.out = &out;
+  m.cancel = cancel;
+  m.progress = progress;
+  m.target = FindObject(request.object);
+  if (m.target < 0) {
+    std::string names;
+    for (const auto& o : m.scene.objects) names += (names.empty() ? "" : ", ") + o.name;
+    out.status = "unknown_object";
+    out.reason = "object: no object '" + request.object + "' in scene '" + m.scene.name +
+                 "' (objects: " + names + ")";
+    return out;
+  }
+  if (!m.settled) {
+    m.world->Settle(m.p.settle_s);
+    for (const auto& c : m.world->RobotContacts()) m.baseline_contacts.insert({c.link, c.body});
+    m.settled = true;
+  }
+  m.touching.clear();
+  const double sim0 = m.world->time_s();
+  const int n = static_cast<int>(m.scene.objects.size());
+  std::vector<bool> toppled0(n), fell0(n);
+  for (int i = 0; i < n; ++i) {
+    toppled0[i] = m.world->ObjectToppled(i);
+    fell0[i] = m.world->ObjectFellOffTable(i);
+  }
+  out.started_upright = !toppled0[m.target];
+  const Eigen::Vector3d p_W0 = m.world->ObjectPoses()[m.target].translation();
+  const Eigen::Vector2d xy = request.place_xy_W.value_or(p_W0.head<2>());
+  const Eigen::Vector3d p_W_target(xy.x(), xy.y(), p_W0.z());
+  out.place_target_xy_W = xy;
+
+  out.status = "success";
+  planning::GraspApproachPlan approach;
+  Candidate used;
+  bool ok = m.SelectAndApproach(request, approach, used);
+  bool placing = false;
+  if (ok) {
+    m.stage = PickStage::kPregrasp;
+    m.world->SetGripperTarget(std::min(m.finger_upper, 0.5 * used.opening_m));
+    ok = m.Execute(approach.pregrasp) && m.MoveGripper(0.5 * used.opening_m);
+    ok = ok && m.Execute(approach.approach);
+    m.stage = PickStage::kClose;
+    ok = ok && m.MoveGripper(0.0);
+    const bool lifted = ok && m.LiftAndCheck();
+    if (lifted) {
+      placing = true;
+      ok = m.CarryAndPlace(p_W_target) &&
+           m.ReleaseRetreatHome(std::min(m.finger_upper, 0.5 * used.opening_m));
+    } else if (ok && out.status == "grasp_failed") {
+      // Let go of whatever the fingers touch and go home, so the next job starts clean.
+      m.ReleaseRetreatHome(std::min(m.finger_upper, 0.5 * used.opening_m));
+    }
+  }
+  if (cancel.cancelled()) {
+    out.status = "cancelled";
+    out.reason = std::string("cancelled during ") + PickStageName(m.stage);
+  } else {
+    m.world->Settle(m.p.settle_s);
+  }
+  m.Judge(p_W_target, placing && out.status == "success", toppled0, fell0);
+  if (m.attached) m.ApplyMode(ContactMode::kFree);
+  out.sim_time_s = m.world->time_s() - sim0;
+  out.wall_s = Since(t0);
+  m.out = nullptr;
+  return out;
+}
+
+std::string PickOutcomeToJson(const PickOutcome& o) {
+  nlohmann::json j;
+  j["object"] = o.object;
+  j["status"] = o.status;
+  j["reason"] = o.reason;
+  j["success"] = o.success();
+  j["lifted"] = o.lifted;
+  j["placed"] = o.placed;
+  j["upright"] = o.upright;
+  j["started_upright"] = o.started_upright;
+  j["place_target_xy_m"] = {o.place_target_xy_W.x(), o.place_target_xy_W.y()};
+  if (o.place_error_m >= 0) j["place_error_m"] = o.place_error_m;
+  j["grasp"] = {{"index", o.grasp_index}, {"kind", o.grasp_kind}, {"tried", o.grasps_tried}};
+  nlohmann::json minor = nlohmann::json::array();
+  for (const auto& c : o.minor_collisions) {
+    minor.push_back({{"link", c.link}, {"body", c.body}, {"stage", c.stage}, {"time_s", c.time_s}});
+  }
+  j["collisions"] = {{"minor", o.minor_collisions.size()},
+                     {"major", o.major_collisions.size()},
+                     {"minor_contacts", minor},
+                     {"major_objects", o.major_collisions}};
+  nlohmann::json stages = nlohmann::json::array();
+  for (const auto& s : o.stages) {
+    stages.push_back({{"name", s.name},
+                      {"status", s.status},
+                      {"reason", s.reason},
+                      {"method", s.method},
+                      {"plan_ms", 1e3 * s.plan_s},
+                      {"execute_s", s.execute_s},
+                      {"wall_ms", 1e3 * s.wall_s},
+                      {"waypoints", s.waypoints},
+                      {"object_xyz_m", {s.object_p_W.x(), s.object_p_W.y(), s.object_p_W.z()}}});
+  }
+  j["stages"] = stages;
+  j["select_ms"] = 1e3 * o.select_s;
+  j["sim_time_s"] = o.sim_time_s;
+  j["wall_s"] = o.wall_s;
+  return j.dump(2);
+}
+
+}  // namespace tandem::app
