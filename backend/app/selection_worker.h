@@ -1,5 +1,9 @@
 #pragma once
-/** @file A small pool of threads that runs segmentation jobs off the HTTP threads. */
+/**
+ * @file A small pool of threads that runs selection work off the HTTP threads. The
+ * SelectionService keeps two: one for segmentations, one for model fits, so that a slow fit
+ * never delays the next stroke's mask.
+ */
 
 #include <condition_variable>
 #include <deque>
