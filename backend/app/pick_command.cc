@@ -7,6 +7,7 @@
 #include "app/robot_commands.h"
 #include "scene/kinematics.h"
 #include "scene/robot_model.h"
+#include "scene/scene_robot.h"
 #include "scene/world.h"
 
 namespace tandem::app {
@@ -61,13 +62,8 @@ int RunPick(const std::vector<std::string>& argv) {
                      " (objects: " + names + ")");
   }
 
-  scene::RobotLoadOptions options;
-  for (const auto& dir : scene.robot.package_paths) options.resolver.AddSearchPath(dir);
-  const auto robot = scene::RobotModel::LoadUrdfFile(scene.robot.urdf, options);
-  std::vector<double> q_home = robot.DefaultPositions();
-  for (const auto& [joint, value] : scene.robot.joint_positions) {
-    scene::SetJointPosition(robot, joint, value, q_home);
-  }
+  const auto robot = scene::LoadPlacedRobot(scene.robot);
+  const std::vector<double> q_home = scene::InitialJointPositions(robot, scene.robot);
   PickRunnerParams params;
   params.grasp_cache_dir = args.GetOr("grasp-cache", "");
   PickRunner runner(scene, robot, q_home, params);

@@ -8,6 +8,7 @@
 #include "common/image_io.h"
 #include "common/log.h"
 #include "scene/kinematics.h"
+#include "scene/scene_robot.h"
 #include "sensor/snapshot_io.h"
 
 namespace tandem::app {
@@ -58,16 +59,10 @@ Workstation::Workstation(const WorkstationParams& params) : params_(params) {
       params_.scene_path.empty() ? scene::DefaultScenePath() : params_.scene_path;
   scene_ = scene::LoadSceneFile(scene_path, &mesh_cache_);
 
-  scene::RobotLoadOptions options;
-  for (const auto& dir : scene_.robot.package_paths) options.resolver.AddSearchPath(dir);
-  robot_ = std::make_unique<scene::RobotModel>(
-      scene::RobotModel::LoadUrdfFile(scene_.robot.urdf, options, &mesh_cache_));
+  robot_ = std::make_unique<scene::RobotModel>(scene::LoadPlacedRobot(scene_.robot, &mesh_cache_));
   for (const auto& w : robot_->warnings()) TANDEM_LOG(kWarning, robot_->name() << ": " << w);
 
-  q_ = robot_->DefaultPositions();
-  for (const auto& [joint, value] : scene_.robot.joint_positions) {
-    scene::SetJointPosition(*robot_, joint, value, q_);
-  }
+  q_ = scene::InitialJointPositions(*robot_, scene_.robot);
   auto q_index = [&](const char* joint) -> std::optional<int> {
     const auto j = robot_->FindJoint(joint);
     if (!j || robot_->joints()[*j].q_index < 0) return std::nullopt;

@@ -4,6 +4,7 @@ add_library(tandem_scene
   robot_model.cc
   kinematics.cc
   world.cc
+  scene_robot.cc
   object_generator.cc
   internal_urdf_check.cc
   internal_console_capture.cc

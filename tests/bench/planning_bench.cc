@@ -18,6 +18,7 @@
 #include "planning/joint_space_planner.h"
 #include "planning/trajectory.h"
 #include "scene/kinematics.h"
+#include "scene/scene_robot.h"
 #include "scene/world.h"
 #include "sim/collision_checker.h"
 #include "sim/sim_world.h"
@@ -135,11 +136,8 @@ int main(int argc, char** argv) {
   const int queries = argc > 1 ? std::atoi(argv[1]) : 100;
   const uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
   scene::Scene s = scene::LoadSceneFile(scene::DefaultScenePath());
-  scene::RobotLoadOptions options;
-  for (const auto& dir : s.robot.package_paths) options.resolver.AddSearchPath(dir);
-  const auto robot = scene::RobotModel::LoadUrdfFile(s.robot.urdf, options);
-  std::vector<double> q_home = robot.DefaultPositions();
-  for (const auto& [j, v] : s.robot.joint_positions) scene::SetJointPosition(robot, j, v, q_home);
+  const auto robot = scene::LoadPlacedRobot(s.robot);
+  const std::vector<double> q_home = scene::InitialJointPositions(robot, s.robot);
 
   sim::CollisionChecker checker(s, robot, {q_home});
   const planning::JointSpace space = planning::MakeJointSpace(

@@ -7,6 +7,7 @@
 
 #include "scene/kinematics.h"
 #include "scene/robot_model.h"
+#include "scene/scene_robot.h"
 #include "scene/world.h"
 
 namespace tandem::testing {
@@ -19,14 +20,8 @@ struct DefaultWorld {
   static DefaultWorld Load() {
     DefaultWorld w;
     w.scene = scene::LoadSceneFile(scene::DefaultScenePath());
-    scene::RobotLoadOptions options;
-    for (const auto& dir : w.scene.robot.package_paths) options.resolver.AddSearchPath(dir);
-    w.robot = std::make_unique<scene::RobotModel>(
-        scene::RobotModel::LoadUrdfFile(w.scene.robot.urdf, options));
-    w.q_home = w.robot->DefaultPositions();
-    for (const auto& [joint, value] : w.scene.robot.joint_positions) {
-      scene::SetJointPosition(*w.robot, joint, value, w.q_home);
-    }
+    w.robot = std::make_unique<scene::RobotModel>(scene::LoadPlacedRobot(w.scene.robot));
+    w.q_home = scene::InitialJointPositions(*w.robot, w.scene.robot);
     return w;
   }
 };
