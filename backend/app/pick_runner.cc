@@ -74,7 +74,8 @@ struct PickRunner::Impl {
   bool MoveGripper(double finger_m);
   bool PlanFailed(const planning::StagePlan& plan);
   std::vector<Candidate> Candidates(const PickRequest& r, std::string& error) const;
-  bool SelectAndApproach(const PickRequest& r, planning::GraspApproachPlan& plan, Candidate& used);
+  bool SelectAndApproach(const PickRequest& r, int min_index, planning::GraspApproachPlan& plan,
+                         Candidate& used);
   bool LiftAndCheck();
   bool CarryAndPlace(const Eigen::Vector3d& p_W_target);
   bool ReleaseRetreatHome(double open_finger_m);
@@ -252,11 +253,15 @@ std::vector<Candidate> PickRunner::Impl::Candidates(const PickRequest& r,
   return out;
 }
 
-bool PickRunner::Impl::SelectAndApproach(const PickRequest& r, planning::GraspApproachPlan& plan,
-                                         Candidate& used) {
+bool PickRunner::Impl::SelectAndApproach(const PickRequest& r, int min_index,
+                                         planning::GraspApproachPlan& plan, Candidate& used) {
   const auto t0 = Clock::now();
   std::string error;
-  const std::vector<Candidate> cands = Candidates(r, error);
+  std::vector<Candidate> cands = Candidates(r, error);
+  std::erase_if(cands, [&](const Candidate& c) { return c.index >= 0 && c.index < min_index; });
+  if (cands.empty() && error.empty()) {
+    error = "grasp: no candidate of '" + scene.objects[target].name + "' left to try";
+  }
   if (cands.empty()) {
     out->status = "no_grasps";
     out->reason = error;
@@ -274,7 +279,7 @@ bool PickRunner::Impl::SelectAndApproach(const PickRequest& r, planning::GraspAp
     used = c;
     if (plan.ok() || cancel.cancelled()) break;
   }
-  out->select_s = Since(t0);
+  out->select_s += Since(t0);
   out->grasp_index = used.index;
   out->grasp_kind = used.kind;
   if (PlanFailed(plan.approach) || PlanFailed(plan.pregrasp)) {
@@ -484,14 +489,31 @@ PickOutcome PickRunner::Run(const PickRequest& request, const CancelToken& cance
   const Eigen::Vector3d p_W_target(xy.x(), xy.y(), p_W0.z());
   out.place_target_xy_W = xy;
 
-  out.status = "success";
-  planning::GraspApproachPlan approach;
-  Candidate used;
-  bool ok = m.SelectAndApproach(request, approach, used);
+  const int max_attempts =
+      request.X_WG || request.grasp_index ? 1 : std::max(1, m.p.max_grasp_attempts);
   bool placing = false;
-  if (ok) {
+  int min_index = 0;
+  std::vector<StageOutcome> last_stages;  // of the last failed attempt, while a retry plans
+  Candidate last;
+  for (int attempt = 1;; ++attempt) {
+    out.status = "success";
+    planning::GraspApproachPlan approach;
+    Candidate used;
+    bool ok = m.SelectAndApproach(request, min_index, approach, used);
+    if (!ok && attempt > 1 && !cancel.cancelled()) {
+      // No further grasp to try: the pick failed at the last executed grasp's lift.
+      out.status = "grasp_failed";
+      out.reason = out.failed_attempts.back() + "; no further grasp: " + out.reason;
+      out.failed_attempts.pop_back();
+      out.stages = std::move(last_stages);
+      out.grasp_index = last.index;
+      out.grasp_kind = last.kind;
+      out.lifted = false;
+    }
+    if (!ok) break;
+    const double open_m = std::min(m.finger_upper, 0.5 * used.opening_m);
     m.stage = PickStage::kPregrasp;
-    m.world->SetGripperTarget(std::min(m.finger_upper, 0.5 * used.opening_m));
+    m.world->SetGripperTarget(open_m);
     ok = m.Execute(approach.pregrasp) && m.MoveGripper(0.5 * used.opening_m);
     ok = ok && m.Execute(approach.approach);
     m.stage = PickStage::kClose;
@@ -499,11 +521,23 @@ PickOutcome PickRunner::Run(const PickRequest& request, const CancelToken& cance
     const bool lifted = ok && m.LiftAndCheck();
     if (lifted) {
       placing = true;
-      ok = m.CarryAndPlace(p_W_target) &&
-           m.ReleaseRetreatHome(std::min(m.finger_upper, 0.5 * used.opening_m));
-    } else if (ok && out.status == "grasp_failed") {
-      // Let go of whatever the fingers touch and go home, so the next job starts clean.
-      m.ReleaseRetreatHome(std::min(m.finger_upper, 0.5 * used.opening_m));
+      if (m.CarryAndPlace(p_W_target)) m.ReleaseRetreatHome(open_m);
+      break;
+    }
+    if (!ok || out.status != "grasp_failed") break;
+    // Let go of whatever the fingers touch and go home, so a retry or the next job starts clean.
+    const bool home = m.ReleaseRetreatHome(open_m);
+    if (!home || attempt >= max_attempts || cancel.cancelled() || used.index < 0) break;
+    out.failed_attempts.push_back("grasp " + std::to_string(used.index) + " (" + used.kind +
+                                  "): " + out.reason);
+    min_index = used.index + 1;
+    out.reason.clear();
+    last_stages = out.stages;
+    last = used;
+    for (auto& so : out.stages) {
+      StageOutcome fresh;
+      fresh.name = so.name;
+      so = fresh;
     }
   }
   if (cancel.cancelled()) {
@@ -533,6 +567,7 @@ std::string PickOutcomeToJson(const PickOutcome& o) {
   j["place_target_xy_m"] = {o.place_target_xy_W.x(), o.place_target_xy_W.y()};
   if (o.place_error_m >= 0) j["place_error_m"] = o.place_error_m;
   j["grasp"] = {{"index", o.grasp_index}, {"kind", o.grasp_kind}, {"tried", o.grasps_tried}};
+  j["failed_attempts"] = o.failed_attempts;
   nlohmann::json minor = nlohmann::json::array();
   for (const auto& c : o.minor_collisions) {
     minor.push_back({{"link", c.link}, {"body", c.body}, {"stage", c.stage}, {"time_s", c.time_s}});

@@ -54,6 +54,12 @@ struct PickRunnerParams {
   double hold_s = 0.2;
   /** Lifted: the object at least this far above the table and in both fingers, m. */
   double lift_success_m = 0.05;
+  /**
+   * Grasps executed at most per pick when the request leaves the grasp open: after a lift
+   * that fails (judged by physics) the hand lets go, goes home and tries the next candidate
+   * from where the object now stands (>= 1).
+   */
+  int max_grasp_attempts = 3;
   /** Placed: the object's origin within this distance (x, y) of the target, m. */
   double place_tolerance_m = 0.03;
   /** Gripper links the target may touch (ContactMode::kTouchTarget) and the one it rides on. */
@@ -97,6 +103,8 @@ struct PickOutcome {
   int grasp_index = -1;  ///< index of the grasp used, -1 for an explicit or no grasp
   std::string grasp_kind;
   int grasps_tried = 0;
+  /** Executed grasps whose lift failed before the one reported, e.g. "grasp 9 (edge): lift: ...". */
+  std::vector<std::string> failed_attempts;
   bool lifted = false;
   bool placed = false;
   bool started_upright = true;

@@ -96,7 +96,15 @@ struct PickPlaceParams {
   double linear_speed_scale = 0.3;
   /** Dense re-check step of straight motions, rad (> 0). */
   double recheck_step_rad = 0.01;
-  IkParams ik;
+  /**
+   * IK of the stage targets. The budget is generous so the seeds, not the machine's load,
+   * decide the answer: a pick plans the same way on a busy machine as on an idle one.
+   */
+  IkParams ik = [] {
+    IkParams p;
+    p.timeout_s = 0.5;
+    return p;
+  }();
   PlanParams plan;
 
   /** Throws std::invalid_argument naming the first field out of range. */
