@@ -22,6 +22,10 @@ import { formatDeg } from './views/dom.js';
 import { actionForKey } from './views/shortcuts.js';
 import { SelectionView } from './views/selection_view.js';
 import { MODES, currentDoc, fitPending, needsResync, shownMode } from './state/selection.js';
+import { awaitingJob, focusJob, isTerminal, outcomeLine, robotMoving, tablePointAtPixel } from './state/robot.js';
+import { RobotPanel, pickableFit } from './views/robot_panel.js';
+import { EStopButton } from './views/estop_button.js';
+import { PlaceView } from './views/place_view.js';
 
 /** @typedef {import('./state/update.js').AppState} AppState */
 /** @typedef {import('./state/update.js').Action} Action */
@@ -29,6 +33,7 @@ import { MODES, currentDoc, fitPending, needsResync, shownMode } from './state/s
 /** @typedef {import('./protocol/wire.js').SelectionAnswer} SelectionAnswer */
 /** @typedef {import('./protocol/wire.js').SegmentationMode} SegmentationMode */
 /** @typedef {import('./state/selection.js').SelectionOp} SelectionOp */
+/** @typedef {import('./protocol/wire.js').Job} Job */
 
 const DEG = Math.PI / 180;
 
@@ -110,6 +115,16 @@ const selectionView = new SelectionView({
   onMode: (mode) => setSelectionMode(mode),
   fetchBlob: (url) => http.blob(url),
 });
+const robotPanel = new RobotPanel({
+  onPick: () => void pick(),
+  onConfirm: (id) => void confirmJob(id),
+  onCancel: (id) => void cancelJob(id),
+  onGrasp: (grasp) => dispatch({ type: 'robot/grasp', grasp }),
+  onChoosePlace: () => dispatch({ type: 'robot/choose-place', on: !store.get().robot.choosingPlace }),
+  onClearPlace: () => dispatch({ type: 'robot/place', place: null }),
+});
+const estop = new EStopButton(() => void engageEStop(), () => void releaseEStop());
+const placeView = new PlaceView(placeAtPixel);
 
 /** @param {AppState} s */
 function render(s) {
@@ -117,6 +132,9 @@ function render(s) {
   live.render(s);
   snapshotView.render(s);
   selectionView.render(s);
+  placeView.render(s);
+  robotPanel.render(s);
+  estop.render(s);
   orbitView.render(s);
   head.render(s);
   status.render(s);
@@ -149,6 +167,10 @@ async function onConnected() {
   try {
     const w = await api.state();
     dispatch({ type: 'workstation', workstation: w });
+    if (w.robot_jobs) {
+      const jobs = await api.listJobs();
+      dispatch({ type: 'robot/jobs', jobs: jobs.jobs, estop: jobs.estop });
+    }
     const list = await api.listSnapshots();
     dispatch({ type: 'snapshot/list', snapshots: list.snapshots });
     const last = list.snapshots.at(-1);
@@ -171,6 +193,13 @@ function onEvent(name, data) {
     if (!ours) log(`snapshot ${data.id} (another session)`, 'ok');
   }
   if (name === 'selection_fit') dispatch({ type: 'selection/fit', event: data });
+  if (name === 'job') onJob(data);
+  if (name === 'estop') {
+    const was = store.get().robot.estop.engaged;
+    dispatch({ type: 'robot/estop', estop: data });
+    if (data.engaged && !was) log(`E-STOP engaged${data.reason ? `: ${data.reason}` : ''}`, 'bad');
+    if (!data.engaged && was) log('e-stop released: jobs accepted again', 'warn');
+  }
   // Missed events: the state may be stale, so refetch it.
   if (name === 'dropped') void onConnected();
 }
@@ -324,6 +353,143 @@ function setSelectionMode(mode) {
   if (currentDoc(sel)?.mode !== mode) void sendSelectionOp({ op: 'mode', mode }, performance.now());
 }
 
+// --- Robot jobs (issue 4) ------------------------------------------------------------------
+
+/** While the robot moves, the 3D view is fetched this often (the live camera streams itself). */
+const MOVING_VIEW_MS = 250;
+/** @type {ReturnType<typeof setInterval> | null} */
+let movingTimer = null;
+
+/**
+ * A job changed (SSE "job" or an answer): store it, refresh the 3D view when its state
+ * changed (the server draws the previewed plan, then the moving robot), log transitions.
+ * @param {Job} job
+ */
+function onJob(job) {
+  const before = store.get().robot.jobs.find((j) => j.id === job.id);
+  dispatch({ type: 'robot/job', job });
+  const now = store.get().robot.jobs.find((j) => j.id === job.id);
+  if (now !== job || before?.state === job.state) return;
+  orbitView.refresh();
+  const what = `${job.id} ${job.object.replaceAll('_', ' ')}`;
+  if (job.state === 'planning') log(`${what}: planning…`);
+  if (job.state === 'awaiting_confirmation' && job.preview) {
+    log(`${what}: plan ready in ${Math.round(job.preview.plan_ms)} ms · Enter runs it`, 'ok');
+  }
+  if (job.state === 'running') log(`${what}: running`);
+  if (isTerminal(job.state)) {
+    log(`${what}: ${job.state} · ${outcomeLine(job)}`, job.state === 'done' ? 'ok' : job.state === 'cancelled' ? 'warn' : 'bad');
+    // Objects moved in physics: the scene's positions follow.
+    api.state().then((w) => dispatch({ type: 'workstation', workstation: w }), () => {});
+  }
+}
+// The 3D view follows the robot at a few Hz while a job runs.
+store.subscribe((s) => {
+  const moving = robotMoving(s.robot);
+  if (moving && !movingTimer) movingTimer = setInterval(() => orbitView.refresh(), MOVING_VIEW_MS);
+  if (!moving && movingTimer) {
+    clearInterval(movingTimer);
+    movingTimer = null;
+    orbitView.refresh();
+  }
+});
+
+/** @param {unknown} e */
+const refusal = (e) => (e instanceof ApiError && e.code ? `${e.code.replaceAll('_', ' ')}: ${e.message}` : messageOf(e));
+
+/** Pick the selected object: a job that plans, then waits for Confirm. */
+async function pick() {
+  const s = store.get();
+  const r = s.robot;
+  const fit = pickableFit(s);
+  const sel = s.selection.answer;
+  if (!r.available || r.submitting) return;
+  if (r.estop.engaged) return dispatch({ type: 'robot/refused', message: 'the e-stop is engaged: release it first (Ctrl Shift E)' });
+  if (!fit || !sel) return dispatch({ type: 'robot/refused', message: 'select an object on the snapshot and wait for its fit' });
+  dispatch({ type: 'robot/submitting' });
+  /** @type {import('./protocol/wire.js').JobRequest} */
+  const req = { selection_id: sel.id, confirm_first: true };
+  if (r.grasp !== null) req.grasp = r.grasp;
+  if (r.place) req.place_xy_m = r.place;
+  try {
+    const job = await api.submitJob(req);
+    dispatch({ type: 'robot/submitted', job });
+    const where = r.place ? `place at ${r.place.map((v) => v.toFixed(2)).join(', ')}` : 'put back';
+    log(`${job.id}: pick ${job.object.replaceAll('_', ' ')} · grasp ${r.grasp === null ? 'auto' : r.grasp + 1} · ${where}`);
+    dispatch({ type: 'action', action: `pick ${job.object}` });
+  } catch (e) {
+    dispatch({ type: 'robot/refused', message: refusal(e) });
+    log(`pick refused: ${refusal(e)}`, 'bad');
+  }
+}
+
+/** @param {string} id */
+async function confirmJob(id) {
+  try {
+    onJob(await api.confirmJob(id));
+    dispatch({ type: 'action', action: `${id} confirmed` });
+  } catch (e) {
+    dispatch({ type: 'robot/refused', message: refusal(e) });
+    log(`confirm ${id}: ${refusal(e)}`, 'bad');
+  }
+}
+
+/** @param {string} id */
+async function cancelJob(id) {
+  try {
+    onJob(await api.cancelJob(id));
+  } catch (e) {
+    dispatch({ type: 'robot/refused', message: refusal(e) });
+    log(`cancel ${id}: ${refusal(e)}`, 'bad');
+  }
+}
+
+async function engageEStop() {
+  if (!store.get().robot.available) return;
+  try {
+    const st = await api.engageEStop('e-stop from the operator page');
+    dispatch({ type: 'robot/estop', estop: { ...st, reason: store.get().robot.estop.reason } });
+    dispatch({ type: 'action', action: 'E-STOP engaged' });
+  } catch (e) {
+    // The stop did not reach the server: say so loudly.
+    reportError(`E-STOP FAILED: ${messageOf(e)}`);
+  }
+}
+
+async function releaseEStop() {
+  if (!store.get().robot.estop.engaged) return;
+  try {
+    dispatch({ type: 'robot/estop', estop: await api.releaseEStop() });
+    dispatch({ type: 'action', action: 'e-stop released' });
+  } catch (e) {
+    reportError(`e-stop release: ${messageOf(e)}`);
+  }
+}
+
+/** A click on the snapshot while choosing the place target. @param {number} u @param {number} v */
+function placeAtPixel(u, v) {
+  const s = store.get();
+  const table = s.workstation?.scene.table;
+  if (!s.snapshot || !table) return;
+  const xy = tablePointAtPixel(s.snapshot, table, u, v);
+  if (!xy) {
+    dispatch({ type: 'robot/refused', message: 'that point is not on the table: click the table top' });
+    return;
+  }
+  dispatch({ type: 'robot/place', place: xy });
+  log(`place target x ${xy[0].toFixed(3)}, y ${xy[1].toFixed(3)} m`);
+}
+
+/** Steps the grasp choice: auto, 1, 2, … (or back). @param {number} step */
+function stepGrasp(step) {
+  const fit = pickableFit(store.get());
+  if (!fit || fit.grasps.length === 0) return;
+  const n = fit.grasps.length + 1;
+  const g = store.get().robot.grasp;
+  const i = ((g === null ? 0 : g + 1) + step + n) % n;
+  dispatch({ type: 'robot/grasp', grasp: i === 0 ? null : i - 1 });
+}
+
 /** @param {number} pan @param {number} tilt */
 function setHeadTarget(pan, tilt) {
   const h = store.get().head;
@@ -381,15 +547,49 @@ function perform(id, fine) {
     case 'sel-overlay': return dispatch({ type: 'selection/overlay', overlay: !store.get().selection.overlay });
     case 'help': return dispatch({ type: 'help', open: !store.get().helpOpen });
     case 'close': return dispatch({ type: 'help', open: false });
+    case 'estop': return void engageEStop();
+    case 'estop-release': return void releaseEStop();
+    case 'pick': return void pick();
+    case 'confirm': {
+      const j = awaitingJob(store.get().robot);
+      return j ? void confirmJob(j.id) : undefined;
+    }
+    case 'cancel-job': {
+      const j = focusJob(store.get().robot);
+      return j && !isTerminal(j.state) ? void cancelJob(j.id) : undefined;
+    }
+    case 'grasp-next': return stepGrasp(1);
+    case 'grasp-prev': return stepGrasp(-1);
+    case 'place-choose': return dispatch({ type: 'robot/choose-place', on: !store.get().robot.choosingPlace });
+    case 'place-clear': return dispatch({ type: 'robot/place', place: null });
   }
 }
 
+/**
+ * Enter and Backspace mean something only while there is a job to confirm or cancel; else
+ * they keep their usual meaning (a focused button's Enter).
+ * @param {ActionId} id
+ */
+function applies(id) {
+  const r = store.get().robot;
+  if (id === 'confirm') return awaitingJob(r) !== null;
+  if (id === 'cancel-job') {
+    const j = focusJob(r);
+    return j !== null && !isTerminal(j.state);
+  }
+  return true;
+}
+
 document.addEventListener('keydown', (e) => {
-  const id = actionForKey(e);
-  if (!id) return;
+  let id = actionForKey(e);
+  // Esc closes a dialog when one is open, else it is the e-stop (as is Pause, always).
+  if (e.key === 'Escape' && !e.ctrlKey && !e.metaKey && !e.altKey) id = store.get().helpOpen ? 'close' : 'estop';
+  if (e.key === 'Pause') id = 'estop';
+  if (!id || !applies(id)) return;
   // Buttons would also "click" on Space; the shortcut is the one action.
   e.preventDefault();
-  if (e.repeat && (id === 'snapshot' || id === 'sel-mode' || id === 'sel-clear')) return;
+  if (e.repeat && (id === 'snapshot' || id === 'sel-mode' || id === 'sel-clear' || id === 'pick' || id === 'confirm' ||
+    id === 'place-choose' || id === 'estop-release')) return;
   perform(id, e.shiftKey);
 });
 

@@ -33,4 +33,8 @@ tandem_target_warnings(tandem)
 
 # Issue 4: pick and place run in physics, `tandem pick` and `tandem plan` (robot_commands.h).
 target_sources(tandem_app PRIVATE pick_runner.cc pick_command.cc plan_command.cc)
+target_sources(tandem_app PRIVATE robot_executor.cc job_routes.cc job_record.cc)
 target_link_libraries(tandem_app PUBLIC tandem::planning tandem::sim tandem::grasp)
+
+# Issue 4: paper 000's experiment protocol (`tandem experiment`).
+target_sources(tandem_app PRIVATE experiment.cc experiment_command.cc)

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "app/job_routes.h"
 #include "app/selection_fitter.h"
 #include "app/selection_routes.h"
 #include "common/image_io.h"
@@ -159,11 +160,13 @@ void RegisterSnapshotRoutes(server::HttpServer& srv, Workstation& ws, server::Ev
 
 }  // namespace
 
-json StateJson(const Workstation& ws) {
+json StateJson(const Workstation& ws, const RobotExecutor* ex) {
   const auto& sc = ws.scene();
   json objects = json::array();
-  for (const auto& o : sc.objects) {
-    const auto& p = o.X_WO.translation();
+  const auto poses = ws.object_poses();
+  for (size_t i = 0; i < sc.objects.size(); ++i) {
+    const auto& o = sc.objects[i];
+    const Eigen::Vector3d p = poses[i].translation();
     objects.push_back({{"name", o.name},
                        {"label", o.label},
                        {"xyz_m", {p.x(), p.y(), p.z()}},
@@ -200,13 +203,15 @@ json StateJson(const Workstation& ws) {
             {"cx_px", k.cx_px},
             {"cy_px", k.cy_px}}},
           {"source", ws.replaying() ? "recorded" : "sim"},
+          {"robot_jobs", ex != nullptr},
+          {"estop", ex != nullptr ? json({{"engaged", ex->estop_engaged()}}) : json(nullptr)},
           {"renderer", ws.renderer_description()}};
 }
 
 void RegisterApiRoutes(server::HttpServer& srv, Workstation& ws, server::EventHub& events,
-                       LiveCameraSource& live) {
+                       LiveCameraSource& live, RobotExecutor* executor) {
   srv.Handle(Method::kGet, "/api/v1/state",
-             [&ws](const Request&) { return Response::Json(StateJson(ws)); });
+             [&ws, executor](const Request&) { return Response::Json(StateJson(ws, executor)); });
   srv.Handle(Method::kPost, "/api/v1/head", [&ws, &events](const Request& req) {
     const json body = req.JsonBody();
     const HeadState now = ws.head();
@@ -238,10 +243,11 @@ void RegisterApiRoutes(server::HttpServer& srv, Workstation& ws, server::EventHu
     return r;
   });
   RegisterSnapshotRoutes(srv, ws, events);
-  RegisterSelectionRoutes(srv, ws, events, MakeSceneFitHook(ws));
+  auto selections = RegisterSelectionRoutes(srv, ws, events, MakeSceneFitHook(ws));
+  if (executor != nullptr) RegisterJobRoutes(srv, ws, events, *executor, selections);
   srv.Handle(Method::kGet, "/api/v1/events",
-             server::EventStreamHandler(events, {}, [&ws](const Request& req) {
-               json hello = {{"server", "tandem 0.1"}, {"state", StateJson(ws)}};
+             server::EventStreamHandler(events, {}, [&ws, executor](const Request& req) {
+               json hello = {{"server", "tandem 0.1"}, {"state", StateJson(ws, executor)}};
                if (req.session_id) hello["session"] = *req.session_id;
                return std::make_optional(std::make_pair(std::string("hello"), hello));
              }));

@@ -23,6 +23,11 @@ int RunRobot(const std::vector<std::string>& args);
 int RunSegment(const std::vector<std::string>& args);
 int RunSelect(const std::vector<std::string>& args);
 
+/** `tandem experiment` (experiment.h): paper 000's experiment protocol in simulation. */
+int RunExperimentCommand(const std::vector<std::string>& args);
+/** Usage of `tandem experiment`. */
+extern const char* const kExperimentUsage;
+
 /** Every subcommand, in the order `tandem --help` lists them. */
 const std::vector<Command>& Commands();
 

@@ -20,6 +20,7 @@ const std::vector<Command>& Commands() {
        "tandem serve [--scene FILE] [--port N (8080; 0 = any)] [--bind ADDR --allow-remote]\n"
        "             [--data-dir DIR] [--replay PCD|DIR] [--token T] [--web-root DIR]\n"
        "             [--width W --height H] [--seed N] [--egl-platform auto|device|surfaceless]\n"
+       "             [--sim-speed X (1 = real time; 0 = as fast as physics runs)] [--no-robot]\n"
        "Prints 'Tandem ready: URL' (the URL carries the access token) and serves until\n"
        "SIGINT/SIGTERM. Listens on 127.0.0.1 unless --bind with --allow-remote is given.",
        RunServe},
@@ -69,6 +70,8 @@ const std::vector<Command>& Commands() {
       {"pick", "pick and place a scene object in physics, print the outcome JSON", kPickUsage,
        RunPick},
       {"plan", "plan a joint-space path between two joint vectors of a URDF", kPlanUsage, RunPlan},
+      {"experiment", "paper 000's select-fit-pick experiment in simulation (Fig. 6 tables)",
+       kExperimentUsage, RunExperimentCommand},
   };
   return kCommands;
 }

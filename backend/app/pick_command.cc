@@ -14,11 +14,15 @@ namespace tandem::app {
 
 const char* const kPickUsage =
     "tandem pick [--scene FILE] --object NAME [--grasp N] [--place x,y] [--grasp-cache DIR]\n"
+    "            [--no-drive]\n"
     "tandem pick [--scene FILE] --list-objects\n"
     "Picks the object with its grasps tried best first (or grasp N of that list) and places\n"
     "it at world (x, y) m on the table (default: where it stood), in Bullet physics with the\n"
     "arm planned stage by stage (OMPL, Bullet collision checks). Prints the outcome JSON:\n"
     "status, lifted, placed, collisions {minor, major}, per-stage status and timings.\n"
+    "When the arm reaches none of the grasps from where the base stands, the base first\n"
+    "drives to a pose near the table that does (collision checked; \"drove\", \"base\" and\n"
+    "\"drive\" in the JSON); --no-drive refuses and the pick fails as unreachable.\n"
     "--scene defaults to the scene `tandem serve` starts with. Exit 0 success, 1 the pick\n"
     "failed (JSON says why), 2 bad options, unknown object or grasp out of range.";
 
@@ -38,7 +42,7 @@ Eigen::Vector2d ParsePlace(const std::string& text) {
 int RunPick(const std::vector<std::string>& argv) {
   CliArgs args;
   args.Option("scene").Option("object").Option("grasp").Option("place").Option("grasp-cache");
-  args.Flag("list-objects");
+  args.Flag("list-objects").Flag("no-drive");
   args.Parse(argv);
   if (!args.positional().empty()) {
     throw UsageError("unexpected argument '" + args.positional()[0] + "'");
@@ -69,6 +73,7 @@ int RunPick(const std::vector<std::string>& argv) {
   PickRunner runner(scene, robot, q_home, params);
   PickRequest request;
   request.object = *object;
+  request.drive_if_needed = !args.Has("no-drive");
   if (args.Has("grasp")) {
     const int n = static_cast<int>(runner.Grasps(runner.FindObject(*object)).size());
     if (n == 0) throw UsageError("--grasp: '" + *object + "' has no grasps");

@@ -38,6 +38,40 @@ std::string StatusOf(planning::StagePlanStatus s) {
   return s == planning::StagePlanStatus::kPlanned ? "done" : planning::StagePlanStatusName(s);
 }
 
+planning::BasePose Wrapped(planning::BasePose b) {
+  b.theta_rad = planning::WrapAngle(b.theta_rad);
+  return b;
+}
+
+bool HasJoints(const scene::RobotModel& robot, const std::vector<std::string>& names) {
+  return std::all_of(names.begin(), names.end(),
+                     [&](const std::string& n) { return robot.FindJoint(n).has_value(); });
+}
+
+nlohmann::json BaseJson(const planning::BasePose& b) {
+  return {{"x_m", b.x_m}, {"y_m", b.y_m}, {"theta_rad", planning::WrapAngle(b.theta_rad)}};
+}
+
+nlohmann::json DriveJson(const DriveOutcome& d) {
+  nlohmann::json contacts = nlohmann::json::array();
+  for (const auto& c : d.contacts) {
+    contacts.push_back({{"link", c.link}, {"body", c.body}, {"time_s", c.time_s}});
+  }
+  return {{"status", d.status},
+          {"success", d.success()},
+          {"reason", d.reason},
+          {"method", d.method},
+          {"target", BaseJson(d.target)},
+          {"base", BaseJson(d.base)},
+          {"distance_m", d.distance_m},
+          {"turn_rad", d.turn_rad},
+          {"grasps_reachable", d.grasps_reachable},
+          {"contacts", contacts},
+          {"plan_ms", 1e3 * d.plan_s},
+          {"sim_time_s", d.sim_time_s},
+          {"wall_s", d.wall_s}};
+}
+
 }  // namespace
 
 struct PickRunner::Impl {
@@ -48,6 +82,10 @@ struct PickRunner::Impl {
   std::unique_ptr<sim::SimWorld> world;
   std::unique_ptr<sim::CollisionChecker> checker;
   std::unique_ptr<planning::PickPlacePlanner> planner;
+  /** Null when the robot has no base joints (PickRunnerParams::base.base_joints). */
+  std::unique_ptr<planning::BasePlanner> base;
+  /** Pan and tilt; empty when the robot lacks them or the scene's camera link. */
+  planning::JointSpace head_space;
   int finger_q = -1;
   double finger_upper = 0;
   int carry_link = -1;
@@ -63,8 +101,20 @@ struct PickRunner::Impl {
   PickStage stage = PickStage::kPregrasp;
   CancelToken cancel;
   std::function<void(const PickProgress&)> progress;
+  /** "drive" or "head" while those move (PickProgress::label); empty during pick stages. */
+  std::string activity;
+  /** Where robot contacts with the scene are recorded (the pick's minor collisions, or a drive's).
+   */
+  std::vector<MinorCollision>* contacts = nullptr;
 
   StageOutcome& Stage(PickStage s) { return out->stages[StageIndex(s)]; }
+  std::string Label() const { return activity.empty() ? PickStageName(stage) : activity; }
+  /** Runs a trajectory of `space`'s joints tick by tick, then holds hold_s; false if cancelled. */
+  bool Follow(const planning::JointSpace& space, const planning::Trajectory& trajectory);
+  /** Drive() without the per-call set-up: from Run (drive_if_needed) and Drive. */
+  DriveOutcome DriveTo(const DriveRequest& r);
+  /** The drive of a pick that needs one; false (and the pick's status) when it fails. */
+  bool DriveForPick(PickOutcome& o);
   void ApplyMode(ContactMode m, const Eigen::Isometry3d& X_PO = Eigen::Isometry3d::Identity());
   void SyncChecker();
   planning::StageValidityFn Validity();
@@ -96,6 +146,10 @@ struct PickRunner::Impl {
 };
 
 void PickRunner::Impl::ApplyMode(ContactMode m, const Eigen::Isometry3d& X_PO) {
+  if (target < 0) {  // a drive to an explicit pose: no object the hand may touch
+    mode = m;
+    return;
+  }
   const bool touch = m != ContactMode::kFree;
   for (const auto& link : p.gripper_links) checker->SetContactAllowed(target, link, touch);
   if (m == ContactMode::kCarrying && !attached) {
@@ -124,13 +178,13 @@ planning::StageValidityFn PickRunner::Impl::Validity() {
 
 void PickRunner::Impl::RecordContacts() {
   std::set<std::pair<std::string, std::string>> now;
-  const std::string& target_name = scene.objects[target].name;
+  const std::string* target_name = target >= 0 ? &scene.objects[target].name : nullptr;
   for (const auto& c : world->RobotContacts()) {
-    if (c.body == target_name) continue;
+    if (target_name && c.body == *target_name) continue;
     std::pair<std::string, std::string> key{c.link, c.body};
     if (baseline_contacts.count(key)) continue;
-    if (!touching.count(key)) {
-      out->minor_collisions.push_back({c.link, c.body, PickStageName(stage), world->time_s()});
+    if (!touching.count(key) && contacts) {
+      contacts->push_back({c.link, c.body, Label(), world->time_s()});
     }
     now.insert(std::move(key));
   }
@@ -149,6 +203,20 @@ bool PickRunner::Impl::Tick(const std::vector<double>& q_cmd) {
   return true;
 }
 
+bool PickRunner::Impl::Follow(const planning::JointSpace& space,
+                              const planning::Trajectory& trajectory) {
+  const double duration = trajectory.duration_s();
+  std::vector<double> q = Now();
+  for (double t = p.tick_s; t < duration + p.hold_s + 0.5 * p.tick_s; t += p.tick_s) {
+    space.Insert(trajectory.Sample(std::min(t, duration)).q, q);
+    if (!Tick(q)) return false;
+    if (progress) {
+      progress({stage, std::min(1.0, t / std::max(duration, 1e-9)), world->time_s(), Label()});
+    }
+  }
+  return true;
+}
+
 bool PickRunner::Impl::Execute(const planning::StagePlan& plan) {
   StageOutcome& so = Stage(plan.stage);
   stage = plan.stage;
@@ -157,20 +225,12 @@ bool PickRunner::Impl::Execute(const planning::StagePlan& plan) {
   so.waypoints = static_cast<int>(plan.path.size());
   const auto t0 = Clock::now();
   const double sim0 = world->time_s();
-  const double duration = plan.trajectory.duration_s();
-  std::vector<double> q = Now();
-  const auto& space = planner->space();
-  for (double t = p.tick_s; t < duration + p.hold_s + 0.5 * p.tick_s; t += p.tick_s) {
-    space.Insert(plan.trajectory.Sample(std::min(t, duration)).q, q);
-    if (!Tick(q)) {
-      so.status = "cancelled";
-      so.reason = "cancelled during the motion";
-      so.execute_s = world->time_s() - sim0;
-      so.wall_s = Since(t0);
-      return false;
-    }
-    if (progress)
-      progress({plan.stage, std::min(1.0, t / std::max(duration, 1e-9)), world->time_s()});
+  if (!Follow(planner->space(), plan.trajectory)) {
+    so.status = "cancelled";
+    so.reason = "cancelled during the motion";
+    so.execute_s = world->time_s() - sim0;
+    so.wall_s = Since(t0);
+    return false;
   }
   so.status = "done";
   so.execute_s = world->time_s() - sim0;
@@ -199,7 +259,7 @@ bool PickRunner::Impl::MoveGripper(double finger_m) {
     still = std::abs(f - last) < 1e-5 ? still + 1 : 0;
     last = f;
     if (progress)
-      progress({stage, (world->time_s() - sim0) / p.gripper_timeout_s, world->time_s()});
+      progress({stage, (world->time_s() - sim0) / p.gripper_timeout_s, world->time_s(), Label()});
   }
   so.status = "done";
   so.execute_s += world->time_s() - sim0;  // adds to a motion's time when it waits after one
@@ -242,7 +302,7 @@ std::vector<Candidate> PickRunner::Impl::Candidates(const PickRequest& r,
             std::to_string(n - 1) + ")";
     return {};
   }
-  const Eigen::Isometry3d X_WO = world->ObjectPoses()[target];
+  const Eigen::Isometry3d X_WO = r.X_WO_perceived.value_or(world->ObjectPoses()[target]);
   std::vector<Candidate> out;
   for (int i = 0; i < n; ++i) {
     if (r.grasp_index && i != *r.grasp_index) continue;
@@ -394,6 +454,106 @@ void PickRunner::Impl::Judge(const Eigen::Vector3d& p_W_target, bool placing,
   }
 }
 
+DriveOutcome PickRunner::Impl::DriveTo(const DriveRequest& r) {
+  const auto t0 = Clock::now();
+  DriveOutcome d;
+  std::vector<MinorCollision>* outer = contacts;
+  contacts = &d.contacts;
+  activity = "drive";
+  const planning::BasePose start = base->Pose(Now());
+  d.base = Wrapped(start);
+  SyncChecker();
+  ApplyMode(ContactMode::kFree);
+  planning::BasePath path;
+  if (r.base) {
+    d.target = *r.base;
+    path = base->PlanPath(Now(), *r.base, Validity(), cancel);
+  } else {
+    // The grasps where physics holds the object, the fingers pre-shaped as for the first.
+    PickRequest pick;
+    pick.object = scene.objects[target].name;
+    std::string error;
+    const std::vector<Candidate> cands = Candidates(pick, error);
+    std::vector<Eigen::Isometry3d> X_WG;
+    X_WG.reserve(cands.size());
+    for (const Candidate& c : cands) X_WG.push_back(c.X_WG);
+    std::vector<double> q = Now();
+    if (!cands.empty()) q[finger_q] = std::min(finger_upper, 0.5 * cands.front().opening_m);
+    const planning::BasePlacement placement =
+        cands.empty()
+            ? planning::BasePlacement{}
+            : base->FindPlacement(
+                  q, scene.table, world->ObjectPoses()[target].translation(), X_WG, Validity(),
+                  cancel, [&](const std::vector<double>& q_at) {
+                    // The pick's own planning from the candidate pose: IK
+                    // at the grasp, approach, lift, and the free path there.
+                    int n = 0;
+                    const int most = std::min<int>(cands.size(), 48);
+                    for (int i = 0; i < most && n < p.base.enough_grasps; ++i) {
+                      if (cancel.cancelled()) break;
+                      std::vector<double> qs = q_at;
+                      qs[finger_q] = std::min(finger_upper, 0.5 * cands[i].opening_m);
+                      n += planner->PlanGraspApproach(qs, cands[i].X_WG, Validity(), cancel).ok()
+                               ? 1
+                               : 0;
+                    }
+                    return n;
+                  });
+    d.grasps_reachable = placement.grasps_reachable;
+    if (!placement.ok()) {
+      d.status = cancel.cancelled() ? "cancelled" : "unreachable";
+      d.reason = cands.empty() ? error : placement.reason;
+    } else {
+      d.target = placement.pose;
+      // Checked again from the robot as it stands (the search pre-shaped the fingers).
+      ApplyMode(ContactMode::kFree);
+      path = base->PlanPath(Now(), placement.pose, Validity(), cancel);
+    }
+  }
+  d.plan_s = Since(t0);
+  d.method = path.method;
+  if (d.status.empty()) {
+    const double sim0 = world->time_s();
+    const bool ran = path.status != planning::BasePathStatus::kCancelled &&
+                     (path.trajectory.duration_s() == 0 || Follow(base->space(), path.trajectory));
+    d.sim_time_s = world->time_s() - sim0;
+    if (!ran || cancel.cancelled()) {
+      d.status = "cancelled";
+      d.reason = "cancelled while the base drove";
+    } else if (!path.ok()) {
+      d.status = "blocked";
+      d.reason = path.reason;
+      sim::CollisionReport report;
+      checker->InCollision(path.q_blocked, p.base.drive_padding_m, &report);
+      for (const auto& pair : report.pairs) d.reason += " [" + pair.a + " - " + pair.b + "]";
+      d.reason += "; stopped at its last free state";
+    } else {
+      d.status = "done";
+    }
+  }
+  const planning::BasePose end = base->Pose(Now());
+  d.base = Wrapped(end);
+  d.distance_m = std::hypot(end.x_m - start.x_m, end.y_m - start.y_m);
+  d.turn_rad = std::abs(planning::WrapAngle(end.theta_rad - start.theta_rad));
+  d.wall_s = Since(t0);
+  activity.clear();
+  contacts = outer;
+  return d;
+}
+
+bool PickRunner::Impl::DriveForPick(PickOutcome& o) {
+  DriveRequest r;
+  r.reach_object = scene.objects[target].name;
+  DriveOutcome d = DriveTo(r);
+  o.minor_collisions.insert(o.minor_collisions.end(), d.contacts.begin(), d.contacts.end());
+  o.drove = d.distance_m > 0 || d.turn_rad > 0;
+  o.drive = d;
+  if (d.success()) return true;
+  o.status = d.status == "cancelled" ? "cancelled" : "unreachable";
+  o.reason = "drive: " + d.reason;
+  return false;
+}
+
 PickRunner::PickRunner(const scene::Scene& scene, const scene::RobotModel& robot,
                        const std::vector<double>& q_home, PickRunnerParams params)
     : impl_(std::make_unique<Impl>()) {
@@ -401,6 +561,10 @@ PickRunner::PickRunner(const scene::Scene& scene, const scene::RobotModel& robot
       !(params.hold_s >= 0)) {
     throw std::invalid_argument(
         "PickRunnerParams: tick_s and gripper_timeout_s must be > 0, settle_s and hold_s >= 0");
+  }
+  if (!(params.head_speed_scale > 0 && params.head_speed_scale <= 1)) {
+    throw std::invalid_argument("PickRunnerParams.head_speed_scale = " +
+                                std::to_string(params.head_speed_scale) + " must be in (0, 1]");
   }
   Impl& m = *impl_;
   m.scene = scene;
@@ -422,6 +586,15 @@ PickRunner::PickRunner(const scene::Scene& scene, const scene::RobotModel& robot
   if (!carry) throw std::invalid_argument("PickRunnerParams.carry_link: no link " + m.p.carry_link);
   m.carry_link = *carry;
   m.grasps.resize(scene.objects.size());
+  // A robot without a base or a head (an arm on a table) still picks; Drive and PointHead
+  // then say why they cannot.
+  if (HasJoints(robot, m.p.base.base_joints)) {
+    m.base = std::make_unique<planning::BasePlanner>(robot, scene.robot.X_WB, m.p.base);
+  }
+  if (HasJoints(robot, {m.p.head.pan_joint, m.p.head.tilt_joint}) &&
+      robot.FindLink(scene.robot.camera_frame)) {
+    m.head_space = planning::MakeJointSpace(robot, {m.p.head.pan_joint, m.p.head.tilt_joint});
+  }
 }
 
 PickRunner::~PickRunner() = default;
@@ -447,6 +620,67 @@ std::vector<grasp::GraspCandidate> PickRunner::Grasps(int index) const {
 const sim::SimWorld& PickRunner::world() const { return *impl_->world; }
 const scene::Scene& PickRunner::scene() const { return impl_->scene; }
 
+void PickRunner::Settle() {
+  Impl& m = *impl_;
+  if (m.settled) return;
+  m.world->Settle(m.p.settle_s);
+  for (const auto& c : m.world->RobotContacts()) m.baseline_contacts.insert({c.link, c.body});
+  m.settled = true;
+}
+
+PickPreview PickRunner::Preview(const PickRequest& request, const CancelToken& cancel) {
+  Impl& m = *impl_;
+  const auto t0 = Clock::now();
+  PickPreview pv;
+  pv.object = request.object;
+  m.target = FindObject(request.object);
+  if (m.target < 0) {
+    pv.status = "unknown_object";
+    pv.reason = "object: no object '" + request.object + "' in scene '" + m.scene.name + "'";
+    return pv;
+  }
+  Settle();
+  PickOutcome out;  // SelectAndApproach reports into an outcome; only its status is kept
+  for (const PickStage s : planning::kPickStages) {
+    StageOutcome so;
+    so.name = PickStageName(s);
+    out.stages.push_back(so);
+  }
+  out.status = "planned";
+  m.out = &out;
+  m.cancel = cancel;
+  planning::GraspApproachPlan plan;
+  Candidate used;
+  const bool ok = m.SelectAndApproach(request, 0, plan, used);
+  m.out = nullptr;
+  pv.status = ok ? "planned" : (cancel.cancelled() ? "cancelled" : out.status);
+  pv.reason = out.reason;
+  pv.grasp_index = used.index;
+  pv.grasp_kind = used.kind;
+  pv.grasps_tried = out.grasps_tried;
+  pv.X_WG = used.X_WG;
+  if (ok) {
+    const auto& space = m.planner->space();
+    const std::vector<double> q0 = m.Now();
+    for (const planning::StagePlan* sp : {&plan.pregrasp, &plan.approach, &plan.lift}) {
+      const double d = sp->trajectory.duration_s();
+      const int n = std::max(2, static_cast<int>(std::ceil(d / 0.1)) + 1);
+      for (int i = 0; i < n; ++i) {
+        std::vector<double> q = q0;
+        space.Insert(sp->trajectory.Sample(d * i / (n - 1)).q, q);
+        const Eigen::Vector3d p = m.planner->ToolPose(q).translation();
+        if (pv.tool_path_W.empty() || (p - pv.tool_path_W.back()).norm() >= 0.02 || i == n - 1) {
+          pv.tool_path_W.push_back(p);
+        }
+      }
+    }
+    pv.q_pregrasp = plan.pregrasp.q_end;
+    pv.q_grasp = plan.approach.q_end;
+  }
+  pv.plan_s = Since(t0);
+  return pv;
+}
+
 PickOutcome PickRunner::Run(const PickRequest& request, const CancelToken& cancel,
                             const std::function<void(const PickProgress&)>& progress) {
   Impl& m = *impl_;
@@ -461,6 +695,8 @@ PickOutcome PickRunner::Run(const PickRequest& request, const CancelToken& cance
   m.out = &out;
   m.cancel = cancel;
   m.progress = progress;
+  m.contacts = &out.minor_collisions;
+  m.activity.clear();
   m.target = FindObject(request.object);
   if (m.target < 0) {
     std::string names;
@@ -470,11 +706,7 @@ PickOutcome PickRunner::Run(const PickRequest& request, const CancelToken& cance
                  "' (objects: " + names + ")";
     return out;
   }
-  if (!m.settled) {
-    m.world->Settle(m.p.settle_s);
-    for (const auto& c : m.world->RobotContacts()) m.baseline_contacts.insert({c.link, c.body});
-    m.settled = true;
-  }
+  Settle();
   m.touching.clear();
   const double sim0 = m.world->time_s();
   const int n = static_cast<int>(m.scene.objects.size());
@@ -489,17 +721,34 @@ PickOutcome PickRunner::Run(const PickRequest& request, const CancelToken& cance
   const Eigen::Vector3d p_W_target(xy.x(), xy.y(), p_W0.z());
   out.place_target_xy_W = xy;
 
-  const int max_attempts =
-      request.X_WG || request.grasp_index ? 1 : std::max(1, m.p.max_grasp_attempts);
+  const int max_attempts = request.X_WG || request.grasp_index || request.X_WO_perceived
+                               ? 1
+                               : std::max(1, m.p.max_grasp_attempts);
   bool placing = false;
   int min_index = 0;
   std::vector<StageOutcome> last_stages;  // of the last failed attempt, while a retry plans
   Candidate last;
+  bool drove = false;
   for (int attempt = 1;; ++attempt) {
     out.status = "success";
     planning::GraspApproachPlan approach;
     Candidate used;
     bool ok = m.SelectAndApproach(request, min_index, approach, used);
+    if (!ok && attempt == 1 && !drove && request.drive_if_needed && m.base && !cancel.cancelled() &&
+        (out.status == "unreachable" || out.status == "planning_failed")) {
+      // No grasp plans from where the base stands (the back row): drive, then plan again.
+      drove = true;
+      out.grasps_tried = 0;
+      out.reason.clear();
+      for (auto& so : out.stages) {
+        StageOutcome fresh;
+        fresh.name = so.name;
+        so = fresh;
+      }
+      if (!m.DriveForPick(out)) break;
+      --attempt;
+      continue;
+    }
     if (!ok && attempt > 1 && !cancel.cancelled()) {
       // No further grasp to try: the pick failed at the last executed grasp's lift.
       out.status = "grasp_failed";
@@ -542,17 +791,117 @@ PickOutcome PickRunner::Run(const PickRequest& request, const CancelToken& cance
   }
   if (cancel.cancelled()) {
     out.status = "cancelled";
-    out.reason = std::string("cancelled during ") + PickStageName(m.stage);
+    out.reason = std::string("cancelled during ") +
+                 (out.drive && out.drive->status == "cancelled" ? "drive" : PickStageName(m.stage));
   } else {
     m.world->Settle(m.p.settle_s);
   }
   m.Judge(p_W_target, placing && out.status == "success", toppled0, fell0);
   if (m.attached) m.ApplyMode(ContactMode::kFree);
+  if (m.base) out.base = Wrapped(m.base->Pose(m.Now()));
   out.sim_time_s = m.world->time_s() - sim0;
   out.wall_s = Since(t0);
   m.out = nullptr;
+  m.contacts = nullptr;
   return out;
 }
+
+DriveOutcome PickRunner::Drive(const DriveRequest& request, const CancelToken& cancel,
+                               const std::function<void(const PickProgress&)>& progress) {
+  Impl& m = *impl_;
+  DriveOutcome d;
+  d.target = request.base.value_or(planning::BasePose{});
+  if (!m.base) {
+    d.status = "invalid_request";
+    d.reason = "drive: the robot has no base joints (PickRunnerParams.base.base_joints)";
+    return d;
+  }
+  d.base = Wrapped(m.base->Pose(m.Now()));
+  if (request.base.has_value() == !request.reach_object.empty()) {
+    d.status = "invalid_request";
+    d.reason = "drive: give exactly one of base (x, y, theta) and reach_object";
+    return d;
+  }
+  if (request.base && !(std::isfinite(request.base->x_m) && std::isfinite(request.base->y_m) &&
+                        std::isfinite(request.base->theta_rad))) {
+    d.status = "invalid_request";
+    d.reason = "base: x_m, y_m and theta_rad must be finite numbers";
+    return d;
+  }
+  m.target = request.base ? -1 : FindObject(request.reach_object);
+  if (!request.base && m.target < 0) {
+    d.status = "unknown_object";
+    d.reason =
+        "reach_object: no object '" + request.reach_object + "' in scene '" + m.scene.name + "'";
+    return d;
+  }
+  m.out = nullptr;
+  m.cancel = cancel;
+  m.progress = progress;
+  Settle();
+  m.touching.clear();
+  return m.DriveTo(request);
+}
+
+HeadOutcome PickRunner::PointHead(const Eigen::Vector3d& p_W, const CancelToken& cancel,
+                                  const std::function<void(const PickProgress&)>& progress) {
+  Impl& m = *impl_;
+  const auto t0 = Clock::now();
+  HeadOutcome h;
+  if (m.head_space.size() == 0) {
+    h.status = "invalid_request";
+    h.reason = "head: the robot has no " + m.p.head.pan_joint + " and " + m.p.head.tilt_joint +
+               " or no camera link " + m.scene.robot.camera_frame;
+    return h;
+  }
+  if (!p_W.allFinite()) {
+    h.status = "invalid_request";
+    h.reason = "p_W: the point must have finite coordinates";
+    return h;
+  }
+  m.out = nullptr;
+  m.target = -1;
+  m.cancel = cancel;
+  m.progress = progress;
+  Settle();
+  m.touching.clear();
+  std::vector<MinorCollision> contacts;
+  m.contacts = &contacts;
+  m.activity = "head";
+  const planning::HeadAim aim = planning::HeadAnglesToLookAt(
+      *m.robot, m.Now(), m.scene.robot.X_WB, m.scene.robot.camera_frame, p_W, m.p.head);
+  h.error_rad = aim.error_rad;
+  h.reason = aim.reason;
+  const double sim0 = m.world->time_s();
+  if (aim.status == planning::HeadAimStatus::kUnreachable) {
+    h.status = "unreachable";
+  } else {
+    const std::vector<std::vector<double>> path = {m.head_space.Extract(m.Now()),
+                                                   {aim.pan_rad, aim.tilt_rad}};
+    const auto trajectory =
+        planning::Trajectory::FromPath(m.head_space, path, m.p.head_speed_scale);
+    if (!m.Follow(m.head_space, trajectory)) {
+      h.status = "cancelled";
+      h.reason = "cancelled while the head turned";
+    } else {
+      h.status = aim.ok() ? "done" : "out_of_limits";
+    }
+  }
+  const std::vector<double> q = m.head_space.Extract(m.Now());
+  h.pan_rad = q[0];
+  h.tilt_rad = q[1];
+  h.sim_time_s = m.world->time_s() - sim0;
+  h.wall_s = Since(t0);
+  m.activity.clear();
+  m.contacts = nullptr;
+  return h;
+}
+
+planning::BasePose PickRunner::base_pose() const {
+  return impl_->base ? Wrapped(impl_->base->Pose(impl_->Now())) : planning::BasePose{};
+}
+
+std::string DriveOutcomeToJson(const DriveOutcome& d) { return DriveJson(d).dump(2); }
 
 std::string PickOutcomeToJson(const PickOutcome& o) {
   nlohmann::json j;
@@ -589,6 +938,9 @@ std::string PickOutcomeToJson(const PickOutcome& o) {
                       {"object_xyz_m", {s.object_p_W.x(), s.object_p_W.y(), s.object_p_W.z()}}});
   }
   j["stages"] = stages;
+  j["drove"] = o.drove;
+  j["base"] = BaseJson(o.base);
+  if (o.drive) j["drive"] = DriveJson(*o.drive);
   j["select_ms"] = 1e3 * o.select_s;
   j["sim_time_s"] = o.sim_time_s;
   j["wall_s"] = o.wall_s;

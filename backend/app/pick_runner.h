@@ -2,7 +2,9 @@
 /**
  * @file Pick and place run in physics: grasp selection, each stage planned from the physics
  * state (planning::PickPlacePlanner, validity = sim::CollisionChecker) and executed in
- * sim::SimWorld tick by tick; the outcome judged by physics (papers 000 and 003).
+ * sim::SimWorld tick by tick; the outcome judged by physics (papers 000 and 003). The
+ * holonomic base drives (planning::BasePlanner) and the head turns the same way: joint
+ * motion of the kinematic robot, checked for collisions before it runs.
  */
 
 #include <Eigen/Geometry>
@@ -14,6 +16,7 @@
 
 #include "common/cancel.h"
 #include "grasp/grasp_types.h"
+#include "planning/base_placement.h"
 #include "planning/pick_place.h"
 #include "scene/robot_model.h"
 #include "scene/world.h"
@@ -33,8 +36,32 @@ struct PickRequest {
    */
   std::optional<Eigen::Isometry3d> X_WG;
   double opening_m = 0.09;
+  /**
+   * The object's pose as perception fitted it (paper 000: grasps precomputed on the model,
+   * posed by the fit); none = where physics holds it. A fitted pick gets one attempt: after a
+   * failure the operator selects again, as in the paper.
+   */
+  std::optional<Eigen::Isometry3d> X_WO_perceived;
   /** Where the object's frame origin goes on the table (world x, y, m); none = where it stood. */
   std::optional<Eigen::Vector2d> place_xy_W;
+  /**
+   * When the arm reaches none of the grasps from where the base stands (IK of the first
+   * BasePlacementParams::max_grasps, planning::BasePlanner::CountReachable), drive the base
+   * to a pose that does (as Drive with reach_object) before the pick; reported in
+   * PickOutcome::drive. Off: such a pick fails as "unreachable" without moving the base.
+   */
+  bool drive_if_needed = false;
+};
+
+/**
+ * A drive of the holonomic base: exactly one of `base` (an explicit target) and
+ * `reach_object` (stand where that object can be grasped).
+ */
+struct DriveRequest {
+  /** Target base joint values (x, y, theta) in the model-root frame, m and rad. */
+  std::optional<planning::BasePose> base;
+  /** A scene object name: the base goes to planning::BasePlanner::FindPlacement's pose. */
+  std::string reach_object;
 };
 
 /** Parameters of a PickRunner. */
@@ -66,6 +93,12 @@ struct PickRunnerParams {
   std::vector<std::string> gripper_links = {"gripper_palm_link", "gripper_left_finger_link",
                                             "gripper_right_finger_link"};
   std::string carry_link = "gripper_palm_link";
+  /** Base placement and base paths (Drive, PickRequest::drive_if_needed). */
+  planning::BasePlacementParams base;
+  /** Head joints and camera axis of PointHead; the camera link is the scene's camera_frame. */
+  planning::HeadAimParams head;
+  /** Speed scale of head motions, (0, 1] of the URDF velocity limits. */
+  double head_speed_scale = 0.5;
 };
 
 /** One stage as it went. */
@@ -90,6 +123,50 @@ struct MinorCollision {
   double time_s = 0;  ///< simulated time of its first tick
 };
 
+/** The outcome of a drive of the base. */
+struct DriveOutcome {
+  /**
+   * "done" (at the target), "unreachable" (no base pose reaches the object; the base did not
+   * move), "blocked" (every path to the target collides: the base drove the straight path to
+   * its last collision-free state and stopped there), "cancelled" (stopped within one tick
+   * where it was), "unknown_object", "invalid_request" (the field in the reason).
+   */
+  std::string status;
+  std::string reason;
+  /** "straight" or "rotate_drive_rotate" (planning::BasePath), empty when nothing ran. */
+  std::string method;
+  /** The target, and where the base stands at the end (theta wrapped to [-pi, pi)). */
+  planning::BasePose target;
+  planning::BasePose base;
+  /** reach_object: grasps reachable from the target (planning::BasePlacement). */
+  int grasps_reachable = 0;
+  /** Robot contacts with the table or objects while driving (none expected). */
+  std::vector<MinorCollision> contacts;
+  double plan_s = 0;      ///< wall time of the placement search and path check
+  double sim_time_s = 0;  ///< simulated time of the motion
+  double wall_s = 0;
+  /** Distance driven from the start to `base`, m, and the turn, rad (>= 0). */
+  double distance_m = 0;
+  double turn_rad = 0;
+  bool success() const { return status == "done"; }
+};
+
+/** The outcome of PointHead. */
+struct HeadOutcome {
+  /**
+   * "done" (the camera looks at the point), "out_of_limits" (turned as far as the limits
+   * allow), "unreachable" (no aim exists; the head did not move), "cancelled",
+   * "invalid_request" (a point that is not finite, a robot without a head; in the reason).
+   */
+  std::string status;
+  std::string reason;
+  double pan_rad = 0, tilt_rad = 0;  ///< the head joints at the end
+  double error_rad = 0;  ///< angle between the viewing axis and the ray to the point at the aim
+  double sim_time_s = 0;
+  double wall_s = 0;
+  bool success() const { return status == "done"; }
+};
+
 /** The outcome of a pick, judged by physics. */
 struct PickOutcome {
   /**
@@ -103,7 +180,8 @@ struct PickOutcome {
   int grasp_index = -1;  ///< index of the grasp used, -1 for an explicit or no grasp
   std::string grasp_kind;
   int grasps_tried = 0;
-  /** Executed grasps whose lift failed before the one reported, e.g. "grasp 9 (edge): lift: ...". */
+  /** Executed grasps whose lift failed before the one reported, e.g. "grasp 9 (edge): lift: ...".
+   */
   std::vector<std::string> failed_attempts;
   bool lifted = false;
   bool placed = false;
@@ -115,6 +193,12 @@ struct PickOutcome {
   /** Objects that toppled or fell off the table during the run (paper 003's major collision). */
   std::vector<std::string> major_collisions;
   std::vector<StageOutcome> stages;
+  /** The drive before the pick (PickRequest::drive_if_needed), when one was needed. */
+  std::optional<DriveOutcome> drive;
+  /** The base drove (a drive ran and moved it). */
+  bool drove = false;
+  /** Base pose (joint values, model-root frame) at the end of the run. */
+  planning::BasePose base;
   double select_s = 0;  ///< wall time of grasp generation and selection
   double sim_time_s = 0;
   double wall_s = 0;
@@ -123,20 +207,51 @@ struct PickOutcome {
 
 /** Progress of a run, once per control tick. */
 struct PickProgress {
-  planning::PickStage stage;
-  double stage_fraction = 0;  ///< 0..1 within the stage
+  /** The pick stage; meaningful only while `label` is a stage name. */
+  planning::PickStage stage = planning::PickStage::kPregrasp;
+  double stage_fraction = 0;  ///< 0..1 within the stage (or the drive, or the head motion)
   double sim_time_s = 0;
+  /**
+   * What moves: PickStageName(stage) during a pick's stages, "drive" while the base drives
+   * (Drive, or a pick's drive_if_needed), "head" while PointHead turns the head.
+   */
+  std::string label;
+};
+
+/**
+ * What a pick would do from the physics state now, planned and not run: the grasp Run would
+ * take for the same request, and the tool's path through pre-grasp, approach and lift.
+ */
+struct PickPreview {
+  /** "planned", or the status Run would end with ("unknown_object", "unreachable", ...). */
+  std::string status;
+  std::string reason;
+  std::string object;
+  int grasp_index = -1;  ///< pass it as PickRequest::grasp_index to run this grasp
+  std::string grasp_kind;
+  int grasps_tried = 0;
+  /** Tool frame origin along pre-grasp, approach and lift, world, about 2 cm apart, m. */
+  std::vector<Eigen::Vector3d> tool_path_W;
+  /** Full position vectors (model order) at the pre-grasp and at the grasp. */
+  std::vector<double> q_pregrasp, q_grasp;
+  Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();  ///< the grasp's tool pose
+  double plan_s = 0;                                       ///< wall time of selection and planning
+  bool ok() const { return status == "planned"; }
 };
 
 /** The outcome as JSON (snake_case with unit suffixes). */
 std::string PickOutcomeToJson(const PickOutcome& outcome);
+/** The drive outcome as JSON: status, reason, method, target and base {x_m, y_m, theta_rad}. */
+std::string DriveOutcomeToJson(const DriveOutcome& outcome);
 
 /**
- * Runs picks in a physics world built from a scene. The world persists across Run calls
- * (a second pick sees where the first left things). Run checks `cancel` once per control
- * tick: a job queue or an e-stop stops the arm within one tick (the commanded positions
- * freeze where the arm is) and Run returns "cancelled". Not thread-safe: one thread runs it,
- * others cancel through the token. The robot model must outlive the runner.
+ * Runs picks, base drives and head motions in a physics world built from a scene. The world
+ * persists across calls (a second pick sees where the first left things and where the base
+ * stands). Run, Drive and PointHead each check `cancel` once per control tick and call
+ * `progress` once per tick: a job queue or an e-stop stops the robot within one tick (the
+ * commanded positions freeze where it is) and the call returns "cancelled"; the next call
+ * starts from there. Not thread-safe: one thread runs it, others cancel through the token.
+ * The robot model must outlive the runner.
  */
 class PickRunner {
  public:
@@ -157,6 +272,35 @@ class PickRunner {
    */
   PickOutcome Run(const PickRequest& request, const CancelToken& cancel = {},
                   const std::function<void(const PickProgress&)>& progress = {});
+  /**
+   * Drives the base: to `request.base`, or to a pose from which `request.reach_object` can
+   * be grasped (planning::BasePlanner::FindPlacement, the arm as it is). The path is checked
+   * densely against the table and the objects where physics holds them (the whole robot,
+   * BasePlacementParams::drive_padding_m) before it runs; a blocked path runs to its last
+   * free state. Bad requests are outcomes ("invalid_request", "unknown_object").
+   */
+  DriveOutcome Drive(const DriveRequest& request, const CancelToken& cancel = {},
+                     const std::function<void(const PickProgress&)>& progress = {});
+  /**
+   * Turns the head so that the camera (the scene's camera_frame) looks at p_W (world, m):
+   * planning::HeadAnglesToLookAt from the robot as it stands, then a joint motion.
+   */
+  HeadOutcome PointHead(const Eigen::Vector3d& p_W, const CancelToken& cancel = {},
+                        const std::function<void(const PickProgress&)>& progress = {});
+  /** Where the base stands: its joint values in the model-root frame. */
+  planning::BasePose base_pose() const;
+
+  /**
+   * Plans what Run(request) would do from the physics state now (grasp selection, pre-grasp,
+   * approach and lift) without moving anything: an operator confirms it before it runs.
+   * Planning is deterministic, so Run from the same state takes the same grasp and path.
+   */
+  PickPreview Preview(const PickRequest& request, const CancelToken& cancel = {});
+  /**
+   * Lets the objects settle on the table (once; Run and Preview call it first). Call it
+   * before the first snapshot so that what the sensor shows is what physics holds.
+   */
+  void Settle();
 
   const sim::SimWorld& world() const;
   const scene::Scene& scene() const;

@@ -146,8 +146,8 @@ json FitEventJson(const SelectionFitEvent& e) {
 
 }  // namespace
 
-void RegisterSelectionRoutes(server::HttpServer& srv, Workstation& ws, server::EventHub& events,
-                             FitHook fit) {
+std::shared_ptr<SelectionService> RegisterSelectionRoutes(server::HttpServer& srv, Workstation& ws,
+                                                          server::EventHub& events, FitHook fit) {
   SelectionServiceParams params;
   if (ws.store() != nullptr) params.record_dir = ws.store()->data_dir();
   // Shared by the handlers, which the server keeps until it is destroyed.
@@ -169,6 +169,7 @@ void RegisterSelectionRoutes(server::HttpServer& srv, Workstation& ws, server::E
   });
   RegisterEditRoutes(srv, svc);
   RegisterReadRoutes(srv, svc, ws);
+  return svc;
 }
 
 }  // namespace tandem::app

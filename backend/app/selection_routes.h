@@ -1,7 +1,10 @@
 #pragma once
 /** @file The /api/v1 selection routes (issue 3, item 3): rectangle + strokes -> mask. */
 
+#include <memory>
+
 #include "app/selection_fit.h"
+#include "app/selection_service.h"
 #include "app/workstation.h"
 #include "server/event_hub.h"
 #include "server/http_server.h"
@@ -17,8 +20,11 @@ namespace tandem::app {
  * `events` as "selection_fit" {id, snapshot_id, revision, fit} (`events` must outlive the
  * server) and shows in GET /api/v1/selections/{id}.
  * Also registers GET /api/v1/snapshots/{id}/labels16.png (raw label ids, for tests and tools).
+ * Returns the service (robot jobs look selections' fits up in it).
  */
-void RegisterSelectionRoutes(server::HttpServer& server, Workstation& workstation,
-                             server::EventHub& events, FitHook fit = {});
+std::shared_ptr<SelectionService> RegisterSelectionRoutes(server::HttpServer& server,
+                                                          Workstation& workstation,
+                                                          server::EventHub& events,
+                                                          FitHook fit = {});
 
 }  // namespace tandem::app

@@ -7,7 +7,10 @@
 #include "app/api_routes.h"
 #include "app/cli_args.h"
 #include "app/commands.h"
+#include "app/job_routes.h"
 #include "app/live_camera_source.h"
+#include "app/robot_executor.h"
+#include "app/selection_fitter.h"
 #include "app/workstation.h"
 #include "common/log.h"
 #include "server/event_hub.h"
@@ -64,7 +67,9 @@ int RunServe(const std::vector<std::string>& argv) {
       .Option("width")
       .Option("height")
       .Option("seed")
-      .Option("egl-platform");
+      .Option("egl-platform")
+      .Option("sim-speed")
+      .Flag("no-robot");
   args.Parse(argv);
   if (!args.positional().empty())
     throw UsageError("unexpected argument '" + args.positional()[0] + "'");
@@ -91,7 +96,18 @@ int RunServe(const std::vector<std::string>& argv) {
   server::HttpServer http(sp);
   server::EventHub events;
   LiveCameraSource live(workstation, 20.0);
-  RegisterApiRoutes(http, workstation, events, live);
+  // The robot: its physics world and job queue (none when replaying recordings, or asked).
+  std::unique_ptr<RobotExecutor> executor;
+  if (!workstation.replaying() && !args.Has("no-robot")) {
+    RobotExecutorParams ep;
+    ep.sim_speed = args.GetDouble("sim-speed", 1.0, 0.0, 100.0);
+    ep.runner.grasp_cache_dir = GraspCacheDir(workstation).string();
+    executor = std::make_unique<RobotExecutor>(
+        workstation.scene(), workstation.robot(), workstation.joint_positions(), ep,
+        MakeJobPublisher(events, workstation, std::make_shared<JobRecorder>(db->data_dir())),
+        MakeWorldSync(workstation));
+  }
+  RegisterApiRoutes(http, workstation, events, live, executor.get());
   http.SetCompletionHook(StoreHook(*db));
 
   std::signal(SIGINT, OnSignal);
@@ -107,6 +123,7 @@ int RunServe(const std::vector<std::string>& argv) {
   TANDEM_LOG(kInfo, "stopping on signal " << g_stop_signal);
   events.CloseAll();
   http.Stop();
+  executor.reset();  // cancels a running job: the arm stops within a tick
   return kExitOk;
 }
 

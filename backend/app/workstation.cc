@@ -63,6 +63,8 @@ Workstation::Workstation(const WorkstationParams& params) : params_(params) {
   for (const auto& w : robot_->warnings()) TANDEM_LOG(kWarning, robot_->name() << ": " << w);
 
   q_ = scene::InitialJointPositions(*robot_, scene_.robot);
+  for (const auto& obj : scene_.objects) X_WO_.push_back(obj.X_WO);
+  path_marker_ = std::make_shared<scene::TriMesh>(scene::MakeSphere(0.008f, 10, 6));
   auto q_index = [&](const char* joint) -> std::optional<int> {
     const auto j = robot_->FindJoint(joint);
     if (!j || robot_->joints()[*j].q_index < 0) return std::nullopt;
@@ -152,10 +154,73 @@ Eigen::Isometry3d Workstation::CameraPose() const {
   return scene::ForwardKinematics(*robot_, q, scene_.robot.X_WB)[camera_link_];
 }
 
-std::vector<render::DrawItem> Workstation::CurrentDrawList() const {
-  const std::vector<double> q = joint_positions();
+void Workstation::SetWorldState(const std::vector<double>& q,
+                                const std::vector<Eigen::Isometry3d>& X_WO) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (q.size() != q_.size() || X_WO.size() != X_WO_.size()) {
+    throw std::invalid_argument("SetWorldState: " + std::to_string(q.size()) + " positions and " +
+                                std::to_string(X_WO.size()) + " object poses for a robot of " +
+                                std::to_string(q_.size()) + " and a scene of " +
+                                std::to_string(X_WO_.size()));
+  }
+  for (size_t i = 0; i < q.size(); ++i) {
+    const int k = static_cast<int>(i);
+    if (k == head_pan_q_ || k == head_tilt_q_) continue;  // the operator's
+    q_[i] = q[i];
+  }
+  X_WO_ = X_WO;
+}
+
+std::vector<Eigen::Isometry3d> Workstation::object_poses() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return X_WO_;
+}
+
+void Workstation::SetPlanOverlay(std::optional<PlanOverlay> overlay) {
+  if (overlay && !overlay->q_ghost.empty() &&
+      static_cast<int>(overlay->q_ghost.size()) != robot_->num_positions()) {
+    throw std::invalid_argument("SetPlanOverlay: q_ghost has " +
+                                std::to_string(overlay->q_ghost.size()) + " positions, the robot " +
+                                std::to_string(robot_->num_positions()));
+  }
+  std::lock_guard<std::mutex> lock(mu_);
+  overlay_ = std::move(overlay);
+}
+
+std::vector<render::DrawItem> Workstation::CurrentDrawList(bool with_overlay) const {
+  std::vector<double> q;
+  std::optional<PlanOverlay> overlay;
+  scene::Scene now = scene_;  // small: meshes are shared
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    q = q_;
+    for (size_t i = 0; i < now.objects.size(); ++i) now.objects[i].X_WO = X_WO_[i];
+    if (with_overlay) overlay = overlay_;
+  }
   const auto X_WL = scene::ForwardKinematics(*robot_, q, scene_.robot.X_WB);
-  return render::BuildSceneDrawList(scene_, robot_.get(), &X_WL, {}, &geometry_);
+  std::vector<render::DrawItem> items =
+      render::BuildSceneDrawList(now, robot_.get(), &X_WL, {}, &geometry_);
+  if (overlay) {
+    // Blended items after the opaque ones: the ghost arm where it grasps, the path in amber.
+    if (!overlay->q_ghost.empty()) {
+      const size_t first = items.size();
+      render::AppendRobotDrawItems(
+          *robot_, scene::ForwardKinematics(*robot_, overlay->q_ghost, scene_.robot.X_WB), 0,
+          items);
+      for (size_t i = first; i < items.size(); ++i) {
+        items[i].rgba = Eigen::Vector4f(0.35f, 0.75f, 1.0f, 0.35f);
+        items[i].textured = false;
+      }
+    }
+    for (const Eigen::Vector3d& p : overlay->tool_path_W) {
+      render::DrawItem d;
+      d.mesh = path_marker_;
+      d.X_WM = Eigen::Translation3d(p) * Eigen::Isometry3d::Identity();
+      d.rgba = Eigen::Vector4f(1.0f, 0.72f, 0.1f, 1.0f);
+      items.push_back(d);
+    }
+  }
+  return items;
 }
 
 std::string Workstation::NextSnapshotId() {
@@ -264,7 +329,7 @@ std::vector<uint8_t> Workstation::RenderViewJpeg(const OrbitViewRequest& request
   rr.camera.far_m = 50;
   rr.want_depth = false;
   rr.want_labels = false;
-  return RenderJpeg(rr, request.jpeg_quality, t0, timing);
+  return RenderJpeg(rr, request.jpeg_quality, t0, timing, /*with_overlay=*/true);
 }
 
 std::vector<uint8_t> Workstation::RenderLiveJpeg(int jpeg_quality, FrameTiming* timing) {
@@ -291,8 +356,8 @@ std::vector<uint8_t> Workstation::RenderLiveJpeg(int jpeg_quality, FrameTiming* 
 
 std::vector<uint8_t> Workstation::RenderJpeg(const render::RenderRequest& request, int quality,
                                              std::chrono::steady_clock::time_point t0,
-                                             FrameTiming* timing) {
-  const std::vector<render::DrawItem> items = CurrentDrawList();
+                                             FrameTiming* timing, bool with_overlay) {
+  const std::vector<render::DrawItem> items = CurrentDrawList(with_overlay);
   struct Result {
     std::vector<uint8_t> jpeg;
     render::RenderTiming timing;

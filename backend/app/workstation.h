@@ -78,6 +78,15 @@ struct SnapshotTiming {
 };
 
 /**
+ * A planned motion drawn in the 3D view (never in camera images) while the operator decides:
+ * the tool's path as a chain of small spheres and the robot, translucent, where it grasps.
+ */
+struct PlanOverlay {
+  std::vector<Eigen::Vector3d> tool_path_W;
+  std::vector<double> q_ghost;  ///< full positions (model order); empty = no ghost robot
+};
+
+/**
  * Thread-safe: any HTTP handler thread may call any method. Rendering is serialised on the
  * one render thread; robot state is guarded by a mutex and copied out.
  */
@@ -102,6 +111,16 @@ class Workstation {
    * limits when out of range, or "head" when the robot has none.
    */
   HeadState SetHead(double pan_rad, double tilt_rad);
+  /**
+   * The robot's world as physics holds it (the robot executor calls this while the robot
+   * moves): joint positions and object poses. The head's pan and tilt stay the operator's
+   * (SetHead). Throws std::invalid_argument on a size mismatch.
+   */
+  void SetWorldState(const std::vector<double>& q, const std::vector<Eigen::Isometry3d>& X_WO);
+  /** Object poses now, scene order (the scene file's until physics reports). */
+  std::vector<Eigen::Isometry3d> object_poses() const;
+  /** Shows (or with nullopt clears) a plan in the 3D view. */
+  void SetPlanOverlay(std::optional<PlanOverlay> overlay);
   /** Pose of the head camera's optical frame in the world now. */
   Eigen::Isometry3d CameraPose() const;
 
@@ -123,12 +142,16 @@ class Workstation {
   /** JPEG of the head camera's color image now (live view; no depth, no labels). */
   std::vector<uint8_t> RenderLiveJpeg(int jpeg_quality, FrameTiming* timing = nullptr);
 
-  /** Draw items of the current state (scene + robot at its joint positions). */
-  std::vector<render::DrawItem> CurrentDrawList() const;
+  /**
+   * Draw items of the current state (scene with the objects where physics holds them, robot
+   * at its joint positions); `with_overlay` adds the plan overlay (3D view only).
+   */
+  std::vector<render::DrawItem> CurrentDrawList(bool with_overlay = false) const;
 
  private:
   std::vector<uint8_t> RenderJpeg(const render::RenderRequest& request, int quality,
-                                  std::chrono::steady_clock::time_point t0, FrameTiming* timing);
+                                  std::chrono::steady_clock::time_point t0, FrameTiming* timing,
+                                  bool with_overlay = false);
   std::string NextSnapshotId();
   void Persist(const sensor::Snapshot& snap, const std::optional<std::string>& session_id);
 
@@ -148,7 +171,10 @@ class Workstation {
   std::mutex recorded_mu_;  // RecordedSource::Next is not reentrant with Load
 
   mutable std::mutex mu_;
-  std::vector<double> q_;                                          // guarded by mu_
+  std::vector<double> q_;                // guarded by mu_
+  std::vector<Eigen::Isometry3d> X_WO_;  // guarded by mu_
+  std::optional<PlanOverlay> overlay_;   // guarded by mu_
+  scene::MeshPtr path_marker_;           // sphere drawn along an overlay's tool path
   std::deque<std::shared_ptr<const sensor::Snapshot>> snapshots_;  // newest first, guarded
   uint64_t snapshot_counter_ = 0;                                  // guarded
   std::string id_prefix_;

@@ -13,6 +13,7 @@ add_library(tandem_perception
   internal_validate.cc
   object_database.cc
   object_fitter.cc
+  simulated_operator.cc
 )
 add_library(tandem::perception ALIAS tandem_perception)
 target_link_libraries(tandem_perception

@@ -13,6 +13,7 @@ add_library(tandem_planning
   trajectory.cc
   path_check.cc
   pick_place.cc
+  base_placement.cc
 )
 add_library(tandem::planning ALIAS tandem_planning)
 # planning knows nothing of physics: the validity check is injected as a std::function.

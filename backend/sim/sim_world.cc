@@ -1,5 +1,6 @@
 #include "sim/sim_world.h"
 
+#include <BulletCollision/CollisionDispatch/btSimulationIslandManager.h>
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
@@ -35,6 +36,51 @@ int LinkOrThrow(const scene::RobotModel& robot, const std::string& name, const c
   return *l;
 }
 
+/**
+ * Islands from contacts. Bullet unites two bodies into one island (solved in one group,
+ * asleep only together) when their broadphase boxes overlap, which its 2 cm contact
+ * threshold makes true for neighbours on the table that do not touch, so that one object in
+ * the hand keeps the whole row awake. Here two bodies share an island only when a manifold
+ * between them holds a contact point (Bullet adds those within the contact threshold, so
+ * before the bodies touch). Static and kinematic bodies never merge islands, as in Bullet.
+ */
+class ContactIslandManager : public btSimulationIslandManager {
+ public:
+  void updateActivationState(btCollisionWorld* world, btDispatcher* dispatcher) override {
+    // Tags numbered as the base class numbers them (its static-island optimisation).
+    btCollisionObjectArray& objects = world->getCollisionObjectArray();
+    int index = 0;
+    for (int i = 0; i < objects.size(); ++i) {
+      btCollisionObject* o = objects[i];
+      if (!o->isStaticOrKinematicObject()) o->setIslandTag(index++);
+      o->setCompanionId(-1);
+      o->setHitFraction(btScalar(1));
+    }
+    initUnionFind(index);
+    for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
+      const btPersistentManifold* m = dispatcher->getManifoldByIndexInternal(i);
+      const btCollisionObject* a = m->getBody0();
+      const btCollisionObject* b = m->getBody1();
+      if (m->getNumContacts() > 0 && a->mergesSimulationIslands() && b->mergesSimulationIslands()) {
+        getUnionFind().unite(a->getIslandTag(), b->getIslandTag());
+      }
+    }
+  }
+};
+
+/** A btDiscreteDynamicsWorld whose island manager can be swapped for ContactIslandManager. */
+class DynamicsWorld : public btDiscreteDynamicsWorld {
+ public:
+  using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
+  void UseContactIslands() {
+    // The base class owns its island manager and destroys it through the virtual destructor.
+    m_islandManager->~btSimulationIslandManager();
+    btAlignedFree(m_islandManager);
+    void* memory = btAlignedAlloc(sizeof(ContactIslandManager), 16);
+    m_islandManager = new (memory) ContactIslandManager();
+  }
+};
+
 }  // namespace
 
 struct SimWorld::Impl {
@@ -47,7 +93,7 @@ struct SimWorld::Impl {
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  DynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
 
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btMotionState>> motion_states;
@@ -100,13 +146,23 @@ struct SimWorld::Impl {
   void UpdateFinger(double h);
   void Measure(double h);
   void PhysicsStep();
+  void Sleep();
   std::string BodyName(const btCollisionObject* o) const;
   bool Touches(const btCollisionObject* a, const btCollisionObject* b) const;
 };
 
 void SimWorld::Impl::AddFloorAndTable(const scene::Scene& scene) {
-  AddBody(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0), 0,
-          btTransform::getIdentity(), kFloor, 0, p.table_friction);
+  if (p.floor_box) {
+    const double half = 0.5 * scene.floor_size_m, depth = 0.1;
+    auto box = std::make_unique<btBoxShape>(internal::ToBt(Eigen::Vector3d(half, half, depth)));
+    box->setMargin(btScalar(0.001));
+    AddBody(std::move(box), 0,
+            internal::ToBt(Eigen::Isometry3d(Eigen::Translation3d(0, 0, -depth))), kFloor, 0,
+            p.table_friction);
+  } else {
+    AddBody(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0), 0,
+            btTransform::getIdentity(), kFloor, 0, p.table_friction);
+  }
   const scene::Table& t = scene.table;
   table_top_z = t.X_WT.translation().z();
   auto compound = std::make_unique<btCompoundShape>();
@@ -163,6 +219,7 @@ void SimWorld::Impl::AddObjects(const scene::Scene& scene) {
                 kObject, static_cast<int>(i), p.object_friction);
     ob.body->setRollingFriction(btScalar(p.object_rolling_friction));
     ob.body->setSpinningFriction(btScalar(p.object_rolling_friction));
+    ob.body->setSleepingThresholds(btScalar(p.sleep_linear_mps), btScalar(p.sleep_angular_radps));
     objects.push_back(ob);
   }
 }
@@ -258,11 +315,25 @@ void SimWorld::Impl::PhysicsStep() {
   UpdateFinger(h);
   PoseRobot(false);
   world.stepSimulation(btScalar(h), 0);
+  Sleep();
   time += h;
   ++physics_steps;
   Measure(h);
   left_N += step_left_N;
   right_N += step_right_N;
+}
+
+void SimWorld::Impl::Sleep() {
+  // Bullet sleeps a body after gDeactivationTime (2 s, a global) below its thresholds; one
+  // that has been below them for sleep_after_s asks to sleep now. Its island decides: it
+  // sleeps only if nothing in its island is awake, and a robot link near it wakes it again.
+  if (p.sleep_after_s >= gDeactivationTime) return;
+  for (const auto& o : objects) {
+    if (o.body->getActivationState() == ACTIVE_TAG &&
+        o.body->getDeactivationTime() >= p.sleep_after_s) {
+      o.body->setActivationState(WANTS_DEACTIVATION);
+    }
+  }
 }
 
 std::string SimWorld::Impl::BodyName(const btCollisionObject* o) const {
@@ -299,6 +370,9 @@ SimWorld::SimWorld(const scene::Scene& scene, const scene::RobotModel& robot,
   DemandPositive(params.grip_force_limit_N, "grip_force_limit_N");
   DemandPositive(params.object_margin_m, "object_margin_m");
   DemandPositive(params.object_sector_sag_m, "object_sector_sag_m");
+  DemandPositive(params.sleep_linear_mps, "sleep_linear_mps");
+  DemandPositive(params.sleep_angular_radps, "sleep_angular_radps");
+  DemandPositive(params.sleep_after_s, "sleep_after_s");
   if (params.solver_iterations < 1 || params.object_slabs < 1 || params.object_sectors < 1) {
     throw std::invalid_argument(
         "SimParams: solver_iterations = " + std::to_string(params.solver_iterations) +
@@ -331,6 +405,10 @@ SimWorld::SimWorld(const scene::Scene& scene, const scene::RobotModel& robot,
   }
   m.world.setGravity(btVector3(0, 0, btScalar(-9.81)));
   m.world.getSolverInfo().m_numIterations = params.solver_iterations;
+  if (params.two_friction_directions) {
+    m.world.getSolverInfo().m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+  }
+  if (params.contact_islands) m.world.UseContactIslands();
   m.AddFloorAndTable(scene);
   m.AddObjects(scene);
   m.AddRobot();

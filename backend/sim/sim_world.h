@@ -17,12 +17,22 @@ struct SimParams {
   double time_step_s = 1.0 / 240.0;
   /** Sequential-impulse solver iterations per step (>= 1). */
   int solver_iterations = 30;
+  /**
+   * Friction along two directions at each contact point, not only along the sliding one
+   * (Bullet's default): without it an object squeezed between the fingers creeps out of
+   * the grasp sideways, and whether it does depends on the order the solver visits contacts.
+   */
+  bool two_friction_directions = true;
   /** Coulomb friction coefficients (Bullet multiplies the two bodies' values). */
   double object_friction = 0.9;
   double table_friction = 0.7;
   double finger_friction = 1.2;
-  /** Rolling friction of objects, so that round ones do not roll forever. */
-  double object_rolling_friction = 0.002;
+  /**
+   * Rolling (and spinning) friction of objects, m, so that round ones do not roll forever;
+   * with two friction directions, 0.002 left the standing soup can jittering (~1 cm/s) in
+   * some solver orders, never settling.
+   */
+  double object_rolling_friction = 0.005;
   /** Convex pieces per object: the mesh cut into this many horizontal slabs (>= 1). */
   int object_slabs = 8;
   /**
@@ -53,6 +63,28 @@ struct SimParams {
   double settle_linear_mps = 0.005;
   double settle_angular_radps = 0.05;
   int settle_rest_steps = 24;
+  /**
+   * Sleeping: an object whose speeds stay below sleep_linear_mps and sleep_angular_radps
+   * (> 0) for sleep_after_s (> 0) is put to sleep, so that Bullet skips it, and its pairs
+   * with static or sleeping bodies, until something awake reaches it (a robot link near it
+   * wakes it every step). Bullet's own rule is 0.8 m/s and 1 rad/s for 2 s; sleep_after_s
+   * >= 2 leaves it to that rule.
+   */
+  double sleep_linear_mps = 0.01;
+  double sleep_angular_radps = 0.1;
+  double sleep_after_s = 0.25;
+  /**
+   * Bodies share a simulation island (solved together, asleep only together) when they
+   * have contact points; false: Bullet's rule, overlapping broadphase boxes (2 cm apart
+   * counts), which keeps a row of neighbours on the table awake while one of them moves.
+   */
+  bool contact_islands = true;
+  /**
+   * The floor as a box of the scene's floor size under z = 0: a finite bounding box, which
+   * the broadphase never pairs with the objects on the table; false: an infinite plane,
+   * which pairs with every object and tests each of its hulls every step.
+   */
+  bool floor_box = true;
   /** Table legs' side, m (as render::DrawListOptions). */
   double table_leg_width_m = 0.05;
 };

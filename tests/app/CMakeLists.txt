@@ -22,6 +22,12 @@ tandem_add_test(selection_api_test LABELS integration
 tandem_add_test(pick_runner_test LABELS integration slow
   SOURCES pick_runner_test.cc
   LIBS tandem::app)
+tandem_add_test(robot_executor_test LABELS integration slow
+  SOURCES robot_executor_test.cc
+  LIBS tandem::app)
+tandem_add_test(job_api_test LABELS integration slow
+  SOURCES job_api_test.cc
+  LIBS tandem::app PkgConfig::HTTPLIB)
 tandem_add_test(robot_commands_test LABELS integration
   SOURCES robot_commands_test.cc
   LIBS tandem::app nlohmann_json::nlohmann_json)
@@ -31,3 +37,8 @@ tandem_add_test(select_test LABELS integration
   LIBS tandem::app nlohmann_json::nlohmann_json)
 target_compile_definitions(select_test PRIVATE TANDEM_BIN="$<TARGET_FILE:tandem>")
 add_dependencies(select_test tandem)
+
+# Issue 4: paper 000's experiment protocol on one scene and two objects (tandem experiment).
+tandem_add_test(experiment_test LABELS integration slow
+  SOURCES experiment_test.cc
+  LIBS tandem::app nlohmann_json::nlohmann_json)

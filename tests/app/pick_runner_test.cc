@@ -1,15 +1,18 @@
 // Pick and place in physics from the default scene: each household object is lifted (paper
-// 000's criterion), a grasp 5 cm to the side fails, a place ends within 3 cm, stage statuses
-// and timings are filled, bad requests are statuses naming the field, cancel stops the arm
-// within one control tick.
+// 000's criterion; the back row after the base drove to it), a grasp 5 cm to the side fails,
+// a place ends within 3 cm, stage statuses and timings are filled, bad requests are statuses
+// naming the field, cancel stops the arm (and the base) within one control tick, a drive into
+// the table stops where it is blocked, and the head looks at what it is told to.
 #include "app/pick_runner.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "scene/kinematics.h"
 #include "scene/scene_robot.h"
+#include "sim/collision_checker.h"
 
 namespace tandem::app {
 namespace {
@@ -55,17 +58,35 @@ TEST(PickRunnerTest, EachHouseholdObjectOfTheDefaultSceneIsLifted) {
     // slips out of the fingers during the lift; it is run and reported, not yet asserted.
     const bool known_failure = object.name == "saucer";
     // The back row (table x 0.85 m) is beyond the arm's reach from where the base stands in
-    // the default scene: for those the test scene has the base driven 20 cm towards the
-    // table (its body then stands under the table top's edge).
-    scene::Scene s = w.scene;
+    // the default scene: the pick drives the base to it first; the front row is reached from
+    // where it stands.
     const bool back_row = object.X_WO.translation().x() > 0.75;
-    if (back_row) s.robot.X_WB.translation().x() += 0.20;
-    std::printf("%s: base at x = %.2f m\n", object.name.c_str(), s.robot.X_WB.translation().x());
-    PickRunner runner(s, *w.robot, w.q_home);  // a fresh world per object
+    PickRunner runner(w.scene, *w.robot, w.q_home);  // a fresh world per object
     PickRequest request;
     request.object = object.name;
+    request.drive_if_needed = true;
     const PickOutcome o = runner.Run(request);
     Print(o);
+    if (o.drive) {
+      std::printf(
+          "    drive %s to (%.3f %.3f %.3f), %d grasps reachable, plan %.0f ms, %.2f s  %s\n",
+          o.drive->status.c_str(), o.drive->base.x_m, o.drive->base.y_m, o.drive->base.theta_rad,
+          o.drive->grasps_reachable, 1e3 * o.drive->plan_s, o.drive->sim_time_s,
+          o.drive->reason.c_str());
+    }
+    // The back row must drive; the front row may (the reach check is a few IK seeds short
+    // of the pick's three grasp solutions, so it can miss a grasp the pick reaches).
+    if (back_row) {
+      EXPECT_TRUE(o.drove);
+      ASSERT_TRUE(o.drive.has_value());
+      EXPECT_EQ(o.drive->status, "done") << o.drive->reason;
+      EXPECT_GT(o.base.x_m, 0.02);  // nearer the table than it started
+      EXPECT_TRUE(o.drive->contacts.empty());
+      // The base stands where the outcome says, and the pick's home stage left it there.
+      const auto q = runner.world().joint_positions();
+      EXPECT_DOUBLE_EQ(q[w.robot->joints()[*w.robot->FindJoint("base_x_joint")].q_index],
+                       o.base.x_m);
+    }
     if (o.grasp_index >= 0) {
       const auto g = runner.Grasps(runner.FindObject(object.name))[o.grasp_index];
       std::printf(
@@ -98,6 +119,125 @@ TEST(PickRunnerTest, EachHouseholdObjectOfTheDefaultSceneIsLifted) {
     }
   }
   std::printf("placed back within 3 cm: %d of %zu\n", placed, w.scene.objects.size());
+}
+
+// A joint's position in q (model order).
+double Joint(const Loaded& w, const std::vector<double>& q, const char* name) {
+  return q[w.robot->joints()[*w.robot->FindJoint(name)].q_index];
+}
+
+TEST(PickRunnerTest, DriveIntoTheTableIsBlockedAndLeavesTheRobotWhereItStopped) {
+  const Loaded w = LoadDefault();
+  PickRunner runner(w.scene, *w.robot, w.q_home);
+  DriveRequest request;
+  request.base = planning::BasePose{0.9, 0.0, 0.0};  // the base origin under the table's middle
+  int ticks = 0;
+  const DriveOutcome d = runner.Drive(request, {}, [&](const PickProgress& p) {
+    EXPECT_EQ(p.label, "drive");
+    ++ticks;
+  });
+  std::printf("drive %s at (%.3f %.3f %.3f) after %.2f s, %d ticks: %s\n", d.status.c_str(),
+              d.base.x_m, d.base.y_m, d.base.theta_rad, d.sim_time_s, ticks, d.reason.c_str());
+  EXPECT_EQ(d.status, "blocked");
+  EXPECT_NE(d.reason.find("table"), std::string::npos) << d.reason;  // names what it hit
+  EXPECT_GT(ticks, 10);
+  // It drove towards the table and stopped short of it.
+  EXPECT_GT(d.base.x_m, 0.05);
+  EXPECT_LT(d.base.x_m, 0.9);
+  EXPECT_GT(d.distance_m, 0.05);
+  // Consistent: the physics state is where the outcome says, the robot free of the table and
+  // the objects (checked where physics holds them), and nothing touched.
+  const auto& q = runner.world().joint_positions();
+  EXPECT_DOUBLE_EQ(Joint(w, q, "base_x_joint"), d.base.x_m);
+  EXPECT_DOUBLE_EQ(Joint(w, q, "base_y_joint"), 0.0);
+  EXPECT_DOUBLE_EQ(runner.base_pose().x_m, d.base.x_m);
+  scene::Scene now = w.scene;
+  runner.world().ApplyToScene(now);
+  sim::CollisionChecker checker(now, *w.robot, {w.q_home});
+  EXPECT_FALSE(checker.InCollision(q, 0.01));
+  EXPECT_TRUE(d.contacts.empty());
+  // The next drive starts from there: back where it came from.
+  request.base = planning::BasePose{0.0, 0.0, 0.0};
+  const DriveOutcome back = runner.Drive(request);
+  EXPECT_EQ(back.status, "done") << back.reason;
+  EXPECT_NEAR(back.distance_m, d.base.x_m, 1e-9);
+  EXPECT_DOUBLE_EQ(Joint(w, runner.world().joint_positions(), "base_x_joint"), 0.0);
+  const std::string json = DriveOutcomeToJson(back);
+  EXPECT_NE(json.find("\"theta_rad\""), std::string::npos) << json;
+}
+
+TEST(PickRunnerTest, CancelStopsTheBaseWithinOneTickAndTheNextDriveGoesOn) {
+  const Loaded w = LoadDefault();
+  PickRunner runner(w.scene, *w.robot, w.q_home);
+  const CancelToken cancel = CancelToken::Make();
+  DriveRequest request;
+  request.reach_object = "wood_bowl";
+  std::vector<double> q_at_cancel;
+  int ticks = 0;
+  const DriveOutcome d = runner.Drive(request, cancel, [&](const PickProgress& p) {
+    if (p.label == "drive" && ++ticks == 20) {
+      cancel.Cancel();
+      q_at_cancel = runner.world().joint_positions();
+    }
+  });
+  EXPECT_EQ(d.status, "cancelled") << d.reason;
+  ASSERT_FALSE(q_at_cancel.empty());
+  const auto& q = runner.world().joint_positions();
+  for (size_t i = 0; i < q.size(); ++i) EXPECT_DOUBLE_EQ(q[i], q_at_cancel[i]) << i;
+  EXPECT_NEAR(d.base.x_m, Joint(w, q, "base_x_joint"), 1e-12);
+  EXPECT_GT(d.distance_m, 0.0);
+  // Re-entrant: the same request, uncancelled, gets there from where the base stopped.
+  const DriveOutcome again = runner.Drive(request);
+  EXPECT_EQ(again.status, "done") << again.reason;
+  EXPECT_GE(again.grasps_reachable, 1);
+  EXPECT_NEAR(again.base.x_m, again.target.x_m, 1e-9);
+  EXPECT_NEAR(again.base.y_m, again.target.y_m, 1e-9);
+}
+
+TEST(PickRunnerTest, HeadLooksAtAnObjectInPhysics) {
+  const Loaded w = LoadDefault();
+  PickRunner runner(w.scene, *w.robot, w.q_home);
+  const int bowl = runner.FindObject("white_bowl");
+  const Eigen::Vector3d p_W = runner.world().ObjectPoses()[bowl].translation();
+  int ticks = 0;
+  const HeadOutcome h = runner.PointHead(p_W, {}, [&](const PickProgress& p) {
+    EXPECT_EQ(p.label, "head");
+    ++ticks;
+  });
+  ASSERT_EQ(h.status, "done") << h.reason;
+  EXPECT_GT(ticks, 1);
+  EXPECT_GT(h.sim_time_s, 0.0);
+  // The camera's optical axis (+z) passes through the bowl, as physics now holds the head.
+  const auto& q = runner.world().joint_positions();
+  EXPECT_DOUBLE_EQ(Joint(w, q, "head_pan_joint"), h.pan_rad);
+  const Eigen::Isometry3d X_WC =
+      scene::LinkPose(*w.robot, q, w.scene.robot.camera_frame, w.scene.robot.X_WB);
+  const Eigen::Vector3d p_C = X_WC.inverse() * p_W;
+  EXPECT_GT(p_C.z(), 0.3);
+  EXPECT_LT(std::hypot(p_C.x(), p_C.y()) / p_C.z(), 2e-3);
+  EXPECT_GT(h.pan_rad, 0.1);  // the bowl stands to the left (y 0.30 m)
+  EXPECT_EQ(runner.PointHead({NAN, 0, 0}).status, "invalid_request");
+}
+
+TEST(PickRunnerTest, BadDriveRequestsAndNoDriveAreStatuses) {
+  const Loaded w = LoadDefault();
+  PickRunner runner(w.scene, *w.robot, w.q_home);
+  DriveRequest both;
+  both.base = planning::BasePose{0.1, 0, 0};
+  both.reach_object = "wood_bowl";
+  EXPECT_EQ(runner.Drive(both).status, "invalid_request");
+  EXPECT_EQ(runner.Drive(DriveRequest{}).status, "invalid_request");
+  DriveRequest nan;
+  nan.base = planning::BasePose{NAN, 0, 0};
+  const DriveOutcome n = runner.Drive(nan);
+  EXPECT_EQ(n.status, "invalid_request");
+  EXPECT_NE(n.reason.find("x_m"), std::string::npos) << n.reason;
+  DriveRequest teapot;
+  teapot.reach_object = "teapot";
+  const DriveOutcome t = runner.Drive(teapot);
+  EXPECT_EQ(t.status, "unknown_object");
+  EXPECT_NE(t.reason.find("reach_object"), std::string::npos) << t.reason;
+  EXPECT_DOUBLE_EQ(runner.base_pose().x_m, 0.0);
 }
 
 TEST(PickRunnerTest, GraspFiveCentimetresToTheSideReportsFailure) {

@@ -37,3 +37,9 @@ tandem_target_warnings(selection_cues_bench)
 add_executable(planning_bench planning_bench.cc)
 target_link_libraries(planning_bench PRIVATE tandem::planning tandem::sim)
 tandem_target_warnings(planning_bench)
+
+# Physics (issue 4): SimWorld real-time factor, resting scene and a scripted pick, old
+# parameters against the current defaults in the same run.
+add_executable(sim_bench sim_bench.cc)
+target_link_libraries(sim_bench PRIVATE tandem::planning tandem::sim)
+tandem_target_warnings(sim_bench)

@@ -17,12 +17,14 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/imgproc/detail/gcgraph.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "perception/graph_cut_segmenter.h"
 #include "perception/internal_graph_level.h"
+#include "perception/simulated_operator.h"
 
 namespace {
 
@@ -147,25 +149,20 @@ struct Click {
   bool foreground = true;
 };
 
-// The standard simulator: the interior-most point (distance-transform maximum) of the larger
-// of the false-negative and false-positive regions; ground truth 128 counts as neither.
-Click NextClick(const cv::Mat& pred, const cv::Mat& gt) {
-  cv::Mat fn = (gt == 255) & (pred == 0), fp = (gt == 0) & (pred != 0);
-  Click best;
-  double best_d = -1.0;
-  for (int k = 0; k < 2; ++k) {
-    cv::Mat padded, dist;
-    cv::copyMakeBorder(k == 0 ? fn : fp, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
-    cv::distanceTransform(padded, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-    double mx = 0;
-    cv::Point loc;
-    cv::minMaxLoc(dist, nullptr, &mx, nullptr, &loc);
-    if (mx > best_d) {
-      best_d = mx;
-      best = {cv::Point(loc.x - 1, loc.y - 1), k == 0};
-    }
-  }
-  return best;
+tandem::Image<uint8_t> ToImage(const cv::Mat& gray) {
+  tandem::Image<uint8_t> img(gray.cols, gray.rows, 1);
+  for (int v = 0; v < gray.rows; ++v)
+    std::memcpy(&img.at(0, v), gray.ptr<uint8_t>(v), static_cast<size_t>(gray.cols));
+  return img;
+}
+
+// The standard simulator (perception/simulated_operator.h, shared with `tandem experiment`):
+// the interior-most point of the larger of the false-negative and false-positive regions;
+// ground truth 128 counts as neither. nullopt when no pixel is wrong.
+std::optional<Click> NextClick(const cv::Mat& pred, const cv::Mat& gt, tp::ClickSimulator& sim) {
+  const std::optional<tp::Correction> c = sim.Next(ToImage(pred), ToImage(gt));
+  if (!c) return std::nullopt;
+  return Click{cv::Point(c->u, c->v), c->label == tp::StrokeLabel::kForeground};
 }
 
 struct MethodResult {
@@ -196,8 +193,11 @@ MethodResult RunOurs(const Sample& s, const Options& o) {
   Score(pred, s, &r.error_pct, &r.iou);
   bool got85 = false, got90 = false;
   RecordNoc(r.iou, 0, &r, &got85, &got90);
+  tp::ClickSimulator sim;
   for (int c = 1; c <= o.max_clicks && o.clicks && !(got85 && got90); ++c) {
-    const Click k = NextClick(pred, s.gt);
+    const std::optional<Click> next = NextClick(pred, s.gt, sim);
+    if (!next) break;
+    const Click k = *next;
     req.strokes.push_back(
         {k.foreground ? tp::StrokeLabel::kForeground : tp::StrokeLabel::kBackground,
          o.click_radius_px,
@@ -227,8 +227,11 @@ MethodResult RunGrabCut(const Sample& s, const Options& o) {
   Score(pred, s, &r.error_pct, &r.iou);
   bool got85 = false, got90 = false;
   RecordNoc(r.iou, 0, &r, &got85, &got90);
+  tp::ClickSimulator sim;
   for (int c = 1; c <= o.max_clicks && o.clicks && !(got85 && got90); ++c) {
-    const Click k = NextClick(pred, s.gt);
+    const std::optional<Click> next = NextClick(pred, s.gt, sim);
+    if (!next) break;
+    const Click k = *next;
     cv::circle(mask, k.at, static_cast<int>(o.click_radius_px),
                k.foreground ? cv::GC_FGD : cv::GC_BGD, -1);
     cv::grabCut(s.bgr, mask, s.rect, bgd, fgd, 1, cv::GC_EVAL);
@@ -292,6 +295,7 @@ void SpeedRow(const Sample& base, double scale, int reps, const Options& o) {
   req.rect = {s.rect.x, s.rect.y, s.rect.width, s.rect.height};
   std::vector<double> first, refine;
   Click click;
+  tp::ClickSimulator sim;
   tp::SegmentationStats st1, st2;
   for (int r = 0; r < reps; ++r) {
     auto t0 = Clock::now();
@@ -299,7 +303,7 @@ void SpeedRow(const Sample& base, double scale, int reps, const Options& o) {
     tp::SegmentationResult res = session.Segment(req);
     first.push_back(Ms(t0));
     st1 = res.stats;
-    click = NextClick(ToMat(res.mask), s.gt);
+    click = NextClick(ToMat(res.mask), s.gt, sim).value_or(Click{});
     tp::SegmentationRequest r2 = req;
     r2.strokes.push_back(
         {click.foreground ? tp::StrokeLabel::kForeground : tp::StrokeLabel::kBackground,

@@ -28,6 +28,11 @@ if(TARGET tandem)
   # Interactive selection (issue 3): rectangle, strokes, undo/redo, mask IoU, stroke latency.
   tandem_add_browser_test(browser_selection tandem browser-artifacts
     selection.test.js selection_state.test.js camera.test.js)
+  # Robot side of the page (issue 4): pick with preview and confirm, progress, place at a
+  # clicked table point, e-stop by key. Runs physics as fast as it goes (--sim-speed 0);
+  # a pick is ~30 s of physics, the first fit builds the model database.
+  tandem_add_browser_test(browser_robot tandem browser-artifacts robot.test.js robot_state.test.js)
+  set_tests_properties(browser_robot PROPERTIES TIMEOUT 900)
 endif()
 # Against tests/server/fake_workstation: the page and the server library end to end.
 if(TARGET fake_workstation)

@@ -10,3 +10,9 @@ tandem_add_test(pick_place_test LABELS unit
   SOURCES pick_place_test.cc
   LIBS tandem::planning tandem::sim)
 target_include_directories(pick_place_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+# Issue 4 item 5: base placement, base paths and head aiming (Bullet checker as validity).
+tandem_add_test(base_placement_test LABELS unit
+  SOURCES base_placement_test.cc
+  LIBS tandem::planning tandem::sim)
+target_include_directories(base_placement_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -121,5 +121,33 @@ TEST(SimWorldTest, ToppledAndFallenObjectsAreDetected) {
   EXPECT_LT(sim.ObjectPoses()[saucer].translation().z(), 0.05);  // on the floor
 }
 
+TEST(SimWorldTest, BadSleepParametersNameTheField) {
+  DefaultWorld w = DefaultWorld::Load();
+  SimParams p;
+  p.sleep_after_s = 0;
+  try {
+    SimWorld sim(w.scene, *w.robot, w.q_home, p);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sleep_after_s"), std::string::npos) << e.what();
+  }
+}
+
+/** Bullet's own islands and sleeping, the infinite floor: the scene settles as well. */
+TEST(SimWorldTest, DefaultSceneSettlesWithBulletsIslandsAndSleeping) {
+  DefaultWorld w = DefaultWorld::Load();
+  SimParams p;
+  p.contact_islands = false;
+  p.floor_box = false;
+  p.sleep_after_s = 2.0;
+  SimWorld sim(w.scene, *w.robot, w.q_home, p);
+  EXPECT_LT(sim.Settle(3.0), 3.0);
+  const auto poses = sim.ObjectPoses();
+  for (size_t i = 0; i < poses.size(); ++i) {
+    EXPECT_LT((poses[i].translation() - w.scene.objects[i].X_WO.translation()).norm(), 0.005)
+        << w.scene.objects[i].name;
+  }
+}
+
 }  // namespace
 }  // namespace tandem::sim

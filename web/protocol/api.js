@@ -15,6 +15,10 @@ import { API_PREFIX } from './wire.js';
 /** @typedef {import('./wire.js').SelectionRequest} SelectionRequest */
 /** @typedef {import('./wire.js').SegmentationMode} SegmentationMode */
 /** @typedef {import('./wire.js').Stroke} Stroke */
+/** @typedef {import('./wire.js').Job} Job */
+/** @typedef {import('./wire.js').JobList} JobList */
+/** @typedef {import('./wire.js').JobRequest} JobRequest */
+/** @typedef {import('./wire.js').EStopState} EStopState */
 /** @typedef {import('../transport/http.js').HttpClient} HttpClient */
 
 export class TandemApi {
@@ -88,6 +92,45 @@ export class TandemApi {
   /** The latest answer, with its strokes. @param {string} id @returns {Promise<SelectionAnswer>} */
   selection(id) {
     return this.http.json('GET', `${API_PREFIX}/selections/${encodeURIComponent(id)}`);
+  }
+
+  /**
+   * Queues a pick (state "queued"); 409 fit_pending / no_fit / no_object / estop_engaged,
+   * 429 queue_full, 400 invalid_field.
+   * @param {JobRequest} request @returns {Promise<Job>}
+   */
+  submitJob(request) {
+    return this.http.json('POST', `${API_PREFIX}/jobs`, request);
+  }
+
+  /** Every job known, oldest first, and the e-stop. @returns {Promise<JobList>} */
+  listJobs() {
+    return this.http.json('GET', `${API_PREFIX}/jobs`);
+  }
+
+  /** @param {string} id @returns {Promise<Job>} */
+  job(id) {
+    return this.http.json('GET', `${API_PREFIX}/jobs/${encodeURIComponent(id)}`);
+  }
+
+  /** Lets an awaiting_confirmation job run. @param {string} id @returns {Promise<Job>} */
+  confirmJob(id) {
+    return this.http.json('POST', `${API_PREFIX}/jobs/${encodeURIComponent(id)}/confirm`, {});
+  }
+
+  /** Cancels a job that has not ended. @param {string} id @returns {Promise<Job>} */
+  cancelJob(id) {
+    return this.http.json('POST', `${API_PREFIX}/jobs/${encodeURIComponent(id)}/cancel`, {});
+  }
+
+  /** Engages the e-stop. @param {string} [reason] @returns {Promise<EStopState>} */
+  engageEStop(reason) {
+    return this.http.json('POST', `${API_PREFIX}/estop`, reason ? { reason } : {});
+  }
+
+  /** @returns {Promise<EStopState>} */
+  releaseEStop() {
+    return this.http.json('POST', `${API_PREFIX}/estop/release`, {});
   }
 
   /** URL of an orbit view image. @param {ViewParams} p @returns {string} */

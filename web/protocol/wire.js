@@ -61,6 +61,8 @@ export const API_PREFIX = '/api/v1';
  * @property {CameraIntrinsics} camera
  * @property {'sim' | 'recorded'} source
  * @property {string} renderer
+ * @property {boolean} [robot_jobs]  Whether this server runs robot jobs (the /jobs and /estop routes).
+ * @property {EStopState | null} [estop]  Null without robot jobs.
  */
 
 /**
@@ -192,6 +194,84 @@ export const API_PREFIX = '/api/v1';
  * @typedef {{ rect: PixelRect, mode?: SegmentationMode, strokes?: Stroke[] }} SelectionRequest
  */
 
+// --- Robot jobs (issue 4) -----------------------------------------------------------------
+
+/**
+ * Where a job is; done, failed and cancelled are terminal.
+ * @typedef {'queued' | 'planning' | 'awaiting_confirmation' | 'running' | 'done' | 'failed' | 'cancelled'} JobStateName
+ */
+
+/**
+ * The plan a confirm_first job shows before it runs (the 3D view draws it meanwhile).
+ * @typedef {object} JobPreview
+ * @property {string} status  "planned", or why it cannot run ("unreachable", ...).
+ * @property {string} reason
+ * @property {number} grasp_index
+ * @property {string} grasp_kind
+ * @property {number} grasps_tried
+ * @property {[number, number, number]} grasp_xyz_m  Tool frame origin at the grasp, world.
+ * @property {[number, number, number][]} tool_path_m  Tool origin along pre-grasp, approach and lift, world.
+ * @property {number} plan_ms
+ */
+
+/**
+ * One stage of a pick as it ran.
+ * @typedef {{ name: string, status: string, reason: string, plan_ms: number, execute_s: number, object_xyz_m: [number, number, number] }} PickStageOutcome
+ */
+
+/**
+ * A pick judged by physics.
+ * @typedef {object} PickOutcome
+ * @property {string} status   "success" or the first failure ("unreachable", "grasp_failed", ...).
+ * @property {boolean} success
+ * @property {boolean} lifted  At least 5 cm above the table, in the gripper.
+ * @property {boolean} placed  Within 3 cm of the target (upright if it started upright).
+ * @property {string} reason
+ * @property {[number, number]} place_target_xy_m
+ * @property {number} [place_error_m]
+ * @property {{ minor: number, major: number }} collisions  Paper 003's counts.
+ * @property {PickStageOutcome[]} stages
+ * @property {number} sim_time_s
+ * @property {number} wall_s
+ */
+
+/**
+ * POST /api/v1/jobs (201), GET /api/v1/jobs/{id}, SSE "job" (on every change).
+ * @typedef {object} Job
+ * @property {string} id  "job-0001", ...
+ * @property {'pick'} kind
+ * @property {JobStateName} state
+ * @property {string} stage  pregrasp, approach, close, lift, carry, lower, release, retreat, home ("" before it runs).
+ * @property {number} progress  0..1 over the whole job.
+ * @property {number} sim_time_s
+ * @property {string} message  Why it was cancelled or failed.
+ * @property {string} object
+ * @property {string} origin  The selection id it came from, "cli", ...
+ * @property {boolean} confirm_first
+ * @property {boolean} fitted  Picks at the fitted pose (from a selection).
+ * @property {number | null} grasp
+ * @property {[number, number] | null} place_xy_m
+ * @property {number} created_unix_ms
+ * @property {number} started_unix_ms
+ * @property {number} finished_unix_ms
+ * @property {JobPreview | null} preview
+ * @property {PickOutcome | null} outcome
+ */
+
+/**
+ * POST /api/v1/jobs body: exactly one of selection_id and object.
+ * @typedef {object} JobRequest
+ * @property {string} [selection_id]  Pick the object its fit stands for, at the fitted pose.
+ * @property {string} [object]        A scene object by name.
+ * @property {number} [grasp]         Index into the selection fit's grasps.
+ * @property {[number, number]} [place_xy_m]  Where to put it on the table; left out: put it back.
+ * @property {boolean} [confirm_first]  Plan, then wait for POST .../confirm (default true).
+ */
+
+/** GET/POST /api/v1/estop, SSE "estop". @typedef {{ engaged: boolean, reason?: string }} EStopState */
+
+/** GET /api/v1/jobs: every job known, oldest first. @typedef {{ jobs: Job[], estop: EStopState }} JobList */
+
 /** SSE "hello": sent first on each connection. @typedef {{ server: string, session: string }} HelloEvent */
 /** SSE "state": a partial state change. @typedef {{ robot?: { head?: HeadState } }} StateEvent */
 /** SSE "dropped": events this client missed. @typedef {{ count: number }} DroppedEvent */
@@ -203,4 +283,4 @@ export const API_PREFIX = '/api/v1';
  */
 
 /** Names of the server-sent events. */
-export const EVENTS = /** @type {const} */ (['hello', 'state', 'snapshot', 'selection_fit', 'dropped']);
+export const EVENTS = /** @type {const} */ (['hello', 'state', 'snapshot', 'selection_fit', 'job', 'estop', 'dropped']);

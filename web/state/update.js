@@ -5,6 +5,7 @@
  */
 import { INITIAL_CONNECTION } from '../transport/connection.js';
 import { INITIAL_SELECTION, reduceSelection } from './selection.js';
+import { INITIAL_ROBOT, reduceRobot } from './robot.js';
 
 /** @typedef {import('../protocol/wire.js').WorkstationState} WorkstationState */
 /** @typedef {import('../protocol/wire.js').HeadState} HeadState */
@@ -12,6 +13,8 @@ import { INITIAL_SELECTION, reduceSelection } from './selection.js';
 /** @typedef {import('../transport/connection.js').ConnectionState} ConnectionState */
 /** @typedef {import('./selection.js').SelectionState} SelectionState */
 /** @typedef {import('./selection.js').SelectionAction} SelectionAction */
+/** @typedef {import('./robot.js').RobotState} RobotState */
+/** @typedef {import('./robot.js').RobotAction} RobotAction */
 
 /** @typedef {'color' | 'depth' | 'labels'} SnapshotMode */
 /** @typedef {{ azimuth_deg: number, elevation_deg: number, distance_m: number }} Orbit */
@@ -34,6 +37,7 @@ import { INITIAL_SELECTION, reduceSelection } from './selection.js';
  * @property {{ action: string, latencyMs: number | null, error: string | null }} status
  * @property {boolean} helpOpen
  * @property {SelectionState} selection  The object selection on the shown snapshot.
+ * @property {RobotState} robot  Jobs, e-stop and the next pick's choices.
  */
 
 /** @typedef {{ time_ms: number, text: string, tone: 'info' | 'ok' | 'warn' | 'bad' }} LogEntry */
@@ -61,6 +65,7 @@ export const INITIAL_STATE = {
   status: { action: 'starting', latencyMs: null, error: null },
   helpOpen: false,
   selection: INITIAL_SELECTION,
+  robot: INITIAL_ROBOT,
 };
 
 /**
@@ -84,7 +89,8 @@ export const INITIAL_STATE = {
  *   | { type: 'error', message: string }
  *   | { type: 'snapshot/detail', snapshot: SnapshotInfo }
  *   | { type: 'help', open: boolean }
- *   | SelectionAction} Action
+ *   | SelectionAction
+ *   | RobotAction} Action
  */
 
 /** @param {number} v @param {number} lo @param {number} hi */
@@ -135,8 +141,11 @@ export function reduce(s, a) {
   switch (a.type) {
     case 'connection': return { ...s, connection: a.connection };
     case 'hello': return { ...s, hello: { server: a.server, session: a.session } };
-    case 'workstation':
-      return { ...s, workstation: a.workstation, head: a.workstation.robot.head };
+    case 'workstation': {
+      const w = a.workstation;
+      const robot = reduceRobot(s.robot, { type: 'robot/available', available: w.robot_jobs === true, estop: w.estop ?? null });
+      return { ...s, workstation: w, head: w.robot.head, robot };
+    }
     case 'head/confirmed': {
       // Keep the operator's newer target if one is pending beyond this confirmation.
       const t = s.headTarget;
@@ -181,9 +190,18 @@ export function reduce(s, a) {
     case 'latency': return { ...s, status: { ...s.status, latencyMs: a.latencyMs } };
     case 'error': return { ...s, status: { ...s.status, error: a.message } };
     case 'help': return { ...s, helpOpen: a.open };
+    case 'robot/available': case 'robot/jobs': case 'robot/job': case 'robot/estop': case 'robot/grasp':
+    case 'robot/choose-place': case 'robot/place': case 'robot/submitting': case 'robot/submitted':
+    case 'robot/refused': case 'robot/selection-changed': {
+      const robot = reduceRobot(s.robot, a);
+      return robot === s.robot ? s : { ...s, robot };
+    }
     default: {
       const selection = reduceSelection(s.selection, a);
-      return selection === s.selection ? s : { ...s, selection };
+      if (selection === s.selection) return s;
+      // A grasp index means something only for the fit it was chosen from.
+      const robot = selection.answer?.fit !== s.selection.answer?.fit ? reduceRobot(s.robot, { type: 'robot/selection-changed' }) : s.robot;
+      return { ...s, selection, robot };
     }
   }
 }

@@ -8,6 +8,7 @@ import { LatestWins } from '../transport/http.js';
 import { DEFAULT_ORBIT, orbitDrag, orbitZoom } from '../state/update.js';
 import { orbitCamera, project as orbitProject } from '../state/camera.js';
 import { fitMarkers } from '../state/selection.js';
+import { shownPlace } from '../state/robot.js';
 import { byId } from './dom.js';
 import { drawMarkers } from './selection_view.js';
 
@@ -36,6 +37,8 @@ export class OrbitView {
     this.target = null;
     /** @type {SelectionFit | null} */
     this.fit = null;
+    /** The robot's place target on the table, world x/y (drawn as a ring). @type {[number, number] | null} */
+    this.place = null;
     this.frames = 0;
     /** @type {Map<number, { x: number, y: number }>} */
     this.pointers = new Map();
@@ -53,6 +56,14 @@ export class OrbitView {
     });
     this.bindPointer();
     byId('orbit-reset', HTMLButtonElement).addEventListener('click', () => setOrbit(DEFAULT_ORBIT));
+  }
+
+  /**
+   * Fetches the view again for the same orbit: the scene changed (a plan to preview, the robot
+   * moving). At most one request is in flight; refreshes meanwhile collapse into one.
+   */
+  refresh() {
+    this.loader.push(this.getOrbit());
   }
 
   /** Pixel size to request: the canvas's CSS size times the device pixel ratio (max 2). */
@@ -73,6 +84,7 @@ export class OrbitView {
     this.drawOverlay();
     this.frames += 1;
     this.canvas.dataset.frames = String(this.frames);
+    this.canvas.dataset.orbit = `${orbit.azimuth_deg.toFixed(1)} ${orbit.elevation_deg.toFixed(1)} ${orbit.distance_m.toFixed(3)}`;
     this.msg.hidden = true;
   }
 
@@ -86,13 +98,16 @@ export class OrbitView {
     ctx.clearRect(0, 0, w, h);
     const m = this.fit ? fitMarkers(this.fit) : null;
     c.dataset.markers = String(m ? m.grasps.length + 1 : 0);
-    if (!m || !this.painted || !this.target) return;
+    if (!this.painted || !this.target) return;
     const cam = orbitCamera(this.target, this.painted, w, h);
     const cssPx = w / Math.max(1, this.canvas.clientWidth);
-    drawMarkers(ctx, m, (p) => {
+    /** @param {import('../state/camera.js').Vec3} p @returns {[number, number] | null} */
+    const toCanvas = (p) => {
       const uv = orbitProject(cam, p);
       return uv ? [uv[0] + 0.5, uv[1] + 0.5] : null;
-    }, cssPx);
+    };
+    if (m) drawMarkers(ctx, m, toCanvas, cssPx);
+    if (this.place) drawPlaceRing(ctx, this.place, this.target[2], toCanvas, cssPx);
   }
 
   bindPointer() {
@@ -144,9 +159,11 @@ export class OrbitView {
   render(s) {
     const fit = s.selection.overlay ? s.selection.answer?.fit ?? null : null;
     const center = s.workstation?.scene.table.center_m ?? null;
-    if (fit !== this.fit || center !== this.target) {
+    const place = shownPlace(s.robot);
+    if (fit !== this.fit || center !== this.target || place !== this.place) {
       this.fit = fit;
       this.target = center;
+      this.place = place;
       this.drawOverlay();
     }
     const o = s.orbit;
@@ -157,4 +174,27 @@ export class OrbitView {
       this.loader.push(o);
     }
   }
+}
+
+/**
+ * The place target: a 3 cm ring (the "placed" tolerance) on the table top at height `z`.
+ * @param {CanvasRenderingContext2D} ctx @param {[number, number]} xy @param {number} z
+ * @param {(p: import('../state/camera.js').Vec3) => [number, number] | null} toCanvas
+ * @param {number} px  One CSS pixel in canvas coordinates.
+ */
+function drawPlaceRing(ctx, xy, z, toCanvas, px) {
+  ctx.save();
+  for (const [color, width] of /** @type {const} */ ([['rgb(0 0 0 / 0.65)', 4], ['#ff5fd2', 2]])) {
+    ctx.strokeStyle = color;
+    ctx.lineWidth = width * px;
+    ctx.beginPath();
+    for (let i = 0; i <= 32; i++) {
+      const a = (i / 32) * 2 * Math.PI;
+      const uv = toCanvas([xy[0] + 0.03 * Math.cos(a), xy[1] + 0.03 * Math.sin(a), z]);
+      if (!uv) continue;
+      if (i === 0) ctx.moveTo(uv[0], uv[1]); else ctx.lineTo(uv[0], uv[1]);
+    }
+    ctx.stroke();
+  }
+  ctx.restore();
 }

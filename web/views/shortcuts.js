@@ -9,7 +9,8 @@
  *   | 'tilt-up' | 'tilt-down' | 'head-center' | 'orbit-left' | 'orbit-right' | 'orbit-up'
  *   | 'orbit-down' | 'zoom-in' | 'zoom-out' | 'orbit-reset' | 'reconnect' | 'help' | 'close'
  *   | 'sel-rect' | 'sel-fg' | 'sel-bg' | 'brush-smaller' | 'brush-larger' | 'sel-undo' | 'sel-redo'
- *   | 'sel-clear' | 'sel-mode' | 'sel-overlay'} ActionId
+ *   | 'sel-clear' | 'sel-mode' | 'sel-overlay' | 'pick' | 'confirm' | 'cancel-job' | 'estop'
+ *   | 'estop-release' | 'place-choose' | 'place-clear' | 'grasp-next' | 'grasp-prev'} ActionId
  */
 
 /**
@@ -53,6 +54,15 @@ export const SHORTCUTS = [
   { id: 'sel-clear', keys: ['x', 'X', 'Delete'], label: 'Clear the strokes (undoable)', group: 'Selection', shown: 'X / Del' },
   { id: 'sel-mode', keys: ['m', 'M'], label: 'Cycle cues: RGB, range, RGB+D', group: 'Selection', shown: 'M' },
   { id: 'sel-overlay', keys: ['v', 'V'], label: 'Show / hide the mask overlay', group: 'Selection', shown: 'V' },
+  { id: 'estop', keys: ['Pause', 'Escape'], label: 'E-STOP: stop the robot now (Esc when no dialog is open)', group: 'Robot', shown: 'Pause / Esc' },
+  { id: 'estop-release', keys: ['e', 'E'], mod: true, shift: true, label: 'Release the e-stop', group: 'Robot', shown: 'Ctrl Shift E' },
+  { id: 'pick', keys: ['p', 'P'], label: 'Pick the selected object (plan, then confirm)', group: 'Robot', shown: 'P' },
+  { id: 'confirm', keys: ['Enter'], label: 'Confirm the previewed plan: the robot moves', group: 'Robot', shown: 'Enter' },
+  { id: 'cancel-job', keys: ['Backspace'], label: 'Cancel the previewed or running job', group: 'Robot', shown: 'Backspace' },
+  { id: 'grasp-next', keys: ['g'], label: 'Next grasp (auto, 1, 2, …; Shift: previous)', group: 'Robot', shown: 'G' },
+  { id: 'grasp-prev', keys: ['G'], label: 'Previous grasp', group: 'Robot', help: false },
+  { id: 'place-choose', keys: ['t', 'T'], label: 'Place at: click a point on the table in the snapshot', group: 'Robot', shown: 'T' },
+  { id: 'place-clear', keys: ['u', 'U'], label: 'Put it back where it was (no place target)', group: 'Robot', shown: 'U' },
   { id: 'reconnect', keys: ['r', 'R'], label: 'Reconnect now', group: 'Page', shown: 'R' },
   { id: 'help', keys: ['?'], label: 'Show / hide this help', group: 'Page' },
   { id: 'close', keys: ['Escape'], label: 'Close the help', group: 'Page', shown: 'Esc' },

@@ -1,0 +1,263 @@
+#include "app/job_routes.h"
+
+#include <cmath>
+#include <string>
+
+#include "common/log.h"
+#include "server/http_types.h"
+#include "server/request_fields.h"
+
+namespace tandem::app {
+namespace {
+
+using nlohmann::json;
+using server::HttpError;
+using server::Method;
+using server::Request;
+using server::Response;
+
+json Xyz(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
+
+HttpError ToHttp(const JobRefused& e) {
+  const std::optional<std::string> field =
+      e.field().empty() ? std::nullopt : std::optional<std::string>(e.field());
+  if (e.code() == "not_found") return HttpError(404, "not_found", e.what(), field);
+  if (e.code() == "invalid_field") return HttpError(400, "invalid_field", e.what(), field);
+  if (e.code() == "queue_full") return HttpError(429, "queue_full", e.what(), field);
+  return HttpError(409, e.code(), e.what(), field);  // estop_engaged, bad_state
+}
+
+template <typename F>
+Response Answer(F&& call, int status = 200) {
+  try {
+    return Response::Json(JobJson(call()), status);
+  } catch (const JobRefused& e) {
+    throw ToHttp(e);
+  }
+}
+
+/** The scene object a fit stands for: the model's name at the fit's pose, else the nearest. */
+int MatchObject(const Workstation& ws, const SelectionFit& fit) {
+  const auto poses = ws.object_poses();
+  int best = -1;
+  double best_d = 0.10;  // the fit must be within 10 cm of the object's origin
+  for (int pass = 0; pass < 2 && best < 0; ++pass) {
+    for (size_t i = 0; i < poses.size(); ++i) {
+      if (pass == 0 && ws.scene().objects[i].name != fit.model) continue;
+      const double d = (poses[i].translation() - fit.X_WO.translation()).norm();
+      if (d < best_d) {
+        best_d = d;
+        best = static_cast<int>(i);
+      }
+    }
+  }
+  return best;
+}
+
+/**
+ * The job a POST /api/v1/jobs body asks for: {"object"} or {"selection_id"} (its fit's model
+ * and pose), optional "grasp" (index into the object's grasps, best first), "place_xy_m"
+ * [x, y] on the table, "confirm_first" (default true), "origin".
+ */
+JobRequest ParseJob(const json& body, const Workstation& ws, SelectionService* selections) {
+  if (!body.is_object()) throw HttpError(400, "invalid_json", "the body must be a JSON object");
+  JobRequest r;
+  const bool has_object = body.contains("object") && !body["object"].is_null();
+  const bool has_selection = body.contains("selection_id") && !body["selection_id"].is_null();
+  if (has_object == has_selection) {
+    throw HttpError(400, "invalid_field",
+                    "give exactly one of object (a scene object name) and selection_id", "object");
+  }
+  std::optional<int> max_grasp;
+  if (has_object) {
+    r.pick.object = server::RequireString(body, "object");
+  } else {
+    if (selections == nullptr) {
+      throw HttpError(400, "invalid_field", "selections are not served here", "selection_id");
+    }
+    const std::string id = server::RequireString(body, "selection_id");
+    std::optional<SelectionResult> sel;
+    try {
+      sel = selections->Get(id);
+    } catch (const SelectionError&) {
+      throw HttpError(404, "not_found", "no selection '" + id + "'", "selection_id");
+    }
+    if (!sel->fit || sel->fit->status == "pending") {
+      throw HttpError(409, "fit_pending",
+                      "selection " + id +
+                          " has no fitted model yet: wait for its selection_fit "
+                          "event",
+                      "selection_id");
+    }
+    if (sel->fit->status != "ok") {
+      throw HttpError(409, "no_fit",
+                      "selection " + id + " fits no model (" + sel->fit->status + ": " +
+                          sel->fit->message + "): refine the mask",
+                      "selection_id");
+    }
+    const int k = MatchObject(ws, *sel->fit);
+    if (k < 0) {
+      throw HttpError(409, "no_object",
+                      "the fitted " + sel->fit->model +
+                          " is more than 10 cm from every object "
+                          "the robot knows",
+                      "selection_id");
+    }
+    r.pick.object = ws.scene().objects[k].name;
+    r.pick.X_WO_perceived = sel->fit->X_WO;
+    r.origin = id;
+    max_grasp = static_cast<int>(sel->fit->grasps.size()) - 1;
+  }
+  if (const auto g = server::OptionalNumber(body, "grasp", 0, max_grasp.value_or(100000))) {
+    if (*g != std::floor(*g))
+      throw HttpError(400, "invalid_field", "grasp must be an integer", "grasp");
+    r.pick.grasp_index = static_cast<int>(*g);
+  }
+  if (body.contains("place_xy_m") && !body["place_xy_m"].is_null()) {
+    const json& p = body["place_xy_m"];
+    const auto& t = ws.scene().table;
+    const Eigen::Vector3d c = t.X_WT.translation();
+    const double hx = 0.5 * t.size_m.x(), hy = 0.5 * t.size_m.y();
+    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) {
+      throw HttpError(400, "invalid_field", "place_xy_m must be [x, y] in meters", "place_xy_m");
+    }
+    const double x = p[0].get<double>(), y = p[1].get<double>();
+    // The table's top in the world (axis-aligned tables; the scene file's convention).
+    if (!(std::abs(x - c.x()) <= hx && std::abs(y - c.y()) <= hy)) {
+      throw HttpError(400, "invalid_field",
+                      "place_xy_m must lie on the table: x in [" + std::to_string(c.x() - hx) +
+                          ", " + std::to_string(c.x() + hx) + "], y in [" +
+                          std::to_string(c.y() - hy) + ", " + std::to_string(c.y() + hy) + "]",
+                      "place_xy_m");
+    }
+    r.pick.place_xy_W = Eigen::Vector2d(x, y);
+  }
+  r.confirm_first = server::OptionalBool(body, "confirm_first").value_or(true);
+  if (body.contains("origin") && body["origin"].is_string()) r.origin = body["origin"];
+  return r;
+}
+
+const std::string& Id(const Request& req) { return req.path_params.at("id"); }
+
+json EStopJson(const RobotExecutor& ex) { return {{"engaged", ex.estop_engaged()}}; }
+
+}  // namespace
+
+json JobJson(const JobInfo& j) {
+  const PickRequest& p = j.request.pick;
+  json out = {
+      {"id", j.id},
+      {"kind", "pick"},
+      {"state", JobStateName(j.state)},
+      {"stage", j.stage},
+      {"progress", j.progress},
+      {"sim_time_s", j.sim_time_s},
+      {"message", j.message},
+      {"object", p.object},
+      {"origin", j.request.origin},
+      {"confirm_first", j.request.confirm_first},
+      {"fitted", p.X_WO_perceived.has_value()},
+      {"grasp", p.grasp_index ? json(*p.grasp_index) : json(nullptr)},
+      {"place_xy_m", p.place_xy_W ? json({p.place_xy_W->x(), p.place_xy_W->y()}) : json(nullptr)},
+      {"created_unix_ms", j.created_unix_ms},
+      {"started_unix_ms", j.started_unix_ms},
+      {"finished_unix_ms", j.finished_unix_ms},
+      {"preview", nullptr},
+      {"outcome", nullptr}};
+  if (j.preview) {
+    json path = json::array();
+    for (const auto& q : j.preview->tool_path_W) path.push_back(Xyz(q));
+    out["preview"] = {{"status", j.preview->status},
+                      {"reason", j.preview->reason},
+                      {"grasp_index", j.preview->grasp_index},
+                      {"grasp_kind", j.preview->grasp_kind},
+                      {"grasps_tried", j.preview->grasps_tried},
+                      {"grasp_xyz_m", Xyz(j.preview->X_WG.translation())},
+                      {"tool_path_m", path},
+                      {"plan_ms", 1e3 * j.preview->plan_s}};
+  }
+  if (j.outcome) out["outcome"] = json::parse(PickOutcomeToJson(*j.outcome));
+  return out;
+}
+
+RobotExecutor::JobCallback MakeJobPublisher(server::EventHub& events, Workstation& ws,
+                                            std::shared_ptr<JobRecorder> recorder) {
+  return [&events, &ws, recorder](const JobInfo& j) {
+    if (j.state == JobState::kAwaitingConfirmation && j.preview && j.preview->ok()) {
+      ws.SetPlanOverlay(PlanOverlay{j.preview->tool_path_W, j.preview->q_grasp});
+    } else if (j.state != JobState::kQueued && j.state != JobState::kPlanning) {
+      ws.SetPlanOverlay(std::nullopt);
+    }
+    const json doc = JobJson(j);
+    events.Publish("job", doc);
+    if (recorder && IsTerminal(j.state)) {
+      JobRecord r;
+      r.job_id = j.id;
+      r.created_unix_ms = j.created_unix_ms;
+      r.finished_unix_ms = j.finished_unix_ms;
+      r.object = j.request.pick.object;
+      r.origin = j.request.origin;
+      r.state = JobStateName(j.state);
+      if (j.outcome) {
+        r.status = j.outcome->status;
+        r.lifted = j.outcome->lifted;
+        r.placed = j.outcome->placed;
+        r.minor_collisions = static_cast<int>(j.outcome->minor_collisions.size());
+        r.major_collisions = static_cast<int>(j.outcome->major_collisions.size());
+      }
+      r.job_json = doc.dump();
+      try {
+        recorder->Record(r);
+      } catch (const std::exception& e) {
+        TANDEM_LOG(kError, "job " << j.id << " not recorded: " << e.what());
+      }
+    }
+  };
+}
+
+RobotExecutor::WorldCallback MakeWorldSync(Workstation& ws) {
+  return [&ws](const WorldState& w) { ws.SetWorldState(w.q, w.X_WO); };
+}
+
+void RegisterJobRoutes(server::HttpServer& srv, Workstation& ws, server::EventHub& events,
+                       RobotExecutor& ex, std::shared_ptr<SelectionService> selections) {
+  srv.Handle(Method::kPost, "/api/v1/jobs", [&ws, &ex, selections](const Request& req) {
+    const JobRequest r = ParseJob(req.JsonBody(), ws, selections.get());
+    return Answer([&] { return ex.Submit(r); }, 201);
+  });
+  srv.Handle(Method::kGet, "/api/v1/jobs", [&ex](const Request&) {
+    json jobs = json::array();
+    for (const auto& j : ex.List()) jobs.push_back(JobJson(j));
+    return Response::Json({{"jobs", jobs}, {"estop", EStopJson(ex)}});
+  });
+  srv.Handle(Method::kGet, "/api/v1/jobs/{id}", [&ex](const Request& req) {
+    const auto j = ex.Find(Id(req));
+    if (!j) throw HttpError(404, "not_found", "no job '" + Id(req) + "'", "id");
+    return Response::Json(JobJson(*j));
+  });
+  srv.Handle(Method::kPost, "/api/v1/jobs/{id}/confirm",
+             [&ex](const Request& req) { return Answer([&] { return ex.Confirm(Id(req)); }); });
+  srv.Handle(Method::kPost, "/api/v1/jobs/{id}/cancel",
+             [&ex](const Request& req) { return Answer([&] { return ex.Cancel(Id(req)); }); });
+  srv.Handle(Method::kGet, "/api/v1/estop",
+             [&ex](const Request&) { return Response::Json(EStopJson(ex)); });
+  srv.Handle(Method::kPost, "/api/v1/estop", [&ex, &events](const Request& req) {
+    std::string reason = "e-stop from the operator page";
+    if (!req.body.empty()) {
+      const json body = req.JsonBody();
+      if (body.is_object() && body.contains("reason") && body["reason"].is_string()) {
+        reason = body["reason"].get<std::string>().substr(0, 200);
+      }
+    }
+    ex.EngageEStop(reason);
+    events.Publish("estop", {{"engaged", true}, {"reason", reason}});
+    return Response::Json(EStopJson(ex));
+  });
+  srv.Handle(Method::kPost, "/api/v1/estop/release", [&ex, &events](const Request&) {
+    ex.ReleaseEStop();
+    events.Publish("estop", {{"engaged", false}, {"reason", ""}});
+    return Response::Json(EStopJson(ex));
+  });
+}
+
+}  // namespace tandem::app

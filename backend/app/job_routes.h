@@ -1,0 +1,43 @@
+#pragma once
+/**
+ * @file The robot job routes (issue 4, items 6 and 7): jobs (create from an object or a
+ * selection's fit, preview, confirm, cancel), the e-stop, and the wiring that makes the
+ * executor's physics the workstation's world and its jobs "job" events.
+ */
+
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "app/job_record.h"
+#include "app/robot_executor.h"
+#include "app/selection_service.h"
+#include "app/workstation.h"
+#include "server/event_hub.h"
+#include "server/http_server.h"
+
+namespace tandem::app {
+
+/**
+ * Registers /api/v1/jobs..., /api/v1/estop... (table in backend/app/README.md) over
+ * `executor`; `selections` resolves {"selection_id"} jobs to their fit (may be null: then
+ * only {"object"} jobs). E-stop changes are published as "estop" {engaged, reason}. All
+ * references must outlive the server.
+ */
+void RegisterJobRoutes(server::HttpServer& server, Workstation& workstation,
+                       server::EventHub& events, RobotExecutor& executor,
+                       std::shared_ptr<SelectionService> selections);
+
+/**
+ * The executor's job callback for a workstation: publishes each change as a "job" event,
+ * shows an awaiting job's plan in the 3D view (Workstation::SetPlanOverlay) until it runs
+ * or is cancelled, and records each finished job in `recorder` (may be null).
+ */
+RobotExecutor::JobCallback MakeJobPublisher(server::EventHub& events, Workstation& workstation,
+                                            std::shared_ptr<JobRecorder> recorder = nullptr);
+/** The executor's world callback: the workstation renders what physics holds. */
+RobotExecutor::WorldCallback MakeWorldSync(Workstation& workstation);
+
+/** A job as the routes and events show it. */
+nlohmann::json JobJson(const JobInfo& job);
+
+}  // namespace tandem::app

@@ -1,0 +1,154 @@
+#pragma once
+/**
+ * @file The robot executor (issue 4, item 6): one robot job at a time from a queue, on its own
+ * thread, over a PickRunner whose physics world is the robot's world. Jobs report stage and
+ * progress, can wait for the operator to confirm their plan, can be cancelled; an e-stop stops
+ * all motion within one control tick and refuses jobs until it is released. Callers never
+ * block on a job: every method returns at once.
+ */
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "app/pick_runner.h"
+
+namespace tandem::app {
+
+/** Where a job is. Terminal: kDone, kFailed, kCancelled. */
+enum class JobState {
+  kQueued,                ///< waiting for the robot
+  kPlanning,              ///< planning its preview (jobs that wait for confirmation)
+  kAwaitingConfirmation,  ///< planned; holds the robot until confirmed or cancelled
+  kRunning,
+  kDone,       ///< ran to the end and the pick succeeded
+  kFailed,     ///< ran (or planned) and failed: the outcome says why
+  kCancelled,  ///< cancelled by the operator or by the e-stop
+};
+/** "queued", "planning", "awaiting_confirmation", "running", "done", "failed", "cancelled". */
+const char* JobStateName(JobState state);
+bool IsTerminal(JobState state);
+
+/** What a job does. */
+struct JobRequest {
+  PickRequest pick;
+  /** Plan first and wait for Confirm (the page's preview); false = run when its turn comes. */
+  bool confirm_first = false;
+  /** Who asked (the page's selection id, "cli", ...), recorded with the job. */
+  std::string origin;
+};
+
+/** A job as the operator sees it: a copy, safe to keep. */
+struct JobInfo {
+  std::string id;  ///< "job-0001", ...
+  JobRequest request;
+  JobState state = JobState::kQueued;
+  std::string stage;                   ///< current pick stage name ("" before it runs)
+  double progress = 0;                 ///< 0..1 over the whole job
+  double sim_time_s = 0;               ///< simulated time since the job started running
+  std::optional<PickPreview> preview;  ///< after planning (confirm_first jobs)
+  std::optional<PickOutcome> outcome;  ///< when it ran (terminal)
+  std::string message;                 ///< why it was cancelled or failed, for the operator
+  int64_t created_unix_ms = 0, started_unix_ms = 0, finished_unix_ms = 0;
+};
+
+/** Why a call was refused; `code` is the HTTP error code the routes answer with. */
+class JobRefused : public std::runtime_error {
+ public:
+  JobRefused(std::string code, const std::string& message, std::string field = "")
+      : std::runtime_error(message), code_(std::move(code)), field_(std::move(field)) {}
+  /** "estop_engaged", "queue_full", "not_found", "bad_state". */
+  const std::string& code() const { return code_; }
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string code_, field_;
+};
+
+/** The physics state the executor publishes while the robot moves. */
+struct WorldState {
+  std::vector<double> q;                ///< full positions, model order
+  std::vector<Eigen::Isometry3d> X_WO;  ///< scene objects, scene order
+  double sim_time_s = 0;
+};
+
+struct RobotExecutorParams {
+  PickRunnerParams runner;
+  /** Jobs waiting at most (running one not counted); more are refused ("queue_full"). */
+  int max_queued = 16;
+  /**
+   * Simulated seconds per wall second: 1 paces motion like the real robot (live camera at
+   * real speed), 0 = as fast as the physics runs (tests, batch runs).
+   */
+  double sim_speed = 1.0;
+  /** Most world states published per wall second while moving (> 0). */
+  double world_rate_hz = 30.0;
+  /** Terminal jobs kept for List/Find (oldest dropped first). */
+  int keep_finished = 200;
+};
+
+/**
+ * Runs robot jobs one at a time. `on_job` is called (on the executor thread) whenever a job
+ * changes (state, stage, progress at most ~10 times a second); `on_world` with the physics
+ * state while the robot moves and after each job. Both must be cheap and thread-safe
+ * relative to the caller's other threads. All public methods are thread-safe.
+ */
+class RobotExecutor {
+ public:
+  using JobCallback = std::function<void(const JobInfo&)>;
+  using WorldCallback = std::function<void(const WorldState&)>;
+
+  /** Builds the physics world and starts the executor thread. Throws on bad parameters. */
+  RobotExecutor(const scene::Scene& scene, const scene::RobotModel& robot,
+                const std::vector<double>& q_home, RobotExecutorParams params = {},
+                JobCallback on_job = {}, WorldCallback on_world = {});
+  /** Cancels what runs and waits for the thread. */
+  ~RobotExecutor();
+  RobotExecutor(const RobotExecutor&) = delete;
+  RobotExecutor& operator=(const RobotExecutor&) = delete;
+
+  /**
+   * Queues a job and returns it (state queued). Throws JobRefused "estop_engaged" while the
+   * e-stop is engaged, "queue_full" past max_queued, "invalid_field" (field "object") for an
+   * object the scene does not have.
+   */
+  JobInfo Submit(const JobRequest& request);
+  /**
+   * Lets an awaiting_confirmation job run (it is running when this returns). Throws
+   * JobRefused "not_found" / "bad_state".
+   */
+  JobInfo Confirm(const std::string& id);
+  /**
+   * Cancels a job: a queued or awaiting one ends at once, a running one stops within one
+   * control tick (the arm holds where it is). Terminal jobs: JobRefused "bad_state".
+   */
+  JobInfo Cancel(const std::string& id);
+  /**
+   * Engages the e-stop: the running job stops within one control tick, every queued or
+   * awaiting job is cancelled, and Submit refuses until Release.
+   */
+  void EngageEStop(const std::string& reason = "e-stop");
+  void ReleaseEStop();
+  bool estop_engaged() const;
+
+  std::optional<JobInfo> Find(const std::string& id) const;
+  /** Every job known, oldest first (terminal ones up to keep_finished). */
+  std::vector<JobInfo> List() const;
+  /** The physics state now (a copy, taken between ticks). */
+  WorldState World() const;
+  /** Names of the scene's objects, scene order. */
+  std::vector<std::string> ObjectNames() const;
+  /** Blocks until no job is queued, planning or running (tests, CLI); false on timeout. */
+  bool WaitIdle(double timeout_s) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace tandem::app

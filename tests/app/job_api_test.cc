@@ -1,0 +1,297 @@
+// The robot job routes (issue 4, items 6 and 7) over real HTTP against a simulated
+// workstation whose world is the executor's physics: a selection's fit picked with a
+// previewed plan (drawn in the 3D view), confirmed, run to done, the can where it was put in
+// the next snapshot and in /api/v1/state, the job row in tandem.sqlite; every bad request a
+// 4xx naming the field; the e-stop refusing jobs until released.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+
+#include "app/api_routes.h"
+#include "app/job_record.h"
+#include "app/job_routes.h"
+#include "app/live_camera_source.h"
+#include "app/robot_executor.h"
+#include "app/workstation.h"
+#include "common/image_io.h"
+#include "server/event_hub.h"
+#include "server/http_server.h"
+#include "store/store.h"
+
+// After the Eigen users: glibc's <resolv.h>, which httplib.h pulls in, defines `_res`.
+#include <httplib.h>
+
+namespace tandem::app {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+constexpr char kTarget[] = "soup_can";
+
+class Served {
+ public:
+  explicit Served(const std::string& name) {
+    dir_ = fs::temp_directory_path() / ("tandem_job_api_" + name);
+    fs::remove_all(dir_);
+    db_ = store::Store::Open(dir_);
+    WorkstationParams p;
+    p.store = db_.get();
+    ws_ = std::make_unique<Workstation>(p);
+    RobotExecutorParams ep;
+    ep.sim_speed = 0;
+    recorder_ = std::make_shared<JobRecorder>(dir_);
+    executor_ = std::make_unique<RobotExecutor>(ws_->scene(), ws_->robot(), ws_->joint_positions(),
+                                                ep, MakeJobPublisher(events_, *ws_, recorder_),
+                                                MakeWorldSync(*ws_));
+    server::ServerParams sp;
+    sp.token = "test-token";
+    http_ = std::make_unique<server::HttpServer>(sp);
+    live_ = std::make_unique<LiveCameraSource>(*ws_, 20.0);
+    RegisterApiRoutes(*http_, *ws_, events_, *live_, executor_.get());
+    port_ = http_->Start();
+  }
+  ~Served() {
+    events_.CloseAll();
+    http_->Stop();
+  }
+  httplib::Client Client() const {
+    httplib::Client c("127.0.0.1", port_);
+    c.set_default_headers({{"Authorization", "Bearer test-token"}});
+    c.set_read_timeout(60, 0);
+    return c;
+  }
+  RobotExecutor& executor() { return *executor_; }
+  JobRecorder& recorder() { return *recorder_; }
+
+ private:
+  fs::path dir_;
+  std::unique_ptr<store::Store> db_;
+  std::unique_ptr<Workstation> ws_;
+  server::EventHub events_;
+  std::shared_ptr<JobRecorder> recorder_;
+  std::unique_ptr<RobotExecutor> executor_;
+  std::unique_ptr<LiveCameraSource> live_;
+  std::unique_ptr<server::HttpServer> http_;
+  int port_ = 0;
+};
+
+json Post(httplib::Client& c, const std::string& path, const json& body, int want_status) {
+  const auto r = c.Post(path, body.dump(), "application/json");
+  EXPECT_TRUE(r) << path;
+  if (!r) return json();
+  EXPECT_EQ(r->status, want_status) << path << " " << r->body;
+  return json::parse(r->body);
+}
+
+json Get(httplib::Client& c, const std::string& path) {
+  const auto r = c.Get(path);
+  EXPECT_TRUE(r && r->status == 200) << path;
+  return r ? json::parse(r->body) : json();
+}
+
+void ExpectError(httplib::Client& c, const std::string& path, const json& body, int status,
+                 const std::string& code, const std::string& field) {
+  const auto r = c.Post(path, body.dump(), "application/json");
+  ASSERT_TRUE(r) << path;
+  EXPECT_EQ(r->status, status) << body.dump() << " -> " << r->body;
+  const json e = json::parse(r->body);
+  ASSERT_TRUE(e.contains("error")) << r->body;
+  EXPECT_EQ(e["error"]["code"], code) << r->body;
+  if (field.empty()) {
+    EXPECT_TRUE(e["error"]["field"].is_null()) << r->body;
+  } else {
+    EXPECT_EQ(e["error"]["field"], field) << r->body;
+  }
+}
+
+std::vector<uint8_t> Bytes(const std::string& s) { return {s.begin(), s.end()}; }
+
+/** Polls GET /api/v1/jobs/{id} until its state is one of `states` (bounded, not timed). */
+json WaitJob(httplib::Client& c, const std::string& id, const std::vector<std::string>& states) {
+  const auto deadline = Clock::now() + std::chrono::seconds(300);
+  json j;
+  while (Clock::now() < deadline) {
+    j = Get(c, "/api/v1/jobs/" + id);
+    for (const auto& s : states) {
+      if (j["state"] == s) return j;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ADD_FAILURE() << "job " << id << " stuck: " << j.dump();
+  return j;
+}
+
+/** Label image of a new snapshot, and the target's label. */
+std::pair<ImageU16, int> SnapshotLabels(httplib::Client& c, std::string* id = nullptr) {
+  const std::string sid = Post(c, "/api/v1/snapshots", json::object(), 201)["id"];
+  if (id != nullptr) *id = sid;
+  int label = 0;
+  const json state = Get(c, "/api/v1/state");
+  for (const json& o : state["scene"]["objects"]) {
+    if (o["name"] == kTarget) label = o["label"];
+  }
+  const auto png = c.Get("/api/v1/snapshots/" + sid + "/labels16.png");
+  EXPECT_TRUE(png && png->status == 200);
+  return {DecodePng16(Bytes(png->body)), label};
+}
+
+/** Bounding box (x0, y0, x1, y1) and centroid of `label`'s pixels. */
+struct Box {
+  int x0 = 1 << 20, y0 = 1 << 20, x1 = -1, y1 = -1;
+  double cu = 0, cv = 0;
+  int64_t n = 0;
+};
+Box LabelBox(const ImageU16& labels, int label) {
+  Box b;
+  for (int v = 0; v < labels.height(); ++v) {
+    for (int u = 0; u < labels.width(); ++u) {
+      if (labels.at(u, v) != label) continue;
+      b.x0 = std::min(b.x0, u), b.x1 = std::max(b.x1, u);
+      b.y0 = std::min(b.y0, v), b.y1 = std::max(b.y1, v);
+      b.cu += u, b.cv += v, ++b.n;
+    }
+  }
+  if (b.n > 0) b.cu /= b.n, b.cv /= b.n;
+  return b;
+}
+
+/** Mean absolute difference of two decoded JPEGs of the same size, 0..255. */
+double MeanDiff(const ImageRgb8& a, const ImageRgb8& b) {
+  EXPECT_EQ(a.width(), b.width());
+  double sum = 0;
+  for (int v = 0; v < a.height(); ++v) {
+    for (int u = 0; u < a.width(); ++u) {
+      for (int k = 0; k < 3; ++k) sum += std::abs(int(a.at(u, v, k)) - int(b.at(u, v, k)));
+    }
+  }
+  return sum / (3.0 * a.width() * a.height());
+}
+
+ImageRgb8 View(httplib::Client& c) {
+  const auto r = c.Get("/api/v1/view.jpg?width=320&height=240");
+  EXPECT_TRUE(r && r->status == 200);
+  return DecodeJpeg(Bytes(r->body));
+}
+
+TEST(JobApi, SelectionFitPickedWithPreviewConfirmedAndSeenMovedInTheNextSnapshot) {
+  Served srv("pick");
+  auto c = srv.Client();
+  std::string sid;
+  const auto [labels, label] = SnapshotLabels(c, &sid);
+  const Box before = LabelBox(labels, label);
+  ASSERT_GT(before.n, 200);
+  const json rect = {{"x", before.x0 - 10},
+                     {"y", before.y0 - 10},
+                     {"width", before.x1 - before.x0 + 21},
+                     {"height", before.y1 - before.y0 + 21}};
+  const std::string sel =
+      Post(c, "/api/v1/snapshots/" + sid + "/selections", {{"rect", rect}}, 201)["id"];
+  // A job before the fit arrived is refused with the reason, or (fast fit) accepted later.
+  json fit;
+  const auto deadline = Clock::now() + std::chrono::seconds(240);
+  while (Clock::now() < deadline) {
+    fit = Get(c, "/api/v1/selections/" + sel)["fit"];
+    if (fit.is_object() && fit["status"] != "pending") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  ASSERT_EQ(fit["status"], "ok") << fit.dump();
+  ASSERT_EQ(fit["model"], kTarget);
+
+  const ImageRgb8 view0 = View(c);
+  const json place = {0.55, -0.20};
+  json job = Post(c, "/api/v1/jobs", {{"selection_id", sel}, {"place_xy_m", place}}, 201);
+  EXPECT_EQ(job["state"], "queued");
+  EXPECT_EQ(job["object"], kTarget);
+  EXPECT_TRUE(job["fitted"]);
+  EXPECT_TRUE(job["confirm_first"]);
+  const std::string id = job["id"];
+  job = WaitJob(c, id, {"awaiting_confirmation", "failed"});
+  ASSERT_EQ(job["state"], "awaiting_confirmation") << job.dump();
+  ASSERT_TRUE(job["preview"].is_object());
+  EXPECT_EQ(job["preview"]["status"], "planned");
+  EXPECT_GE(job["preview"]["tool_path_m"].size(), 5u);
+  // The 3D view draws the plan while it waits; the snapshot camera never does.
+  const ImageRgb8 view1 = View(c);
+  EXPECT_GT(MeanDiff(view0, view1), 0.5) << "the plan is not drawn in the 3D view";
+
+  job = Post(c, "/api/v1/jobs/" + id + "/confirm", json::object(), 200);
+  EXPECT_EQ(job["state"], "running");
+  job = WaitJob(c, id, {"done", "failed", "cancelled"});
+  ASSERT_EQ(job["state"], "done") << job.dump();
+  EXPECT_DOUBLE_EQ(job["progress"].get<double>(), 1.0);
+  EXPECT_TRUE(job["outcome"]["lifted"]);
+  EXPECT_TRUE(job["outcome"]["placed"]) << job["outcome"].dump();
+  EXPECT_EQ(job["outcome"]["grasp"]["index"], job["preview"]["grasp_index"]);
+  // The world is physics': the state and the next snapshot show the can at the target.
+  const json state = Get(c, "/api/v1/state");
+  for (const json& o : state["scene"]["objects"]) {
+    if (o["name"] != kTarget) continue;
+    EXPECT_NEAR(o["xyz_m"][0].get<double>(), 0.55, 0.03) << o.dump();
+    EXPECT_NEAR(o["xyz_m"][1].get<double>(), -0.20, 0.03) << o.dump();
+  }
+  const auto [labels2, label2] = SnapshotLabels(c);
+  const Box after = LabelBox(labels2, label2);
+  ASSERT_GT(after.n, 100);
+  EXPECT_GT(std::hypot(after.cu - before.cu, after.cv - before.cv), 30.0)
+      << "the can did not move in the image";
+  EXPECT_EQ(Post(c, "/api/v1/jobs/" + id + "/confirm", json::object(), 409)["error"]["code"],
+            "bad_state");
+  // Recorded: the job's row in tandem.sqlite.
+  const auto rows = srv.recorder().List();
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].job_id, id);
+  EXPECT_EQ(rows[0].state, "done");
+  EXPECT_TRUE(rows[0].lifted);
+  EXPECT_EQ(rows[0].origin, sel);
+  EXPECT_EQ(json::parse(rows[0].job_json)["outcome"]["status"], "success");
+}
+
+TEST(JobApi, BadRequestsAre4xxNamingTheFieldAndTheEStopRefusesJobsUntilReleased) {
+  Served srv("errors");
+  auto c = srv.Client();
+  ExpectError(c, "/api/v1/jobs", json::object(), 400, "invalid_field", "object");
+  ExpectError(c, "/api/v1/jobs", {{"object", "teapot"}}, 400, "invalid_field", "object");
+  ExpectError(c, "/api/v1/jobs", {{"object", kTarget}, {"selection_id", "x"}}, 400, "invalid_field",
+              "object");
+  ExpectError(c, "/api/v1/jobs", {{"selection_id", "sel-none"}}, 404, "not_found", "selection_id");
+  ExpectError(c, "/api/v1/jobs", {{"object", kTarget}, {"place_xy_m", {5.0, 0.0}}}, 400,
+              "invalid_field", "place_xy_m");
+  ExpectError(c, "/api/v1/jobs", {{"object", kTarget}, {"place_xy_m", "here"}}, 400,
+              "invalid_field", "place_xy_m");
+  ExpectError(c, "/api/v1/jobs", {{"object", kTarget}, {"grasp", -1}}, 400, "out_of_range",
+              "grasp");
+  ExpectError(c, "/api/v1/jobs", {{"object", kTarget}, {"grasp", 1.5}}, 400, "invalid_field",
+              "grasp");
+  ExpectError(c, "/api/v1/jobs", {{"object", kTarget}, {"confirm_first", "yes"}}, 400,
+              "invalid_field", "confirm_first");
+  ExpectError(c, "/api/v1/jobs/job-9999/cancel", json::object(), 404, "not_found", "id");
+  ExpectError(c, "/api/v1/jobs/job-9999/confirm", json::object(), 404, "not_found", "id");
+  EXPECT_EQ(c.Get("/api/v1/jobs/job-9999")->status, 404);
+
+  // A job waiting for confirmation is cancelled by the e-stop; jobs are refused until release.
+  const json j = Post(c, "/api/v1/jobs", {{"object", kTarget}}, 201);
+  WaitJob(c, j["id"], {"awaiting_confirmation"});
+  EXPECT_TRUE(Post(c, "/api/v1/estop", {{"reason", "operator test"}}, 200)["engaged"]);
+  EXPECT_TRUE(Get(c, "/api/v1/state")["estop"]["engaged"]);
+  const json cancelled = WaitJob(c, j["id"], {"cancelled"});
+  EXPECT_EQ(cancelled["message"], "operator test");
+  ExpectError(c, "/api/v1/jobs", {{"object", kTarget}}, 409, "estop_engaged", "");
+  EXPECT_FALSE(Post(c, "/api/v1/estop/release", json::object(), 200)["engaged"]);
+  const json again = Post(c, "/api/v1/jobs", {{"object", kTarget}, {"confirm_first", false}}, 201);
+  EXPECT_EQ(Post(c, "/api/v1/jobs/" + again["id"].get<std::string>() + "/cancel", json::object(),
+                 200)["id"],
+            again["id"]);
+  WaitJob(c, again["id"], {"cancelled"});
+  const json list = Get(c, "/api/v1/jobs");
+  EXPECT_EQ(list["jobs"].size(), 2u);
+  EXPECT_FALSE(list["estop"]["engaged"]);
+}
+
+}  // namespace
+}  // namespace tandem::app

@@ -1,0 +1,229 @@
+// @ts-check
+/**
+ * @file The Robot panel (issue 4, item 7): the selected object and its grasps, the place
+ * target, the Pick button, the featured job (planning…, the preview with Confirm / Cancel,
+ * the progress bar, the outcome) and the list of jobs, each with its progress and outcome.
+ * Draws from AppState and reports clicks; never calls the API.
+ */
+import { focusJob, isTerminal, outcomeLine, pathLengthM, stageLabel } from '../state/robot.js';
+import { byId, make } from './dom.js';
+
+/** @typedef {import('../state/update.js').AppState} AppState */
+/** @typedef {import('../protocol/wire.js').Job} Job */
+/** @typedef {import('../protocol/wire.js').FittedModel} FittedModel */
+
+/**
+ * @typedef {object} RobotPanelCallbacks
+ * @property {() => void} onPick
+ * @property {(id: string) => void} onConfirm
+ * @property {(id: string) => void} onCancel
+ * @property {(grasp: number | null) => void} onGrasp
+ * @property {() => void} onChoosePlace
+ * @property {() => void} onClearPlace
+ */
+
+/** @type {Record<Job['state'], string>} */
+const STATE_TEXT = {
+  queued: 'waiting for the robot…',
+  planning: 'planning…',
+  awaiting_confirmation: 'plan ready: confirm to run',
+  running: 'running',
+  done: 'done',
+  failed: 'failed',
+  cancelled: 'cancelled',
+};
+
+/** The fit of the drawn selection when it is usable for a pick. @param {AppState} s @returns {FittedModel | null} */
+export function pickableFit(s) {
+  const fit = s.selection.answer?.fit;
+  return fit && fit.status === 'ok' ? fit : null;
+}
+
+export class RobotPanel {
+  /** @param {RobotPanelCallbacks} cb */
+  constructor(cb) {
+    this.cb = cb;
+    this.root = byId('robot-panel', HTMLElement);
+    this.badge = byId('robot-state', HTMLElement);
+    this.pick = byId('pick-btn', HTMLButtonElement);
+    this.target = byId('robot-target', HTMLElement);
+    this.grasps = byId('grasp-list', HTMLElement);
+    this.placeBtn = byId('place-btn', HTMLButtonElement);
+    this.placeOut = byId('place-out', HTMLElement);
+    this.placeClear = byId('place-clear', HTMLButtonElement);
+    this.card = byId('job-card', HTMLElement);
+    this.cardTitle = byId('job-title', HTMLElement);
+    this.cardState = byId('job-state', HTMLElement);
+    this.preview = byId('job-preview', HTMLElement);
+    this.bar = byId('job-bar', HTMLElement);
+    this.barFill = byId('job-bar-fill', HTMLElement);
+    this.barText = byId('job-bar-text', HTMLElement);
+    this.outcome = byId('job-outcome', HTMLElement);
+    this.confirm = byId('job-confirm', HTMLButtonElement);
+    this.cancel = byId('job-cancel', HTMLButtonElement);
+    this.error = byId('robot-error', HTMLElement);
+    this.list = byId('job-list', HTMLOListElement);
+    this.count = byId('jobs-count', HTMLElement);
+    /** @type {unknown[]} */
+    this.drawnGrasps = [];
+    /** @type {unknown} */
+    this.drawnJobs = null;
+    this.pick.addEventListener('click', () => cb.onPick());
+    this.placeBtn.addEventListener('click', () => cb.onChoosePlace());
+    this.placeClear.addEventListener('click', () => cb.onClearPlace());
+    this.confirm.addEventListener('click', () => { if (this.root.dataset.job) cb.onConfirm(this.root.dataset.job); });
+    this.cancel.addEventListener('click', () => { if (this.root.dataset.job) cb.onCancel(this.root.dataset.job); });
+  }
+
+  /** @param {AppState} s */
+  render(s) {
+    const r = s.robot;
+    const fit = pickableFit(s);
+    this.root.dataset.available = String(r.available);
+    const focus = focusJob(r);
+    const busy = focus !== null && !isTerminal(focus.state);
+    this.badge.dataset.state = r.estop.engaged ? 'estop' : !r.available ? 'off' : busy ? focus.state : 'idle';
+    this.badge.textContent = r.estop.engaged ? 'E-STOP' : !r.available ? 'no robot' : busy ? focus.state.replace('_', ' ') : 'idle';
+    this.pick.disabled = !r.available || !fit || r.submitting || r.estop.engaged;
+    this.pick.title = !r.available ? 'This server runs no robot jobs'
+      : r.estop.engaged ? 'The e-stop is engaged: release it first (Ctrl Shift E)'
+        : !fit ? 'Select an object on the snapshot and wait for its fit'
+          : 'Pick the selected object: plan, preview, then confirm (P)';
+    this.renderTarget(s, fit);
+    this.renderGrasps(fit, r.grasp);
+    this.renderPlace(s);
+    this.renderCard(focus);
+    this.error.hidden = !r.error;
+    this.error.textContent = r.error ?? '';
+    this.renderList(r.jobs);
+  }
+
+  /** @param {AppState} s @param {FittedModel | null} fit */
+  renderTarget(s, fit) {
+    const a = s.selection.answer;
+    if (!s.robot.available) {
+      this.target.textContent = 'This server runs no robot jobs.';
+    } else if (fit) {
+      this.target.textContent = `${fit.model.replaceAll('_', ' ')} · fit ${fit.fitness.toFixed(2)} · ${a?.id ?? ''}`;
+    } else if (a?.fit?.status === 'pending') {
+      this.target.textContent = 'fitting the selected object…';
+    } else if (a) {
+      this.target.textContent = 'no model fits the selection: refine the mask';
+    } else {
+      this.target.textContent = 'Select an object on the snapshot (drag a rectangle).';
+    }
+    this.target.dataset.ready = String(fit !== null);
+  }
+
+  /** @param {FittedModel | null} fit @param {number | null} chosen */
+  renderGrasps(fit, chosen) {
+    if (this.drawnGrasps[0] === fit && this.drawnGrasps[1] === chosen) return;
+    this.drawnGrasps = [fit, chosen];
+    const items = [{ index: /** @type {number | null} */ (null), text: 'auto', title: 'The server picks the best reachable grasp' }];
+    fit?.grasps.forEach((g, i) => items.push({
+      index: i, text: `${i + 1} · ${g.score.toFixed(2)}`,
+      title: `Grasp ${i + 1}: score ${g.score.toFixed(3)}, opening ${(100 * g.width_m).toFixed(1)} cm`,
+    }));
+    this.grasps.replaceChildren(...items.map((it) => {
+      const b = make('button', '', it.text);
+      b.type = 'button';
+      b.setAttribute('role', 'radio');
+      b.setAttribute('aria-checked', String(it.index === chosen));
+      b.dataset.grasp = it.index === null ? 'auto' : String(it.index);
+      b.title = it.title;
+      b.disabled = !fit;
+      b.addEventListener('click', () => this.cb.onGrasp(it.index));
+      return b;
+    }));
+  }
+
+  /** @param {AppState} s */
+  renderPlace(s) {
+    const r = s.robot;
+    this.placeBtn.setAttribute('aria-pressed', String(r.choosingPlace));
+    this.placeBtn.disabled = !r.available || !s.snapshot;
+    this.placeBtn.textContent = r.choosingPlace ? 'Click the table…' : 'Place at…';
+    this.placeOut.textContent = r.place ? `${r.place[0].toFixed(3)}, ${r.place[1].toFixed(3)} m` : 'put back';
+    this.placeOut.title = r.place ? `Place target on the table: x ${r.place[0].toFixed(3)} m, y ${r.place[1].toFixed(3)} m (world)` : 'No place target: the object goes back where it was';
+    this.placeOut.dataset.place = r.place ? r.place.map((v) => v.toFixed(4)).join(',') : '';
+    this.placeClear.disabled = r.place === null;
+  }
+
+  /** @param {Job | null} j */
+  renderCard(j) {
+    this.card.hidden = j === null;
+    this.root.dataset.job = j?.id ?? '';
+    this.root.dataset.jobState = j?.state ?? '';
+    if (!j) return;
+    this.cardTitle.textContent = `${j.id} · ${j.object.replaceAll('_', ' ')}`;
+    this.cardState.textContent = STATE_TEXT[j.state];
+    this.cardState.dataset.state = j.state;
+    const p = j.preview;
+    if (p) {
+      const ok = p.status === 'planned';
+      this.preview.hidden = false;
+      this.preview.dataset.status = p.status;
+      this.preview.textContent = ok
+        ? `grasp ${p.grasp_index + 1} (${p.grasp_kind || '—'}) · plan ${Math.round(p.plan_ms)} ms · path ${pathLengthM(p.tool_path_m).toFixed(2)} m · ${p.grasps_tried} tried`
+        : `no plan: ${p.status}${p.reason ? ` · ${p.reason}` : ''}`;
+    } else {
+      this.preview.hidden = true;
+    }
+    const showBar = j.state === 'running' || isTerminal(j.state);
+    this.bar.hidden = !showBar;
+    if (showBar) this.drawBar(this.bar, this.barFill, this.barText, j);
+    this.outcome.hidden = !isTerminal(j.state);
+    this.outcome.textContent = outcomeLine(j);
+    this.outcome.dataset.success = String(j.outcome?.success === true);
+    const awaiting = j.state === 'awaiting_confirmation';
+    this.confirm.hidden = !awaiting;
+    this.confirm.disabled = !awaiting || !(p && p.status === 'planned');
+    this.cancel.hidden = isTerminal(j.state);
+  }
+
+  /**
+   * @param {HTMLElement} bar @param {HTMLElement} fill @param {HTMLElement} text @param {Job} j
+   */
+  drawBar(bar, fill, text, j) {
+    const f = j.state === 'done' ? 1 : Math.min(1, Math.max(0, j.progress));
+    fill.style.width = `${(100 * f).toFixed(1)}%`;
+    bar.dataset.state = j.state;
+    bar.dataset.progress = f.toFixed(3);
+    const stage = j.stage ? stageLabel(j.stage) : '';
+    const name = j.state.replace('_', ' ');
+    text.textContent = j.state === 'running' ? `${stage} · ${Math.round(100 * f)}%`
+      : isTerminal(j.state) ? `${name}${stage && j.state !== 'done' ? ` at ${stage}` : ''} · ${Math.round(100 * f)}%` : name;
+  }
+
+  /** @param {Job[]} jobs */
+  renderList(jobs) {
+    if (this.drawnJobs === jobs) return;
+    this.drawnJobs = jobs;
+    this.count.textContent = jobs.length ? String(jobs.length) : '';
+    if (jobs.length === 0) {
+      this.list.replaceChildren(make('li', 'empty muted', 'Jobs you start appear here.'));
+      return;
+    }
+    this.list.replaceChildren(...[...jobs].reverse().map((j) => {
+      const li = make('li');
+      li.dataset.job = j.id;
+      li.dataset.state = j.state;
+      const head = make('div', 'job-head');
+      head.append(make('span', 'mono', j.id), make('span', 'job-obj', j.object.replaceAll('_', ' ')),
+        make('span', 'spacer'), make('span', 'job-st', j.state.replace('_', ' ')));
+      const bar = make('div', 'bar small');
+      const fill = make('div', 'bar-fill');
+      const text = make('span', 'bar-text mono');
+      bar.append(fill, text);
+      this.drawBar(bar, fill, text, j);
+      li.append(head, bar);
+      const line = outcomeLine(j);
+      if (isTerminal(j.state) && line) {
+        const o = make('div', 'job-outcome', line);
+        o.dataset.success = String(j.outcome?.success === true);
+        li.append(o);
+      }
+      return li;
+    }));
+  }
+}
