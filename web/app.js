@@ -103,7 +103,16 @@ const headSender = new LatestWins(async (/** @type {{ pan_rad: number, tilt_rad:
 const head = new HeadControls(setHeadTarget, () => setHeadTarget(0, store.get().head?.tilt_rad ?? 0));
 const status = new StatusBar();
 const help = new HelpOverlay((open) => dispatch({ type: 'help', open }));
-const objects = new ObjectsList();
+const objects = new ObjectsList(async (name, xyzM) => {
+  try {
+    const h = await api.lookAt(xyzM);
+    dispatch({ type: 'head/confirmed', head: h });
+    const off = h.aim?.status === 'aimed' ? '' : ` (as far as the head turns, ${formatDeg(h.aim?.error_rad ?? 0)} off)`;
+    log(`head looks at the ${name.replaceAll('_', ' ')}${off}`);
+  } catch (e) {
+    log(`look at ${name}: ${messageOf(e)}`, 'bad');
+  }
+});
 const historyView = new HistoryView((id) => dispatch({ type: 'snapshot/select', id }));
 const activity = new ActivityLog();
 const selectionView = new SelectionView({

@@ -216,6 +216,24 @@ void RegisterApiRoutes(server::HttpServer& srv, Workstation& ws, server::EventHu
     const json body = req.JsonBody();
     const HeadState now = ws.head();
     if (!now.available) throw HttpError(409, "no_head", "this robot has no pan/tilt head", "head");
+    if (body.is_object() && body.contains("look_at_m") && !body["look_at_m"].is_null()) {
+      const json& p = body["look_at_m"];
+      if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() ||
+          !p[2].is_number()) {
+        throw HttpError(400, "invalid_field", "look_at_m must be [x, y, z] in meters (world)",
+                        "look_at_m");
+      }
+      Workstation::LookAtResult r;
+      try {
+        r = ws.LookAt({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
+      } catch (const std::invalid_argument& e) {
+        throw HttpError(422, "cannot_aim", e.what(), "look_at_m");
+      }
+      json head = HeadJson(r.head);
+      events.Publish("state", {{"robot", {{"head", head}}}});
+      head["aim"] = {{"status", r.status}, {"error_rad", r.error_rad}};
+      return Response::Json(head);
+    }
     const double pan = server::OptionalNumber(body, "pan_rad", now.pan_lower_rad, now.pan_upper_rad)
                            .value_or(now.pan_rad);
     const double tilt =

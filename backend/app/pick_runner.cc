@@ -114,7 +114,7 @@ struct PickRunner::Impl {
   /** Drive() without the per-call set-up: from Run (drive_if_needed) and Drive. */
   DriveOutcome DriveTo(const DriveRequest& r);
   /** The drive of a pick that needs one; false (and the pick's status) when it fails. */
-  bool DriveForPick(PickOutcome& o);
+  bool DriveForPick(PickOutcome& o, const std::optional<Eigen::Isometry3d>& X_WO_perceived);
   void ApplyMode(ContactMode m, const Eigen::Isometry3d& X_PO = Eigen::Isometry3d::Identity());
   void SyncChecker();
   planning::StageValidityFn Validity();
@@ -472,6 +472,7 @@ DriveOutcome PickRunner::Impl::DriveTo(const DriveRequest& r) {
     // The grasps where physics holds the object, the fingers pre-shaped as for the first.
     PickRequest pick;
     pick.object = scene.objects[target].name;
+    pick.X_WO_perceived = r.X_WO_perceived;
     std::string error;
     const std::vector<Candidate> cands = Candidates(pick, error);
     std::vector<Eigen::Isometry3d> X_WG;
@@ -483,8 +484,9 @@ DriveOutcome PickRunner::Impl::DriveTo(const DriveRequest& r) {
         cands.empty()
             ? planning::BasePlacement{}
             : base->FindPlacement(
-                  q, scene.table, world->ObjectPoses()[target].translation(), X_WG, Validity(),
-                  cancel, [&](const std::vector<double>& q_at) {
+                  q, scene.table,
+                  r.X_WO_perceived.value_or(world->ObjectPoses()[target]).translation(), X_WG,
+                  Validity(), cancel, [&](const std::vector<double>& q_at) {
                     // The pick's own planning from the candidate pose: IK
                     // at the grasp, approach, lift, and the free path there.
                     int n = 0;
@@ -541,9 +543,11 @@ DriveOutcome PickRunner::Impl::DriveTo(const DriveRequest& r) {
   return d;
 }
 
-bool PickRunner::Impl::DriveForPick(PickOutcome& o) {
+bool PickRunner::Impl::DriveForPick(PickOutcome& o,
+                                    const std::optional<Eigen::Isometry3d>& X_WO_perceived) {
   DriveRequest r;
   r.reach_object = scene.objects[target].name;
+  r.X_WO_perceived = X_WO_perceived;
   DriveOutcome d = DriveTo(r);
   o.minor_collisions.insert(o.minor_collisions.end(), d.contacts.begin(), d.contacts.end());
   o.drove = d.distance_m > 0 || d.turn_rad > 0;
@@ -745,7 +749,7 @@ PickOutcome PickRunner::Run(const PickRequest& request, const CancelToken& cance
         fresh.name = so.name;
         so = fresh;
       }
-      if (!m.DriveForPick(out)) break;
+      if (!m.DriveForPick(out, request.X_WO_perceived)) break;
       --attempt;
       continue;
     }

@@ -62,6 +62,8 @@ struct DriveRequest {
   std::optional<planning::BasePose> base;
   /** A scene object name: the base goes to planning::BasePlanner::FindPlacement's pose. */
   std::string reach_object;
+  /** reach_object's pose as perception fitted it (its grasps posed by it); none = physics'. */
+  std::optional<Eigen::Isometry3d> X_WO_perceived;
 };
 
 /** Parameters of a PickRunner. */

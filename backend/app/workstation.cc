@@ -7,6 +7,7 @@
 
 #include "common/image_io.h"
 #include "common/log.h"
+#include "planning/base_placement.h"
 #include "scene/kinematics.h"
 #include "scene/scene_robot.h"
 #include "sensor/snapshot_io.h"
@@ -147,6 +148,20 @@ HeadState Workstation::SetHead(double pan_rad, double tilt_rad) {
     q_[*head_tilt_q_] = tilt_rad;
   }
   return head();
+}
+
+Workstation::LookAtResult Workstation::LookAt(const Eigen::Vector3d& p_W) {
+  if (!head_pan_q_ || !head_tilt_q_) throw std::invalid_argument("head: this robot has no head");
+  const planning::HeadAim aim = planning::HeadAnglesToLookAt(
+      *robot_, joint_positions(), scene_.robot.X_WB, scene_.robot.camera_frame, p_W);
+  if (aim.status == planning::HeadAimStatus::kUnreachable) {
+    throw std::invalid_argument("look_at_m: " + aim.reason);
+  }
+  LookAtResult r;
+  r.head = SetHead(aim.pan_rad, aim.tilt_rad);
+  r.status = planning::HeadAimStatusName(aim.status);
+  r.error_rad = aim.error_rad;
+  return r;
 }
 
 Eigen::Isometry3d Workstation::CameraPose() const {

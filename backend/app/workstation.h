@@ -121,6 +121,18 @@ class Workstation {
   std::vector<Eigen::Isometry3d> object_poses() const;
   /** Shows (or with nullopt clears) a plan in the 3D view. */
   void SetPlanOverlay(std::optional<PlanOverlay> overlay);
+  /**
+   * Points the head at p_W (world): planning::HeadAnglesToLookAt from the joints now, then
+   * SetHead. `status` is "aimed", or "out_of_limits" (the head turned as far as it goes;
+   * error_rad says how far off it looks). Throws std::invalid_argument "look_at_m" for a
+   * point the head cannot aim at (on its axes, inside it), "head" without a head.
+   */
+  struct LookAtResult {
+    HeadState head;
+    std::string status;
+    double error_rad = 0;
+  };
+  LookAtResult LookAt(const Eigen::Vector3d& p_W);
   /** Pose of the head camera's optical frame in the world now. */
   Eigen::Isometry3d CameraPose() const;
 

@@ -329,6 +329,16 @@ httplib::Server::HandlerResponse HttpServer::Impl::OnHttpError(const httplib::Re
         413, "payload_too_large",
         "request body exceeds the limit of " + std::to_string(params.max_body_bytes) + " bytes",
         "body");
+  } else if (res.status == 400 &&
+             (req.method == "POST" || req.method == "PUT" || req.method == "PATCH") &&
+             !req.has_header("Content-Length") && !req.has_header("Transfer-Encoding")) {
+    // httplib cannot tell where a body without a length ends; say what to send instead.
+    res.status = 411;
+    response = ErrorResponse(411, "length_required",
+                             "a " + req.method +
+                                 " needs a Content-Length header (an empty body is fine: "
+                                 "curl -d '' or -d '{}')",
+                             "Content-Length");
   } else {
     response = ErrorResponse(
         res.status, "bad_request",

@@ -8,12 +8,10 @@
 #include "app/live_camera_source.h"
 #include "app/workstation.h"
 #include "common/image_io.h"
+#include "served_workstation.h"
 #include "server/event_hub.h"
 #include "server/http_server.h"
 #include "store/store.h"
-
-// After the Eigen users: glibc's <resolv.h>, which httplib.h pulls in, defines `_res`.
-#include <httplib.h>
 
 namespace tandem::app {
 namespace {
@@ -21,43 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// A workstation served on an ephemeral port, with a store in a fresh folder.
-class Served {
- public:
-  explicit Served(WorkstationParams p, const std::string& name) {
-    dir_ = fs::temp_directory_path() / ("tandem_api_" + name);
-    fs::remove_all(dir_);
-    db_ = store::Store::Open(dir_);
-    p.store = db_.get();
-    ws_ = std::make_unique<Workstation>(p);
-    server::ServerParams sp;
-    sp.token = "test-token";
-    http_ = std::make_unique<server::HttpServer>(sp);
-    live_ = std::make_unique<LiveCameraSource>(*ws_, 20.0);
-    RegisterApiRoutes(*http_, *ws_, events_, *live_);
-    port_ = http_->Start();
-  }
-  ~Served() {
-    events_.CloseAll();
-    http_->Stop();
-  }
-  httplib::Client Client(bool with_token = true) const {
-    httplib::Client c("127.0.0.1", port_);
-    if (with_token) c.set_default_headers({{"Authorization", "Bearer test-token"}});
-    c.set_read_timeout(30, 0);
-    return c;
-  }
-  store::Store& db() { return *db_; }
-
- private:
-  fs::path dir_;
-  std::unique_ptr<store::Store> db_;
-  std::unique_ptr<Workstation> ws_;
-  server::EventHub events_;
-  std::unique_ptr<LiveCameraSource> live_;
-  std::unique_ptr<server::HttpServer> http_;
-  int port_ = 0;
-};
+using Served = ServedWorkstation;
 
 void ExpectJsonError(const httplib::Result& r, int status, const std::string& field) {
   ASSERT_TRUE(r);
@@ -72,7 +34,7 @@ void ExpectJsonError(const httplib::Result& r, int status, const std::string& fi
 }
 
 TEST(Api, SimulatedSnapshotAndItsImages) {
-  Served s(WorkstationParams{}, "sim");
+  Served s("api_sim");
   auto c = s.Client();
   const auto state = c.Get("/api/v1/state");
   ASSERT_TRUE(state);
@@ -107,7 +69,7 @@ TEST(Api, RecordedPcdReplaysAndItsColorIsServed) {
   WorkstationParams p;
   p.replay_path =
       fs::path(TANDEM_SHARED_DATA_DIR) / "pcl-organized-rgbd/milk_cartoon_all_small_clorox.pcd";
-  Served s(p, "replay");
+  Served s("api_replay", WithWorkstation(p));
   auto c = s.Client();
   const auto r = c.Post("/api/v1/snapshots", "", "application/json");
   ASSERT_TRUE(r);
@@ -130,7 +92,7 @@ TEST(Api, RecordedPcdReplaysAndItsColorIsServed) {
 }
 
 TEST(Api, AuthAndBadRequestsGiveJsonErrors) {
-  Served s(WorkstationParams{}, "errors");
+  Served s("api_errors");
   auto anon = s.Client(false);
   ExpectJsonError(anon.Get("/api/v1/state"), 401, "");
   auto c = s.Client();
@@ -151,6 +113,44 @@ TEST(Api, AuthAndBadRequestsGiveJsonErrors) {
   ASSERT_TRUE(ok);
   ASSERT_EQ(ok->status, 200) << ok->body;
   EXPECT_NEAR(json::parse(ok->body)["pan_rad"].get<double>(), 0.2, 1e-12);
+}
+
+// Pointing the head at an object puts it at the image center of the next snapshot.
+TEST(Api, HeadLooksAtAWorldPoint) {
+  Served s("api_look_at");
+  auto c = s.Client();
+  const json state = json::parse(c.Get("/api/v1/state")->body);
+  json target;
+  for (const json& o : state["scene"]["objects"]) {
+    if (o["name"] == "white_bowl") target = o;  // back row, left of the view's center
+  }
+  ASSERT_TRUE(target.is_object());
+  const json xyz = target["xyz_m"];
+  const json aim = {xyz[0], xyz[1], xyz[2].get<double>() + 0.03};
+  const auto r = c.Post("/api/v1/head", json({{"look_at_m", aim}}).dump(), "application/json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  const json head = json::parse(r->body);
+  EXPECT_EQ(head["aim"]["status"], "aimed") << r->body;
+  EXPECT_LT(head["aim"]["error_rad"].get<double>(), 1e-3);
+  const json snap = json::parse(c.Post("/api/v1/snapshots", "{}", "application/json")->body);
+  const auto png = c.Get("/api/v1/snapshots/" + snap["id"].get<std::string>() + "/labels16.png");
+  ASSERT_TRUE(png && png->status == 200);
+  const ImageU16 labels = DecodePng16(std::vector<uint8_t>(png->body.begin(), png->body.end()));
+  double cu = 0, cv = 0;
+  int64_t n = 0;
+  for (int v = 0; v < labels.height(); ++v) {
+    for (int u = 0; u < labels.width(); ++u) {
+      if (labels.at(u, v) != target["label"].get<int>()) continue;
+      cu += u, cv += v, ++n;
+    }
+  }
+  ASSERT_GT(n, 100);
+  EXPECT_NEAR(cu / n, labels.width() / 2.0, 25.0);
+  EXPECT_NEAR(cv / n, labels.height() / 2.0, 25.0);
+  // Bad points are 4xx naming the field.
+  ExpectJsonError(c.Post("/api/v1/head", R"({"look_at_m": [1, 2]})", "application/json"), 400,
+                  "look_at_m");
 }
 
 }  // namespace

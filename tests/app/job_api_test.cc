@@ -18,12 +18,10 @@
 #include "app/robot_executor.h"
 #include "app/workstation.h"
 #include "common/image_io.h"
+#include "served_workstation.h"
 #include "server/event_hub.h"
 #include "server/http_server.h"
 #include "store/store.h"
-
-// After the Eigen users: glibc's <resolv.h>, which httplib.h pulls in, defines `_res`.
-#include <httplib.h>
 
 namespace tandem::app {
 namespace {
@@ -34,52 +32,7 @@ using Clock = std::chrono::steady_clock;
 
 constexpr char kTarget[] = "soup_can";
 
-class Served {
- public:
-  explicit Served(const std::string& name) {
-    dir_ = fs::temp_directory_path() / ("tandem_job_api_" + name);
-    fs::remove_all(dir_);
-    db_ = store::Store::Open(dir_);
-    WorkstationParams p;
-    p.store = db_.get();
-    ws_ = std::make_unique<Workstation>(p);
-    RobotExecutorParams ep;
-    ep.sim_speed = 0;
-    recorder_ = std::make_shared<JobRecorder>(dir_);
-    executor_ = std::make_unique<RobotExecutor>(ws_->scene(), ws_->robot(), ws_->joint_positions(),
-                                                ep, MakeJobPublisher(events_, *ws_, recorder_),
-                                                MakeWorldSync(*ws_));
-    server::ServerParams sp;
-    sp.token = "test-token";
-    http_ = std::make_unique<server::HttpServer>(sp);
-    live_ = std::make_unique<LiveCameraSource>(*ws_, 20.0);
-    RegisterApiRoutes(*http_, *ws_, events_, *live_, executor_.get());
-    port_ = http_->Start();
-  }
-  ~Served() {
-    events_.CloseAll();
-    http_->Stop();
-  }
-  httplib::Client Client() const {
-    httplib::Client c("127.0.0.1", port_);
-    c.set_default_headers({{"Authorization", "Bearer test-token"}});
-    c.set_read_timeout(60, 0);
-    return c;
-  }
-  RobotExecutor& executor() { return *executor_; }
-  JobRecorder& recorder() { return *recorder_; }
-
- private:
-  fs::path dir_;
-  std::unique_ptr<store::Store> db_;
-  std::unique_ptr<Workstation> ws_;
-  server::EventHub events_;
-  std::shared_ptr<JobRecorder> recorder_;
-  std::unique_ptr<RobotExecutor> executor_;
-  std::unique_ptr<LiveCameraSource> live_;
-  std::unique_ptr<server::HttpServer> http_;
-  int port_ = 0;
-};
+using Served = ServedWorkstation;
 
 json Post(httplib::Client& c, const std::string& path, const json& body, int want_status) {
   const auto r = c.Post(path, body.dump(), "application/json");
@@ -180,7 +133,7 @@ ImageRgb8 View(httplib::Client& c) {
 }
 
 TEST(JobApi, SelectionFitPickedWithPreviewConfirmedAndSeenMovedInTheNextSnapshot) {
-  Served srv("pick");
+  Served srv("job_pick", WithRobot());
   auto c = srv.Client();
   std::string sid;
   const auto [labels, label] = SnapshotLabels(c, &sid);
@@ -253,7 +206,7 @@ TEST(JobApi, SelectionFitPickedWithPreviewConfirmedAndSeenMovedInTheNextSnapshot
 }
 
 TEST(JobApi, BadRequestsAre4xxNamingTheFieldAndTheEStopRefusesJobsUntilReleased) {
-  Served srv("errors");
+  Served srv("job_errors", WithRobot());
   auto c = srv.Client();
   ExpectError(c, "/api/v1/jobs", json::object(), 400, "invalid_field", "object");
   ExpectError(c, "/api/v1/jobs", {{"object", "teapot"}}, 400, "invalid_field", "object");

@@ -15,12 +15,10 @@
 #include "app/selection_record.h"
 #include "app/workstation.h"
 #include "common/image_io.h"
+#include "served_workstation.h"
 #include "server/event_hub.h"
 #include "server/http_server.h"
 #include "store/store.h"
-
-// After the Eigen users: glibc's <resolv.h>, which httplib.h pulls in, defines `_res`.
-#include <httplib.h>
 
 namespace tandem::app {
 namespace {
@@ -31,45 +29,7 @@ using nlohmann::json;
 constexpr char kTarget[] = "soup_can";  // opaque, in the middle of the default first view
 constexpr int kMarginPx = 10;
 
-class Served {
- public:
-  explicit Served(const std::string& name) {
-    dir_ = fs::temp_directory_path() / ("tandem_selection_api_" + name);
-    fs::remove_all(dir_);
-    db_ = store::Store::Open(dir_);
-    WorkstationParams p;
-    p.store = db_.get();
-    ws_ = std::make_unique<Workstation>(p);
-    server::ServerParams sp;
-    sp.token = "test-token";
-    http_ = std::make_unique<server::HttpServer>(sp);
-    live_ = std::make_unique<LiveCameraSource>(*ws_, 20.0);
-    RegisterApiRoutes(*http_, *ws_, events_, *live_);
-    port_ = http_->Start();
-  }
-  ~Served() {
-    events_.CloseAll();
-    http_->Stop();
-  }
-  httplib::Client Client() const {
-    httplib::Client c("127.0.0.1", port_);
-    c.set_default_headers({{"Authorization", "Bearer test-token"}});
-    c.set_read_timeout(60, 0);
-    c.set_write_timeout(60, 0);
-    return c;
-  }
-  const fs::path& dir() const { return dir_; }
-  server::EventHub& events() { return events_; }
-
- private:
-  fs::path dir_;
-  std::unique_ptr<store::Store> db_;
-  std::unique_ptr<Workstation> ws_;
-  server::EventHub events_;
-  std::unique_ptr<LiveCameraSource> live_;
-  std::unique_ptr<server::HttpServer> http_;
-  int port_ = 0;
-};
+using Served = ServedWorkstation;
 
 json Post(httplib::Client& c, const std::string& path, const json& body, int want_status) {
   const auto r = c.Post(path, body.dump(), "application/json");
@@ -165,7 +125,7 @@ double MaskIou(httplib::Client& c, const json& answer, const Scene& s) {
 }
 
 TEST(SelectionApi, StartStrokeUndoRedoClearModeRoundTrip) {
-  Served srv("round_trip");
+  Served srv("selection_round_trip");
   auto c = srv.Client();
   const Scene s = TakeSnapshot(c);
 
@@ -250,7 +210,7 @@ TEST(SelectionApi, StartStrokeUndoRedoClearModeRoundTrip) {
 }
 
 TEST(SelectionApi, BadInputGives4xxJsonNamingTheField) {
-  Served srv("bad_input");
+  Served srv("selection_bad_input");
   auto c = srv.Client();
   const Scene s = TakeSnapshot(c);
   const std::string start = SelectionsPath(s);
@@ -339,7 +299,7 @@ TEST(SelectionApi, BadInputGives4xxJsonNamingTheField) {
 }
 
 TEST(SelectionApi, ConcurrentStrokesSupersedeOrBothAnswer) {
-  Served srv("supersede");
+  Served srv("selection_supersede");
   auto c0 = srv.Client();
   const Scene s = TakeSnapshot(c0);
   const json sel = Post(c0, SelectionsPath(s), {{"rect", s.rect}}, 201);
@@ -414,7 +374,7 @@ void ExpectFitOfTarget(const json& fit) {
 }
 
 TEST(SelectionApi, FitFollowsTheAnswerAndANewerStrokeSupersedesIt) {
-  Served srv("fit");
+  Served srv("selection_fit");
   auto c = srv.Client();
   const Scene s = TakeSnapshot(c);
   const auto sub = srv.events().Subscribe();

@@ -134,3 +134,21 @@ test('head moves by arrow key and the server confirms it', async () => {
   }, start, { timeout: 30000 });
   await page.close();
 });
+
+test('clicking an object in the list points the head at it', async () => {
+  const page = await browser.context.newPage();
+  await page.goto(server.url);
+  await page.waitForSelector('#conn[data-tone="ok"]', { timeout: 30000 });
+  await page.waitForSelector('#objects li.clickable');
+  const before = await page.inputValue('#pan');
+  // The white bowl stands left of the camera's axis: the head must pan towards +y (left).
+  await page.locator('#objects li', { hasText: 'white bowl' }).click();
+  await page.waitForFunction((b) => {
+    const v = Number(/** @type {HTMLInputElement} */ (document.querySelector('#pan')).value);
+    return v > Number(b) + 0.05;
+  }, before, { timeout: 30000 });
+  const res = await page.request.get(`${server.origin}/api/v1/state`, { headers: { Authorization: `Bearer ${server.token}` } });
+  const state = await res.json();
+  assert.ok(state.robot.head.pan_rad > 0.05, `pan ${state.robot.head.pan_rad}`);
+  await page.close();
+});

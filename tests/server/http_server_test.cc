@@ -2,8 +2,12 @@
 // routing, static page, lifecycle and the completion hook's ordering guarantee.
 #include "server/http_server.h"
 
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <httplib.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <future>
@@ -187,6 +191,34 @@ TEST_F(ServerTest, MalformedJsonIs400WithFieldBody) {
   e = ErrorOf(cli.Post("/api/v1/head", Auth(), "[1]", "application/json"), 400);
   EXPECT_EQ(e["field"], "body");
   ErrorOf(cli.Post("/api/v1/head", Auth(), "pan=1", "application/x-www-form-urlencoded"), 415);
+}
+
+// `curl -X POST` without -d sends no Content-Length: the answer says what to send.
+TEST_F(ServerTest, PostWithoutContentLengthIs411SayingWhatToSend) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(port_));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  const std::string req = std::string("POST /api/v1/head HTTP/1.1\r\nHost: x\r\n") +
+                          "Authorization: Bearer " + kToken + "\r\nConnection: close\r\n\r\n";
+  ASSERT_EQ(::send(fd, req.data(), req.size(), 0), static_cast<ssize_t>(req.size()));
+  std::string answer;
+  char buf[4096];
+  // Read the head and the body it announces (the server may keep the connection open).
+  for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) {
+    answer.append(buf, n);
+    const size_t head = answer.find("\r\n\r\n");
+    const size_t cl = answer.find("Content-Length: ");
+    if (head == std::string::npos || cl == std::string::npos) continue;
+    if (answer.size() >= head + 4 + std::stoul(answer.substr(cl + 16))) break;
+  }
+  ::close(fd);
+  EXPECT_EQ(answer.rfind("HTTP/1.1 411", 0), 0u) << answer;
+  EXPECT_NE(answer.find("\"length_required\""), std::string::npos) << answer;
+  EXPECT_NE(answer.find("\"Content-Length\""), std::string::npos) << answer;
 }
 
 TEST_F(ServerTest, FieldErrorsNameFieldValueAndRange) {

@@ -61,6 +61,15 @@ export class TandemApi {
   }
 
   /**
+   * Points the head at a world point; the answer is the new head state with `aim`
+   * ({status: "aimed" | "out_of_limits", error_rad}).
+   * @param {number[]} xyzM @returns {Promise<HeadState & { aim?: { status: string, error_rad: number } }>}
+   */
+  lookAt(xyzM) {
+    return this.http.json('POST', `${API_PREFIX}/head`, { look_at_m: xyzM });
+  }
+
+  /**
    * Starts a selection on a snapshot with a rectangle (outside = background).
    * @param {string} snapshotId @param {SelectionRequest} request @returns {Promise<SelectionAnswer>}
    */
