@@ -63,7 +63,7 @@ struct BasePlacementParams {
   /** Grasps checked per candidate (the caller's list, best first), >= 1. */
   int max_grasps = 24;
   /** A candidate reaching this many of them is taken at once (>= 1). */
-  int enough_grasps = 2;
+  int enough_grasps = 3;
   /**
    * Grasps farther than this from the IK chain's base link are out of reach without IK, m
    * (> 0): tandem_mm's shoulder, arm and hand span about 1 m.

@@ -15,6 +15,7 @@
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
 
 #include <algorithm>
 #include <chrono>
@@ -27,6 +28,14 @@ namespace {
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
+
+// OMPL's RNGs not seeded by us (the path simplifier's, the planners' own) draw their seeds
+// from one process-wide generator, randomly seeded unless set before the first RNG exists:
+// a fixed seed makes a process plan the same way every run (CI sees what a developer saw).
+const bool kOmplSeeded = [] {
+  ompl::RNG::setSeed(20261215u);
+  return true;
+}();
 using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point since) {

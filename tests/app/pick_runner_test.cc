@@ -54,9 +54,6 @@ TEST(PickRunnerTest, EachHouseholdObjectOfTheDefaultSceneIsLifted) {
   int placed = 0;
   for (const auto& object : w.scene.objects) {
     SCOPED_TRACE(object.name);
-    // Known open defect (issue 4): the saucer's edge pinch closes on the lip but the lip
-    // slips out of the fingers during the lift; it is run and reported, not yet asserted.
-    const bool known_failure = object.name == "saucer";
     // The back row (table x 0.85 m) is beyond the arm's reach from where the base stands in
     // the default scene: the pick drives the base to it first; the front row is reached from
     // where it stands.
@@ -74,8 +71,9 @@ TEST(PickRunnerTest, EachHouseholdObjectOfTheDefaultSceneIsLifted) {
           o.drive->grasps_reachable, 1e3 * o.drive->plan_s, o.drive->sim_time_s,
           o.drive->reason.c_str());
     }
-    // The back row must drive; the front row may (the reach check is a few IK seeds short
-    // of the pick's three grasp solutions, so it can miss a grasp the pick reaches).
+    // The back row must drive; the front row is picked from where the base stands (the pick
+    // drives only when none of its grasps plans from here).
+    EXPECT_EQ(o.drove, back_row);
     if (back_row) {
       EXPECT_TRUE(o.drove);
       ASSERT_TRUE(o.drive.has_value());
@@ -93,11 +91,6 @@ TEST(PickRunnerTest, EachHouseholdObjectOfTheDefaultSceneIsLifted) {
           "    grasp %s at z_O %.3f m, width %.1f mm, approach_O (%.2f %.2f %.2f), score %.2f\n",
           g.kind.c_str(), g.X_OG.translation().z(), 1e3 * g.width_m, g.approach_O().x(),
           g.approach_O().y(), g.approach_O().z(), g.score);
-    }
-    if (known_failure) {
-      std::printf("    %s (known failure): lifted %d, %s\n", object.name.c_str(), o.lifted,
-                  o.reason.c_str());
-      continue;
     }
     EXPECT_TRUE(o.lifted) << o.reason;
     // Put back where it stood: reported (and counted in the summary), asserted in the place

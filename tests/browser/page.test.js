@@ -140,15 +140,17 @@ test('clicking an object in the list points the head at it', async () => {
   await page.goto(server.url);
   await page.waitForSelector('#conn[data-tone="ok"]', { timeout: 30000 });
   await page.waitForSelector('#objects li.clickable');
-  const before = await page.inputValue('#pan');
-  // The white bowl stands left of the camera's axis: the head must pan towards +y (left).
-  await page.locator('#objects li', { hasText: 'white bowl' }).click();
-  await page.waitForFunction((b) => {
+  const auth = { headers: { Authorization: `Bearer ${server.token}` } };
+  const state = await (await page.request.get(`${server.origin}/api/v1/state`, auth)).json();
+  // The object farthest to a side of the robot: the head must pan towards that side.
+  const side = state.scene.objects.reduce((a, o) => (Math.abs(o.xyz_m[1]) > Math.abs(a.xyz_m[1]) ? o : a));
+  const sign = Math.sign(side.xyz_m[1]);
+  await page.locator('#objects li', { hasText: side.name.replaceAll('_', ' ') }).first().click();
+  await page.waitForFunction((sgn) => {
     const v = Number(/** @type {HTMLInputElement} */ (document.querySelector('#pan')).value);
-    return v > Number(b) + 0.05;
-  }, before, { timeout: 30000 });
-  const res = await page.request.get(`${server.origin}/api/v1/state`, { headers: { Authorization: `Bearer ${server.token}` } });
-  const state = await res.json();
-  assert.ok(state.robot.head.pan_rad > 0.05, `pan ${state.robot.head.pan_rad}`);
+    return v * sgn > 0.05;
+  }, sign, { timeout: 30000 });
+  const after = await (await page.request.get(`${server.origin}/api/v1/state`, auth)).json();
+  assert.ok(after.robot.head.pan_rad * sign > 0.05, `pan ${after.robot.head.pan_rad} towards ${side.name}`);
   await page.close();
 });

@@ -8,6 +8,7 @@
 // Prints "Tandem ready: http://127.0.0.1:PORT/?token=TOKEN" once listening; stops on
 // SIGINT/SIGTERM.
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -462,8 +463,22 @@ void AddRoutes(server::HttpServer& srv, Workstation& ws, server::EventHub& hub,
   srv.Handle(Method::kGet, "/api/v1/view.jpg", [&](const Request& r) { return OrbitView(ws, r); });
   srv.Handle(Method::kPost, "/api/v1/head", [&](const Request& r) {
     const json body = r.JsonBody();
-    const double pan = server::RequireNumber(body, "pan_rad", kPanLimits[0], kPanLimits[1]);
-    const double tilt = server::RequireNumber(body, "tilt_rad", kTiltLimits[0], kTiltLimits[1]);
+    double pan = 0, tilt = 0;
+    if (body.is_object() && body.contains("look_at_m")) {
+      // The fake's camera turns about its own center: aim it straight at the point.
+      const json& p = body["look_at_m"];
+      if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() ||
+          !p[2].is_number()) {
+        throw server::HttpError(400, "invalid_field", "look_at_m must be [x, y, z]", "look_at_m");
+      }
+      const Vector3d d = Vector3d(p[0].get<double>(), p[1].get<double>(), p[2].get<double>()) -
+                         Vector3d(0.05, 0.0, 1.40);
+      pan = std::clamp(std::atan2(d.y(), d.x()), kPanLimits[0], kPanLimits[1]);
+      tilt = std::clamp(std::atan2(-d.z(), d.head<2>().norm()), kTiltLimits[0], kTiltLimits[1]);
+    } else {
+      pan = server::RequireNumber(body, "pan_rad", kPanLimits[0], kPanLimits[1]);
+      tilt = server::RequireNumber(body, "tilt_rad", kTiltLimits[0], kTiltLimits[1]);
+    }
     ws.SetHead(pan, tilt);
     json head = ws.HeadJson();
     hub.Publish("state", {{"robot", {{"head", head}}}});
