@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "../sim/default_world.h"
 #include "scene/kinematics.h"
 #include "scene/scene_robot.h"
 #include "sim/collision_checker.h"
@@ -17,19 +18,8 @@
 namespace tandem::app {
 namespace {
 
-struct Loaded {
-  scene::Scene scene;
-  std::unique_ptr<scene::RobotModel> robot;
-  std::vector<double> q_home;
-};
-
-Loaded LoadDefault() {
-  Loaded w;
-  w.scene = scene::LoadSceneFile(scene::DefaultScenePath());
-  w.robot = std::make_unique<scene::RobotModel>(scene::LoadPlacedRobot(w.scene.robot));
-  w.q_home = scene::InitialJointPositions(*w.robot, w.scene.robot);
-  return w;
-}
+using Loaded = tandem::testing::DefaultWorld;
+Loaded LoadDefault() { return Loaded::Load(); }
 
 void Print(const PickOutcome& o) {
   std::printf(

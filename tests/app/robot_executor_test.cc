@@ -11,6 +11,7 @@
 #include <mutex>
 #include <set>
 
+#include "../sim/default_world.h"
 #include "scene/scene_robot.h"
 
 namespace tandem::app {
@@ -19,19 +20,8 @@ void PrintTo(JobState s, std::ostream* os) { *os << JobStateName(s); }
 
 namespace {
 
-struct Loaded {
-  scene::Scene scene;
-  std::unique_ptr<scene::RobotModel> robot;
-  std::vector<double> q_home;
-};
-
-Loaded LoadDefault() {
-  Loaded w;
-  w.scene = scene::LoadSceneFile(scene::DefaultScenePath());
-  w.robot = std::make_unique<scene::RobotModel>(scene::LoadPlacedRobot(w.scene.robot));
-  w.q_home = scene::InitialJointPositions(*w.robot, w.scene.robot);
-  return w;
-}
+using Loaded = tandem::testing::DefaultWorld;
+Loaded LoadDefault() { return Loaded::Load(); }
 
 /** Records what the executor reports, and lets a test wait for a condition on it. */
 struct Recorder {
