@@ -22,10 +22,15 @@ import { formatDeg } from './views/dom.js';
 import { actionForKey } from './views/shortcuts.js';
 import { SelectionView } from './views/selection_view.js';
 import { MODES, currentDoc, fitPending, needsResync, shownMode } from './state/selection.js';
-import { awaitingJob, focusJob, isTerminal, outcomeLine, robotMoving, tablePointAtPixel } from './state/robot.js';
+import { awaitingJob, focusJob, isTerminal, jobTitle, outcomeLine, robotMoving, tablePointAtPixel } from './state/robot.js';
 import { RobotPanel, pickableFit } from './views/robot_panel.js';
 import { EStopButton } from './views/estop_button.js';
 import { PlaceView } from './views/place_view.js';
+import { facetById, facetsRequest, needsFacets, setFor, stepFacet } from './state/facets.js';
+import { clearingRunning } from './state/clearing.js';
+import { FacetView } from './views/facet_view.js';
+import { FacetMenuView } from './views/facet_menu.js';
+import { ClearingPanel } from './views/clearing_panel.js';
 
 /** @typedef {import('./state/update.js').AppState} AppState */
 /** @typedef {import('./state/update.js').Action} Action */
@@ -34,6 +39,8 @@ import { PlaceView } from './views/place_view.js';
 /** @typedef {import('./protocol/wire.js').SegmentationMode} SegmentationMode */
 /** @typedef {import('./state/selection.js').SelectionOp} SelectionOp */
 /** @typedef {import('./protocol/wire.js').Job} Job */
+/** @typedef {import('./protocol/wire.js').CompliantActionKind} CompliantActionKind */
+/** @typedef {import('./protocol/wire.js').JobRequest} JobRequest */
 
 const DEG = Math.PI / 180;
 
@@ -83,10 +90,11 @@ const live = new LiveView(api.liveUrl(), (l) => dispatch({ type: 'live', live: l
 const snapshotView = new SnapshotView(
   (url) => http.blob(url),
   (mode) => dispatch({ type: 'snapshot/mode', mode }),
-  reportError);
+  reportError,
+  (id) => api.facetImageUrl(id, 'normals.png'));
 snapshotView.onSnapshot(() => void takeSnapshot());
 const orbitView = new OrbitView(
-  (o, width, height) => http.blob(api.viewUrl({ ...o, width, height })),
+  (o, width, height, facet) => http.blob(api.viewUrl({ ...o, width, height, ...(facet ? { facets_id: facet.facets_id, facet: facet.id } : {}) })),
   () => store.get().orbit,
   (orbit) => dispatch({ type: 'orbit', orbit }),
   reportError);
@@ -134,6 +142,25 @@ const robotPanel = new RobotPanel({
 });
 const estop = new EStopButton(() => void engageEStop(), () => void releaseEStop());
 const placeView = new PlaceView(placeAtPixel);
+const facetView = new FacetView({
+  onHover: (facet) => dispatch({ type: 'facets/hover', facet }),
+  onSelect: (facet) => {
+    dispatch({ type: 'facets/menu', menu: null });
+    dispatch({ type: 'facets/select', facet });
+  },
+  onMenu: (u, v, facet) => openFacetMenu(u, v, facet, 'pointer'),
+  onSupportPoint: (u, v) => void addSupportPoint(u, v),
+  onToggle: () => toggleFacets(),
+  onMarkSupport: () => markSupport(),
+  onClearSupport: () => void clearSupport(),
+  fetchBlob: (url) => http.blob(url),
+  facetsPngUrl: (id) => api.facetImageUrl(id, 'facets.png'),
+});
+const facetMenu = new FacetMenuView({
+  onChoose: (target, action) => void actFromMenu(target, action),
+  onClose: () => dispatch({ type: 'facets/menu', menu: null }),
+});
+const clearingPanel = new ClearingPanel({ onStart: () => void startClearing(), onStop: () => void stopClearing() });
 
 /** @param {AppState} s */
 function render(s) {
@@ -141,8 +168,11 @@ function render(s) {
   live.render(s);
   snapshotView.render(s);
   selectionView.render(s);
+  facetView.render(s);
+  facetMenu.render(s);
   placeView.render(s);
   robotPanel.render(s);
+  clearingPanel.render(s);
   estop.render(s);
   orbitView.render(s);
   head.render(s);
@@ -179,6 +209,8 @@ async function onConnected() {
     if (w.robot_jobs) {
       const jobs = await api.listJobs();
       dispatch({ type: 'robot/jobs', jobs: jobs.jobs, estop: jobs.estop });
+      // A server without the clearing task answers 404: the panel just stays idle.
+      api.clearing().then((doc) => dispatch({ type: 'clearing/doc', doc }), () => {});
     }
     const list = await api.listSnapshots();
     dispatch({ type: 'snapshot/list', snapshots: list.snapshots });
@@ -203,6 +235,7 @@ function onEvent(name, data) {
   }
   if (name === 'selection_fit') dispatch({ type: 'selection/fit', event: data });
   if (name === 'job') onJob(data);
+  if (name === 'clearing') onClearing(data);
   if (name === 'estop') {
     const was = store.get().robot.estop.engaged;
     dispatch({ type: 'robot/estop', estop: data });
@@ -380,7 +413,7 @@ function onJob(job) {
   const now = store.get().robot.jobs.find((j) => j.id === job.id);
   if (now !== job || before?.state === job.state) return;
   orbitView.refresh();
-  const what = `${job.id} ${job.object.replaceAll('_', ' ')}`;
+  const what = `${job.id} ${jobTitle(job)}`;
   if (job.state === 'planning') log(`${what}: planning…`);
   if (job.state === 'awaiting_confirmation' && job.preview) {
     log(`${what}: plan ready in ${Math.round(job.preview.plan_ms)} ms · Enter runs it`, 'ok');
@@ -390,6 +423,9 @@ function onJob(job) {
     log(`${what}: ${job.state} · ${outcomeLine(job)}`, job.state === 'done' ? 'ok' : job.state === 'cancelled' ? 'warn' : 'bad');
     // Objects moved in physics: the scene's positions follow.
     api.state().then((w) => dispatch({ type: 'workstation', workstation: w }), () => {});
+    if (job.kind === 'compliant' && store.get().facets.on && !clearingRunning(store.get().clearing)) {
+      log('the scene changed: take a new snapshot (Space) for fresh facets');
+    }
   }
 }
 // The 3D view follows the robot at a few Hz while a job runs.
@@ -499,6 +535,177 @@ function stepGrasp(step) {
   dispatch({ type: 'robot/grasp', grasp: i === 0 ? null : i - 1 });
 }
 
+// --- Facets and compliant actions (issue 5; paper 001) ------------------------------------
+
+/**
+ * Computes the facets of a snapshot (with the operator's support points when three are
+ * marked on it) and shows them.
+ * @param {string} snapshotId
+ */
+async function computeFacets(snapshotId) {
+  const request = facetsRequest(store.get().facets, snapshotId);
+  dispatch({ type: 'facets/computing', snapshotId });
+  try {
+    const set = await api.computeFacets(snapshotId, request);
+    dispatch({ type: 'facets/computed', set });
+    const n = set.facets.filter((f) => !f.is_support).length;
+    log(`${set.id} on ${snapshotId} · ${n} facet${n === 1 ? '' : 's'} · support ${set.support.source} · ${Math.round(set.timings_ms.total ?? 0)} ms`, 'ok');
+    dispatch({ type: 'action', action: `${set.id}: ${n} facets` });
+  } catch (e) {
+    dispatch({ type: 'facets/failed', message: `facets: ${refusal(e)}`, snapshotId });
+    log(`facets of ${snapshotId}: ${refusal(e)}`, 'bad');
+  }
+}
+// With the facet view on, every snapshot shown gets its facets (once; not again after a
+// failure). While the clearing task runs, its own facet sets are shown instead (onClearing).
+store.subscribe((s) => {
+  if (needsFacets(s.facets, s.snapshot?.id) && s.snapshot && !clearingRunning(s.clearing)) void computeFacets(s.snapshot.id);
+});
+
+/** Facets on / off; on a snapshot without facets, turning them on computes them. */
+function toggleFacets() {
+  const s = store.get();
+  if (!s.snapshot && !s.facets.on) return reportError('facets: take a snapshot first (Space)');
+  const on = !s.facets.on;
+  dispatch({ type: 'facets/show', on });
+  // Retry a failed snapshot when the operator asks again.
+  if (on && s.snapshot && s.facets.failedSnapshotId === s.snapshot.id && s.facets.computing === null) void computeFacets(s.snapshot.id);
+}
+
+/**
+ * Opens the context menu at an image pixel, on the facet under it (or none).
+ * @param {number} u @param {number} v @param {number | null} facet @param {'pointer' | 'keyboard'} via
+ */
+function openFacetMenu(u, v, facet, via) {
+  const s = store.get();
+  if (!s.snapshot) return;
+  const set = setFor(s.facets, s.snapshot.id);
+  dispatch({ type: 'facets/menu', menu: { snapshotId: s.snapshot.id, u, v, facet, facetsId: set?.id ?? null, via } });
+}
+
+/** Enter on the chosen facet (Tab cycles): the menu at its centroid. */
+function openMenuOnSelected() {
+  const s = store.get();
+  const set = setFor(s.facets, s.snapshot?.id);
+  const f = facetById(set, s.facets.selected ?? stepFacet(set, null, 1));
+  if (!f) return;
+  dispatch({ type: 'facets/select', facet: f.id });
+  openFacetMenu(f.centroid_px[0], f.centroid_px[1], f.id, 'keyboard');
+}
+
+/** @param {1 | -1} step */
+function cycleFacet(step) {
+  const s = store.get();
+  const set = setFor(s.facets, s.snapshot?.id);
+  dispatch({ type: 'facets/menu', menu: null });
+  dispatch({ type: 'facets/select', facet: stepFacet(set, s.facets.selected, step) });
+}
+
+/**
+ * A menu choice: the facet's action or "act here" on the menu's pixel, as a compliant job that
+ * runs at once (the robot panel shows its progress).
+ * @param {'facet' | 'pixel'} target @param {CompliantActionKind} action
+ */
+async function actFromMenu(target, action) {
+  const s = store.get();
+  const m = s.facets.menu;
+  if (!m || s.facets.acting) return;
+  const u = Math.round(m.u), v = Math.round(m.v);
+  /** @type {JobRequest} */
+  const req = target === 'facet' && m.facetsId !== null && m.facet !== null
+    ? { facet: { facets_id: m.facetsId, id: m.facet }, action, confirm_first: false }
+    : { pixel: { snapshot_id: m.snapshotId, u, v }, action, confirm_first: false };
+  const what = req.facet ? `${action} facet ${req.facet.id}` : `${action} at pixel ${u}, ${v}`;
+  dispatch({ type: 'facets/acting', what });
+  try {
+    const job = await api.submitJob(req);
+    onJob(job);
+    dispatch({ type: 'robot/accepted', job });
+    dispatch({ type: 'facets/acted', jobId: job.id });
+    log(`${job.id}: ${what}${job.target_m ? ` · target ${job.target_m.map((x) => x.toFixed(3)).join(', ')} m` : ''}`);
+    dispatch({ type: 'action', action: `${job.id} ${what}` });
+  } catch (e) {
+    dispatch({ type: 'facets/failed', message: `${what}: ${refusal(e)}` });
+    dispatch({ type: 'robot/refused', message: `${what}: ${refusal(e)}` });
+    log(`${what} refused: ${refusal(e)}`, 'bad');
+  }
+}
+
+/** A support point (Shift-click, or a click while marking); the third one recomputes. @param {number} u @param {number} v */
+async function addSupportPoint(u, v) {
+  const snap = store.get().snapshot;
+  if (!snap) return;
+  dispatch({ type: 'facets/support-point', snapshotId: snap.id, u, v });
+  const f = store.get().facets;
+  log(`support point ${f.supportPoints.length}/3 at ${Math.round(u)}, ${Math.round(v)}`);
+  if (f.supportPoints.length === 3) await computeFacets(snap.id);
+}
+
+/** O: start marking three support points (again from the first). */
+function markSupport() {
+  const f = store.get().facets;
+  if (f.markingSupport) return dispatch({ type: 'facets/marking-support', on: false });
+  dispatch({ type: 'facets/support-clear' });
+  dispatch({ type: 'facets/marking-support', on: true });
+  if (!f.on) dispatch({ type: 'facets/show', on: true });
+}
+
+/** Shift O: forget the marked support; facets found on the operator's plane are computed again. */
+async function clearSupport() {
+  const s = store.get();
+  dispatch({ type: 'facets/support-clear' });
+  const set = setFor(s.facets, s.snapshot?.id);
+  if (s.snapshot && set?.support.source === 'operator') await computeFacets(s.snapshot.id);
+}
+
+// --- Clearing task (issue 5, item 6) ------------------------------------------------------
+
+/** SSE "clearing". @param {import('./protocol/wire.js').ClearingDoc} doc */
+function onClearing(doc) {
+  const before = store.get().clearing.doc;
+  dispatch({ type: 'clearing/doc', doc });
+  const last = doc.actions.at(-1);
+  if (last && last.n !== before?.actions.at(-1)?.n) {
+    log(`clearing #${last.n}: ${last.action} facet ${last.facet}${last.object ? ` (${last.object.replaceAll('_', ' ')})` : ''} · ${last.status} · ${last.time_s.toFixed(1)} s`,
+      last.status === 'success' ? 'ok' : 'warn');
+  }
+  // The task's latest facet set (on the snapshot it took, which SSE "snapshot" shows).
+  const id = doc.facets_id;
+  if (id && !store.get().facets.sets.some((x) => x.id === id)) {
+    api.facetSet(id).then((set) => dispatch({ type: 'facets/computed', set }), () => {});
+  }
+  if (doc.state !== before?.state && (doc.state === 'done' || doc.state === 'stopped')) {
+    log(`clearing ${doc.state}: ${doc.actions.length} actions, ${doc.remaining_facets} facets left`, doc.state === 'done' ? 'ok' : 'warn');
+  }
+}
+
+async function startClearing() {
+  const s = store.get();
+  if (!s.robot.available || s.clearing.busy || clearingRunning(s.clearing)) return;
+  if (s.robot.estop.engaged) return dispatch({ type: 'clearing/failed', message: 'the e-stop is engaged: release it first (Ctrl Shift E)' });
+  dispatch({ type: 'clearing/busy' });
+  try {
+    dispatch({ type: 'clearing/doc', doc: await api.startClearing({ mode: 'auto' }), fresh: true });
+    log('clearing the table (auto)…');
+    dispatch({ type: 'action', action: 'clearing started' });
+  } catch (e) {
+    dispatch({ type: 'clearing/failed', message: refusal(e) });
+    log(`clearing: ${refusal(e)}`, 'bad');
+  }
+}
+
+async function stopClearing() {
+  if (!clearingRunning(store.get().clearing)) return;
+  dispatch({ type: 'clearing/busy' });
+  try {
+    dispatch({ type: 'clearing/doc', doc: await api.stopClearing(), fresh: true });
+    dispatch({ type: 'action', action: 'clearing stopped' });
+  } catch (e) {
+    dispatch({ type: 'clearing/failed', message: refusal(e) });
+    log(`clearing stop: ${refusal(e)}`, 'bad');
+  }
+}
+
 /** @param {number} pan @param {number} tilt */
 function setHeadTarget(pan, tilt) {
   const h = store.get().head;
@@ -528,6 +735,15 @@ function perform(id, fine) {
     case 'mode-color': return dispatch({ type: 'snapshot/mode', mode: 'color' });
     case 'mode-depth': return dispatch({ type: 'snapshot/mode', mode: 'depth' });
     case 'mode-labels': return dispatch({ type: 'snapshot/mode', mode: 'labels' });
+    case 'mode-normals': return setFor(store.get().facets, store.get().snapshot?.id) ? dispatch({ type: 'snapshot/mode', mode: 'normals' }) : undefined;
+    case 'mode-live': return dispatch({ type: 'snapshot/mode', mode: 'live' });
+    case 'facets': return toggleFacets();
+    case 'facet-next': return cycleFacet(1);
+    case 'facet-prev': return cycleFacet(-1);
+    case 'facet-menu': return openMenuOnSelected();
+    case 'support-mark': return markSupport();
+    case 'support-clear': return void clearSupport();
+    case 'clear-table': return clearingRunning(store.get().clearing) ? void stopClearing() : void startClearing();
     case 'pan-left': return nudge(step, 0);
     case 'pan-right': return nudge(-step, 0);
     case 'tilt-up': return nudge(0, -step);
@@ -541,9 +757,11 @@ function perform(id, fine) {
     case 'zoom-out': return orbit(orbitZoom(o, 1.15));
     case 'orbit-reset': return orbit(DEFAULT_ORBIT);
     case 'reconnect': return events.retryNow();
-    case 'sel-rect': return dispatch({ type: 'selection/tool', tool: 'rect' });
-    case 'sel-fg': return dispatch({ type: 'selection/tool', tool: 'fg' });
-    case 'sel-bg': return dispatch({ type: 'selection/tool', tool: 'bg' });
+    case 'sel-rect': case 'sel-fg': case 'sel-bg': {
+      // A selection tool brings the selection layer back (the facet layer would hide it).
+      if (store.get().facets.on) dispatch({ type: 'facets/show', on: false });
+      return dispatch({ type: 'selection/tool', tool: id === 'sel-rect' ? 'rect' : id === 'sel-fg' ? 'fg' : 'bg' });
+    }
     case 'brush-smaller': return dispatch({ type: 'selection/brush', brushPx: store.get().selection.brushPx - (fine ? 1 : 2) });
     case 'brush-larger': return dispatch({ type: 'selection/brush', brushPx: store.get().selection.brushPx + (fine ? 1 : 2) });
     case 'sel-undo': return void sendSelectionOp({ op: 'undo' }, performance.now());
@@ -575,12 +793,29 @@ function perform(id, fine) {
 }
 
 /**
+ * Keys whose meaning depends on the facet view: with it on, ← / → step through the facets
+ * (↑ / ↓ still tilt the head), Enter opens the chosen facet's menu unless a job awaits
+ * confirmation.
+ * @param {ActionId | null} id @returns {ActionId | null}
+ */
+function inFacetView(id) {
+  const s = store.get();
+  if (!s.facets.on || !setFor(s.facets, s.snapshot?.id)) return id;
+  if (id === 'pan-left') return 'facet-prev';
+  if (id === 'pan-right') return 'facet-next';
+  if (id === 'confirm' && !awaitingJob(s.robot)) return 'facet-menu';
+  return id;
+}
+
+/**
  * Enter and Backspace mean something only while there is a job to confirm or cancel; else
- * they keep their usual meaning (a focused button's Enter).
+ * they keep their usual meaning (a focused button's Enter). Tab steps through facets only
+ * while the facet view is on.
  * @param {ActionId} id
  */
 function applies(id) {
   const r = store.get().robot;
+  if (id === 'facet-next' || id === 'facet-prev' || id === 'facet-menu') return store.get().facets.on && !!setFor(store.get().facets, store.get().snapshot?.id);
   if (id === 'confirm') return awaitingJob(r) !== null;
   if (id === 'cancel-job') {
     const j = focusJob(r);
@@ -590,15 +825,25 @@ function applies(id) {
 }
 
 document.addEventListener('keydown', (e) => {
-  let id = actionForKey(e);
-  // Esc closes a dialog when one is open, else it is the e-stop (as is Pause, always).
-  if (e.key === 'Escape' && !e.ctrlKey && !e.metaKey && !e.altKey) id = store.get().helpOpen ? 'close' : 'estop';
+  let id = inFacetView(actionForKey(e));
+  // Esc closes a dialog (the help; the facet menu while the robot stands still) when one is
+  // open, else it is the e-stop (as is Pause, always).
+  if (e.key === 'Escape' && !e.ctrlKey && !e.metaKey && !e.altKey) {
+    const s = store.get();
+    if (s.facets.menu && !s.helpOpen && !robotMoving(s.robot)) {
+      e.preventDefault();
+      return void dispatch({ type: 'facets/menu', menu: null });
+    }
+    if (s.facets.menu && !s.helpOpen) dispatch({ type: 'facets/menu', menu: null });
+    id = s.helpOpen ? 'close' : 'estop';
+  }
   if (e.key === 'Pause') id = 'estop';
   if (!id || !applies(id)) return;
   // Buttons would also "click" on Space; the shortcut is the one action.
   e.preventDefault();
   if (e.repeat && (id === 'snapshot' || id === 'sel-mode' || id === 'sel-clear' || id === 'pick' || id === 'confirm' ||
-    id === 'place-choose' || id === 'estop-release')) return;
+    id === 'place-choose' || id === 'estop-release' || id === 'facets' || id === 'facet-menu' || id === 'support-mark' ||
+    id === 'clear-table')) return;
   perform(id, e.shiftKey);
 });
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "app/facet_routes.h"
 #include "app/job_routes.h"
 #include "app/selection_fitter.h"
 #include "app/selection_routes.h"
@@ -208,8 +209,11 @@ json StateJson(const Workstation& ws, const RobotExecutor* ex) {
           {"renderer", ws.renderer_description()}};
 }
 
-void RegisterApiRoutes(server::HttpServer& srv, Workstation& ws, server::EventHub& events,
-                       LiveCameraSource& live, RobotExecutor* executor) {
+ApiServices RegisterApiRoutes(server::HttpServer& srv, Workstation& ws, server::EventHub& events,
+                              LiveCameraSource& live, RobotExecutor* executor) {
+  ApiServices services;
+  services.facets = MakeFacetService(ws);
+  std::shared_ptr<FacetService> facets = services.facets;
   srv.Handle(Method::kGet, "/api/v1/state",
              [&ws, executor](const Request&) { return Response::Json(StateJson(ws, executor)); });
   srv.Handle(Method::kPost, "/api/v1/head", [&ws, &events](const Request& req) {
@@ -243,7 +247,7 @@ void RegisterApiRoutes(server::HttpServer& srv, Workstation& ws, server::EventHu
     events.Publish("state", {{"robot", {{"head", head}}}});
     return Response::Json(head);
   });
-  srv.Handle(Method::kGet, "/api/v1/view.jpg", [&ws](const Request& req) {
+  srv.Handle(Method::kGet, "/api/v1/view.jpg", [&ws, facets](const Request& req) {
     OrbitViewRequest v;
     v.azimuth_deg = server::QueryNumber(req, "azimuth_deg", v.azimuth_deg, -3600, 3600);
     v.elevation_deg = server::QueryNumber(req, "elevation_deg", v.elevation_deg, -89, 89);
@@ -252,6 +256,16 @@ void RegisterApiRoutes(server::HttpServer& srv, Workstation& ws, server::EventHu
     v.height = server::QueryInt(req, "height", v.height, 48, 1440);
     v.jpeg_quality = server::QueryInt(req, "quality", v.jpeg_quality, 1, 100);
     v.target_W = ParseTarget(req);
+    if (const auto it = req.query.find("facets_id"); it != req.query.end()) {
+      const auto rec = facets->Find(it->second);
+      if (!rec) throw HttpError(404, "not_found", "no facet set '" + it->second + "'", "facets_id");
+      const int k = server::QueryInt(req, "facet", 0, 1, static_cast<int>(rec->set.facets.size()));
+      if (k == 0)
+        throw HttpError(400, "invalid_field", "facet (an id in the set) is required with facets_id",
+                        "facet");
+      const perception::Facet& f = rec->set.facets[k - 1];
+      v.facet_axes = FacetAxesOverlay{f.cog_W, f.axes_W, 0.12};
+    }
     FrameTiming timing;
     Response r = Response::Bytes("image/jpeg", ToString(ws.RenderViewJpeg(v, &timing)));
     r.headers["Server-Timing"] = "render;dur=" + std::to_string(timing.render_ms) +
@@ -262,7 +276,22 @@ void RegisterApiRoutes(server::HttpServer& srv, Workstation& ws, server::EventHu
   });
   RegisterSnapshotRoutes(srv, ws, events);
   auto selections = RegisterSelectionRoutes(srv, ws, events, MakeSceneFitHook(ws));
-  if (executor != nullptr) RegisterJobRoutes(srv, ws, events, *executor, selections);
+  RegisterFacetRoutes(srv, services.facets);
+  if (executor != nullptr) {
+    RegisterJobRoutes(srv, ws, events, *executor, selections, services.facets);
+    // The task's snapshots reach the page like the operator's, before the state naming them.
+    auto last_snapshot = std::make_shared<std::string>();
+    services.clearing = std::make_shared<ClearingTask>(
+        ws, *executor, *services.facets, [&events, &ws, last_snapshot](const ClearingState& s) {
+          if (!s.snapshot_id.empty() && s.snapshot_id != *last_snapshot) {
+            *last_snapshot = s.snapshot_id;
+            if (const auto snap = ws.FindSnapshot(s.snapshot_id))
+              events.Publish("snapshot", SnapshotJson(*snap));
+          }
+          events.Publish("clearing", json::parse(ClearingStateToJson(s)));
+        });
+    RegisterClearingRoutes(srv, services.clearing);
+  }
   srv.Handle(Method::kGet, "/api/v1/events",
              server::EventStreamHandler(events, {}, [&ws, executor](const Request& req) {
                json hello = {{"server", "tandem 0.1"}, {"state", StateJson(ws, executor)}};
@@ -270,6 +299,7 @@ void RegisterApiRoutes(server::HttpServer& srv, Workstation& ws, server::EventHu
                return std::make_optional(std::make_pair(std::string("hello"), hello));
              }));
   srv.Handle(Method::kGet, "/api/v1/live.mjpg", server::MjpegHandler(live, {.max_fps = 20.0}));
+  return services;
 }
 
 }  // namespace tandem::app

@@ -28,6 +28,10 @@ int RunExperimentCommand(const std::vector<std::string>& args);
 /** Usage of `tandem experiment`. */
 extern const char* const kExperimentUsage;
 
+/** `tandem clear` (clearing_command.cc): paper 001's clearing task in simulation. */
+int RunClearCommand(const std::vector<std::string>& args);
+extern const char* const kClearUsage;
+
 /** Every subcommand, in the order `tandem --help` lists them. */
 const std::vector<Command>& Commands();
 

@@ -59,8 +59,90 @@ int MatchObject(const Workstation& ws, const SelectionFit& fit) {
  * and pose), optional "grasp" (index into the object's grasps, best first), "place_xy_m"
  * [x, y] on the table, "confirm_first" (default true), "origin".
  */
-JobRequest ParseJob(const json& body, const Workstation& ws, SelectionService* selections) {
+HttpError ToHttp(const FacetError& e) {
+  switch (e.kind()) {
+    case FacetError::Kind::kNotFound:
+      return HttpError(404, "not_found", e.what(), e.field());
+    case FacetError::Kind::kInfeasible:
+      return HttpError(409, "action_infeasible", e.what(), e.field());
+    case FacetError::Kind::kBadInput:
+      break;
+  }
+  return HttpError(400, "invalid_field", e.what(), e.field());
+}
+
+// Where grasped objects go: above the middle of the scene's bin, if it has one.
+std::optional<Eigen::Vector3d> DropPoint(const scene::Scene& sc) {
+  if (!sc.bin) return std::nullopt;
+  return sc.bin->p_W + Eigen::Vector3d(0, 0, sc.bin->size_m.z() + 0.10);
+}
+
+int RequireInt(const json& obj, const char* name, const std::string& path, int lo, int hi) {
+  const auto it = obj.find(name);
+  if (it == obj.end() || !it->is_number() || it->get<double>() != std::floor(it->get<double>()) ||
+      it->get<double>() < lo || it->get<double>() > hi) {
+    throw HttpError(
+        400, "invalid_field",
+        path + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]",
+        path);
+  }
+  return it->get<int>();
+}
+
+/**
+ * A compliant job (paper 001): {"facet": {"facets_id", "id"}, "action"} on a detected facet,
+ * or {"pixel": {"snapshot_id", "u", "v"}, "action"} where the operator points ("act here").
+ */
+JobRequest ParseCompliantJob(const json& body, const Workstation& ws, FacetService* facets) {
+  if (facets == nullptr)
+    throw HttpError(400, "invalid_field", "facets are not served here", "facet");
+  const bool has_facet = body.contains("facet") && !body["facet"].is_null();
+  if (has_facet == (body.contains("pixel") && !body["pixel"].is_null())) {
+    throw HttpError(400, "invalid_field", "give exactly one of facet and pixel", "facet");
+  }
+  const std::string action = server::RequireString(body, "action");
+  JobRequest r;
+  try {
+    if (has_facet) {
+      const json& f = body["facet"];
+      if (!f.is_object()) {
+        throw HttpError(400, "invalid_field", "facet must be {\"facets_id\", \"id\"}", "facet");
+      }
+      const std::string id = server::RequireString(f, "facets_id");
+      const auto rec = facets->Find(id);
+      if (!rec) throw HttpError(404, "not_found", "no facet set '" + id + "'", "facet.facets_id");
+      const int k = RequireInt(f, "id", "facet.id", 1, 65535);
+      r.compliant = RequestForFacet(*rec, k, action, DropPoint(ws.scene()));
+      r.facets_id = id;
+      r.facet = k;
+    } else {
+      const json& px = body["pixel"];
+      if (!px.is_object()) {
+        throw HttpError(400, "invalid_field", "pixel must be {\"snapshot_id\", \"u\", \"v\"}",
+                        "pixel");
+      }
+      const std::string id = server::RequireString(px, "snapshot_id");
+      const auto snap = facets->FindSnapshot(id);
+      if (!snap) throw HttpError(404, "not_found", "no snapshot '" + id + "'", "pixel.snapshot_id");
+      const int u = RequireInt(px, "u", "pixel.u", 0, snap->depth_m.width() - 1);
+      const int v = RequireInt(px, "v", "pixel.v", 0, snap->depth_m.height() - 1);
+      const auto support = facets->params().default_support.value_or(TableSupport(ws.scene()));
+      r.compliant = RequestForPixel(*snap, u, v, action, support, DropPoint(ws.scene()));
+    }
+  } catch (const FacetError& e) {
+    throw ToHttp(e);
+  }
+  r.origin = r.compliant->origin;
+  r.confirm_first = false;
+  if (body.contains("origin") && body["origin"].is_string()) r.origin = body["origin"];
+  return r;
+}
+
+JobRequest ParseJob(const json& body, const Workstation& ws, SelectionService* selections,
+                    FacetService* facets) {
   if (!body.is_object()) throw HttpError(400, "invalid_json", "the body must be a JSON object");
+  if (body.contains("facet") || body.contains("pixel") || body.contains("action"))
+    return ParseCompliantJob(body, ws, facets);
   JobRequest r;
   const bool has_object = body.contains("object") && !body["object"].is_null();
   const bool has_selection = body.contains("selection_id") && !body["selection_id"].is_null();
@@ -143,7 +225,35 @@ json EStopJson(const RobotExecutor& ex) { return {{"engaged", ex.estop_engaged()
 
 }  // namespace
 
+json CompliantJobJson(const JobInfo& j) {
+  const CompliantRequest& c = *j.request.compliant;
+  json out = {{"id", j.id},
+              {"kind", "compliant"},
+              {"action", c.action},
+              {"state", JobStateName(j.state)},
+              {"stage", j.stage},
+              {"progress", j.progress},
+              {"sim_time_s", j.sim_time_s},
+              {"message", j.message},
+              {"object", j.compliant_outcome ? j.compliant_outcome->object : ""},
+              {"origin", j.request.origin},
+              {"confirm_first", false},
+              {"target_m", Xyz(c.target_W)},
+              {"facet", j.request.facets_id.empty()
+                            ? json(nullptr)
+                            : json({{"facets_id", j.request.facets_id}, {"id", j.request.facet}})},
+              {"created_unix_ms", j.created_unix_ms},
+              {"started_unix_ms", j.started_unix_ms},
+              {"finished_unix_ms", j.finished_unix_ms},
+              {"preview", nullptr},
+              {"outcome", nullptr}};
+  if (j.compliant_outcome)
+    out["outcome"] = json::parse(CompliantOutcomeToJson(*j.compliant_outcome));
+  return out;
+}
+
 json JobJson(const JobInfo& j) {
+  if (j.request.compliant) return CompliantJobJson(j);
   const PickRequest& p = j.request.pick;
   json out = {
       {"id", j.id},
@@ -195,7 +305,9 @@ RobotExecutor::JobCallback MakeJobPublisher(server::EventHub& events, Workstatio
       r.job_id = j.id;
       r.created_unix_ms = j.created_unix_ms;
       r.finished_unix_ms = j.finished_unix_ms;
-      r.object = j.request.pick.object;
+      r.object = j.request.compliant
+                     ? (j.compliant_outcome ? j.compliant_outcome->object : std::string())
+                     : j.request.pick.object;
       r.origin = j.request.origin;
       r.state = JobStateName(j.state);
       if (j.outcome) {
@@ -204,6 +316,11 @@ RobotExecutor::JobCallback MakeJobPublisher(server::EventHub& events, Workstatio
         r.placed = j.outcome->placed;
         r.minor_collisions = static_cast<int>(j.outcome->minor_collisions.size());
         r.major_collisions = static_cast<int>(j.outcome->major_collisions.size());
+      }
+      if (j.compliant_outcome) {
+        r.status = j.compliant_outcome->status;
+        r.lifted = j.compliant_outcome->lifted;
+        r.placed = j.compliant_outcome->in_bin;
       }
       r.job_json = doc.dump();
       try {
@@ -220,9 +337,10 @@ RobotExecutor::WorldCallback MakeWorldSync(Workstation& ws) {
 }
 
 void RegisterJobRoutes(server::HttpServer& srv, Workstation& ws, server::EventHub& events,
-                       RobotExecutor& ex, std::shared_ptr<SelectionService> selections) {
-  srv.Handle(Method::kPost, "/api/v1/jobs", [&ws, &ex, selections](const Request& req) {
-    const JobRequest r = ParseJob(req.JsonBody(), ws, selections.get());
+                       RobotExecutor& ex, std::shared_ptr<SelectionService> selections,
+                       std::shared_ptr<FacetService> facets) {
+  srv.Handle(Method::kPost, "/api/v1/jobs", [&ws, &ex, selections, facets](const Request& req) {
+    const JobRequest r = ParseJob(req.JsonBody(), ws, selections.get(), facets.get());
     return Answer([&] { return ex.Submit(r); }, 201);
   });
   srv.Handle(Method::kGet, "/api/v1/jobs", [&ex](const Request&) {

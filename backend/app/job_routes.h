@@ -8,6 +8,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "app/facet_service.h"
 #include "app/job_record.h"
 #include "app/robot_executor.h"
 #include "app/selection_service.h"
@@ -20,12 +21,14 @@ namespace tandem::app {
 /**
  * Registers /api/v1/jobs..., /api/v1/estop... (table in backend/app/README.md) over
  * `executor`; `selections` resolves {"selection_id"} jobs to their fit (may be null: then
- * only {"object"} jobs). E-stop changes are published as "estop" {engaged, reason}. All
- * references must outlive the server.
+ * only {"object"} jobs); `facets` resolves compliant jobs on a facet or a pixel ({"facet"} /
+ * {"pixel"} with "action", paper 001; may be null). E-stop changes are published as "estop"
+ * {engaged, reason}. All references must outlive the server.
  */
 void RegisterJobRoutes(server::HttpServer& server, Workstation& workstation,
                        server::EventHub& events, RobotExecutor& executor,
-                       std::shared_ptr<SelectionService> selections);
+                       std::shared_ptr<SelectionService> selections,
+                       std::shared_ptr<FacetService> facets = nullptr);
 
 /**
  * The executor's job callback for a workstation: publishes each change as a "job" event,

@@ -10,6 +10,8 @@
 
 #include "app/cli_args.h"
 #include "app/commands.h"
+#include "app/compliant_experiment.h"
+#include "app/facets_command.h"
 #include "app/robot_commands.h"
 
 namespace tandem::app {
@@ -72,6 +74,12 @@ const std::vector<Command>& Commands() {
       {"plan", "plan a joint-space path between two joint vectors of a URDF", kPlanUsage, RunPlan},
       {"experiment", "paper 000's select-fit-pick experiment in simulation (Fig. 6 tables)",
        kExperimentUsage, RunExperimentCommand},
+      {"facets", "facets of an organized RGB-D frame (paper 001): images, labels, JSON",
+       kFacetsUsage, RunFacetsCommand},
+      {"grasp-trials", "paper 001's compliant-grasp repeatability experiment in simulation",
+       kGraspTrialsUsage, RunGraspTrialsCommand},
+      {"clear", "paper 001's clearing task in simulation: facets -> action until none left",
+       kClearUsage, RunClearCommand},
   };
   return kCommands;
 }
@@ -81,7 +89,7 @@ namespace {
 void PrintHelp() {
   std::printf(
       "tandem - shared-autonomy operator workstation\n\nusage: tandem <command> [options]\n\n");
-  for (const auto& c : Commands()) std::printf("  %-10s %s\n", c.name, c.summary);
+  for (const auto& c : Commands()) std::printf("  %-12s %s\n", c.name, c.summary);
   std::printf(
       "\n'tandem <command> --help' shows a command's options.\n"
       "Exit codes: 0 success, 1 failure (message on stderr), 2 usage error.\n");

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "app/compliant_action.h"
 #include "common/cancel.h"
 #include "grasp/grasp_types.h"
 #include "planning/base_placement.h"
@@ -23,6 +24,9 @@
 #include "sim/sim_world.h"
 
 namespace tandem::app {
+namespace internal {
+class CompliantRun;
+}
 
 /** What to pick and where to put it. */
 struct PickRequest {
@@ -101,7 +105,15 @@ struct PickRunnerParams {
   planning::HeadAimParams head;
   /** Speed scale of head motions, (0, 1] of the URDF velocity limits. */
   double head_speed_scale = 0.5;
+  /** The compliant grasp, push and pull (RunCompliant). */
+  CompliantParams compliant;
 };
+
+/**
+ * `params` fitted to a robot: planning joints the robot lacks are dropped (tandem_arm has no
+ * torso) and a straight-motion chain base it lacks becomes the IK chain's base.
+ */
+PickRunnerParams PickRunnerParamsFor(const scene::RobotModel& robot, PickRunnerParams params = {});
 
 /** One stage as it went. */
 struct StageOutcome {
@@ -289,6 +301,22 @@ class PickRunner {
    */
   HeadOutcome PointHead(const Eigen::Vector3d& p_W, const CancelToken& cancel = {},
                         const std::function<void(const PickProgress&)>& progress = {});
+  /**
+   * Runs a compliant grasp, push or pull (paper 001, section 5) from the physics state: a
+   * planned, collision-free motion to the launch pose above the target, then primitives
+   * servoed tick by tick on the wrist force (CompliantParams), then home. Checks `cancel`
+   * once per control tick (the arm freezes where it is, "cancelled"); `progress` gets the
+   * phase name as label and the fraction of that phase. Bad fields are "invalid_request"
+   * naming the field. The outcome is judged by physics (CompliantOutcome::status).
+   */
+  CompliantOutcome RunCompliant(const CompliantRequest& request, const CancelToken& cancel = {},
+                                const std::function<void(const PickProgress&)>& progress = {});
+  /**
+   * Puts object `index` at X_WO at rest and lets the world settle (settle_s at most):
+   * experiments reset an object to the same pose before each trial.
+   */
+  void ResetObject(int index, const Eigen::Isometry3d& X_WO);
+
   /** Where the base stands: its joint values in the model-root frame. */
   planning::BasePose base_pose() const;
 
@@ -308,6 +336,7 @@ class PickRunner {
   const scene::Scene& scene() const;
 
  private:
+  friend class internal::CompliantRun;  // RunCompliant's primitives (compliant_runner.cc)
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -73,6 +73,14 @@ struct RobotExecutor::Impl {
 
   void Loop();
   void Process(const std::shared_ptr<Job>& job);
+  void ProcessCompliant(const std::shared_ptr<Job>& job);
+  /**
+   * The progress callback of a running job: paces the physics (sim_speed), publishes the
+   * world, and reports `label` with `fraction` of the whole job.
+   */
+  std::function<void(const PickProgress&)> Progress(
+      const std::shared_ptr<Job>& job,
+      std::function<std::pair<std::string, double>(const PickProgress&)> stage_of);
   /** Sets a job's state (under mu); terminal states stamp the finish time. */
   void SetState(Job& job, JobState state, const std::string& message = "");
   /** Calls on_job with a copy taken under the lock. */
@@ -163,7 +171,8 @@ void RobotExecutor::Impl::Loop() {
           break;
         }
       }
-      SetState(*job, job->info.request.confirm_first ? JobState::kPlanning : JobState::kRunning);
+      const bool plan_first = job->info.request.confirm_first && !job->info.request.compliant;
+      SetState(*job, plan_first ? JobState::kPlanning : JobState::kRunning);
     }
     Notify(*job);
     try {
@@ -183,7 +192,105 @@ void RobotExecutor::Impl::Loop() {
   }
 }
 
+std::function<void(const PickProgress&)> RobotExecutor::Impl::Progress(
+    const std::shared_ptr<Job>& job,
+    std::function<std::pair<std::string, double>(const PickProgress&)> stage_of) {
+  struct Pace {
+    Clock::time_point wall0 = Clock::now(), last_world{}, last_note{};
+    double sim0 = 0;
+    std::string last_stage;
+  };
+  auto pace = std::make_shared<Pace>();  // shared by the copies of the callback
+  pace->sim0 = runner->world().time_s();
+  const double world_period = 1.0 / params.world_rate_hz;
+  return [this, job, pace, world_period, stage_of = std::move(stage_of)](const PickProgress& p) {
+    const double t_sim = p.sim_time_s - pace->sim0;
+    if (params.sim_speed > 0) {
+      // Pace like the real robot: never ahead of wall time (by at most one tick).
+      const auto due = pace->wall0 + std::chrono::duration_cast<Clock::duration>(
+                                         std::chrono::duration<double>(t_sim / params.sim_speed));
+      if (due > Clock::now() && !job->cancel.cancelled()) std::this_thread::sleep_until(due);
+    }
+    const auto now = Clock::now();
+    if (std::chrono::duration<double>(now - pace->last_world).count() >= world_period) {
+      pace->last_world = now;
+      PublishWorld(p.sim_time_s);
+    }
+    const auto [stage, total] = stage_of(p);
+    bool note = false;
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      job->info.stage = stage;
+      job->info.progress = std::max(job->info.progress, total);
+      job->info.sim_time_s = t_sim;
+      note = stage != pace->last_stage ||
+             std::chrono::duration<double>(now - pace->last_note).count() >= 0.1;
+    }
+    if (note) {
+      pace->last_stage = stage;
+      pace->last_note = now;
+      Notify(*job);
+    }
+  };
+}
+
+namespace {
+
+// The phases a compliant action goes through, in order (CompliantPhase names).
+std::vector<std::string> CompliantPhases(const CompliantRequest& r) {
+  if (r.action == "grasp") {
+    std::vector<std::string> p = {"launch", "guarded_move", "close", "lift"};
+    if (r.drop_W) p.insert(p.end(), {"transport", "drop"});
+    p.push_back("home");
+    return p;
+  }
+  return {"launch", "guarded_move", "push", "retreat", "home"};
+}
+
+}  // namespace
+
+void RobotExecutor::Impl::ProcessCompliant(const std::shared_ptr<Job>& job) {
+  CompliantRequest request;
+  {
+    std::lock_guard<std::mutex> lock(mu);
+    request = *job->info.request.compliant;
+  }
+  const std::vector<std::string> phases = CompliantPhases(request);
+  auto progress = Progress(job, [phases](const PickProgress& p) {
+    const auto it = std::find(phases.begin(), phases.end(), p.label);
+    const double i = it == phases.end() ? 0.0 : static_cast<double>(it - phases.begin());
+    const double f = it == phases.end() ? 0.0 : std::clamp(p.stage_fraction, 0.0, 1.0);
+    return std::make_pair(p.label, (i + f) / static_cast<double>(phases.size()));
+  });
+  CompliantOutcome outcome = runner->RunCompliant(request, job->cancel, progress);
+  if (outcome.status.empty()) {
+    // A defect, not an outcome: the operator still learns how far the action got.
+    outcome.status = "failed";
+    outcome.reason =
+        "the action ended without a status after its " +
+        (outcome.phases.empty() ? std::string("start") : outcome.phases.back().name + " phase");
+  }
+  PublishWorld(runner->world().time_s());  // before the job ends: waiters see the final state
+  {
+    std::lock_guard<std::mutex> lock(mu);
+    job->info.sim_time_s = outcome.sim_time_s;
+    const bool cancelled = outcome.status == "cancelled" || job->cancel.cancelled();
+    const JobState end = cancelled           ? JobState::kCancelled
+                         : outcome.success() ? JobState::kDone
+                                             : JobState::kFailed;
+    if (end == JobState::kDone) job->info.progress = 1.0;
+    const std::string reason = outcome.reason;
+    job->info.compliant_outcome = std::move(outcome);
+    SetState(*job, end, end == JobState::kFailed ? reason : std::string());
+  }
+  Notify(*job);
+}
+
 void RobotExecutor::Impl::Process(const std::shared_ptr<Job>& job) {
+  if (job->info.request.compliant) {
+    ProcessCompliant(job);
+    return;
+  }
   PickRequest pick;
   {
     std::lock_guard<std::mutex> lock(mu);
@@ -224,42 +331,11 @@ void RobotExecutor::Impl::Process(const std::shared_ptr<Job>& job) {
     Notify(*job);
   }
 
-  const auto wall0 = Clock::now();
-  const double sim0 = runner->world().time_s();
-  auto last_world = Clock::time_point{};
-  auto last_note = Clock::time_point{};
-  std::string last_stage;
-  const double world_period = 1.0 / params.world_rate_hz;
-  auto progress = [&](const PickProgress& p) {
-    const double t_sim = p.sim_time_s - sim0;
-    if (params.sim_speed > 0) {
-      // Pace like the real robot: never ahead of wall time (by at most one tick).
-      const auto due = wall0 + std::chrono::duration_cast<Clock::duration>(
-                                   std::chrono::duration<double>(t_sim / params.sim_speed));
-      if (due > Clock::now() && !job->cancel.cancelled()) std::this_thread::sleep_until(due);
-    }
-    const auto now = Clock::now();
-    if (std::chrono::duration<double>(now - last_world).count() >= world_period) {
-      last_world = now;
-      PublishWorld(p.sim_time_s);
-    }
-    const std::string stage = planning::PickStageName(p.stage);
+  auto progress = Progress(job, [](const PickProgress& p) {
     const double total = (static_cast<int>(p.stage) + std::clamp(p.stage_fraction, 0.0, 1.0)) /
                          planning::kNumPickStages;
-    bool note = false;
-    {
-      std::lock_guard<std::mutex> lock(mu);
-      job->info.stage = stage;
-      job->info.progress = std::max(job->info.progress, total);
-      job->info.sim_time_s = t_sim;
-      note = stage != last_stage || std::chrono::duration<double>(now - last_note).count() >= 0.1;
-    }
-    if (note) {
-      last_stage = stage;
-      last_note = now;
-      Notify(*job);
-    }
-  };
+    return std::make_pair(std::string(planning::PickStageName(p.stage)), total);
+  });
   PickOutcome outcome = runner->Run(pick, job->cancel, progress);
   PublishWorld(runner->world().time_s());  // before the job ends: waiters see the final state
   {
@@ -291,7 +367,9 @@ RobotExecutor::RobotExecutor(const scene::Scene& scene, const scene::RobotModel&
   Impl& m = *impl_;
   m.params = std::move(params);
   for (const auto& o : scene.objects) m.object_names.push_back(o.name);
-  m.runner = std::make_unique<PickRunner>(scene, robot, q_home, m.params.runner);
+  // The planning joints the robot has (an arm on a table has no torso).
+  m.runner = std::make_unique<PickRunner>(scene, robot, q_home,
+                                          PickRunnerParamsFor(robot, m.params.runner));
   m.on_job = std::move(on_job);
   m.on_world = std::move(on_world);
   m.world.q = m.runner->world().joint_positions();
@@ -314,8 +392,8 @@ RobotExecutor::~RobotExecutor() {
 
 JobInfo RobotExecutor::Submit(const JobRequest& request) {
   Impl& m = *impl_;
-  if (std::find(m.object_names.begin(), m.object_names.end(), request.pick.object) ==
-      m.object_names.end()) {
+  if (!request.compliant && std::find(m.object_names.begin(), m.object_names.end(),
+                                      request.pick.object) == m.object_names.end()) {
     std::string names;
     for (const auto& n : m.object_names) names += (names.empty() ? "" : ", ") + n;
     throw JobRefused("invalid_field",

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "app/compliant_action.h"
 #include "app/pick_runner.h"
 
 namespace tandem::app {
@@ -34,9 +35,17 @@ enum class JobState {
 const char* JobStateName(JobState state);
 bool IsTerminal(JobState state);
 
-/** What a job does. */
+/** What a job does: a pick (issue 4), or a compliant action when `compliant` is set. */
 struct JobRequest {
   PickRequest pick;
+  /**
+   * A compliant grasp, push or pull (paper 001) instead of the pick; `pick` is then unused.
+   * Such jobs do not wait for confirmation (the operator's menu choice is the confirmation).
+   */
+  std::optional<CompliantRequest> compliant;
+  /** The facet a compliant job acts on ("" and 0 for an operator's pixel or a pick). */
+  std::string facets_id;
+  int facet = 0;
   /** Plan first and wait for Confirm (the page's preview); false = run when its turn comes. */
   bool confirm_first = false;
   /** Who asked (the page's selection id, "cli", ...), recorded with the job. */
@@ -53,7 +62,8 @@ struct JobInfo {
   double sim_time_s = 0;               ///< simulated time since the job started running
   std::optional<PickPreview> preview;  ///< after planning (confirm_first jobs)
   std::optional<PickOutcome> outcome;  ///< when it ran (terminal)
-  std::string message;                 ///< why it was cancelled or failed, for the operator
+  std::optional<CompliantOutcome> compliant_outcome;  ///< a compliant job, when it ran
+  std::string message;  ///< why it was cancelled or failed, for the operator
   int64_t created_unix_ms = 0, started_unix_ms = 0, finished_unix_ms = 0;
 };
 

@@ -107,7 +107,7 @@ int RunServe(const std::vector<std::string>& argv) {
         MakeJobPublisher(events, workstation, std::make_shared<JobRecorder>(db->data_dir())),
         MakeWorldSync(workstation));
   }
-  RegisterApiRoutes(http, workstation, events, live, executor.get());
+  const ApiServices services = RegisterApiRoutes(http, workstation, events, live, executor.get());
   http.SetCompletionHook(StoreHook(*db));
 
   std::signal(SIGINT, OnSignal);
@@ -123,6 +123,7 @@ int RunServe(const std::vector<std::string>& argv) {
   TANDEM_LOG(kInfo, "stopping on signal " << g_stop_signal);
   events.CloseAll();
   http.Stop();
+  if (services.clearing) services.clearing->Shutdown();
   executor.reset();  // cancels a running job: the arm stops within a tick
   return kExitOk;
 }

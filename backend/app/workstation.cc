@@ -11,6 +11,7 @@
 #include "scene/kinematics.h"
 #include "scene/scene_robot.h"
 #include "sensor/snapshot_io.h"
+#include "sim/pile.h"
 
 namespace tandem::app {
 namespace {
@@ -64,8 +65,18 @@ Workstation::Workstation(const WorkstationParams& params) : params_(params) {
   for (const auto& w : robot_->warnings()) TANDEM_LOG(kWarning, robot_->name() << ": " << w);
 
   q_ = scene::InitialJointPositions(*robot_, scene_.robot);
+  if (scene_.pile) {
+    // A pile is dropped once, here, so that every later view and the robot's physics start
+    // from where it came to rest (deterministic for the scene file).
+    const sim::PileOutcome pile = sim::SettlePile(scene_, *robot_, q_);
+    TANDEM_LOG(kInfo, scene_.name << ": pile settled in " << pile.settle_s << " s, "
+                                  << scene_.objects.size() << " objects on the table, "
+                                  << pile.removed.size() << " fell off");
+  }
   for (const auto& obj : scene_.objects) X_WO_.push_back(obj.X_WO);
   path_marker_ = std::make_shared<scene::TriMesh>(scene::MakeSphere(0.008f, 10, 6));
+  cog_marker_ = std::make_shared<scene::TriMesh>(scene::MakeSphere(0.02f, 14, 8));
+  axis_marker_ = std::make_shared<scene::TriMesh>(scene::MakeSphere(0.01f, 10, 6));
   auto q_index = [&](const char* joint) -> std::optional<int> {
     const auto j = robot_->FindJoint(joint);
     if (!j || robot_->joints()[*j].q_index < 0) return std::nullopt;
@@ -202,7 +213,8 @@ void Workstation::SetPlanOverlay(std::optional<PlanOverlay> overlay) {
   overlay_ = std::move(overlay);
 }
 
-std::vector<render::DrawItem> Workstation::CurrentDrawList(bool with_overlay) const {
+std::vector<render::DrawItem> Workstation::CurrentDrawList(
+    bool with_overlay, const std::optional<FacetAxesOverlay>& axes) const {
   std::vector<double> q;
   std::optional<PlanOverlay> overlay;
   scene::Scene now = scene_;  // small: meshes are shared
@@ -233,6 +245,28 @@ std::vector<render::DrawItem> Workstation::CurrentDrawList(bool with_overlay) co
       d.X_WM = Eigen::Translation3d(p) * Eigen::Isometry3d::Identity();
       d.rgba = Eigen::Vector4f(1.0f, 0.72f, 0.1f, 1.0f);
       items.push_back(d);
+    }
+  }
+  if (axes) {
+    // The axes as chains of small spheres (the renderer draws meshes, not lines).
+    render::DrawItem c;
+    c.mesh = cog_marker_;
+    c.X_WM = Eigen::Translation3d(axes->cog_W) * Eigen::Isometry3d::Identity();
+    c.rgba = Eigen::Vector4f(0.9f, 0.1f, 0.1f, 1.0f);
+    items.push_back(c);
+    const Eigen::Vector4f colors[3] = {
+        {0.95f, 0.15f, 0.15f, 1.0f}, {0.15f, 0.85f, 0.2f, 1.0f}, {0.2f, 0.35f, 1.0f, 1.0f}};
+    for (int k = 0; k < 3; ++k) {
+      const int steps = 10;
+      for (int i = 1; i <= steps; ++i) {
+        render::DrawItem d;
+        d.mesh = axis_marker_;
+        d.X_WM = Eigen::Translation3d(axes->cog_W + axes->axes_W.col(k).normalized() *
+                                                        (axes->length_m * i / steps)) *
+                 Eigen::Isometry3d::Identity();
+        d.rgba = colors[k];
+        items.push_back(d);
+      }
     }
   }
   return items;
@@ -344,7 +378,8 @@ std::vector<uint8_t> Workstation::RenderViewJpeg(const OrbitViewRequest& request
   rr.camera.far_m = 50;
   rr.want_depth = false;
   rr.want_labels = false;
-  return RenderJpeg(rr, request.jpeg_quality, t0, timing, /*with_overlay=*/true);
+  return RenderJpeg(rr, request.jpeg_quality, t0, timing, /*with_overlay=*/true,
+                    request.facet_axes);
 }
 
 std::vector<uint8_t> Workstation::RenderLiveJpeg(int jpeg_quality, FrameTiming* timing) {
@@ -371,8 +406,9 @@ std::vector<uint8_t> Workstation::RenderLiveJpeg(int jpeg_quality, FrameTiming* 
 
 std::vector<uint8_t> Workstation::RenderJpeg(const render::RenderRequest& request, int quality,
                                              std::chrono::steady_clock::time_point t0,
-                                             FrameTiming* timing, bool with_overlay) {
-  const std::vector<render::DrawItem> items = CurrentDrawList(with_overlay);
+                                             FrameTiming* timing, bool with_overlay,
+                                             const std::optional<FacetAxesOverlay>& axes) {
+  const std::vector<render::DrawItem> items = CurrentDrawList(with_overlay, axes);
   struct Result {
     std::vector<uint8_t> jpeg;
     render::RenderTiming timing;

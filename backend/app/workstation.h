@@ -48,8 +48,18 @@ struct HeadState {
   double tilt_lower_rad = 0, tilt_upper_rad = 0;
 };
 
+/** A facet's COG and principal axes drawn in the 3D view (paper 001, Fig. 5). */
+struct FacetAxesOverlay {
+  Eigen::Vector3d cog_W = Eigen::Vector3d::Zero();
+  /** Principal, secondary, tertiary axes (columns), drawn red, green, blue. */
+  Eigen::Matrix3d axes_W = Eigen::Matrix3d::Identity();
+  double length_m = 0.12;
+};
+
 /** A free view of robot and scene from an orbit around `target_W`. */
 struct OrbitViewRequest {
+  /** Draws this facet's COG (a red sphere) and axes. */
+  std::optional<FacetAxesOverlay> facet_axes;
   double azimuth_deg = 200;   ///< about world z, from +x
   double elevation_deg = 35;  ///< above the horizontal, in (-89, 89)
   double distance_m = 2.6;    ///< (0.2, 20]
@@ -158,12 +168,14 @@ class Workstation {
    * Draw items of the current state (scene with the objects where physics holds them, robot
    * at its joint positions); `with_overlay` adds the plan overlay (3D view only).
    */
-  std::vector<render::DrawItem> CurrentDrawList(bool with_overlay = false) const;
+  std::vector<render::DrawItem> CurrentDrawList(
+      bool with_overlay = false, const std::optional<FacetAxesOverlay>& axes = {}) const;
 
  private:
   std::vector<uint8_t> RenderJpeg(const render::RenderRequest& request, int quality,
                                   std::chrono::steady_clock::time_point t0, FrameTiming* timing,
-                                  bool with_overlay = false);
+                                  bool with_overlay = false,
+                                  const std::optional<FacetAxesOverlay>& axes = {});
   std::string NextSnapshotId();
   void Persist(const sensor::Snapshot& snap, const std::optional<std::string>& session_id);
 
@@ -187,6 +199,8 @@ class Workstation {
   std::vector<Eigen::Isometry3d> X_WO_;  // guarded by mu_
   std::optional<PlanOverlay> overlay_;   // guarded by mu_
   scene::MeshPtr path_marker_;           // sphere drawn along an overlay's tool path
+  scene::MeshPtr cog_marker_;            // sphere at a facet's COG
+  scene::MeshPtr axis_marker_;           // spheres along a facet's axes
   std::deque<std::shared_ptr<const sensor::Snapshot>> snapshots_;  // newest first, guarded
   uint64_t snapshot_counter_ = 0;                                  // guarded
   std::string id_prefix_;

@@ -29,3 +29,8 @@ target_link_libraries(tandem_perception
 # GCC 12 reports a false -Warray-bounds inside Eigen's umeyama (instantiated by PCL's ICP,
 # Eigen 3.4's SSE load of a 3-float vector); only this file instantiates it.
 set_source_files_properties(object_fitter.cc PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
+# Facets (issue 5, paper 001 section 4): own PCA-window normals and regions
+# (internal_facet_steps.cc, OpenCV's mean shift), PCL's integral-image normals and RANSAC
+# plane in internal_facet_pcl.cc only.
+target_sources(tandem_perception PRIVATE facets.cc internal_facet_steps.cc internal_facet_pcl.cc)
+target_link_libraries(tandem_perception PRIVATE nlohmann_json::nlohmann_json)

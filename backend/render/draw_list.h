@@ -3,8 +3,10 @@
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
+#include "common/image.h"
 #include "render/renderer.h"
 #include "scene/mesh.h"
 #include "scene/robot_model.h"
@@ -16,6 +18,8 @@ namespace tandem::render {
 struct DrawListOptions {
   bool include_floor = true;
   bool include_table = true;
+  /** The scene's bin (Scene::bin), when it has one: a floor and four walls, label 0. */
+  bool include_bin = true;
   bool include_objects = true;
   bool include_robot = true;
   /** Label of every robot visual in label images; 0 (default) = "no object". */
@@ -38,9 +42,21 @@ struct DrawListOptions {
  */
 struct SceneGeometry {
   scene::MeshPtr floor;      // centered at its own origin
-  scene::MeshPtr table_top;  // centered at its own origin
+  scene::MeshPtr table_top;  // centered at its own origin; textured when the surface is gravel
   scene::MeshPtr table_leg;  // centered; nullptr when the table has no room for legs
+  /** The bin's floor, its two walls across x and its two along x; nullptr without a bin. */
+  scene::MeshPtr bin_floor, bin_wall_x, bin_wall_y;
 };
+
+/**
+ * A gravel texture: many small pebbles (grey, brown and beige, 3-12 px across, each shaded
+ * as a dome lit from the top left and casting a soft shadow) on dark grit, tileable, RGB8
+ * of size_px x size_px (the visually confusing background of paper 001's experiments; at
+ * 1024 px over a 0.8-1.2 m table a pebble is a few millimetres). Deterministic in seed.
+ * Generated once per (seed, size_px) and cached for the process (thread-safe); ~0.25 s at
+ * 1024 px. Throws std::invalid_argument for size_px outside [16, 4096].
+ */
+std::shared_ptr<const ImageRgb8> GravelTexture(uint32_t seed, int size_px = 1024);
 
 /**
  * Builds the floor and table meshes for `scene`. Throws std::invalid_argument naming the
@@ -52,6 +68,8 @@ SceneGeometry BuildSceneGeometry(const scene::Scene& scene, const DrawListOption
  * Draw items for one frame, in world coordinates:
  *  - the floor (label 0), a slab whose top is z = 0;
  *  - the table top (its top surface at table.X_WT) and four legs down to z = 0 (table.label);
+ *    the top textured with GravelTexture(table.surface_seed) when table.surface is "gravel";
+ *  - the bin (Scene::bin) as five boxes, a floor and four walls, in bin.rgba (label 0);
  *  - each object with a mesh at X_WO: its label and rgba; kTextured samples the mesh's
  *    texture (falls back to rgba without one), kTranslucent is blended, kOpaque has alpha 1;
  *  - the robot's visuals at X_WL[link] * X_LG (options.robot_label), when robot is given.

@@ -6,6 +6,7 @@ add_library(tandem_scene
   world.cc
   scene_robot.cc
   object_generator.cc
+  natural_objects.cc
   internal_urdf_check.cc
   internal_console_capture.cc
   internal_json_field.cc

@@ -6,12 +6,14 @@
 #include <cmath>
 #include <cstdlib>
 #include <optional>
+#include <random>
 #include <set>
 #include <stdexcept>
 
 #include "common/image_io.h"
 #include "scene/internal_json_field.h"
 #include "scene/internal_urdf_check.h"
+#include "scene/natural_objects.h"
 #include "scene/object_generator.h"
 
 namespace tandem::scene {
@@ -33,8 +35,17 @@ struct ParseContext {
   PackageResolver resolver;
 };
 
+/** A non-negative integer that fits a uint32_t. */
+uint32_t Seed(const JsonField& f) {
+  const double v = f.NumberIn(0, 4294967295.0);
+  if (v != std::floor(v)) {
+    f.Fail("must be an integer");
+  }
+  return static_cast<uint32_t>(v);
+}
+
 Table ParseTable(const JsonField& f) {
-  f.RequireObject({"size_m", "height_m", "thickness_m", "pose", "rgba"});
+  f.RequireObject({"size_m", "height_m", "thickness_m", "pose", "rgba", "surface", "surface_seed"});
   Table t;
   if (f.Has("size_m")) {
     const JsonField s = f.Get("size_m");
@@ -69,7 +80,46 @@ Table ParseTable(const JsonField& f) {
   if (f.Has("rgba")) {
     t.rgba = f.Get("rgba").Rgba();
   }
+  if (f.Has("surface")) {
+    t.surface = f.Get("surface").String();
+    if (t.surface != "plain" && t.surface != "gravel") {
+      f.Get("surface").Fail("unknown surface '" + t.surface + "' (known: plain, gravel)");
+    }
+  }
+  if (f.Has("surface_seed")) {
+    t.surface_seed = Seed(f.Get("surface_seed"));
+  }
   return t;
+}
+
+/** Where an open box of outside size `size` and wall `wall` stands (see Bin). */
+Bin ParseBin(const JsonField& f) {
+  f.RequireObject({"xyz", "yaw_deg", "size_m", "wall_m", "rgba"});
+  Bin b;
+  b.p_W = f.Get("xyz").Numbers(3);
+  if (f.Has("yaw_deg")) {
+    b.yaw_rad = DegToRad(f.Get("yaw_deg").Number());
+  }
+  if (f.Has("size_m")) {
+    const JsonField s = f.Get("size_m");
+    b.size_m = s.Numbers(3);
+    if (!(b.size_m.minCoeff() >= 0.02 && b.size_m.maxCoeff() <= 2)) {
+      s.Fail("sides must be in [0.02, 2] m");
+    }
+  }
+  if (f.Has("wall_m")) {
+    b.wall_m = f.Get("wall_m").NumberIn(0.001, 0.1);
+  }
+  if (!(2 * b.wall_m < b.size_m.head<2>().minCoeff() && b.wall_m < b.size_m.z())) {
+    f.Get(f.Has("wall_m") ? "wall_m" : "size_m")
+        .Fail("walls of " + std::to_string(b.wall_m) + " m leave no room inside " +
+              std::to_string(b.size_m.x()) + " x " + std::to_string(b.size_m.y()) + " x " +
+              std::to_string(b.size_m.z()) + " m");
+  }
+  if (f.Has("rgba")) {
+    b.rgba = f.Get("rgba").Rgba();
+  }
+  return b;
 }
 
 Eigen::Vector3d ParseScale(const JsonField& f) {
@@ -79,6 +129,20 @@ Eigen::Vector3d ParseScale(const JsonField& f) {
     f.Fail("scale factors must be > 0");
   }
   return s;
+}
+
+/** Generates a natural object's mesh (scaled by o.scale) with its mass and color into o. */
+void SetNaturalMesh(const NaturalObjectSpec& spec, SceneObject& o) {
+  NaturalObject n = MakeNaturalObject(spec);
+  if (o.scale != Eigen::Vector3d::Ones()) {
+    n.mesh.Transform(Eigen::Isometry3f::Identity(), o.scale.cast<float>());
+    n.mass_kg = EnclosedVolume(n.mesh) * n.density_kg_per_m3;
+  }
+  o.mesh = std::make_shared<const TriMesh>(std::move(n.mesh));
+  o.rgba = n.rgba;
+  o.mass_kg = n.mass_kg;
+  o.material = Material::kOpaque;
+  o.name = n.name;
 }
 
 /** Loads the object's mesh and fills in the built-in look where the file does not say. */
@@ -100,6 +164,12 @@ void LoadObjectMesh(const JsonField& mesh_field, ParseContext& ctx, SceneObject&
     o.rgba = Eigen::Vector4f(look.r, look.g, look.b, look.a);
     o.mass_kg = look.mass_kg;
     o.material = look.translucent ? Material::kTranslucent : Material::kOpaque;
+  } else if (IsNaturalUri(o.mesh_uri)) {
+    try {
+      SetNaturalMesh(ParseNaturalUri(o.mesh_uri), o);
+    } catch (const std::invalid_argument& e) {
+      mesh_field.Fail(e.what());
+    }
   } else {
     try {
       o.mesh = ctx.cache.Load(ctx.resolver.Resolve(o.mesh_uri, ctx.base_dir), scale);
@@ -158,16 +228,17 @@ SceneObject ParseObject(const JsonField& f, const Table& table, ParseContext& ct
     if (o.name.empty()) {
       f.Get("name").Fail("is empty");
     }
-  } else {
-    o.name = o.mesh_uri.starts_with(kBuiltin) ? o.mesh_uri.substr(kBuiltin.size())
-                                              : fs::path(o.mesh_uri).stem().string();
+  } else if (o.mesh_uri.starts_with(kBuiltin)) {
+    o.name = o.mesh_uri.substr(kBuiltin.size());
+  } else if (!IsNaturalUri(o.mesh_uri)) {  // natural objects are named by SetNaturalMesh
+    o.name = fs::path(o.mesh_uri).stem().string();
   }
   if (f.Has("pose") == f.Has("on_table")) {
     f.Fail("give exactly one of 'pose' and 'on_table'");
   }
   o.X_WO = f.Has("pose") ? f.Get("pose").Pose() : OnTable(f.Get("on_table"), table, *o.mesh);
   if (f.Has("mass_kg")) {
-    o.mass_kg = f.Get("mass_kg").NumberIn(1e-3, 100.0);
+    o.mass_kg = f.Get("mass_kg").NumberIn(1e-4, 100.0);
   }
   if (f.Has("rgba")) {
     o.rgba = f.Get("rgba").Rgba();
@@ -273,7 +344,148 @@ void ParseObjects(const JsonField& f, ParseContext& ctx, Scene& scene) {
   }
 }
 
+/** Portable uniform numbers (std distributions differ between standard libraries). */
+double Uniform(std::mt19937_64& rng, double lo, double hi) {
+  return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
+
+/** A rotation drawn uniformly (Shoemake's quaternion from three uniform numbers). */
+Eigen::Matrix3d RandomRotation(std::mt19937_64& rng) {
+  const double u1 = Uniform(rng, 0, 1), u2 = Uniform(rng, 0, 2 * M_PI),
+               u3 = Uniform(rng, 0, 2 * M_PI);
+  const double a = std::sqrt(1 - u1), b = std::sqrt(u1);
+  return Eigen::Quaterniond(a * std::cos(u2), a * std::sin(u2), b * std::cos(u3), b * std::sin(u3))
+      .normalized()
+      .toRotationMatrix();
+}
+
+Pile ParsePileSpec(const JsonField& f, const Table& table) {
+  f.RequireObject({"count", "seed", "kinds", "xy", "radius_m"});
+  Pile p;
+  if (f.Has("count")) {
+    const double n = f.Get("count").NumberIn(1, 50);
+    if (n != std::floor(n)) {
+      f.Get("count").Fail("must be an integer");
+    }
+    p.count = static_cast<int>(n);
+  }
+  if (f.Has("seed")) {
+    p.seed = Seed(f.Get("seed"));
+  }
+  if (f.Has("kinds")) {
+    const JsonField kinds = f.Get("kinds");
+    p.kinds.clear();
+    for (const JsonField& k : kinds.Items()) {
+      const std::string name = k.String();
+      if (!NaturalKindFromName(name)) {
+        k.Fail("unknown kind '" + name + "' (known: rock, brick, wood)");
+      }
+      p.kinds.push_back(name);
+    }
+    if (p.kinds.empty()) {
+      kinds.Fail("is empty; name at least one of rock, brick, wood");
+    }
+  }
+  if (f.Has("xy")) {
+    p.xy_T = f.Get("xy").Numbers(2);
+  }
+  if (f.Has("radius_m")) {
+    p.radius_m = f.Get("radius_m").NumberIn(0.02, 2.0);
+  }
+  const Eigen::Vector2d reach = p.xy_T.cwiseAbs() + Eigen::Vector2d::Constant(p.radius_m);
+  if ((reach - table.size_m / 2).maxCoeff() > 1e-9) {
+    // The radius is to blame when the disc fits nowhere on the top, else where it is put.
+    const bool radius_too_big = p.radius_m > table.size_m.minCoeff() / 2;
+    f.Get(radius_too_big || !f.Has("xy") ? "radius_m" : "xy")
+        .Fail("the drop region (center (" + std::to_string(p.xy_T.x()) + ", " +
+              std::to_string(p.xy_T.y()) + "), radius " + std::to_string(p.radius_m) +
+              " m) is not inside the table top (half sizes " +
+              std::to_string(table.size_m.x() / 2) + " x " + std::to_string(table.size_m.y() / 2) +
+              " m)");
+  }
+  return p;
+}
+
+/**
+ * Generates the pile's objects and spawns them above the table: each at the lowest height in
+ * one of 40 random spots of the drop disc where its bounding sphere clears the table and every
+ * earlier object's by 1 cm (plus 0-2 cm, so that they land one after another), turned at random.
+ */
+void SpawnPile(Pile& pile, Scene& scene) {
+  constexpr double kGap_m = 0.01;
+  std::mt19937_64 rng(static_cast<uint64_t>(pile.seed) * 0x9E3779B97F4A7C15ull + 0x5111e);
+  struct Placed {
+    Eigen::Vector3d c_T;
+    double r;
+  };
+  std::vector<Placed> placed;
+  pile.first_object = scene.objects.size();
+  const size_t kind_offset = rng() % pile.kinds.size();
+  for (size_t k = 0; k < static_cast<size_t>(pile.count); ++k) {
+    // Round robin from a random start: every kind is in a pile of at least as many objects.
+    const std::string& kind = pile.kinds[(k + kind_offset) % pile.kinds.size()];
+    NaturalObjectSpec spec{*NaturalKindFromName(kind),
+                           static_cast<uint32_t>(pile.seed * 100u + static_cast<uint32_t>(k)),
+                           std::nullopt};
+    SceneObject o;
+    o.mesh_uri = NaturalUri(spec);
+    SetNaturalMesh(spec, o);
+    const Eigen::Vector3d c_O = o.mesh->Bounds().center().cast<double>();
+    double r = 0;
+    for (const Eigen::Vector3f& p : o.mesh->positions) {
+      r = std::max(r, (p.cast<double>() - c_O).norm());
+    }
+    const double disc = std::max(0.0, pile.radius_m - r);
+    std::optional<Eigen::Vector3d> best;
+    for (int attempt = 0; attempt < 40; ++attempt) {
+      const double rho = disc * std::sqrt(Uniform(rng, 0, 1)), phi = Uniform(rng, 0, 2 * M_PI);
+      Eigen::Vector3d c(pile.xy_T.x() + rho * std::cos(phi), pile.xy_T.y() + rho * std::sin(phi),
+                        r + kGap_m);
+      for (const Placed& q : placed) {
+        const double reach = r + q.r + kGap_m;
+        const double d = (c - q.c_T).head<2>().norm();
+        if (d < reach) {
+          c.z() = std::max(c.z(), q.c_T.z() + std::sqrt(reach * reach - d * d));
+        }
+      }
+      if (!best || c.z() < best->z()) {
+        best = c;
+      }
+    }
+    best->z() += Uniform(rng, 0, 0.02);
+    placed.push_back({*best, r});
+    const Eigen::Matrix3d R = RandomRotation(rng);
+    o.X_WO = scene.table.X_WT * Eigen::Translation3d(*best) * Eigen::Isometry3d(R) *
+             Eigen::Translation3d(-c_O);
+    scene.objects.push_back(std::move(o));
+  }
+}
+
+/** Appends the pile's objects, named uniquely after the objects already there. */
+void ParsePile(const JsonField& f, Scene& scene) {
+  Pile pile = ParsePileSpec(f, scene.table);
+  SpawnPile(pile, scene);
+  std::set<std::string> names;
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    SceneObject& o = scene.objects[i];
+    const std::string stem = o.name;
+    for (int k = 2; i >= pile.first_object && names.count(o.name); ++k) {
+      o.name = stem + "_" + std::to_string(k);
+    }
+    names.insert(o.name);
+    o.label = static_cast<uint16_t>(i + 1);
+  }
+  scene.pile = std::move(pile);
+}
+
 }  // namespace
+
+bool Bin::Contains(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d p_B = Eigen::AngleAxisd(-yaw_rad, Eigen::Vector3d::UnitZ()) * (p - p_W);
+  const Eigen::Vector2d inner = 0.5 * size_m.head<2>() - Eigen::Vector2d::Constant(wall_m);
+  return std::abs(p_B.x()) < inner.x() && std::abs(p_B.y()) < inner.y() && p_B.z() >= 0 &&
+         p_B.z() <= size_m.z();
+}
 
 Scene ParseScene(const std::string& json_text, const fs::path& base_dir, MeshCache* cache,
                  const std::string& what) {
@@ -284,7 +496,7 @@ Scene ParseScene(const std::string& json_text, const fs::path& base_dir, MeshCac
     throw std::invalid_argument(what + ": not valid JSON: " + e.what());
   }
   const JsonField root(doc, "", what);
-  root.RequireObject({"name", "floor_size_m", "table", "objects", "robot"});
+  root.RequireObject({"name", "floor_size_m", "table", "objects", "pile", "bin", "robot"});
   MeshCache local_cache;
   ParseContext ctx{fs::absolute(base_dir), cache ? *cache : local_cache, {}};
   Scene scene;
@@ -301,6 +513,12 @@ Scene ParseScene(const std::string& json_text, const fs::path& base_dir, MeshCac
   }
   if (root.Has("objects")) {
     ParseObjects(root.Get("objects"), ctx, scene);
+  }
+  if (root.Has("pile")) {
+    ParsePile(root.Get("pile"), scene);
+  }
+  if (root.Has("bin")) {
+    scene.bin = ParseBin(root.Get("bin"));
   }
   scene.table.label = static_cast<uint16_t>(scene.objects.size() + 1);
   return scene;
@@ -382,7 +600,9 @@ std::string SceneToJson(const Scene& scene) {
                 {"pose",
                  {{"xy", {t.X_WT.translation().x(), t.X_WT.translation().y()}},
                   {"yaw_deg", Canonical(RadToDeg(std::atan2(x_axis.y(), x_axis.x())), 1e-9)}}},
-                {"rgba", RgbaToJson(t.rgba)}};
+                {"rgba", RgbaToJson(t.rgba)},
+                {"surface", t.surface},
+                {"surface_seed", t.surface_seed}};
   json objects = json::array();
   for (const auto& o : scene.objects) {
     objects.push_back(ObjectToJson(o));
@@ -391,6 +611,14 @@ std::string SceneToJson(const Scene& scene) {
               {"floor_size_m", scene.floor_size_m},
               {"table", table},
               {"objects", objects}};
+  if (scene.bin) {
+    const Bin& b = *scene.bin;
+    doc["bin"] = {{"xyz", {b.p_W.x(), b.p_W.y(), b.p_W.z()}},
+                  {"yaw_deg", Canonical(RadToDeg(b.yaw_rad), 1e-9)},
+                  {"size_m", {b.size_m.x(), b.size_m.y(), b.size_m.z()}},
+                  {"wall_m", b.wall_m},
+                  {"rgba", RgbaToJson(b.rgba)}};
+  }
   if (!scene.robot.urdf.empty()) {
     doc["robot"] = RobotToJson(scene.robot);
   }

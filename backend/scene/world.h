@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,7 +25,7 @@ enum class Material {
 /** One rigid object on the table. */
 struct SceneObject {
   std::string name;      // unique in the scene, e.g. "coffee_cup"
-  std::string mesh_uri;  // "builtin:coffee_cup", a file path, or package:// URI
+  std::string mesh_uri;  // "builtin:coffee_cup", "natural:rock?seed=3", a path or package:// URI
   MeshPtr mesh;          // loaded from mesh_uri, in the object frame O
   Eigen::Vector3d scale = Eigen::Vector3d::Ones();  // applied to mesh_uri's file at load
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
@@ -45,6 +46,48 @@ struct Table {
   Eigen::Vector4f rgba{0.55f, 0.42f, 0.30f, 1.0f};
   /** Label of the table in label images (after all objects). */
   uint16_t label = 0;
+  /**
+   * Look of the top surface: "plain" (rgba) or "gravel" (a generated gravel texture, the
+   * visually confusing background of paper 001's experiments; seeded by surface_seed).
+   */
+  std::string surface = "plain";
+  uint32_t surface_seed = 1;
+};
+
+/**
+ * An open box, fixed in the world, that cleared objects are dropped into (paper 001, Fig. 9):
+ * a floor and four walls, static in physics, drawn like the table (label: none).
+ */
+struct Bin {
+  /** Center of the bin's floor (its outside bottom) in the world, m. */
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  double yaw_rad = 0;
+  /** Outside size x, y and wall height z, m; wall (and floor) thickness, m. */
+  Eigen::Vector3d size_m{0.30, 0.30, 0.20};
+  double wall_m = 0.01;
+  Eigen::Vector4f rgba{0.25f, 0.35f, 0.55f, 1.0f};
+  /** True if p_W lies inside the bin's walls (x, y) and below its rim (z). */
+  bool Contains(const Eigen::Vector3d& p_W) const;
+};
+
+/**
+ * A pile of natural objects to be dropped onto the table (scene file key "pile", paper 001's
+ * cluttered table). Parsing generates Scene::objects [first_object, first_object + count)
+ * from it, above the table at staggered heights and random orientations, not touching each
+ * other; sim::SettlePile (backend/sim/pile.h) drops them in physics and then clears
+ * Scene::pile. SceneToJson writes the objects as plain objects and no "pile" key.
+ */
+struct Pile {
+  int count = 8;
+  /** Object k gets natural-object seed seed * 100 + k (mod 2^32); kinds and poses too. */
+  uint32_t seed = 1;
+  /** Kinds drawn from (NaturalKindName: "rock", "brick", "wood"). */
+  std::vector<std::string> kinds{"rock", "brick", "wood"};
+  /** Center of the drop region in the table frame T, m, and its radius, m. */
+  Eigen::Vector2d xy_T = Eigen::Vector2d::Zero();
+  double radius_m = 0.12;
+  /** Index in Scene::objects of the pile's first object. */
+  size_t first_object = 0;
 };
 
 /** Where the robot stands and how its joints are set. */
@@ -63,6 +106,10 @@ struct Scene {
   Table table;
   std::vector<SceneObject> objects;
   RobotPlacement robot;
+  /** Where cleared objects go; none in most scenes. */
+  std::optional<Bin> bin;
+  /** Set while a pile's objects hang where they were spawned (not yet settled). */
+  std::optional<Pile> pile;
   /** Floor extent for rendering (square, centered at the origin), meters. */
   double floor_size_m = 8.0;
 };

@@ -12,3 +12,4 @@ target_link_libraries(tandem_sim
   PUBLIC tandem::scene
   PRIVATE PkgConfig::BULLET)
 tandem_target_warnings(tandem_sim)
+target_sources(tandem_sim PRIVATE pile.cc)

@@ -15,7 +15,7 @@ namespace tandem::sim {
 namespace {
 
 /** What a Bullet body is, in its user index; the user index 2 holds the object or link. */
-enum BodyKind { kFloor = 0, kTable = 1, kObject = 2, kLink = 3 };
+enum BodyKind { kFloor = 0, kTable = 1, kObject = 2, kLink = 3, kBin = 4 };
 
 /** A contact point closer than this counts as touching, m. */
 constexpr double kTouchDistance_m = 0.002;
@@ -81,6 +81,36 @@ class DynamicsWorld : public btDiscreteDynamicsWorld {
   }
 };
 
+/**
+ * The spring contact of one kinematic link with one static body: the link is pushed out
+ * along the normal of its deepest point with stiffness * that depth, applied at the centroid
+ * of its penetrating points (SimParams::support_stiffness_N_per_m). The deepest point, not
+ * the sum over points, so the force does not depend on how many points Bullet reports for a
+ * face resting on a face.
+ */
+struct SupportSpring : btCollisionWorld::ContactResultCallback {
+  const btCollisionObject* link = nullptr;
+  double depth = 0;
+  Eigen::Vector3d normal_W = Eigen::Vector3d::Zero();  // out of the static body, on the link
+  Eigen::Vector3d sum_p_W = Eigen::Vector3d::Zero();
+  int points = 0;
+
+  btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper* a, int, int,
+                           const btCollisionObjectWrapper*, int, int) override {
+    const double d = -cp.getDistance();
+    if (d <= 0) return 0;
+    // The normal on B points at A.
+    const bool link_is_a = a->getCollisionObject() == link;
+    sum_p_W += internal::FromBt(link_is_a ? cp.getPositionWorldOnA() : cp.getPositionWorldOnB());
+    ++points;
+    if (d > depth) {
+      depth = d;
+      normal_W = (link_is_a ? 1.0 : -1.0) * internal::FromBt(cp.m_normalWorldOnB);
+    }
+    return 0;
+  }
+};
+
 }  // namespace
 
 struct SimWorld::Impl {
@@ -119,6 +149,9 @@ struct SimWorld::Impl {
   double step_left_N = 0, step_right_N = 0;
   Wrench wrench;
   double left_N = 0, right_N = 0;
+  double support_N = 0, left_support_N = 0, right_support_N = 0;
+  /** Static bodies the gripper's support springs act against (table, bin, floor). */
+  std::vector<btRigidBody*> supports;
 
   btRigidBody* AddBody(std::unique_ptr<btCollisionShape> shape, double mass, const btTransform& X_W,
                        int kind, int index, double friction) {
@@ -140,6 +173,8 @@ struct SimWorld::Impl {
   }
 
   void AddFloorAndTable(const scene::Scene& scene);
+  void AddBin(const scene::Bin& bin);
+  void MeasureSupport();
   void AddObjects(const scene::Scene& scene);
   void AddRobot();
   void PoseRobot(bool teleport);
@@ -156,9 +191,9 @@ void SimWorld::Impl::AddFloorAndTable(const scene::Scene& scene) {
     const double half = 0.5 * scene.floor_size_m, depth = 0.1;
     auto box = std::make_unique<btBoxShape>(internal::ToBt(Eigen::Vector3d(half, half, depth)));
     box->setMargin(btScalar(0.001));
-    AddBody(std::move(box), 0,
-            internal::ToBt(Eigen::Isometry3d(Eigen::Translation3d(0, 0, -depth))), kFloor, 0,
-            p.table_friction);
+    supports.push_back(AddBody(
+        std::move(box), 0, internal::ToBt(Eigen::Isometry3d(Eigen::Translation3d(0, 0, -depth))),
+        kFloor, 0, p.table_friction));
   } else {
     AddBody(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0), 0,
             btTransform::getIdentity(), kFloor, 0, p.table_friction);
@@ -184,7 +219,59 @@ void SimWorld::Impl::AddFloorAndTable(const scene::Scene& scene) {
                                Eigen::Translation3d(sx * hx, sy * hy, -t.thickness_m - 0.5 * leg)));
     }
   }
-  AddBody(std::move(compound), 0, internal::ToBt(t.X_WT), kTable, 0, p.table_friction);
+  supports.push_back(
+      AddBody(std::move(compound), 0, internal::ToBt(t.X_WT), kTable, 0, p.table_friction));
+}
+
+void SimWorld::Impl::AddBin(const scene::Bin& bin) {
+  const Eigen::Vector3d s = bin.size_m;
+  const double w = bin.wall_m;
+  auto compound = std::make_unique<btCompoundShape>();
+  auto add_box = [&](const Eigen::Vector3d& size, const Eigen::Vector3d& center) {
+    auto box = std::make_unique<btBoxShape>(internal::ToBt(Eigen::Vector3d(0.5 * size)));
+    box->setMargin(btScalar(0.001));
+    compound->addChildShape(internal::ToBt(Eigen::Isometry3d(Eigen::Translation3d(center))),
+                            box.get());
+    shapes.push_back(std::move(box));
+  };
+  // Frame at the center of the floor's outside bottom, z up, x along the bin's yaw.
+  add_box({s.x(), s.y(), w}, {0, 0, 0.5 * w});
+  for (const double side : {-1.0, 1.0}) {
+    add_box({w, s.y(), s.z()}, {side * 0.5 * (s.x() - w), 0, 0.5 * s.z()});
+    add_box({s.x() - 2 * w, w, s.z()}, {0, side * 0.5 * (s.y() - w), 0.5 * s.z()});
+  }
+  const Eigen::Isometry3d X_WBin =
+      Eigen::Translation3d(bin.p_W) * Eigen::AngleAxisd(bin.yaw_rad, Eigen::Vector3d::UnitZ());
+  supports.push_back(
+      AddBody(std::move(compound), 0, internal::ToBt(X_WBin), kBin, 0, p.table_friction));
+}
+
+void SimWorld::Impl::MeasureSupport() {
+  // Kinematic links and static bodies make no contacts in Bullet (both immovable), so the
+  // gripper's contacts with them are computed here, per gripper link and static body whose
+  // bounding boxes overlap.
+  for (size_t l = 0; l < link_bodies.size(); ++l) {
+    if (!link_bodies[l] || !in_gripper[l]) continue;
+    btVector3 lo, hi;
+    link_bodies[l]->getAabb(lo, hi);
+    for (btRigidBody* s : supports) {
+      btVector3 slo, shi;
+      s->getAabb(slo, shi);
+      if (!TestAabbAgainstAabb2(lo, hi, slo, shi)) continue;
+      SupportSpring spring;
+      spring.link = link_bodies[l];
+      world.contactPairTest(link_bodies[l], s, spring);
+      if (spring.points == 0) continue;
+      const double normal_N = p.support_stiffness_N_per_m * spring.depth;
+      const Eigen::Vector3d F_W = normal_N * spring.normal_W;
+      const Eigen::Vector3d p_W = spring.sum_p_W / spring.points;
+      wrench.force_N += F_W;
+      wrench.torque_Nm += p_W.cross(F_W);
+      support_N += normal_N;
+      if (static_cast<int>(l) == left_link) left_support_N += normal_N;
+      if (static_cast<int>(l) == right_link) right_support_N += normal_N;
+    }
+  }
 }
 
 void SimWorld::Impl::AddObjects(const scene::Scene& scene) {
@@ -319,6 +406,7 @@ void SimWorld::Impl::PhysicsStep() {
   time += h;
   ++physics_steps;
   Measure(h);
+  MeasureSupport();
   left_N += step_left_N;
   right_N += step_right_N;
 }
@@ -342,6 +430,8 @@ std::string SimWorld::Impl::BodyName(const btCollisionObject* o) const {
       return "floor";
     case kTable:
       return "table";
+    case kBin:
+      return "bin";
     case kObject:
       return object_names[o->getUserIndex2()];
     default:
@@ -373,6 +463,7 @@ SimWorld::SimWorld(const scene::Scene& scene, const scene::RobotModel& robot,
   DemandPositive(params.sleep_linear_mps, "sleep_linear_mps");
   DemandPositive(params.sleep_angular_radps, "sleep_angular_radps");
   DemandPositive(params.sleep_after_s, "sleep_after_s");
+  DemandPositive(params.support_stiffness_N_per_m, "support_stiffness_N_per_m");
   if (params.solver_iterations < 1 || params.object_slabs < 1 || params.object_sectors < 1) {
     throw std::invalid_argument(
         "SimParams: solver_iterations = " + std::to_string(params.solver_iterations) +
@@ -410,6 +501,7 @@ SimWorld::SimWorld(const scene::Scene& scene, const scene::RobotModel& robot,
   }
   if (params.contact_islands) m.world.UseContactIslands();
   m.AddFloorAndTable(scene);
+  if (scene.bin) m.AddBin(*scene.bin);
   m.AddObjects(scene);
   m.AddRobot();
   m.PoseRobot(true);
@@ -439,6 +531,7 @@ void SimWorld::Step(double duration_s) {
   m.q_from = m.q;
   m.wrench = Wrench{};
   m.left_N = m.right_N = 0;
+  m.support_N = m.left_support_N = m.right_support_N = 0;
   for (int k = 1; k <= n; ++k) {
     const double a = static_cast<double>(k) / n;
     for (size_t i = 0; i < m.q.size(); ++i) {
@@ -455,6 +548,9 @@ void SimWorld::Step(double duration_s) {
   m.wrench.torque_Nm = X_WF.linear().transpose() * T_W;
   m.left_N /= n;
   m.right_N /= n;
+  m.support_N /= n;
+  m.left_support_N /= n;
+  m.right_support_N /= n;
 }
 
 double SimWorld::Settle(double max_s) {
@@ -500,6 +596,9 @@ void SimWorld::ApplyToScene(scene::Scene& scene) const {
 Wrench SimWorld::WristWrench() const { return impl_->wrench; }
 double SimWorld::left_finger_force_N() const { return impl_->left_N; }
 double SimWorld::right_finger_force_N() const { return impl_->right_N; }
+double SimWorld::support_force_N() const { return impl_->support_N; }
+double SimWorld::left_finger_support_N() const { return impl_->left_support_N; }
+double SimWorld::right_finger_support_N() const { return impl_->right_support_N; }
 
 std::vector<RobotContact> SimWorld::RobotContacts() const {
   const Impl& m = *impl_;
@@ -546,6 +645,23 @@ bool SimWorld::ObjectToppled(int i, double max_tilt_rad) const {
 bool SimWorld::ObjectFellOffTable(int i) const {
   TANDEM_DEMAND(i >= 0 && i < static_cast<int>(impl_->objects.size()));
   return ObjectPoses()[i].translation().z() < impl_->table_top_z - 0.05;
+}
+
+void SimWorld::SetObjectPose(int i, const Eigen::Isometry3d& X_WO) {
+  Impl& m = *impl_;
+  TANDEM_DEMAND(i >= 0 && i < static_cast<int>(m.objects.size()));
+  btRigidBody* body = m.objects[i].body;
+  const btTransform X = internal::ToBt(X_WO * m.objects[i].X_CO.inverse());
+  body->setWorldTransform(X);
+  body->setInterpolationWorldTransform(X);
+  body->getMotionState()->setWorldTransform(X);
+  body->setLinearVelocity(btVector3(0, 0, 0));
+  body->setAngularVelocity(btVector3(0, 0, 0));
+  body->setInterpolationLinearVelocity(btVector3(0, 0, 0));
+  body->setInterpolationAngularVelocity(btVector3(0, 0, 0));
+  body->clearForces();
+  body->activate(true);
+  m.world.updateSingleAabb(body);
 }
 
 }  // namespace tandem::sim

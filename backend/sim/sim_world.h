@@ -87,6 +87,15 @@ struct SimParams {
   bool floor_box = true;
   /** Table legs' side, m (as render::DrawListOptions). */
   double table_leg_width_m = 0.05;
+  /**
+   * The gripper (the F/T link and below) against static bodies (table, bin, floor): the
+   * kinematic robot would pass through them without a force, so each gripper link that
+   * penetrates one is pushed back with stiffness * its deepest penetration along that
+   * point's normal (a spring contact, as a soft table cover; the depth counts from the
+   * link hull's 1 mm collision margin, as Bullet's contacts do). That force loads the wrist sensor
+   * (WristWrench) and is reported by support_force_N(); it does not stop the motion. N/m (> 0).
+   */
+  double support_stiffness_N_per_m = 5000.0;
 };
 
 /** A wrench in the wrist F/T frame: force on the gripper from contacts, and torque about the frame
@@ -106,7 +115,8 @@ struct RobotContact {
 
 /**
  * A Bullet dynamics world built from a scene: the table (a static top and four legs), the floor
- * (a plane at z = 0), each object a dynamic body (a compound of convex slab hulls of its mesh,
+ * (a plane at z = 0), the bin when the scene has one (Scene::bin: a static floor and four
+ * walls, body name "bin"), each object a dynamic body (a compound of convex slab hulls of its mesh,
  * its mass from the scene, its center of mass at the mesh's bounding-box center), and the
  * robot's links as kinematic bodies (convex hulls of their collision geometry) that follow the
  * commanded joint positions. The fingers are kinematic too: they move toward the gripper
@@ -143,11 +153,21 @@ class SimWorld {
   /** Writes the object poses into `scene` (the renderer then draws the physics state). */
   void ApplyToScene(scene::Scene& scene) const;
 
-  /** Contact wrench on the gripper in the wrist F/T frame, averaged over the last Step(). */
+  /**
+   * Contact wrench on the gripper in the wrist F/T frame, averaged over the last Step():
+   * contacts with objects and the support springs of static bodies; no gravity of its own.
+   */
   Wrench WristWrench() const;
   /** Normal force of each finger on whatever it touches, over the last Step(), N. */
   double left_finger_force_N() const;
   double right_finger_force_N() const;
+  /**
+   * Normal force with which the gripper presses static bodies (table top, bin, floor), and
+   * each finger's share, averaged over the last Step(), N (SimParams::support_stiffness_N_per_m).
+   */
+  double support_force_N() const;
+  double left_finger_support_N() const;
+  double right_finger_support_N() const;
   /** Every robot-scene contact of the last physics step. */
   std::vector<RobotContact> RobotContacts() const;
 
@@ -159,6 +179,11 @@ class SimWorld {
   bool ObjectToppled(int i, double max_tilt_rad = 0.7853981633974483) const;
   /** Object i below the table top by more than 5 cm (fell off, on the floor or falling). */
   bool ObjectFellOffTable(int i) const;
+  /**
+   * Puts object i at X_WO (mesh frame O in the world) at rest, awake: an experiment resets an
+   * object to the same pose before each trial.
+   */
+  void SetObjectPose(int i, const Eigen::Isometry3d& X_WO);
 
  private:
   struct Impl;

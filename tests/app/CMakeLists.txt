@@ -42,3 +42,16 @@ add_dependencies(select_test tandem)
 tandem_add_test(experiment_test LABELS integration slow
   SOURCES experiment_test.cc
   LIBS tandem::app nlohmann_json::nlohmann_json)
+tandem_add_test(facet_api_test LABELS integration slow
+  SOURCES facet_api_test.cc
+  LIBS tandem::app PkgConfig::HTTPLIB)
+
+# Issue 5: compliant grasp, push and pull on the fixed-base arm (paper 001, section 5).
+tandem_add_test(compliant_runner_test LABELS integration slow
+  SOURCES compliant_runner_test.cc
+  LIBS tandem::app nlohmann_json::nlohmann_json)
+
+# Issue 5: `tandem facets` on a real organized cloud and on mOSD's unorganized test43.
+tandem_add_test(facets_command_test LABELS integration
+  SOURCES facets_command_test.cc
+  LIBS tandem::app nlohmann_json::nlohmann_json)

@@ -61,12 +61,13 @@ class ServedWorkstation {
     sp.token = kToken;
     http_ = std::make_unique<server::HttpServer>(sp);
     live_ = std::make_unique<LiveCameraSource>(*ws_, 20.0);
-    RegisterApiRoutes(*http_, *ws_, events_, *live_, executor_.get());
+    services_ = RegisterApiRoutes(*http_, *ws_, events_, *live_, executor_.get());
     port_ = http_->Start();
   }
   ~ServedWorkstation() {
     events_.CloseAll();
     http_->Stop();
+    if (services_.clearing) services_.clearing->Shutdown();
   }
   ServedWorkstation(const ServedWorkstation&) = delete;
   ServedWorkstation& operator=(const ServedWorkstation&) = delete;
@@ -82,6 +83,8 @@ class ServedWorkstation {
   store::Store& db() { return *db_; }
   server::EventHub& events() { return events_; }
   RobotExecutor& executor() { return *executor_; }
+  Workstation& workstation() { return *ws_; }
+  const ApiServices& services() const { return services_; }
   JobRecorder& recorder() { return *recorder_; }
 
  private:
@@ -93,6 +96,7 @@ class ServedWorkstation {
   std::unique_ptr<RobotExecutor> executor_;
   std::unique_ptr<LiveCameraSource> live_;
   std::unique_ptr<server::HttpServer> http_;
+  ApiServices services_;
   int port_ = 0;
 };
 

@@ -43,3 +43,11 @@ tandem_target_warnings(planning_bench)
 add_executable(sim_bench sim_bench.cc)
 target_link_libraries(sim_bench PRIVATE tandem::planning tandem::sim)
 tandem_target_warnings(sim_bench)
+
+# Facets (issue 5): mOSD coverage and purity, time per step at 640x480 against PCL's
+# integral-image normals alone in the same run.
+add_executable(facet_bench facet_bench.cc)
+target_link_libraries(facet_bench PRIVATE tandem::perception tandem::sensor tandem_pcl)
+target_compile_definitions(facet_bench PRIVATE
+  TANDEM_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+tandem_target_warnings(facet_bench)

@@ -33,6 +33,10 @@ if(TARGET tandem)
   # a pick is ~30 s of physics, the first fit builds the model database.
   tandem_add_browser_test(browser_robot tandem browser-artifacts robot.test.js robot_state.test.js)
   set_tests_properties(browser_robot PROPERTIES TIMEOUT 900)
+  # Facets (issue 5): the facet view, the context menu from the server's facet doc, a grasp and
+  # an "act here" push as compliant jobs, the long press. Physics as fast as it goes.
+  tandem_add_browser_test(browser_facets tandem browser-artifacts facets.test.js)
+  set_tests_properties(browser_facets PROPERTIES TIMEOUT 900)
 endif()
 # Against tests/server/fake_workstation: the page and the server library end to end.
 if(TARGET fake_workstation)

@@ -5,3 +5,7 @@ tandem_add_test(perception_test LABELS unit
 tandem_add_test(object_fitter_test LABELS unit
   SOURCES object_fitter_test.cc
   LIBS tandem::perception)
+# Issue 5: facets (paper 001, section 4) on ray-cast boxes and the mOSD tabletop clouds.
+tandem_add_test(facets_test LABELS unit
+  SOURCES facets_test.cc
+  LIBS tandem::perception nlohmann_json::nlohmann_json)

@@ -3,3 +3,8 @@ tandem_add_test(sim_test LABELS unit
   SOURCES collision_checker_test.cc sim_world_test.cc
   LIBS tandem::sim tandem::planning)
 target_include_directories(sim_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_sources(sim_test PRIVATE pile_test.cc)
+# Issue 5: the gripper's spring contacts with static bodies, the bin, object resets.
+tandem_add_test(support_contact_test LABELS unit
+  SOURCES support_contact_test.cc
+  LIBS tandem::sim tandem::planning)

@@ -19,6 +19,11 @@ import { API_PREFIX } from './wire.js';
 /** @typedef {import('./wire.js').JobList} JobList */
 /** @typedef {import('./wire.js').JobRequest} JobRequest */
 /** @typedef {import('./wire.js').EStopState} EStopState */
+/** @typedef {import('./wire.js').FacetSet} FacetSet */
+/** @typedef {import('./wire.js').FacetsRequest} FacetsRequest */
+/** @typedef {import('./wire.js').FacetImage} FacetImage */
+/** @typedef {import('./wire.js').ClearingDoc} ClearingDoc */
+/** @typedef {import('./wire.js').ClearingRequest} ClearingRequest */
 /** @typedef {import('../transport/http.js').HttpClient} HttpClient */
 
 export class TandemApi {
@@ -104,8 +109,9 @@ export class TandemApi {
   }
 
   /**
-   * Queues a pick (state "queued"); 409 fit_pending / no_fit / no_object / estop_engaged,
-   * 429 queue_full, 400 invalid_field.
+   * Queues a pick or a compliant action (state "queued"); 409 fit_pending / no_fit /
+   * no_object / estop_engaged / action_infeasible, 429 queue_full, 400 invalid_field (a pixel
+   * without depth: field "pixel").
    * @param {JobRequest} request @returns {Promise<Job>}
    */
   submitJob(request) {
@@ -142,6 +148,41 @@ export class TandemApi {
     return this.http.json('POST', `${API_PREFIX}/estop/release`, {});
   }
 
+  // --- Facets and clearing (issue 5) --------------------------------------------------------
+
+  /**
+   * Segments a snapshot into facets and analyses them (404 unknown snapshot, 400 invalid_field).
+   * @param {string} snapshotId @param {FacetsRequest} [request] @returns {Promise<FacetSet>}
+   */
+  computeFacets(snapshotId, request = {}) {
+    return this.http.json('POST', `${API_PREFIX}/snapshots/${encodeURIComponent(snapshotId)}/facets`, request);
+  }
+
+  /** @param {string} id @returns {Promise<FacetSet>} */
+  facetSet(id) {
+    return this.http.json('GET', `${API_PREFIX}/facets/${encodeURIComponent(id)}`);
+  }
+
+  /** URL of one image of a facet set. @param {string} id @param {FacetImage} name */
+  facetImageUrl(id, name) {
+    return `${API_PREFIX}/facets/${encodeURIComponent(id)}/${name}`;
+  }
+
+  /** @returns {Promise<ClearingDoc>} */
+  clearing() {
+    return this.http.json('GET', `${API_PREFIX}/clearing`);
+  }
+
+  /** Starts the clearing task (paper 001, Fig. 9). @param {ClearingRequest} request @returns {Promise<ClearingDoc>} */
+  startClearing(request) {
+    return this.http.json('POST', `${API_PREFIX}/clearing`, request);
+  }
+
+  /** @returns {Promise<ClearingDoc>} */
+  stopClearing() {
+    return this.http.json('POST', `${API_PREFIX}/clearing/stop`, {});
+  }
+
   /** URL of an orbit view image. @param {ViewParams} p @returns {string} */
   viewUrl(p) {
     const q = new URLSearchParams({
@@ -152,6 +193,10 @@ export class TandemApi {
       height: String(Math.round(p.height)),
     });
     if (p.target) q.set('target', p.target.map((v) => v.toFixed(3)).join(','));
+    if (p.facets_id && p.facet !== undefined) {
+      q.set('facets_id', p.facets_id);
+      q.set('facet', String(p.facet));
+    }
     return `${API_PREFIX}/view.jpg?${q}`;
   }
 

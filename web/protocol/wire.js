@@ -103,6 +103,8 @@ export const API_PREFIX = '/api/v1';
  * @property {number} width          Pixels.
  * @property {number} height         Pixels.
  * @property {[number, number, number]=} target  World point looked at, meters.
+ * @property {string=} facets_id  With `facet`: draw that facet's COG and axes (issue 5).
+ * @property {number=} facet
  */
 
 // --- Interactive selection (issue 3) ------------------------------------------------------
@@ -239,9 +241,10 @@ export const API_PREFIX = '/api/v1';
  * POST /api/v1/jobs (201), GET /api/v1/jobs/{id}, SSE "job" (on every change).
  * @typedef {object} Job
  * @property {string} id  "job-0001", ...
- * @property {'pick'} kind
+ * @property {'pick' | 'compliant'} kind  "compliant": a grasp, push or pull on a facet or pixel (issue 5).
  * @property {JobStateName} state
- * @property {string} stage  pregrasp, approach, close, lift, carry, lower, release, retreat, home ("" before it runs).
+ * @property {string} stage  Picks: pregrasp, approach, close, lift, carry, lower, release, retreat, home; compliant
+ *   jobs: the phase (launch, guarded_move, close, lift, transport, drop, push, retreat, home); "" before it runs.
  * @property {number} progress  0..1 over the whole job.
  * @property {number} sim_time_s
  * @property {string} message  Why it was cancelled or failed.
@@ -255,17 +258,147 @@ export const API_PREFIX = '/api/v1';
  * @property {number} started_unix_ms
  * @property {number} finished_unix_ms
  * @property {JobPreview | null} preview
- * @property {PickOutcome | null} outcome
+ * @property {PickOutcome | CompliantOutcome | null} outcome  PickOutcome for kind "pick", CompliantOutcome for "compliant".
+ * @property {CompliantActionKind} [action]  Compliant jobs: what the robot does.
+ * @property {[number, number, number]} [target_m]  Compliant jobs: the facet's COG or the pixel's 3D point, world, m.
+ * @property {FacetRef | null} [facet]  Compliant jobs: the facet acted on; null for "act here" on a pixel.
  */
 
 /**
- * POST /api/v1/jobs body: exactly one of selection_id and object.
+ * POST /api/v1/jobs body: exactly one of selection_id, object, facet and pixel; facet and
+ * pixel need `action` (compliant jobs, issue 5).
  * @typedef {object} JobRequest
  * @property {string} [selection_id]  Pick the object its fit stands for, at the fitted pose.
  * @property {string} [object]        A scene object by name.
+ * @property {FacetRef} [facet]       Act on a facet of a facet set: 409 action_infeasible (field "action",
+ *   the facet action's reason) when that action is not feasible there.
+ * @property {PixelRef} [pixel]       "Act here": on the 3D point of a snapshot pixel; 400 (field "pixel") without depth.
+ * @property {CompliantActionKind} [action]
  * @property {number} [grasp]         Index into the selection fit's grasps.
  * @property {[number, number]} [place_xy_m]  Where to put it on the table; left out: put it back.
  * @property {boolean} [confirm_first]  Plan, then wait for POST .../confirm (default true).
+ */
+
+// --- Facets and compliant actions (issue 5; paper 001) -------------------------------------
+
+/** @typedef {'grasp' | 'push' | 'pull'} CompliantActionKind */
+
+/** A facet of a facet set. @typedef {{ facets_id: string, id: number }} FacetRef */
+
+/** A snapshot pixel (pixel centers at integers). @typedef {{ snapshot_id: string, u: number, v: number }} PixelRef */
+
+/**
+ * One phase of a compliant action as it ran.
+ * @typedef {{ name: string, status: string, reason: string, sim_time_s: number, peak_force_N?: number }} CompliantPhase
+ */
+
+/**
+ * A grasp, push or pull judged by physics.
+ * @typedef {object} CompliantOutcome
+ * @property {string} status  "success" or the first failure.
+ * @property {boolean} [success]
+ * @property {string} reason
+ * @property {CompliantActionKind} action
+ * @property {string | null} object  The scene object it acted on (sim); "" or null when none.
+ * @property {boolean} lifted
+ * @property {boolean} in_bin
+ * @property {number} object_moved_m
+ * @property {number} contact_force_N  At the guarded move's stop.
+ * @property {number} [contact_height_m]
+ * @property {number} [peak_support_force_N]
+ * @property {number} [plan_ms]
+ * @property {CompliantPhase[]} phases
+ * @property {number} sim_time_s
+ * @property {number} wall_s
+ */
+
+/** One action the facet offers, and why not when it is not feasible. @typedef {{ kind: CompliantActionKind, feasible: boolean, reason: string }} FacetAction */
+
+/**
+ * A facet (paper 001, section 4): pixels are image coordinates (centers at integers), 3D in
+ * the world frame, meters.
+ * @typedef {object} Facet
+ * @property {number} id  k in labels16.png.
+ * @property {number} pixel_count
+ * @property {[number, number, number, number]} bbox_px  u0, v0, u1, v1 (inclusive).
+ * @property {[number, number]} centroid_px
+ * @property {[number, number, number]} color_rgb  Its color in facets.png.
+ * @property {[number, number, number]} cog_m
+ * @property {[number, number] | null} cog_px  Null when it projects behind the camera.
+ * @property {[[number, number, number], [number, number, number], [number, number, number]]} axes
+ *   Principal, secondary, tertiary (world unit vectors).
+ * @property {([number, number] | null)[]} axes_px  Image point of cog + 0.05 m * axis i (null: behind the camera).
+ * @property {[number, number, number]} extent_m  Along each axis.
+ * @property {[number, number, number]} normal
+ * @property {number} cog_height_m  Above the support.
+ * @property {number} top_height_m
+ * @property {number} grasp_width_m
+ * @property {boolean} is_support  The supporting surface: no actions, not drawn in facets.png.
+ * @property {string | null} object  Simulation only: the scene object most of its pixels show.
+ * @property {FacetAction[]} actions
+ */
+
+/**
+ * POST /api/v1/snapshots/{id}/facets (201), GET /api/v1/facets/{id}.
+ * @typedef {object} FacetSet
+ * @property {string} id  "facets-0003".
+ * @property {string} snapshot_id
+ * @property {number} width
+ * @property {number} height
+ * @property {{ n: [number, number, number], d: number, source: 'table' | 'ransac' | 'operator' }} support
+ *   The support plane n·x + d = 0, world.
+ * @property {Record<string, number>} timings_ms  edges, normals, overlay, mean_shift, regions, analysis, total.
+ * @property {Record<string, string>} [images]  URL of each image (facets, labels16, edges, normals, overlay, mean_shift).
+ * @property {Facet[]} facets
+ */
+
+/**
+ * POST /api/v1/snapshots/{id}/facets body (all optional).
+ * @typedef {object} FacetsRequest
+ * @property {[[number, number], [number, number], [number, number]]} [support_points_px]
+ *   Three pixels on the supporting surface (paper 001, 5.1).
+ * @property {number} [depth_jump_m]  Discontinuity threshold (default 0.02).
+ * @property {number} [min_facet_px]
+ */
+
+/** The images of a facet set: GET /api/v1/facets/{id}/{name}. */
+export const FACET_IMAGES = /** @type {const} */ (['facets.png', 'labels16.png', 'edges.png', 'normals.png', 'overlay.png', 'mean_shift.png']);
+/** @typedef {typeof FACET_IMAGES[number]} FacetImage */
+
+/** @typedef {'idle' | 'running' | 'done' | 'stopped'} ClearingStateName */
+
+/**
+ * One action of the clearing task.
+ * @typedef {object} ClearingRecord
+ * @property {number} n  1-based.
+ * @property {string} facets_id
+ * @property {number} facet
+ * @property {number} [facets_on_table]  Object facets seen when it was chosen.
+ * @property {CompliantActionKind} action
+ * @property {string} [job_id]
+ * @property {string | null} object  What physics says it acted on ("" or null: nothing).
+ * @property {string} status  The compliant outcome's status ("success", ...).
+ * @property {string} [reason]
+ * @property {number} time_s  Perception, planning and motion of this action.
+ * @property {number} [perception_ms]
+ * @property {number} [sim_time_s]
+ */
+
+/**
+ * GET /api/v1/clearing, POST /api/v1/clearing, SSE "clearing" (paper 001, Fig. 9).
+ * @typedef {object} ClearingDoc
+ * @property {ClearingStateName} state
+ * @property {string} [message]  Why it ended.
+ * @property {ClearingRecord[]} actions
+ * @property {number} remaining_facets  Object facets in the latest detection (-1 before any).
+ * @property {string | null} facets_id  The latest facet set ("" before any).
+ * @property {string} [snapshot_id]
+ * @property {number} [elapsed_s]
+ */
+
+/**
+ * POST /api/v1/clearing body. auto: the robot picks the next facet itself (largest feasible grasp, else push).
+ * @typedef {{ max_actions?: number, mode: 'auto' | 'operator' }} ClearingRequest
  */
 
 /** GET/POST /api/v1/estop, SSE "estop". @typedef {{ engaged: boolean, reason?: string }} EStopState */
@@ -275,6 +408,7 @@ export const API_PREFIX = '/api/v1';
 /** SSE "hello": sent first on each connection. @typedef {{ server: string, session: string }} HelloEvent */
 /** SSE "state": a partial state change. @typedef {{ robot?: { head?: HeadState } }} StateEvent */
 /** SSE "dropped": events this client missed. @typedef {{ count: number }} DroppedEvent */
+/** SSE "clearing": the clearing task changed. @typedef {ClearingDoc} ClearingEvent */
 /** SSE "snapshot": a snapshot was taken. @typedef {SnapshotInfo} SnapshotEvent */
 /**
  * SSE "selection_fit": the background fit of one revision of a selection finished (null: no
@@ -283,4 +417,4 @@ export const API_PREFIX = '/api/v1';
  */
 
 /** Names of the server-sent events. */
-export const EVENTS = /** @type {const} */ (['hello', 'state', 'snapshot', 'selection_fit', 'job', 'estop', 'dropped']);
+export const EVENTS = /** @type {const} */ (['hello', 'state', 'snapshot', 'selection_fit', 'job', 'estop', 'clearing', 'dropped']);

@@ -56,6 +56,7 @@ export const INITIAL_ROBOT = {
  *   | { type: 'robot/place', place: [number, number] | null }
  *   | { type: 'robot/submitting' }
  *   | { type: 'robot/submitted', job: Job }
+ *   | { type: 'robot/accepted', job: Job }
  *   | { type: 'robot/refused', message: string }
  *   | { type: 'robot/selection-changed' }} RobotAction
  */
@@ -106,6 +107,8 @@ export function reduceRobot(s, a) {
     case 'robot/submitting': return { ...s, submitting: true, error: null };
     // The place target was for this pick (the job keeps it); the next one puts back by default.
     case 'robot/submitted': return { ...s, submitting: false, error: null, place: null, jobs: upsert(s.jobs, a.job) };
+    // A job that is not a pick (a compliant action from the facet menu): the pick's choices stay.
+    case 'robot/accepted': return { ...s, error: null, jobs: upsert(s.jobs, a.job) };
     case 'robot/refused': return { ...s, submitting: false, error: a.message };
     case 'robot/selection-changed': return s.grasp === null ? s : { ...s, grasp: null };
   }
@@ -134,7 +137,7 @@ export function awaitingJob(s) {
 export function shownPlace(s) {
   if (s.place) return s.place;
   const j = focusJob(s);
-  return j && !isTerminal(j.state) ? j.place_xy_m : null;
+  return j && !isTerminal(j.state) ? j.place_xy_m ?? null : null;
 }
 
 /** True while some job moves the robot. @param {RobotState} s */
@@ -150,14 +153,50 @@ export function pathLengthM(path) {
   return len;
 }
 
+/** @typedef {import('../protocol/wire.js').PickOutcome} PickOutcome */
+/** @typedef {import('../protocol/wire.js').CompliantOutcome} CompliantOutcome */
+
+/** A pick's outcome, or null (none yet, or a compliant job). @param {Job} j @returns {PickOutcome | null} */
+export const pickOutcome = (j) => (j.kind !== 'compliant' && j.outcome ? /** @type {PickOutcome} */ (j.outcome) : null);
+/** A compliant job's outcome, or null. @param {Job} j @returns {CompliantOutcome | null} */
+export const compliantOutcome = (j) => (j.kind === 'compliant' && j.outcome ? /** @type {CompliantOutcome} */ (j.outcome) : null);
+
+/** Whether the job's outcome is a success. @param {Job} j */
+export function jobSucceeded(j) {
+  const c = compliantOutcome(j);
+  if (c) return c.status === 'success';
+  return pickOutcome(j)?.success === true;
+}
+
 /**
- * What a job's outcome says in a line: lifted / placed / collisions, and the reason on failure.
+ * What a job is about in a few words: "soup can" for a pick, "grasp facet 3 · rock 2" or
+ * "push here" for a compliant action.
+ * @param {Job} j @returns {string}
+ */
+export function jobTitle(j) {
+  const obj = (j.object ?? '').replaceAll('_', ' ');
+  if (j.kind !== 'compliant') return obj;
+  const what = `${j.action ?? 'act'} ${j.facet ? `facet ${j.facet.id}` : 'here'}`;
+  return obj ? `${what} · ${obj}` : what;
+}
+
+/**
+ * What a job's outcome says in a line. Picks: lifted / placed / collisions; compliant
+ * actions: lifted / in the bin / how far the object moved / contact force; the reason on
+ * failure.
  * @param {Job} j @returns {string}
  */
 export function outcomeLine(j) {
-  const o = j.outcome;
-  if (!o) return j.message || (j.state === 'cancelled' ? 'cancelled' : '');
   const yes = (/** @type {boolean} */ b) => (b ? 'yes' : 'no');
+  const c = compliantOutcome(j);
+  if (c) {
+    const parts = c.action === 'grasp' ? [`lifted ${yes(c.lifted)}`, `in bin ${yes(c.in_bin)}`] : [];
+    parts.push(`moved ${(100 * c.object_moved_m).toFixed(1)} cm`, `contact ${c.contact_force_N.toFixed(1)} N`);
+    if (c.status !== 'success') parts.push(c.reason || j.message || c.status);
+    return parts.join(' · ');
+  }
+  const o = pickOutcome(j);
+  if (!o) return j.message || (j.state === 'cancelled' ? 'cancelled' : '');
   const place = o.place_error_m !== undefined ? ` (${(100 * o.place_error_m).toFixed(1)} cm off)` : '';
   const parts = [`lifted ${yes(o.lifted)}`, `placed ${yes(o.placed)}${place}`,
     `collisions ${o.collisions.minor} minor / ${o.collisions.major} major`];
@@ -166,10 +205,11 @@ export function outcomeLine(j) {
 }
 
 /**
- * The stage's position in the pick: "lift 4/9".
- * @param {string} stage @returns {string}
+ * The stage's position in the pick: "lift 4/9"; a compliant job's phase by name ("guarded move").
+ * @param {string} stage @param {Job['kind']} [kind] @returns {string}
  */
-export function stageLabel(stage) {
+export function stageLabel(stage, kind = 'pick') {
+  if (kind === 'compliant') return stage.replaceAll('_', ' ');
   const i = STAGES.indexOf(/** @type {typeof STAGES[number]} */ (stage));
   return i < 0 ? stage : `${stage} ${i + 1}/${STAGES.length}`;
 }

@@ -6,6 +6,8 @@
 import { INITIAL_CONNECTION } from '../transport/connection.js';
 import { INITIAL_SELECTION, reduceSelection } from './selection.js';
 import { INITIAL_ROBOT, reduceRobot } from './robot.js';
+import { INITIAL_FACETS, reduceFacets } from './facets.js';
+import { INITIAL_CLEARING, reduceClearing } from './clearing.js';
 
 /** @typedef {import('../protocol/wire.js').WorkstationState} WorkstationState */
 /** @typedef {import('../protocol/wire.js').HeadState} HeadState */
@@ -15,8 +17,17 @@ import { INITIAL_ROBOT, reduceRobot } from './robot.js';
 /** @typedef {import('./selection.js').SelectionAction} SelectionAction */
 /** @typedef {import('./robot.js').RobotState} RobotState */
 /** @typedef {import('./robot.js').RobotAction} RobotAction */
+/** @typedef {import('./facets.js').FacetsState} FacetsState */
+/** @typedef {import('./facets.js').FacetsAction} FacetsAction */
+/** @typedef {import('./clearing.js').ClearingState} ClearingState */
+/** @typedef {import('./clearing.js').ClearingAction} ClearingAction */
 
-/** @typedef {'color' | 'depth' | 'labels'} SnapshotMode */
+/**
+ * What the snapshot canvas shows: a channel of the snapshot, the normals image of its facet
+ * set, or the live camera (paper 001's radio button: the current image or the snapshot the
+ * facets were computed on).
+ * @typedef {'color' | 'depth' | 'labels' | 'normals' | 'live'} SnapshotMode
+ */
 /** @typedef {{ azimuth_deg: number, elevation_deg: number, distance_m: number }} Orbit */
 
 /**
@@ -38,6 +49,8 @@ import { INITIAL_ROBOT, reduceRobot } from './robot.js';
  * @property {boolean} helpOpen
  * @property {SelectionState} selection  The object selection on the shown snapshot.
  * @property {RobotState} robot  Jobs, e-stop and the next pick's choices.
+ * @property {FacetsState} facets  The facet view on the snapshot (issue 5).
+ * @property {ClearingState} clearing  The clearing task (issue 5).
  */
 
 /** @typedef {{ time_ms: number, text: string, tone: 'info' | 'ok' | 'warn' | 'bad' }} LogEntry */
@@ -66,6 +79,8 @@ export const INITIAL_STATE = {
   helpOpen: false,
   selection: INITIAL_SELECTION,
   robot: INITIAL_ROBOT,
+  facets: INITIAL_FACETS,
+  clearing: INITIAL_CLEARING,
 };
 
 /**
@@ -90,7 +105,9 @@ export const INITIAL_STATE = {
  *   | { type: 'snapshot/detail', snapshot: SnapshotInfo }
  *   | { type: 'help', open: boolean }
  *   | SelectionAction
- *   | RobotAction} Action
+ *   | RobotAction
+ *   | FacetsAction
+ *   | ClearingAction} Action
  */
 
 /** @param {number} v @param {number} lo @param {number} hi */
@@ -162,6 +179,7 @@ export function reduce(s, a) {
       const known = s.snapshots.some((x) => x.id === a.snapshot.id);
       return {
         ...s, snapshot: a.snapshot, snapshotBusy: false, selection: selectionFor(s, a.snapshot.id),
+        facets: facetsFor(s, a.snapshot.id),
         snapshots: known ? s.snapshots : [...s.snapshots, a.snapshot],
         status: { ...s.status, action: `snapshot ${a.snapshot.id}` },
       };
@@ -169,7 +187,7 @@ export function reduce(s, a) {
     case 'snapshot/list': return { ...s, snapshots: a.snapshots };
     case 'snapshot/select': {
       const snap = s.snapshots.find((x) => x.id === a.id);
-      return snap ? { ...s, snapshot: snap, selection: selectionFor(s, snap.id) } : s;
+      return snap ? { ...s, snapshot: snap, selection: selectionFor(s, snap.id), facets: facetsFor(s, snap.id) } : s;
     }
     case 'snapshot/detail': {
       // The full answer (intrinsics, X_WC) replaces the list's summary.
@@ -191,11 +209,20 @@ export function reduce(s, a) {
     case 'error': return { ...s, status: { ...s.status, error: a.message } };
     case 'help': return { ...s, helpOpen: a.open };
     case 'robot/available': case 'robot/jobs': case 'robot/job': case 'robot/estop': case 'robot/grasp':
-    case 'robot/choose-place': case 'robot/place': case 'robot/submitting': case 'robot/submitted':
+    case 'robot/choose-place': case 'robot/place': case 'robot/submitting': case 'robot/submitted': case 'robot/accepted':
     case 'robot/refused': case 'robot/selection-changed': {
       const robot = reduceRobot(s.robot, a);
       return robot === s.robot ? s : { ...s, robot };
     }
+    case 'facets/show': case 'facets/computing': case 'facets/computed': case 'facets/failed':
+    case 'facets/hover': case 'facets/select': case 'facets/menu': case 'facets/marking-support':
+    case 'facets/support-point': case 'facets/support-clear': case 'facets/acting': case 'facets/acted':
+    case 'facets/snapshot-changed': {
+      const facets = reduceFacets(s.facets, a);
+      return facets === s.facets ? s : { ...s, facets };
+    }
+    case 'clearing/doc': case 'clearing/busy': case 'clearing/failed':
+      return { ...s, clearing: reduceClearing(s.clearing, a) };
     default: {
       const selection = reduceSelection(s.selection, a);
       if (selection === s.selection) return s;
@@ -204,6 +231,14 @@ export function reduce(s, a) {
       return { ...s, selection, robot };
     }
   }
+}
+
+/**
+ * The facet view once `snapshotId` is shown: hover, choice and menu reset on a new snapshot.
+ * @param {AppState} s @param {string} snapshotId
+ */
+function facetsFor(s, snapshotId) {
+  return s.snapshot?.id === snapshotId ? s.facets : reduceFacets(s.facets, { type: 'facets/snapshot-changed', snapshotId });
 }
 
 /**

@@ -9,16 +9,28 @@ import { DEFAULT_ORBIT, orbitDrag, orbitZoom } from '../state/update.js';
 import { orbitCamera, project as orbitProject } from '../state/camera.js';
 import { fitMarkers } from '../state/selection.js';
 import { shownPlace } from '../state/robot.js';
+import { setFor } from '../state/facets.js';
 import { byId } from './dom.js';
 import { drawMarkers } from './selection_view.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 /** @typedef {import('../state/update.js').Orbit} Orbit */
 /** @typedef {import('../protocol/wire.js').SelectionFit} SelectionFit */
+/** @typedef {import('../protocol/wire.js').FacetRef} FacetRef */
+
+/**
+ * The facet whose COG and axes the server draws into the 3D view: the chosen one, while the
+ * facet view is on (issue 5).
+ * @param {AppState} s @returns {FacetRef | null}
+ */
+export function shownFacet(s) {
+  const set = setFor(s.facets, s.snapshot?.id);
+  return s.facets.on && set && s.facets.selected !== null ? { facets_id: set.id, id: s.facets.selected } : null;
+}
 
 export class OrbitView {
   /**
-   * @param {(orbit: Orbit, width: number, height: number) => Promise<Blob>} fetchView
+   * @param {(orbit: Orbit, width: number, height: number, facet: FacetRef | null) => Promise<Blob>} fetchView
    * @param {() => Orbit} getOrbit
    * @param {(orbit: Orbit) => void} setOrbit
    * @param {(message: string) => void} onError
@@ -45,11 +57,17 @@ export class OrbitView {
     this.pinchPx = 0;
     /** @type {Orbit | null} */
     this.shown = null;
-    this.loader = new LatestWins(async (/** @type {Orbit} */ orbit) => {
+    /** The facet drawn by the server (its key "facets-0003:2", "" for none). */
+    this.facetKey = '';
+    /** @type {FacetRef | null} */
+    this.facet = null;
+    this.loader = new LatestWins(async (/** @type {{ orbit: Orbit, facet: FacetRef | null }} */ req) => {
       const { w, h } = this.requestSize();
+      const { orbit, facet } = req;
       try {
-        const bitmap = await createImageBitmap(await fetchView(orbit, w, h));
+        const bitmap = await createImageBitmap(await fetchView(orbit, w, h, facet));
         this.paint(bitmap, orbit);
+        this.canvas.dataset.facet = facet ? `${facet.facets_id}:${facet.id}` : '';
       } catch (e) {
         onError(`3D view: ${e instanceof Error ? e.message : e}`);
       }
@@ -63,7 +81,7 @@ export class OrbitView {
    * moving). At most one request is in flight; refreshes meanwhile collapse into one.
    */
   refresh() {
-    this.loader.push(this.getOrbit());
+    this.loader.push({ orbit: this.getOrbit(), facet: this.facet });
   }
 
   /** Pixel size to request: the canvas's CSS size times the device pixel ratio (max 2). */
@@ -169,10 +187,15 @@ export class OrbitView {
     const o = s.orbit;
     this.readout.textContent =
       `az ${o.azimuth_deg.toFixed(0)}°  el ${o.elevation_deg.toFixed(0)}°  ${o.distance_m.toFixed(2)} m`;
-    if (this.shown !== o) {
+    const facet = shownFacet(s);
+    const key = facet ? `${facet.facets_id}:${facet.id}` : '';
+    if (this.shown !== o || key !== this.facetKey) {
       this.shown = o;
-      this.loader.push(o);
+      this.facetKey = key;
+      this.facet = facet;
+      this.loader.push({ orbit: o, facet });
     }
+    if (facet) this.readout.textContent += `  · facet ${facet.id} axes`;
   }
 }
 

@@ -5,7 +5,7 @@
  * the progress bar, the outcome) and the list of jobs, each with its progress and outcome.
  * Draws from AppState and reports clicks; never calls the API.
  */
-import { focusJob, isTerminal, outcomeLine, pathLengthM, stageLabel } from '../state/robot.js';
+import { focusJob, isTerminal, jobSucceeded, jobTitle, outcomeLine, pathLengthM, stageLabel } from '../state/robot.js';
 import { byId, make } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
@@ -155,7 +155,7 @@ export class RobotPanel {
     this.root.dataset.job = j?.id ?? '';
     this.root.dataset.jobState = j?.state ?? '';
     if (!j) return;
-    this.cardTitle.textContent = `${j.id} · ${j.object.replaceAll('_', ' ')}`;
+    this.cardTitle.textContent = `${j.id} · ${jobTitle(j)}`;
     this.cardState.textContent = STATE_TEXT[j.state];
     this.cardState.dataset.state = j.state;
     const p = j.preview;
@@ -174,7 +174,7 @@ export class RobotPanel {
     if (showBar) this.drawBar(this.bar, this.barFill, this.barText, j);
     this.outcome.hidden = !isTerminal(j.state);
     this.outcome.textContent = outcomeLine(j);
-    this.outcome.dataset.success = String(j.outcome?.success === true);
+    this.outcome.dataset.success = String(jobSucceeded(j));
     const awaiting = j.state === 'awaiting_confirmation';
     this.confirm.hidden = !awaiting;
     this.confirm.disabled = !awaiting || !(p && p.status === 'planned');
@@ -189,7 +189,7 @@ export class RobotPanel {
     fill.style.width = `${(100 * f).toFixed(1)}%`;
     bar.dataset.state = j.state;
     bar.dataset.progress = f.toFixed(3);
-    const stage = j.stage ? stageLabel(j.stage) : '';
+    const stage = j.stage ? stageLabel(j.stage, j.kind) : '';
     const name = j.state.replace('_', ' ');
     text.textContent = j.state === 'running' ? `${stage} · ${Math.round(100 * f)}%`
       : isTerminal(j.state) ? `${name}${stage && j.state !== 'done' ? ` at ${stage}` : ''} · ${Math.round(100 * f)}%` : name;
@@ -209,7 +209,7 @@ export class RobotPanel {
       li.dataset.job = j.id;
       li.dataset.state = j.state;
       const head = make('div', 'job-head');
-      head.append(make('span', 'mono', j.id), make('span', 'job-obj', j.object.replaceAll('_', ' ')),
+      head.append(make('span', 'mono', j.id), make('span', 'job-obj', jobTitle(j)),
         make('span', 'spacer'), make('span', 'job-st', j.state.replace('_', ' ')));
       const bar = make('div', 'bar small');
       const fill = make('div', 'bar-fill');
@@ -220,7 +220,7 @@ export class RobotPanel {
       const line = outcomeLine(j);
       if (isTerminal(j.state) && line) {
         const o = make('div', 'job-outcome', line);
-        o.dataset.success = String(j.outcome?.success === true);
+        o.dataset.success = String(jobSucceeded(j));
         li.append(o);
       }
       return li;

@@ -10,7 +10,9 @@
  *   | 'orbit-down' | 'zoom-in' | 'zoom-out' | 'orbit-reset' | 'reconnect' | 'help' | 'close'
  *   | 'sel-rect' | 'sel-fg' | 'sel-bg' | 'brush-smaller' | 'brush-larger' | 'sel-undo' | 'sel-redo'
  *   | 'sel-clear' | 'sel-mode' | 'sel-overlay' | 'pick' | 'confirm' | 'cancel-job' | 'estop'
- *   | 'estop-release' | 'place-choose' | 'place-clear' | 'grasp-next' | 'grasp-prev'} ActionId
+ *   | 'estop-release' | 'place-choose' | 'place-clear' | 'grasp-next' | 'grasp-prev' | 'mode-normals'
+ *   | 'mode-live' | 'facets' | 'facet-next' | 'facet-prev' | 'facet-menu' | 'support-mark'
+ *   | 'support-clear' | 'clear-table'} ActionId
  */
 
 /**
@@ -31,6 +33,8 @@ export const SHORTCUTS = [
   { id: 'mode-color', keys: ['1'], label: 'Show color', group: 'Snapshot' },
   { id: 'mode-depth', keys: ['2'], label: 'Show depth', group: 'Snapshot' },
   { id: 'mode-labels', keys: ['3'], label: 'Show labels', group: 'Snapshot' },
+  { id: 'mode-normals', keys: ['4'], label: 'Show surface normals (of the facets)', group: 'Snapshot' },
+  { id: 'mode-live', keys: ['5'], label: 'Show the live image instead of the snapshot', group: 'Snapshot' },
   { id: 'pan-left', keys: ['ArrowLeft'], label: 'Pan left 5° (Shift: 1°)', group: 'Head', shown: '←' },
   { id: 'pan-right', keys: ['ArrowRight'], label: 'Pan right 5° (Shift: 1°)', group: 'Head', shown: '→' },
   { id: 'tilt-up', keys: ['ArrowUp'], label: 'Tilt up 5° (Shift: 1°)', group: 'Head', shown: '↑' },
@@ -44,7 +48,7 @@ export const SHORTCUTS = [
   { id: 'zoom-out', keys: ['-', '_'], label: 'Zoom out', group: '3D view', shown: '−' },
   { id: 'orbit-reset', keys: ['0'], label: 'Reset the view', group: '3D view' },
   { id: 'sel-rect', keys: ['n', 'N'], label: 'New rectangle around an object', group: 'Selection', shown: 'N' },
-  { id: 'sel-fg', keys: ['f', 'F'], label: 'Paint the object (red)', group: 'Selection', shown: 'F' },
+  { id: 'sel-fg', keys: ['f'], label: 'Paint the object (red)', group: 'Selection', shown: 'F' },
   { id: 'sel-bg', keys: ['b', 'B'], label: 'Paint background (blue); or right-drag', group: 'Selection', shown: 'B' },
   { id: 'brush-smaller', keys: ['['], label: 'Smaller brush', group: 'Selection' },
   { id: 'brush-larger', keys: [']'], label: 'Larger brush', group: 'Selection' },
@@ -54,7 +58,7 @@ export const SHORTCUTS = [
   { id: 'sel-clear', keys: ['x', 'X', 'Delete'], label: 'Clear the strokes (undoable)', group: 'Selection', shown: 'X / Del' },
   { id: 'sel-mode', keys: ['m', 'M'], label: 'Cycle cues: RGB, range, RGB+D', group: 'Selection', shown: 'M' },
   { id: 'sel-overlay', keys: ['v', 'V'], label: 'Show / hide the mask overlay', group: 'Selection', shown: 'V' },
-  { id: 'estop', keys: ['Pause', 'Escape'], label: 'E-STOP: stop the robot now (Esc when no dialog is open)', group: 'Robot', shown: 'Pause / Esc' },
+  { id: 'estop', keys: ['Pause', 'Escape'], label: 'E-STOP: stop the robot now (Esc with the help closed; with the robot still, Esc first closes a facet menu)', group: 'Robot', shown: 'Pause / Esc' },
   { id: 'estop-release', keys: ['e', 'E'], mod: true, shift: true, label: 'Release the e-stop', group: 'Robot', shown: 'Ctrl Shift E' },
   { id: 'pick', keys: ['p', 'P'], label: 'Pick the selected object (plan, then confirm)', group: 'Robot', shown: 'P' },
   { id: 'confirm', keys: ['Enter'], label: 'Confirm the previewed plan: the robot moves', group: 'Robot', shown: 'Enter' },
@@ -63,6 +67,13 @@ export const SHORTCUTS = [
   { id: 'grasp-prev', keys: ['G'], label: 'Previous grasp', group: 'Robot', help: false },
   { id: 'place-choose', keys: ['t', 'T'], label: 'Place at: click a point on the table in the snapshot', group: 'Robot', shown: 'T' },
   { id: 'place-clear', keys: ['u', 'U'], label: 'Put it back where it was (no place target)', group: 'Robot', shown: 'U' },
+  { id: 'facets', keys: ['F'], label: 'Facets on / off (computes them for the snapshot)', group: 'Facets', shown: 'Shift F' },
+  { id: 'facet-next', keys: ['Tab'], shift: false, label: 'Next facet (facets on; → too)', group: 'Facets', shown: 'Tab / →' },
+  { id: 'facet-prev', keys: ['Tab'], shift: true, label: 'Previous facet (facets on; ← too)', group: 'Facets', shown: 'Shift Tab / ←' },
+  { id: 'facet-menu', keys: ['ContextMenu'], label: 'Actions for the chosen facet (right-click, long-press)', group: 'Facets', shown: 'Enter / Menu' },
+  { id: 'support-mark', keys: ['o'], label: 'Mark the support: click 3 points (or Shift-click)', group: 'Facets', shown: 'O' },
+  { id: 'support-clear', keys: ['O'], label: 'Forget the marked support', group: 'Facets', shown: 'Shift O' },
+  { id: 'clear-table', keys: ['q', 'Q'], label: 'Clear the table (auto) / stop clearing', group: 'Facets', shown: 'Q' },
   { id: 'reconnect', keys: ['r', 'R'], label: 'Reconnect now', group: 'Page', shown: 'R' },
   { id: 'help', keys: ['?'], label: 'Show / hide this help', group: 'Page' },
   { id: 'close', keys: ['Escape'], label: 'Close the help', group: 'Page', shown: 'Esc' },

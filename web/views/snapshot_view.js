@@ -1,9 +1,13 @@
 // @ts-check
 /**
  * @file The snapshot canvas: draws the chosen channel (color / depth / labels) of the current
- * snapshot, fetched as a blob and decoded off the main thread with createImageBitmap.
+ * snapshot, or the normals image of its facet set, fetched as a blob and decoded off the main
+ * thread with createImageBitmap; or, in "live" mode, the head camera's current frame copied
+ * from the live <img> a few times a second (paper 001's radio button: the current image or
+ * the snapshot the facets were computed on).
  */
 import { containFit } from '../state/camera.js';
+import { setFor } from '../state/facets.js';
 import { byId } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
@@ -11,16 +15,23 @@ import { byId } from './dom.js';
 /** @typedef {import('../protocol/wire.js').SnapshotInfo} SnapshotInfo */
 
 const MODE_URL = /** @type {const} */ ({ color: 'color', depth: 'depth', labels: 'labels' });
+/** Live frames are copied this often, ms. */
+const LIVE_COPY_MS = 100;
 
 export class SnapshotView {
   /**
    * @param {(url: string) => Promise<Blob>} fetchBlob
    * @param {(mode: SnapshotMode) => void} onMode
    * @param {(message: string) => void} onError
+   * @param {(facetsId: string) => string} normalsUrl  The normals image of a facet set.
    */
-  constructor(fetchBlob, onMode, onError) {
+  constructor(fetchBlob, onMode, onError, normalsUrl) {
     this.fetchBlob = fetchBlob;
     this.onError = onError;
+    this.normalsUrl = normalsUrl;
+    this.live = byId('live-img', HTMLImageElement);
+    /** @type {ReturnType<typeof setInterval> | null} */
+    this.liveTimer = null;
     this.canvas = byId('snapshot-canvas', HTMLCanvasElement);
     this.msg = byId('snapshot-msg', HTMLElement);
     this.meta = byId('snapshot-meta', HTMLElement);
@@ -51,22 +62,70 @@ export class SnapshotView {
   /** @param {AppState} s */
   render(s) {
     this.button.disabled = s.snapshotBusy;
+    const set = setFor(s.facets, s.snapshot?.id);
     for (const b of this.modes.querySelectorAll('button[data-mode]')) {
-      const on = /** @type {HTMLElement} */ (b).dataset.mode === s.snapshotMode;
-      b.setAttribute('aria-checked', String(on));
+      const el = /** @type {HTMLButtonElement} */ (b);
+      el.setAttribute('aria-checked', String(el.dataset.mode === s.snapshotMode));
+      if (el.dataset.mode === 'normals') {
+        el.disabled = !set;
+        el.title = set ? `Surface normals of ${set.id} (4)` : 'Surface normals: compute the facets first (Shift F)';
+      }
     }
     const snap = s.snapshot;
+    const liveMode = s.snapshotMode === 'live';
+    this.watchLive(liveMode && snap !== null);
     if (!snap) return;
     const t = new Date(snap.time_unix_ms);
-    this.meta.textContent = `${snap.id} · ${snap.width}×${snap.height} · ${snap.source} · ${t.toLocaleTimeString()}`;
-    const key = `${snap.id}:${s.snapshotMode}`;
-    if (key !== this.wanted) void this.draw(snap, s.snapshotMode, key);
+    this.meta.textContent = liveMode
+      ? `LIVE image · facets and marks of ${snap.id} (${t.toLocaleTimeString()}) · 1 shows the snapshot`
+      : `${snap.id} · ${snap.width}×${snap.height} · ${snap.source} · ${t.toLocaleTimeString()}`;
+    this.meta.dataset.live = String(liveMode);
+    // Normals without a facet set show the color image until the set arrives.
+    const mode = s.snapshotMode === 'normals' && !set ? 'color' : s.snapshotMode;
+    const key = `${snap.id}:${mode}${mode === 'normals' && set ? `:${set.id}` : ''}`;
+    if (key !== this.wanted && mode !== 'live') void this.draw(snap, mode, key, set?.id ?? null);
+    if (mode === 'live' && this.wanted !== key) {
+      this.wanted = key;
+      this.copyLive(key);
+    }
   }
 
-  /** @param {SnapshotInfo} snap @param {SnapshotMode} mode @param {string} key */
-  async draw(snap, mode, key) {
+  /** Starts or stops copying live frames. @param {boolean} on */
+  watchLive(on) {
+    if (on && !this.liveTimer) this.liveTimer = setInterval(() => this.copyLive(this.wanted), LIVE_COPY_MS);
+    if (!on && this.liveTimer) {
+      clearInterval(this.liveTimer);
+      this.liveTimer = null;
+    }
+  }
+
+  /** Draws the live <img>'s current frame. @param {string} key */
+  copyLive(key) {
+    const img = this.live;
+    if (!img.naturalWidth || !key.endsWith(':live')) return;
+    if (this.canvas.width !== img.naturalWidth || this.canvas.height !== img.naturalHeight) {
+      this.canvas.width = img.naturalWidth;
+      this.canvas.height = img.naturalHeight;
+    }
+    try {
+      this.canvas.getContext('2d')?.drawImage(img, 0, 0);
+    } catch {
+      return; // between two frames of the stream; the next tick draws
+    }
+    if (this.drawn !== key) {
+      this.drawn = key;
+      this.canvas.dataset.drawn = key;
+      this.msg.hidden = true;
+    }
+  }
+
+  /**
+   * @param {SnapshotInfo} snap @param {Exclude<SnapshotMode, 'live'>} mode @param {string} key
+   * @param {string | null} facetsId  For the normals.
+   */
+  async draw(snap, mode, key, facetsId) {
     this.wanted = key;
-    const url = snap.urls[MODE_URL[mode]];
+    const url = mode === 'normals' ? this.normalsUrl(facetsId ?? '') : snap.urls[MODE_URL[mode]];
     try {
       let bitmap = this.cache.get(url);
       if (!bitmap) {

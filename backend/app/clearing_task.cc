@@ -1,0 +1,441 @@
+#include "app/clearing_task.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "common/log.h"
+#include "sensor/snapshot.h"
+
+namespace tandem::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using perception::Facet;
+
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+const perception::FacetAction* Find(const Facet& f, const std::string& kind) {
+  for (const auto& a : f.actions) {
+    if (a.kind == kind) return &a;
+  }
+  return nullptr;
+}
+
+bool Offers(const Facet& f, const std::string& kind) {
+  const auto* a = Find(f, kind);
+  return a != nullptr && a->feasible;
+}
+
+// Facets of objects on the table: not the support, above it, over the table's top (not the
+// bin, the floor or the robot) and no taller than a pile gets.
+std::vector<const Facet*> TableFacets(const FacetRecord& rec, const scene::Scene& sc) {
+  std::vector<const Facet*> out;
+  const Eigen::Isometry3d X_TW = sc.table.X_WT.inverse();
+  for (const Facet& f : rec.set.facets) {
+    if (f.is_support || f.cog_height_m < 0.005 || f.top_height_m > 0.30) continue;
+    const Eigen::Vector3d p_T = X_TW * f.cog_W;
+    if (std::abs(p_T.x()) > 0.5 * sc.table.size_m.x() ||
+        std::abs(p_T.y()) > 0.5 * sc.table.size_m.y())
+      continue;
+    out.push_back(&f);
+  }
+  return out;
+}
+
+/**
+ * How many points of the other facets lie where the fingers of a grasp of f go down: two
+ * boxes beside the facet across its principal axis, from its grasp width plus the margin
+ * outward by a finger's thickness, and a finger's width plus a margin along the axis, at
+ * least 1 cm above the support. Zero: the fingers straddle f without landing on a neighbour.
+ */
+int FingerConflicts(const Facet& f, const std::vector<const Facet*>& all,
+                    const perception::SupportSurface& support, double margin_m) {
+  const Eigen::Vector3d n = support.n_W;
+  Eigen::Vector3d axis = f.axes_W.col(0) - f.axes_W.col(0).dot(n) * n;
+  if (axis.squaredNorm() < 1e-12) return 0;
+  axis.normalize();
+  const Eigen::Vector3d across = n.cross(axis);
+  const double inner = 0.5 * f.grasp_width_m + margin_m - 0.005;
+  const double outer = 0.5 * f.grasp_width_m + margin_m + 0.02;
+  int count = 0;
+  for (const Facet* g : all) {
+    if (g == &f) continue;
+    for (const auto& p : g->points_W) {
+      const Eigen::Vector3d d = p.cast<double>() - f.cog_W;
+      if (support.Height(p.cast<double>()) < 0.01) continue;
+      const double a = std::abs(d.dot(axis)), c = std::abs(d.dot(across));
+      if (a < 0.025 && c > inner && c < outer) ++count;
+    }
+  }
+  return count;
+}
+
+/**
+ * The object perception found no facet on (paper 001's lesson learned: the operator points
+ * at it): the snapshot's points 1.5 to 30 cm above the support, over the table, that no
+ * object facet of `on_table` covers, gathered within 5 cm of the highest of them (away from
+ * `avoid`). The request's target is their centroid at the highest point's height, its axis
+ * their principal axis in the support plane, its width their extent across it. None when
+ * fewer than min_points such points are left.
+ */
+std::optional<CompliantRequest> UncoveredObject(
+    const sensor::Snapshot& snap, const FacetRecord& rec, const std::vector<const Facet*>& on_table,
+    const scene::Scene& sc, const std::vector<Eigen::Vector3d>& avoid, double avoid_radius_m) {
+  constexpr int kStride = 2, kMinPoints = 12;
+  const perception::SupportSurface& support = rec.set.support;
+  std::vector<bool> covered(rec.set.facets.size() + 1, false);
+  for (const Facet* f : on_table) covered[f->id] = true;
+  const Eigen::Isometry3d X_TW = sc.table.X_WT.inverse();
+  const auto& labels = rec.images.labels;
+  std::vector<Eigen::Vector3d> pts;
+  for (int v = 0; v < snap.depth_m.height(); v += kStride) {
+    for (int u = 0; u < snap.depth_m.width(); u += kStride) {
+      const float d = snap.depth_m.at(u, v);
+      if (!(d > 0) || !std::isfinite(d)) continue;
+      if (labels.Contains(u, v)) {
+        const int k = labels.at(u, v);
+        if (k > 0 && k < static_cast<int>(covered.size()) && covered[k]) continue;
+      }
+      const Eigen::Vector3d p = snap.X_WC * snap.intrinsics.Backproject(u, v, d);
+      const double h = support.Height(p);
+      if (h < 0.015 || h > 0.30) continue;
+      const Eigen::Vector3d p_T = X_TW * p;
+      if (std::abs(p_T.x()) > 0.5 * sc.table.size_m.x() - 0.01 ||
+          std::abs(p_T.y()) > 0.5 * sc.table.size_m.y() - 0.01)
+        continue;
+      bool skip = false;
+      for (const auto& a : avoid) skip = skip || (a - p).head<2>().norm() < avoid_radius_m;
+      if (!skip) pts.push_back(p);
+    }
+  }
+  if (static_cast<int>(pts.size()) < kMinPoints) return std::nullopt;
+  const Eigen::Vector3d n = support.n_W;
+  const auto top = std::max_element(pts.begin(), pts.end(), [&](const auto& a, const auto& b) {
+    return support.Height(a) < support.Height(b);
+  });
+  const Eigen::Vector3d seed = *top;
+  std::vector<Eigen::Vector3d> blob;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : pts) {
+    const Eigen::Vector3d d = p - seed;
+    if ((d - d.dot(n) * n).norm() < 0.05) blob.push_back(p), mean += p;
+  }
+  if (static_cast<int>(blob.size()) < kMinPoints) return std::nullopt;
+  mean /= static_cast<double>(blob.size());
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (const auto& p : blob) {
+    Eigen::Vector3d d = p - mean;
+    d -= d.dot(n) * n;
+    C += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
+  const Eigen::Vector3d axis = eig.eigenvectors().col(2);
+  const Eigen::Vector3d across = n.cross(axis).normalized();
+  double lo = 1e9, hi = -1e9;
+  for (const auto& p : blob) {
+    lo = std::min(lo, (p - mean).dot(across));
+    hi = std::max(hi, (p - mean).dot(across));
+  }
+  CompliantRequest r;
+  r.action = "grasp";
+  r.target_W = mean + (support.Height(seed) - support.Height(mean)) * n;
+  r.axis_W = axis;
+  r.support_n_W = n;
+  r.support_d = support.d;
+  r.top_height_m = support.Height(seed);
+  r.grasp_width_m = std::clamp(hi - lo, 0.0, 0.3);
+  r.origin = "pixel:" + snap.id + ":uncovered";
+  return r;
+}
+
+}  // namespace
+
+void ClearingParams::Validate() const {
+  if (max_actions < 1 || max_actions > 200)
+    throw std::invalid_argument("max_actions must be in [1, 200], not " +
+                                std::to_string(max_actions));
+  if (max_failures_in_row < 1) throw std::invalid_argument("max_failures_in_row must be >= 1");
+  if (!(retry_radius_m >= 0)) throw std::invalid_argument("retry_radius_m must be >= 0");
+  if (!(job_timeout_s > 0)) throw std::invalid_argument("job_timeout_s must be > 0");
+}
+
+ClearingTask::ClearingTask(Workstation& ws, RobotExecutor& ex, FacetService& facets,
+                           Callback on_change)
+    : ws_(ws), ex_(ex), facets_(facets), on_change_(std::move(on_change)) {}
+
+ClearingTask::~ClearingTask() { Shutdown(); }
+
+void ClearingTask::Shutdown() {
+  Stop();
+  if (thread_.joinable()) thread_.join();
+}
+
+ClearingState ClearingTask::Start(const ClearingParams& params) {
+  params.Validate();
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (state_.state == "running")
+      throw JobRefused("bad_state", "a clearing run is in progress: stop it first");
+  }
+  if (thread_.joinable()) thread_.join();
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    state_ = ClearingState{};
+    state_.state = "running";
+    stop_ = false;
+  }
+  thread_ = std::thread([this, params] { Run(params); });
+  return State();
+}
+
+ClearingState ClearingTask::Stop() {
+  std::string job;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (state_.state != "running") return state_;
+    stop_ = true;
+    job = job_id_;
+  }
+  if (!job.empty()) {
+    try {
+      ex_.Cancel(job);
+    } catch (const JobRefused&) {
+      // Already over: the run notices the stop before its next step.
+    }
+  }
+  cv_.notify_all();
+  return State();
+}
+
+ClearingState ClearingTask::State() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return state_;
+}
+
+bool ClearingTask::Wait(double timeout_s) const {
+  std::unique_lock<std::mutex> lock(mu_);
+  return cv_.wait_for(lock, std::chrono::duration<double>(timeout_s),
+                      [&] { return state_.state != "running"; });
+}
+
+void ClearingTask::Publish() {
+  if (on_change_) on_change_(State());
+}
+
+void ClearingTask::Finish(const std::string& state, const std::string& message) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    state_.state = state;
+    state_.message = message;
+  }
+  cv_.notify_all();
+  TANDEM_LOG(kInfo, "clearing " << state << ": " << message);
+  Publish();
+}
+
+void ClearingTask::Run(ClearingParams params) {
+  const auto t0 = Clock::now();
+  Publish();
+  std::vector<Eigen::Vector3d> failed_grasps;
+  failed_moves_.clear();
+  int failures_in_row = 0;
+  try {
+    while (Step(params, failed_grasps, failures_in_row)) {
+      std::lock_guard<std::mutex> lock(mu_);
+      state_.elapsed_s = Seconds(t0);
+    }
+  } catch (const std::exception& e) {
+    Finish("stopped", std::string("error: ") + e.what());
+  }
+  std::lock_guard<std::mutex> lock(mu_);
+  state_.elapsed_s = Seconds(t0);
+}
+
+bool ClearingTask::Step(const ClearingParams& params, std::vector<Eigen::Vector3d>& failed_grasps,
+                        int& failures_in_row) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (stop_) {
+      state_.state = "stopped";
+      state_.message = "stopped by the operator";
+    } else if (static_cast<int>(state_.actions.size()) >= params.max_actions) {
+      state_.state = "stopped";
+      state_.message = "max_actions (" + std::to_string(params.max_actions) + ") reached";
+    }
+    if (state_.state != "running") {
+      cv_.notify_all();
+      return false;
+    }
+  }
+  if (!ex_.WaitIdle(params.job_timeout_s)) {
+    Finish("stopped", "the robot stayed busy with other jobs");
+    return false;
+  }
+  const auto t0 = Clock::now();
+  const auto snap = ws_.TakeSnapshot(params.noise, std::nullopt);
+  const auto rec = facets_.Detect(snap->id);
+  const double perception_ms = 1e3 * Seconds(t0);
+  const std::vector<const Facet*> on_table = TableFacets(*rec, ws_.scene());
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    state_.facets_id = rec->id;
+    state_.snapshot_id = snap->id;
+    state_.remaining_facets = static_cast<int>(on_table.size());
+  }
+  Publish();  // the page shows the snapshot and its facets while the robot acts
+  // Drop 10 cm above the bin's rim, and no lower than 10 cm above the table top: a bin on
+  // the floor reached down to from a 0.8 m stand folds tandem_arm's shoulder onto its base.
+  std::optional<Eigen::Vector3d> drop;
+  if (const auto& bin = ws_.scene().bin) {
+    const double table_top = ws_.scene().table.X_WT.translation().z();
+    drop = bin->p_W;
+    drop->z() = std::max(bin->p_W.z() + bin->size_m.z(), table_top) + 0.10;
+  }
+  std::optional<CompliantRequest> uncovered;
+  if (on_table.empty()) {
+    // No facet left: an object perception missed is acted on where its points are, as the
+    // operator would point at it; a grasp that failed there becomes a pull, then nothing.
+    std::vector<Eigen::Vector3d> avoid = failed_moves_["pull"];
+    uncovered = UncoveredObject(*snap, *rec, on_table, ws_.scene(), avoid, params.retry_radius_m);
+    if (uncovered) {
+      for (const auto& p : failed_grasps)
+        if ((p - uncovered->target_W).head<2>().norm() < params.retry_radius_m)
+          uncovered->action = "pull";
+    }
+    if (!uncovered) {
+      Finish("done", "no facets remain on the table");
+      return false;
+    }
+    if (uncovered->action == "grasp") uncovered->drop_W = drop;
+  }
+  // The operator's choice of paper 001, made by rule. A grasp where the fingers find free
+  // space beside the facet (fewest points of other facets where they go down; then the
+  // highest facet, the top of the pile, then the largest); never again where a grasp
+  // failed: that object is pulled out of the pile toward the robot (else pushed), and
+  // no action is repeated where it failed before.
+  const auto near = [&](const std::vector<Eigen::Vector3d>& ps, const Facet& f) {
+    for (const auto& p : ps)
+      if ((p - f.cog_W).norm() < params.retry_radius_m) return true;
+    return false;
+  };
+  const Facet* pick = nullptr;
+  std::string action;
+  int best_conflicts = 0;
+  for (const Facet* f : on_table) {
+    if (!Offers(*f, "grasp") || near(failed_grasps, *f)) continue;
+    const int c = FingerConflicts(*f, on_table, rec->set.support, 0.02);
+    const bool better =
+        pick == nullptr || c < best_conflicts ||
+        (c == best_conflicts && f->top_height_m > pick->top_height_m + 0.01) ||
+        (c == best_conflicts && std::abs(f->top_height_m - pick->top_height_m) <= 0.01 &&
+         f->pixel_count > pick->pixel_count);
+    if (better) pick = f, action = "grasp", best_conflicts = c;
+  }
+  // A facet with too many conflicts is better pulled out first, when one failed before.
+  for (size_t i = 0; pick == nullptr && i < on_table.size(); ++i) {
+    const Facet* f = on_table[i];
+    if (!near(failed_grasps, *f)) continue;
+    for (const char* kind : {"pull", "push"}) {
+      if (pick == nullptr && Offers(*f, kind) && !near(failed_moves_[kind], *f))
+        pick = f, action = kind;
+    }
+  }
+  for (size_t i = 0; pick == nullptr && i < on_table.size(); ++i) {
+    for (const char* kind : {"push", "pull"}) {
+      if (pick == nullptr && Offers(*on_table[i], kind) && !near(failed_moves_[kind], *on_table[i]))
+        pick = on_table[i], action = kind;
+    }
+  }
+  if (pick == nullptr && !uncovered) {
+    Finish("stopped", std::to_string(on_table.size()) +
+                          " facets remain and none offers an action (see their reasons)");
+    return false;
+  }
+  JobRequest job;
+  if (uncovered) {
+    job.compliant = *uncovered;
+    action = uncovered->action;
+  } else {
+    job.compliant = RequestForFacet(*rec, pick->id, action, drop);
+    if (action == "grasp") job.compliant->grasp_width_m = pick->grasp_width_m;
+  }
+  const Eigen::Vector3d acted_at = uncovered ? uncovered->target_W : pick->cog_W;
+  job.facets_id = rec->id;
+  job.facet = uncovered ? 0 : pick->id;
+  job.origin = "clearing";
+  const JobInfo submitted = ex_.Submit(job);
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    job_id_ = submitted.id;
+  }
+  ex_.WaitIdle(params.job_timeout_s);
+  const std::optional<JobInfo> done = ex_.Find(submitted.id);
+  ClearingAction a;
+  a.facets_id = rec->id;
+  a.facet = job.facet;
+  a.facets_on_table = static_cast<int>(on_table.size());
+  a.action = action;
+  a.job_id = submitted.id;
+  a.time_s = Seconds(t0);
+  a.perception_ms = perception_ms;
+  if (done && done->compliant_outcome) {
+    a.object = done->compliant_outcome->object;
+    a.status = done->compliant_outcome->status;
+    a.reason = done->compliant_outcome->reason;
+    a.sim_time_s = done->compliant_outcome->sim_time_s;
+  } else {
+    a.status = done ? JobStateName(done->state) : "lost";
+    a.reason = done ? done->message : "the job is gone";
+  }
+  if (a.status == "success") {
+    failures_in_row = 0;
+  } else {
+    ++failures_in_row;
+    if (action == "grasp")
+      failed_grasps.push_back(acted_at);
+    else
+      failed_moves_[action].push_back(acted_at);
+  }
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    job_id_.clear();
+    a.n = static_cast<int>(state_.actions.size()) + 1;
+    state_.actions.push_back(a);
+  }
+  Publish();
+  if (failures_in_row >= params.max_failures_in_row) {
+    Finish("stopped", std::to_string(failures_in_row) + " actions failed in a row");
+    return false;
+  }
+  return true;
+}
+
+std::string ClearingStateToJson(const ClearingState& s) {
+  nlohmann::json actions = nlohmann::json::array();
+  for (const auto& a : s.actions) {
+    actions.push_back({{"n", a.n},
+                       {"facets_id", a.facets_id},
+                       {"facet", a.facet},
+                       {"facets_on_table", a.facets_on_table},
+                       {"action", a.action},
+                       {"job_id", a.job_id},
+                       {"object", a.object},
+                       {"status", a.status},
+                       {"reason", a.reason},
+                       {"time_s", a.time_s},
+                       {"perception_ms", a.perception_ms},
+                       {"sim_time_s", a.sim_time_s}});
+  }
+  return nlohmann::json{{"state", s.state},         {"message", s.message},
+                        {"actions", actions},       {"remaining_facets", s.remaining_facets},
+                        {"facets_id", s.facets_id}, {"snapshot_id", s.snapshot_id},
+                        {"elapsed_s", s.elapsed_s}}
+      .dump();
+}
+
+}  // namespace tandem::app

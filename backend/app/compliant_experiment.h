@@ -1,0 +1,92 @@
+#pragma once
+/**
+ * @file Paper 001's grasp repeatability experiment (section 5.3) in physics: natural objects
+ * grasped again and again from one fixed pose with the compliant grasp, the target taken
+ * from the known pose (ground truth) and then with an injected perception error; success =
+ * lifted and dropped in the bin. `tandem grasp-trials` runs it.
+ */
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "app/compliant_action.h"
+#include "common/cancel.h"
+#include "scene/world.h"
+
+namespace tandem::app {
+
+/** What the experiment runs. */
+struct GraspTrialsParams {
+  /** Scene file of the fixed-base arm (its table, robot); its objects are replaced. */
+  std::string scene_path;
+  /**
+   * The table top is moved to this height, m: tandem_arm reaches palm-down poses above a
+   * table 0.24 m under its shoulder, not above arm_table.json's 0.75 m (0.09 m under it).
+   */
+  double table_top_m = 0.60;
+  /** The objects, "natural:<kind>?seed=<n>[&size_m=<s>]" (scene/natural_objects.h). */
+  std::vector<std::string> object_uris = {"natural:rock?seed=1", "natural:rock?seed=2",
+                                          "natural:rock?seed=3", "natural:brick?seed=4",
+                                          "natural:wood?seed=5"};
+  /** Grasps per object and condition (>= 1). */
+  int grasps_per_object = 5;
+  /** The fixed pose: where on the table (world x, y, m) and the yaw, rad. */
+  Eigen::Vector2d object_xy_W{0.55, 0.05};
+  double object_yaw_rad = 0.4;
+  /** Injected error: position offset in [min, max] m in a random direction, axis turned +-. */
+  double error_min_m = 0.01;
+  double error_max_m = 0.02;
+  double axis_error_deg = 5;
+  /** Also run the condition with error. */
+  bool with_error = true;
+  uint64_t seed = 1;
+};
+
+/** One grasp of the experiment. */
+struct GraspTrial {
+  std::string object;
+  int trial = 0;
+  bool with_error = false;
+  double position_error_m = 0;
+  double axis_error_rad = 0;
+  CompliantOutcome outcome;
+  /** Lifted and dropped in the bin. */
+  bool success = false;
+};
+
+/** Every trial, and the counts per condition. */
+struct GraspTrialsResult {
+  std::vector<GraspTrial> trials;
+  int exact_successes = 0, exact_trials = 0;
+  int error_successes = 0, error_trials = 0;
+};
+
+/**
+ * The scene of the compliant experiments: `arm_table` with its table top moved to
+ * table_top_m (objects on it moved with it) and a bin on the table beside the objects.
+ */
+scene::Scene CompliantArmScene(scene::Scene arm_table, double table_top_m);
+/** Where a grasp over CompliantArmScene's bin drops (the tool frame, world, m). */
+Eigen::Vector3d CompliantArmDropPoint(const scene::Scene& scene);
+/**
+ * The ground truth a perfect perception would give for object i at X_WO: its top-face center
+ * and its principal axis (PCA of the mesh's vertices in the table plane), the table's plane.
+ */
+CompliantRequest GroundTruthGrasp(const scene::Scene& scene, int i, const Eigen::Isometry3d& X_WO);
+
+/**
+ * Runs the experiment. Throws std::invalid_argument for a bad parameter or object URI, and
+ * std::runtime_error when the scene cannot be loaded.
+ */
+GraspTrialsResult RunGraspTrials(const GraspTrialsParams& params, const CancelToken& cancel = {});
+/** The result as JSON: counts per condition and each trial's outcome. */
+std::string GraspTrialsToJson(const GraspTrialsResult& result);
+
+/** `tandem grasp-trials`: prints a table and the JSON. Throws UsageError for bad options. */
+int RunGraspTrialsCommand(const std::vector<std::string>& args);
+/** Usage of `tandem grasp-trials`. */
+extern const char* const kGraspTrialsUsage;
+
+}  // namespace tandem::app

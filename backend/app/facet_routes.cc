@@ -1,0 +1,211 @@
+#include "app/facet_routes.h"
+
+#include <cmath>
+#include <string>
+
+#include "common/image_io.h"
+#include "server/http_types.h"
+#include "server/request_fields.h"
+
+namespace tandem::app {
+namespace {
+
+using nlohmann::json;
+using server::HttpError;
+using server::Method;
+using server::Request;
+using server::Response;
+
+json Vec(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
+json Px(const Eigen::Vector2d& p) {
+  return {std::round(p.x() * 10) / 10, std::round(p.y() * 10) / 10};
+}
+
+HttpError ToHttp(const FacetError& e) {
+  if (e.kind() == FacetError::Kind::kNotFound)
+    return HttpError(404, "not_found", e.what(), e.field());
+  if (e.kind() == FacetError::Kind::kInfeasible)
+    return HttpError(409, "action_infeasible", e.what(), e.field());
+  return HttpError(400, "invalid_field", e.what(), e.field());
+}
+
+std::shared_ptr<const FacetRecord> RecordOr404(const FacetService& svc, const Request& req) {
+  const std::string& id = req.path_params.at("id");
+  auto rec = svc.Find(id);
+  if (!rec) throw HttpError(404, "not_found", "no facet set '" + id + "'", "id");
+  return rec;
+}
+
+Response Png(const std::vector<uint8_t>& png) {
+  Response r = Response::Bytes("image/png", std::string(png.begin(), png.end()));
+  r.headers["Cache-Control"] = "max-age=3600";  // a facet set never changes
+  return r;
+}
+
+FacetDetectOptions ParseOptions(const json& body) {
+  FacetDetectOptions o;
+  if (body.is_null()) return o;
+  if (!body.is_object()) throw HttpError(400, "invalid_json", "the body must be a JSON object");
+  if (const auto j = server::OptionalNumber(body, "depth_jump_m", 0.001, 1.0)) o.depth_jump_m = *j;
+  if (const auto n = server::OptionalNumber(body, "min_facet_px", 1, 1e6)) {
+    o.min_facet_px = static_cast<int>(*n);
+  }
+  if (body.contains("support_points_px") && !body["support_points_px"].is_null()) {
+    const json& pts = body["support_points_px"];
+    if (!pts.is_array() || pts.size() != 3) {
+      throw HttpError(400, "invalid_field", "support_points_px must be three [u, v] pixels",
+                      "support_points_px");
+    }
+    std::array<Eigen::Vector2i, 3> px;
+    for (int i = 0; i < 3; ++i) {
+      const json& p = pts[i];
+      if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) {
+        throw HttpError(400, "invalid_field", "support_points_px must be three [u, v] pixels",
+                        "support_points_px");
+      }
+      px[i] = {static_cast<int>(std::lround(p[0].get<double>())),
+               static_cast<int>(std::lround(p[1].get<double>()))};
+    }
+    o.support_points_px = px;
+  }
+  return o;
+}
+
+}  // namespace
+
+json FacetRecordJson(const FacetRecord& rec) {
+  const auto& t = rec.set.timings;
+  const Eigen::Isometry3d X_CW = rec.X_WC.inverse();
+  auto project = [&](const Eigen::Vector3d& p_W) {
+    const Eigen::Vector3d p_C = X_CW * p_W;
+    return p_C.z() > 1e-6 ? Px(rec.intrinsics.Project(p_C)) : json(nullptr);
+  };
+  json facets = json::array();
+  for (size_t i = 0; i < rec.set.facets.size(); ++i) {
+    const perception::Facet& f = rec.set.facets[i];
+    json actions = json::array();
+    for (const auto& a : f.actions)
+      actions.push_back({{"kind", a.kind}, {"feasible", a.feasible}, {"reason", a.reason}});
+    json axes = json::array(), axes_px = json::array();
+    for (int k = 0; k < 3; ++k) {
+      axes.push_back(Vec(f.axes_W.col(k)));
+      axes_px.push_back(project(f.cog_W + 0.05 * f.axes_W.col(k)));
+    }
+    const Eigen::Vector3i& c = rec.colors[i];
+    facets.push_back({{"id", f.id},
+                      {"pixel_count", f.pixel_count},
+                      {"bbox_px", {f.u_min, f.v_min, f.u_max, f.v_max}},
+                      {"centroid_px", Px(f.centroid_px)},
+                      {"color_rgb", {c.x(), c.y(), c.z()}},
+                      {"cog_m", Vec(f.cog_W)},
+                      {"cog_px", project(f.cog_W)},
+                      {"axes", axes},
+                      {"axes_px", axes_px},
+                      {"extent_m", Vec(f.extent_m)},
+                      {"normal", Vec(f.normal_W)},
+                      {"cog_height_m", f.cog_height_m},
+                      {"top_height_m", f.top_height_m},
+                      {"grasp_width_m", f.grasp_width_m},
+                      {"is_support", f.is_support},
+                      {"object", rec.objects[i].empty() ? json(nullptr) : json(rec.objects[i])},
+                      {"actions", actions}});
+  }
+  const std::string base = "/api/v1/facets/" + rec.id;
+  return {{"id", rec.id},
+          {"snapshot_id", rec.snapshot_id},
+          {"width", rec.width},
+          {"height", rec.height},
+          {"support",
+           {{"n", Vec(rec.set.support.n_W)},
+            {"d", rec.set.support.d},
+            {"source", rec.set.support.source}}},
+          {"timings_ms",
+           {{"edges", t.edges_ms},
+            {"normals", t.normals_ms},
+            {"overlay", t.overlay_ms},
+            {"mean_shift", t.mean_shift_ms},
+            {"regions", t.regions_ms},
+            {"analysis", t.analysis_ms},
+            {"total", t.total_ms()}}},
+          {"images",
+           {{"facets", base + "/facets.png"},
+            {"labels16", base + "/labels16.png"},
+            {"edges", base + "/edges.png"},
+            {"normals", base + "/normals.png"},
+            {"overlay", base + "/overlay.png"},
+            {"mean_shift", base + "/mean_shift.png"}}},
+          {"facets", facets}};
+}
+
+std::shared_ptr<FacetService> MakeFacetService(Workstation& ws) {
+  FacetServiceParams p;
+  perception::ReachCheck reach;
+  if (!ws.replaying()) {
+    p.default_support = TableSupport(ws.scene());
+    reach = MakeReachCheck(ws.scene(), ws.robot(), ws.joint_positions());
+  }
+  return std::make_shared<FacetService>(
+      [&ws](const std::string& id) { return ws.FindSnapshot(id); }, p, std::move(reach));
+}
+
+void RegisterFacetRoutes(server::HttpServer& srv, std::shared_ptr<FacetService> svc) {
+  srv.Handle(Method::kPost, "/api/v1/snapshots/{id}/facets", [svc](const Request& req) {
+    const json body = req.body.empty() ? json(nullptr) : req.JsonBody();
+    const FacetDetectOptions options = ParseOptions(body);
+    try {
+      return Response::Json(FacetRecordJson(*svc->Detect(req.path_params.at("id"), options)), 201);
+    } catch (const FacetError& e) {
+      throw ToHttp(e);
+    }
+  });
+  srv.Handle(Method::kGet, "/api/v1/facets/{id}", [svc](const Request& req) {
+    return Response::Json(FacetRecordJson(*RecordOr404(*svc, req)));
+  });
+  srv.Handle(Method::kGet, "/api/v1/facets/{id}/facets.png",
+             [svc](const Request& req) { return Png(EncodePng(RecordOr404(*svc, req)->colored)); });
+  srv.Handle(Method::kGet, "/api/v1/facets/{id}/labels16.png", [svc](const Request& req) {
+    return Png(EncodePng16(RecordOr404(*svc, req)->images.labels));
+  });
+  srv.Handle(Method::kGet, "/api/v1/facets/{id}/edges.png", [svc](const Request& req) {
+    return Png(EncodePng(RecordOr404(*svc, req)->images.depth_edges));
+  });
+  srv.Handle(Method::kGet, "/api/v1/facets/{id}/normals.png", [svc](const Request& req) {
+    return Png(EncodePng(RecordOr404(*svc, req)->images.normals_rgb));
+  });
+  srv.Handle(Method::kGet, "/api/v1/facets/{id}/overlay.png", [svc](const Request& req) {
+    return Png(EncodePng(RecordOr404(*svc, req)->images.overlay));
+  });
+  srv.Handle(Method::kGet, "/api/v1/facets/{id}/mean_shift.png", [svc](const Request& req) {
+    return Png(EncodePng(RecordOr404(*svc, req)->images.mean_shift));
+  });
+}
+
+void RegisterClearingRoutes(server::HttpServer& srv, std::shared_ptr<ClearingTask> clearing) {
+  auto doc = [](const ClearingState& s) { return json::parse(ClearingStateToJson(s)); };
+  srv.Handle(Method::kGet, "/api/v1/clearing",
+             [clearing, doc](const Request&) { return Response::Json(doc(clearing->State())); });
+  srv.Handle(Method::kPost, "/api/v1/clearing", [clearing, doc](const Request& req) {
+    const json body = req.body.empty() ? json::object() : req.JsonBody();
+    if (!body.is_object()) throw HttpError(400, "invalid_json", "the body must be a JSON object");
+    ClearingParams p;
+    if (const auto n = server::OptionalNumber(body, "max_actions", 1, 200)) {
+      p.max_actions = static_cast<int>(*n);
+    }
+    if (const auto noise = server::OptionalBool(body, "noise")) p.noise = *noise;
+    if (body.contains("mode") && !body["mode"].is_null() && body["mode"] != "auto") {
+      throw HttpError(400, "invalid_field",
+                      "mode must be \"auto\" (the operator's own sequence is the page's facet "
+                      "menu)",
+                      "mode");
+    }
+    try {
+      return Response::Json(doc(clearing->Start(p)), 201);
+    } catch (const JobRefused& e) {
+      throw HttpError(409, e.code(), e.what());
+    }
+  });
+  srv.Handle(Method::kPost, "/api/v1/clearing/stop",
+             [clearing, doc](const Request&) { return Response::Json(doc(clearing->Stop())); });
+}
+
+}  // namespace tandem::app

@@ -1,0 +1,323 @@
+#include "app/facet_service.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "planning/ik.h"
+#include "planning/kinematic_chain.h"
+
+namespace tandem::app {
+namespace {
+
+using perception::Facet;
+using perception::SupportSurface;
+using Kind = FacetError::Kind;
+
+// Distinct colors: hues a golden angle apart, full saturation, bright.
+Eigen::Vector3i FacetColor(int k) {
+  const double h = std::fmod(0.1 + 0.61803398875 * k, 1.0) * 6.0;
+  const double s = k % 2 == 0 ? 0.85 : 0.6, v = 0.95;
+  const int i = static_cast<int>(h);
+  const double f = h - i, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
+  double r = v, g = t, b = p;
+  switch (i % 6) {
+    case 1:
+      r = q, g = v, b = p;
+      break;
+    case 2:
+      r = p, g = v, b = t;
+      break;
+    case 3:
+      r = p, g = q, b = v;
+      break;
+    case 4:
+      r = t, g = p, b = v;
+      break;
+    case 5:
+      r = v, g = p, b = q;
+      break;
+    default:
+      break;
+  }
+  return {static_cast<int>(255 * r), static_cast<int>(255 * g), static_cast<int>(255 * b)};
+}
+
+// The scene object under most of each facet's pixels (labels of simulated frames).
+std::vector<std::string> FacetObjects(const sensor::Snapshot& snap, const FacetRecord& rec) {
+  std::vector<std::string> out(rec.set.facets.size());
+  if (!snap.labels) return out;
+  std::vector<std::map<uint16_t, int>> counts(rec.set.facets.size());
+  const LabelImage& facets = rec.images.labels;
+  for (int v = 0; v < facets.height(); ++v) {
+    for (int u = 0; u < facets.width(); ++u) {
+      const uint16_t k = facets.at(u, v);
+      if (k == 0 || k > counts.size()) continue;
+      ++counts[k - 1][snap.labels->at(u, v)];
+    }
+  }
+  for (size_t i = 0; i < counts.size(); ++i) {
+    int best = 0;
+    uint16_t label = 0;
+    for (const auto& [l, n] : counts[i]) {
+      if (n > best) best = n, label = l;
+    }
+    if (label > 0 && label < snap.label_names.size() && 2 * best > rec.set.facets[i].pixel_count)
+      out[i] = snap.label_names[label];
+    if (out[i] == "table") out[i].clear();
+  }
+  return out;
+}
+
+void Colorize(FacetRecord& rec) {
+  const LabelImage& labels = rec.images.labels;
+  rec.colors.clear();
+  for (size_t k = 0; k < rec.set.facets.size(); ++k)
+    rec.colors.push_back(FacetColor(static_cast<int>(k)));
+  rec.colored.Resize(labels.width(), labels.height(), 4, 0);
+  for (int v = 0; v < labels.height(); ++v) {
+    for (int u = 0; u < labels.width(); ++u) {
+      const uint16_t k = labels.at(u, v);
+      if (k == 0 || k > rec.set.facets.size() || rec.set.facets[k - 1].is_support) continue;
+      const Eigen::Vector3i& c = rec.colors[k - 1];
+      for (int ch = 0; ch < 3; ++ch) rec.colored.at(u, v, ch) = static_cast<uint8_t>(c[ch]);
+      rec.colored.at(u, v, 3) = 150;
+    }
+  }
+}
+
+// The world point under pixel (u, v): median depth of the valid pixels of a 5x5 window.
+std::optional<Eigen::Vector3d> PointAt(const sensor::Snapshot& snap, int u, int v) {
+  std::vector<float> z;
+  for (int dv = -2; dv <= 2; ++dv) {
+    for (int du = -2; du <= 2; ++du) {
+      if (!snap.depth_m.Contains(u + du, v + dv)) continue;
+      const float d = snap.depth_m.at(u + du, v + dv);
+      if (d > 0 && std::isfinite(d)) z.push_back(d);
+    }
+  }
+  if (z.size() < 3) return std::nullopt;
+  std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
+  return snap.X_WC * snap.intrinsics.Backproject(u, v, z[z.size() / 2]);
+}
+
+const char* const kActions[] = {"grasp", "push", "pull"};
+
+void CheckAction(const std::string& action) {
+  if (std::find(std::begin(kActions), std::end(kActions), action) == std::end(kActions)) {
+    throw FacetError(Kind::kBadInput,
+                     "action must be \"grasp\", \"push\" or \"pull\", not \"" + action + "\"",
+                     "action");
+  }
+}
+
+}  // namespace
+
+FacetService::FacetService(SnapshotLookup snapshots, FacetServiceParams params,
+                           perception::ReachCheck reach)
+    : snapshots_(std::move(snapshots)), params_(std::move(params)), reach_(std::move(reach)) {
+  params_.detection.Validate();
+}
+
+std::shared_ptr<const FacetRecord> FacetService::Detect(const std::string& snapshot_id,
+                                                        const FacetDetectOptions& options) {
+  const auto snap = snapshots_(snapshot_id);
+  if (!snap) throw FacetError(Kind::kNotFound, "no snapshot '" + snapshot_id + "'", "snapshot_id");
+  if (snap->depth_m.empty()) {
+    throw FacetError(Kind::kBadInput, "snapshot " + snapshot_id + " has no depth: facets need it",
+                     "snapshot_id");
+  }
+  perception::FacetParams fp = params_.detection;
+  if (options.depth_jump_m) fp.depth_jump_m = *options.depth_jump_m;
+  if (options.min_facet_px) fp.min_facet_px = *options.min_facet_px;
+  try {
+    fp.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw FacetError(Kind::kBadInput, e.what(),
+                     options.depth_jump_m ? "depth_jump_m" : "min_facet_px");
+  }
+  std::optional<SupportSurface> support = params_.default_support;
+  if (options.support_points_px) {
+    std::array<Eigen::Vector3d, 3> p;
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Vector2i& px = (*options.support_points_px)[i];
+      const auto q = PointAt(*snap, px.x(), px.y());
+      if (!q) {
+        throw FacetError(Kind::kBadInput,
+                         "support_points_px[" + std::to_string(i) + "] (" + std::to_string(px.x()) +
+                             ", " + std::to_string(px.y()) +
+                             ") has no depth: mark the support where the sensor sees it",
+                         "support_points_px");
+      }
+      p[i] = *q;
+    }
+    try {
+      support = perception::SupportFromPoints(p[0], p[1], p[2], snap->X_WC.translation());
+      support->source = "operator";
+    } catch (const std::invalid_argument& e) {
+      throw FacetError(Kind::kBadInput, e.what(), "support_points_px");
+    }
+  }
+  auto rec = std::make_shared<FacetRecord>();
+  rec->snapshot_id = snapshot_id;
+  rec->width = snap->depth_m.width();
+  rec->height = snap->depth_m.height();
+  rec->intrinsics = snap->intrinsics;
+  rec->X_WC = snap->X_WC;
+  rec->set = perception::DetectFacets(snap->depth_m, snap->intrinsics, snap->X_WC, fp, rec->images,
+                                      support, params_.analysis);
+  perception::AssessActions(rec->set.facets, params_.actions, reach_);
+  rec->objects = FacetObjects(*snap, *rec);
+  Colorize(*rec);
+  std::lock_guard<std::mutex> lock(mu_);
+  char id[24];
+  std::snprintf(id, sizeof id, "facets-%04d", ++counter_);
+  rec->id = id;
+  records_[rec->id] = rec;
+  while (static_cast<int>(records_.size()) > params_.keep) records_.erase(records_.begin());
+  return rec;
+}
+
+std::shared_ptr<const FacetRecord> FacetService::Find(const std::string& id) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  const auto it = records_.find(id);
+  return it == records_.end() ? nullptr : it->second;
+}
+
+std::shared_ptr<const sensor::Snapshot> FacetService::FindSnapshot(const std::string& id) const {
+  return snapshots_(id);
+}
+
+CompliantRequest RequestForFacet(const FacetRecord& record, int facet_id, const std::string& action,
+                                 const std::optional<Eigen::Vector3d>& drop_W) {
+  CheckAction(action);
+  if (facet_id < 1 || facet_id > static_cast<int>(record.set.facets.size())) {
+    throw FacetError(Kind::kNotFound,
+                     "facet.id " + std::to_string(facet_id) + " is not in " + record.id + " (1.." +
+                         std::to_string(record.set.facets.size()) + ")",
+                     "facet.id");
+  }
+  const Facet& f = record.set.facets[facet_id - 1];
+  const auto it = std::find_if(f.actions.begin(), f.actions.end(),
+                               [&](const perception::FacetAction& a) { return a.kind == action; });
+  if (it == f.actions.end() || !it->feasible) {
+    const std::string why = it == f.actions.end()
+                                ? (f.is_support ? "it is the support surface" : "none assessed")
+                                : it->reason;
+    throw FacetError(Kind::kInfeasible,
+                     "facet " + std::to_string(facet_id) + " offers no " + action + ": " + why,
+                     "action");
+  }
+  CompliantRequest r;
+  r.action = action;
+  r.target_W = f.cog_W;
+  r.axis_W = f.axes_W.col(0);
+  r.support_n_W = record.set.support.n_W;
+  r.support_d = record.set.support.d;
+  r.top_height_m = f.top_height_m;
+  r.grasp_width_m = f.grasp_width_m;  // the pre-shape opens to it plus a margin
+  if (action == "grasp") r.drop_W = drop_W;
+  r.origin = "facet:" + record.id + ":" + std::to_string(facet_id);
+  return r;
+}
+
+CompliantRequest RequestForPixel(const sensor::Snapshot& snapshot, int u, int v,
+                                 const std::string& action, const SupportSurface& support,
+                                 const std::optional<Eigen::Vector3d>& drop_W) {
+  CheckAction(action);
+  const std::string where = "(" + std::to_string(u) + ", " + std::to_string(v) + ")";
+  if (!snapshot.depth_m.Contains(u, v)) {
+    throw FacetError(Kind::kBadInput,
+                     "pixel " + where + " is outside the " +
+                         std::to_string(snapshot.depth_m.width()) + "x" +
+                         std::to_string(snapshot.depth_m.height()) + " snapshot",
+                     "pixel");
+  }
+  const auto p = PointAt(snapshot, u, v);
+  if (!p) {
+    throw FacetError(Kind::kBadInput,
+                     "pixel " + where + " has no depth: choose a point the sensor sees", "pixel");
+  }
+  const double h = support.Height(*p);
+  if (h < 0.005) {
+    throw FacetError(Kind::kBadInput,
+                     "pixel " + where + " is on the support surface (" +
+                         std::to_string(static_cast<int>(std::round(h * 1000))) +
+                         " mm above it): choose a point on an object",
+                     "pixel");
+  }
+  CompliantRequest r;
+  r.action = action;
+  r.target_W = *p;
+  r.support_n_W = support.n_W;
+  r.support_d = support.d;
+  r.top_height_m = h;
+  if (action == "grasp") r.drop_W = drop_W;
+  r.origin = "pixel:" + snapshot.id + ":" + std::to_string(u) + "," + std::to_string(v);
+  return r;
+}
+
+SupportSurface TableSupport(const scene::Scene& scene) {
+  SupportSurface s;
+  s.n_W = scene.table.X_WT.linear().col(2).normalized();
+  s.d = -s.n_W.dot(scene.table.X_WT.translation());
+  s.source = "table";
+  return s;
+}
+
+Eigen::Isometry3d LaunchPose(const CompliantRequest& r, const Eigen::Vector3d& p_W_base,
+                             double clearance_m, double standoff_m) {
+  const Eigen::Vector3d n = r.support_n_W.normalized();
+  auto in_plane = [&](const Eigen::Vector3d& a) { return (a - a.dot(n) * n); };
+  Eigen::Vector3d out = in_plane(r.target_W - p_W_base);  // from the robot to the target
+  if (out.norm() < 1e-6) out = in_plane(Eigen::Vector3d::UnitX());
+  out.normalize();
+  Eigen::Vector3d axis = in_plane(r.axis_W);
+  if (axis.norm() < 1e-6) axis = n.cross(out);  // none given: fingers close along `out`
+  axis.normalize();
+  const Eigen::Vector3d x = -n;
+  const Eigen::Vector3d y = (r.action == "grasp" ? n.cross(axis) : n.cross(out)).normalized();
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear().col(0) = x;
+  X.linear().col(1) = y;
+  X.linear().col(2) = x.cross(y);
+  const double height_now = n.dot(r.target_W) + r.support_d;
+  Eigen::Vector3d p = r.target_W + n * (r.top_height_m - height_now + clearance_m);
+  if (r.action == "push") p -= out * standoff_m;
+  if (r.action == "pull") p += out * standoff_m;
+  X.translation() = p;
+  return X;
+}
+
+perception::ReachCheck MakeReachCheck(const scene::Scene& scene, const scene::RobotModel& robot,
+                                      const std::vector<double>& q_seed) {
+  const std::string base =
+      robot.FindLink("base_link") ? std::string("base_link") : robot.links()[0].name;
+  auto chain = std::make_shared<const planning::KinematicChain>(robot, base, "gripper_tool_frame");
+  const Eigen::Isometry3d X_WB = scene.robot.X_WB;
+  return [chain, X_WB, q_seed](const std::string& kind, const Facet& f) -> std::string {
+    CompliantRequest r;
+    r.action = kind;
+    r.target_W = f.cog_W;
+    r.axis_W = f.axes_W.col(0);
+    // The support is not known here; the facet's own heights place the launch pose.
+    r.support_n_W = Eigen::Vector3d::UnitZ();
+    r.support_d = f.cog_height_m - f.cog_W.z();
+    r.top_height_m = f.top_height_m;
+    const Eigen::Isometry3d X_WG = LaunchPose(r, X_WB.translation());
+    planning::IkParams ik;
+    ik.position_tolerance_m = 0.005;
+    ik.rotation_tolerance_rad = 0.05;
+    ik.num_seeds = 8;
+    ik.timeout_s = 0.05;
+    const planning::IkResult res = planning::SolveIk(*chain, X_WG, q_seed, ik, X_WB);
+    if (res.status == planning::IkStatus::kSolved) return "";
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "the arm cannot reach the launch pose above (%.2f, %.2f, %.2f) m",
+                  X_WG.translation().x(), X_WG.translation().y(), X_WG.translation().z());
+    return buf;
+  };
+}
+
+}  // namespace tandem::app

@@ -1,0 +1,112 @@
+#pragma once
+/**
+ * @file The state of a PickRunner (its pimpl), shared by pick_runner.cc (picks, drives, head
+ * motions) and compliant_runner.cc (compliant grasp, push and pull, paper 001 section 5).
+ * Private to tandem_app.
+ */
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "app/pick_runner.h"
+#include "sim/collision_checker.h"
+
+namespace tandem::app {
+namespace internal {
+
+using Clock = std::chrono::steady_clock;
+
+/** Wall time since t0, s. */
+inline double Since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/** One grasp to try: the tool pose in the world and the opening to pre-shape to. */
+struct Candidate {
+  Eigen::Isometry3d X_WG;
+  double opening_m = 0;
+  int index = -1;
+  std::string kind;
+};
+
+}  // namespace internal
+
+struct PickRunner::Impl {
+  scene::Scene scene;
+  const scene::RobotModel* robot = nullptr;
+  std::vector<double> q_home;
+  PickRunnerParams p;
+  std::unique_ptr<sim::SimWorld> world;
+  std::unique_ptr<sim::CollisionChecker> checker;
+  std::unique_ptr<planning::PickPlacePlanner> planner;
+  /** Null when the robot has no base joints (PickRunnerParams::base.base_joints). */
+  std::unique_ptr<planning::BasePlanner> base;
+  /** Pan and tilt; empty when the robot lacks them or the scene's camera link. */
+  planning::JointSpace head_space;
+  int finger_q = -1;
+  double finger_upper = 0;
+  int carry_link = -1;
+  bool settled = false;
+  mutable std::vector<std::optional<std::vector<grasp::GraspCandidate>>> grasps;
+
+  // State of the run in progress.
+  int target = -1;
+  planning::ContactMode mode = planning::ContactMode::kFree;
+  bool attached = false;
+  std::set<std::pair<std::string, std::string>> baseline_contacts, touching;
+  PickOutcome* out = nullptr;
+  planning::PickStage stage = planning::PickStage::kPregrasp;
+  CancelToken cancel;
+  std::function<void(const PickProgress&)> progress;
+  /** "drive" or "head" while those move (PickProgress::label); empty during pick stages. */
+  std::string activity;
+  /** Where robot contacts with the scene are recorded (the pick's minor collisions, or a drive's).
+   */
+  std::vector<MinorCollision>* contacts = nullptr;
+
+  StageOutcome& Stage(planning::PickStage s) { return out->stages[static_cast<int>(s)]; }
+  std::string Label() const { return activity.empty() ? PickStageName(stage) : activity; }
+  /** Runs a trajectory of `space`'s joints tick by tick, then holds hold_s; false if cancelled. */
+  bool Follow(const planning::JointSpace& space, const planning::Trajectory& trajectory);
+  /** Drive() without the per-call set-up: from Run (drive_if_needed) and Drive. */
+  DriveOutcome DriveTo(const DriveRequest& r);
+  /** The drive of a pick that needs one; false (and the pick's status) when it fails. */
+  bool DriveForPick(PickOutcome& o, const std::optional<Eigen::Isometry3d>& X_WO_perceived);
+  void ApplyMode(planning::ContactMode m,
+                 const Eigen::Isometry3d& X_PO = Eigen::Isometry3d::Identity());
+  void SyncChecker();
+  planning::StageValidityFn Validity();
+  bool Tick(const std::vector<double>& q_cmd);
+  void RecordContacts();
+  bool Execute(const planning::StagePlan& plan);
+  bool MoveGripper(double finger_m);
+  bool PlanFailed(const planning::StagePlan& plan);
+  std::vector<internal::Candidate> Candidates(const PickRequest& r, std::string& error) const;
+  bool SelectAndApproach(const PickRequest& r, int min_index, planning::GraspApproachPlan& plan,
+                         internal::Candidate& used);
+  bool LiftAndCheck();
+  bool CarryAndPlace(const Eigen::Vector3d& p_W_target);
+  bool ReleaseRetreatHome(double open_finger_m);
+  void Judge(const Eigen::Vector3d& p_W_target, bool placing, const std::vector<bool>& toppled0,
+             const std::vector<bool>& fell0);
+  std::vector<double> Now() const { return world->joint_positions(); }
+  /**
+   * The place target for the frame origin such that the object's lowest point, as it hangs
+   * in the hand now (a pinched rim lets it swing), touches the table at p_W_target.z.
+   */
+  Eigen::Vector3d Lowest(const Eigen::Vector3d& p_W_target, const Eigen::Isometry3d& X_WO) const {
+    double min_z = 0;
+    for (const auto& p_O : scene.objects[target].mesh->positions) {
+      min_z = std::min(min_z, (X_WO.linear() * p_O.cast<double>()).z());
+    }
+    return p_W_target - Eigen::Vector3d(0, 0, min_z);
+  }
+};
+
+}  // namespace tandem::app

@@ -1,0 +1,255 @@
+// The facet routes (issue 5, items 5 and 6) over real HTTP against the simulated rubble scene
+// (fixed-base arm, gravel-topped table, a pile of natural objects, a bin): facets of a
+// snapshot with their images, actions and objects; a grasp on a facet and an "act here" push
+// run as compliant jobs to the end; the 3D view draws a facet's axes; a one-action clearing
+// run; every bad request a 4xx naming the field.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <thread>
+
+#include "common/image_io.h"
+#include "served_workstation.h"
+
+namespace tandem::app {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+json Post(httplib::Client& c, const std::string& path, const json& body, int want_status) {
+  const auto r = c.Post(path, body.dump(), "application/json");
+  EXPECT_TRUE(r) << path;
+  if (!r) return json();
+  EXPECT_EQ(r->status, want_status) << path << " " << body.dump() << " -> " << r->body;
+  return json::parse(r->body);
+}
+
+json Get(httplib::Client& c, const std::string& path) {
+  const auto r = c.Get(path);
+  EXPECT_TRUE(r && r->status == 200) << path;
+  return r ? json::parse(r->body) : json();
+}
+
+void ExpectError(httplib::Client& c, const std::string& path, const json& body, int status,
+                 const std::string& field) {
+  const auto r = c.Post(path, body.dump(), "application/json");
+  ASSERT_TRUE(r) << path;
+  EXPECT_EQ(r->status, status) << body.dump() << " -> " << r->body;
+  const json e = json::parse(r->body);
+  ASSERT_TRUE(e.contains("error")) << r->body;
+  if (field.empty()) {
+    EXPECT_TRUE(e["error"]["field"].is_null()) << r->body;
+  } else {
+    EXPECT_EQ(e["error"]["field"], field) << body.dump() << " -> " << r->body;
+  }
+  EXPECT_FALSE(e["error"]["message"].get<std::string>().empty());
+}
+
+json WaitJob(httplib::Client& c, const std::string& id) {
+  const auto deadline = Clock::now() + std::chrono::seconds(600);
+  json j;
+  while (Clock::now() < deadline) {
+    j = Get(c, "/api/v1/jobs/" + id);
+    const std::string s = j["state"];
+    if (s == "done" || s == "failed" || s == "cancelled") return j;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ADD_FAILURE() << "job " << id << " stuck: " << j.dump();
+  return j;
+}
+
+ServedOptions Rubble() {
+  ServedOptions o = WithRobot();
+  o.workstation.scene_path = fs::path(TANDEM_SOURCE_DIR) / "scenes/rubble.json";
+  return o;
+}
+
+// Facets of the first snapshot, taken once the executor has settled the pile.
+class FacetApiTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    served_ = new ServedWorkstation("facet_api", Rubble());
+    served_->executor().WaitIdle(120);
+  }
+  static void TearDownTestSuite() {
+    delete served_;
+    served_ = nullptr;
+  }
+  static ServedWorkstation* served_;
+};
+ServedWorkstation* FacetApiTest::served_ = nullptr;
+
+int FirstWith(const json& facets, const std::string& action) {
+  for (const auto& f : facets["facets"]) {
+    if (f["is_support"] || f["object"].is_null()) continue;
+    for (const auto& a : f["actions"]) {
+      if (a["kind"] == action && a["feasible"]) return f["id"];
+    }
+  }
+  return 0;
+}
+
+TEST_F(FacetApiTest, FacetsOfASnapshotNameTheirObjectsAndServeTheirImages) {
+  auto c = served_->Client();
+  const std::string sid = Post(c, "/api/v1/snapshots", json::object(), 201)["id"];
+  const json fs = Post(c, "/api/v1/snapshots/" + sid + "/facets", json::object(), 201);
+  EXPECT_EQ(fs["snapshot_id"], sid);
+  EXPECT_EQ(fs["support"]["source"], "table");
+  ASSERT_GE(fs["facets"].size(), 2u) << fs.dump();
+  std::set<std::string> objects;
+  int supports = 0;
+  for (const auto& f : fs["facets"]) {
+    EXPECT_GE(f["pixel_count"].get<int>(), 200);
+    EXPECT_EQ(f["axes"].size(), 3u);
+    ASSERT_EQ(f["actions"].size(), 3u) << f.dump();
+    if (f["is_support"]) {
+      ++supports;
+      for (const auto& a : f["actions"]) EXPECT_FALSE(a["feasible"]) << f.dump();
+    }
+    if (!f["object"].is_null()) objects.insert(f["object"].get<std::string>());
+    for (const auto& a : f["actions"]) {
+      EXPECT_EQ(a["feasible"].get<bool>(), a["reason"].get<std::string>().empty()) << a.dump();
+    }
+  }
+  EXPECT_GE(supports, 1) << "the gravel table is a support facet";
+  // Most of the pile's objects show up as facets of their own.
+  EXPECT_GE(objects.size(), 4u) << fs.dump();
+  EXPECT_EQ(Get(c, "/api/v1/facets/" + fs["id"].get<std::string>())["id"], fs["id"]);
+
+  const std::string base = "/api/v1/facets/" + fs["id"].get<std::string>();
+  const auto png = c.Get(base + "/facets.png");
+  ASSERT_TRUE(png && png->status == 200);
+  const auto rgba = DecodePng({png->body.begin(), png->body.end()});
+  EXPECT_EQ(rgba.width(), fs["width"].get<int>());
+  EXPECT_EQ(rgba.channels(), 4);
+  const auto labels = c.Get(base + "/labels16.png");
+  ASSERT_TRUE(labels && labels->status == 200);
+  const auto l16 = DecodePng16({labels->body.begin(), labels->body.end()});
+  // facets.png colors exactly the non-support facets' pixels.
+  size_t colored = 0, expected = 0;
+  for (int v = 0; v < l16.height(); ++v) {
+    for (int u = 0; u < l16.width(); ++u) {
+      colored += rgba.at(u, v, 3) > 0 ? 1 : 0;
+      const int k = l16.at(u, v);
+      expected += k > 0 && !fs["facets"][k - 1]["is_support"].get<bool>() ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(colored, expected);
+  EXPECT_GT(colored, 1000u);
+  for (const char* img : {"edges", "normals", "overlay", "mean_shift"}) {
+    const auto r = c.Get(base + "/" + img + ".png");
+    EXPECT_TRUE(r && r->status == 200) << img;
+  }
+  // The 3D view draws the facet's COG and axes.
+  const int k = FirstWith(fs, "grasp");
+  ASSERT_GT(k, 0);
+  const auto plain = c.Get("/api/v1/view.jpg?width=320&height=240");
+  const auto axes =
+      c.Get("/api/v1/view.jpg?width=320&height=240&facets_id=" + fs["id"].get<std::string>() +
+            "&facet=" + std::to_string(k));
+  ASSERT_TRUE(plain && axes && plain->status == 200 && axes->status == 200);
+  EXPECT_NE(plain->body, axes->body);
+}
+
+TEST_F(FacetApiTest, BadRequestsNameTheirField) {
+  auto c = served_->Client();
+  const std::string sid = Post(c, "/api/v1/snapshots", json::object(), 201)["id"];
+  const std::string path = "/api/v1/snapshots/" + sid + "/facets";
+  ExpectError(c, "/api/v1/snapshots/snap-nope/facets", json::object(), 404, "snapshot_id");
+  ExpectError(c, path, {{"support_points_px", {{1, 2}}}}, 400, "support_points_px");
+  ExpectError(c, path, {{"support_points_px", {{300, 300}, {300, 300}, {300, 300}}}}, 400,
+              "support_points_px");  // collinear
+  ExpectError(c, path, {{"depth_jump_m", 5}}, 400, "depth_jump_m");
+  ExpectError(c, path, {{"min_facet_px", 0}}, 400, "min_facet_px");
+  const json fs = Post(c, path, json::object(), 201);
+  const std::string fid = fs["id"];
+  ExpectError(c, "/api/v1/jobs",
+              {{"facet", {{"facets_id", fid}, {"id", 9999}}}, {"action", "grasp"}}, 404,
+              "facet.id");
+  ExpectError(c, "/api/v1/jobs",
+              {{"facet", {{"facets_id", "facets-9999"}, {"id", 1}}}, {"action", "grasp"}}, 404,
+              "facet.facets_id");
+  ExpectError(c, "/api/v1/jobs", {{"facet", {{"facets_id", fid}, {"id", 1}}}, {"action", "kick"}},
+              400, "action");
+  ExpectError(c, "/api/v1/jobs",
+              {{"pixel", {{"snapshot_id", sid}, {"u", 5000}, {"v", 1}}}, {"action", "push"}}, 400,
+              "pixel.u");
+  // A support facet offers nothing.
+  for (const auto& f : fs["facets"]) {
+    if (!f["is_support"]) continue;
+    ExpectError(c, "/api/v1/jobs",
+                {{"facet", {{"facets_id", fid}, {"id", f["id"]}}}, {"action", "grasp"}}, 409,
+                "action");
+    break;
+  }
+  ExpectError(c, "/api/v1/clearing", {{"mode", "dance"}}, 400, "mode");
+  ExpectError(c, "/api/v1/clearing", {{"max_actions", 0}}, 400, "max_actions");
+}
+
+TEST_F(FacetApiTest, AGraspOnAFacetAndAPushWhereTheOperatorPointsRunAsCompliantJobs) {
+  auto c = served_->Client();
+  const std::string sid = Post(c, "/api/v1/snapshots", json::object(), 201)["id"];
+  const json fs = Post(c, "/api/v1/snapshots/" + sid + "/facets", json::object(), 201);
+  const int k = FirstWith(fs, "grasp");
+  ASSERT_GT(k, 0) << fs.dump();
+  const json facet = fs["facets"][k - 1];
+  const json job =
+      Post(c, "/api/v1/jobs",
+           {{"facet", {{"facets_id", fs["id"]}, {"id", k}}}, {"action", "grasp"}}, 201);
+  EXPECT_EQ(job["kind"], "compliant");
+  EXPECT_EQ(job["action"], "grasp");
+  const json end = WaitJob(c, job["id"]);
+  ASSERT_FALSE(end["outcome"].is_null()) << end.dump();
+  EXPECT_EQ(end["outcome"]["action"], "grasp");
+  EXPECT_FALSE(end["outcome"]["phases"].empty());
+  EXPECT_EQ(end["state"] == "done", end["outcome"]["status"] == "success") << end.dump();
+  EXPECT_GT(end["outcome"]["sim_time_s"].get<double>(), 0.5);
+  std::printf("grasp on facet %d (%s): %s\n", k, facet["object"].dump().c_str(),
+              end["outcome"].dump().substr(0, 400).c_str());
+
+  // "Act here" on the pixel at another facet's COG: a push.
+  const std::string sid2 = Post(c, "/api/v1/snapshots", json::object(), 201)["id"];
+  const json fs2 = Post(c, "/api/v1/snapshots/" + sid2 + "/facets", json::object(), 201);
+  const int p = FirstWith(fs2, "push");
+  ASSERT_GT(p, 0) << fs2.dump();
+  const json px = fs2["facets"][p - 1]["centroid_px"];
+  const json push = Post(c, "/api/v1/jobs",
+                         {{"pixel",
+                           {{"snapshot_id", sid2},
+                            {"u", std::lround(px[0].get<double>())},
+                            {"v", std::lround(px[1].get<double>())}}},
+                          {"action", "push"}},
+                         201);
+  EXPECT_EQ(push["facet"], nullptr);
+  const json pend = WaitJob(c, push["id"]);
+  ASSERT_FALSE(pend["outcome"].is_null()) << pend.dump();
+  EXPECT_EQ(pend["outcome"]["action"], "push");
+  EXPECT_NE(pend["outcome"]["status"], "invalid_request") << pend.dump();
+  std::printf("push at (%s): %s\n", px.dump().c_str(),
+              pend["outcome"].dump().substr(0, 400).c_str());
+}
+
+TEST_F(FacetApiTest, AClearingRunRecordsEachActionAndItsTime) {
+  auto c = served_->Client();
+  const json start = Post(c, "/api/v1/clearing", {{"max_actions", 1}}, 201);
+  EXPECT_EQ(start["state"], "running");
+  ExpectError(c, "/api/v1/clearing", {{"max_actions", 1}}, 409, "");
+  ASSERT_TRUE(served_->services().clearing->Wait(600));
+  const json s = Get(c, "/api/v1/clearing");
+  EXPECT_EQ(s["state"], "stopped") << s.dump();
+  ASSERT_EQ(s["actions"].size(), 1u) << s.dump();
+  const json a = s["actions"][0];
+  EXPECT_GT(a["time_s"].get<double>(), 0);
+  EXPECT_GT(a["facets_on_table"].get<int>(), 0);
+  EXPECT_FALSE(a["status"].get<std::string>().empty());
+  EXPECT_EQ(Get(c, "/api/v1/jobs/" + a["job_id"].get<std::string>())["origin"], "clearing");
+}
+
+}  // namespace
+}  // namespace tandem::app
