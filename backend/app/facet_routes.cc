@@ -16,7 +16,6 @@ using server::Method;
 using server::Request;
 using server::Response;
 
-json Vec(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
 json Px(const Eigen::Vector2d& p) {
   return {std::round(p.x() * 10) / 10, std::round(p.y() * 10) / 10};
 }
@@ -74,67 +73,33 @@ FacetDetectOptions ParseOptions(const json& body) {
 }  // namespace
 
 json FacetRecordJson(const FacetRecord& rec) {
-  const auto& t = rec.set.timings;
+  // perception's document, plus what the page draws with: colors, image positions, objects.
+  json out = json::parse(perception::FacetSetToJson(rec.set));
   const Eigen::Isometry3d X_CW = rec.X_WC.inverse();
   auto project = [&](const Eigen::Vector3d& p_W) {
     const Eigen::Vector3d p_C = X_CW * p_W;
     return p_C.z() > 1e-6 ? Px(rec.intrinsics.Project(p_C)) : json(nullptr);
   };
-  json facets = json::array();
+  json& facets = out["facets"];
   for (size_t i = 0; i < rec.set.facets.size(); ++i) {
     const perception::Facet& f = rec.set.facets[i];
-    json actions = json::array();
-    for (const auto& a : f.actions)
-      actions.push_back({{"kind", a.kind}, {"feasible", a.feasible}, {"reason", a.reason}});
-    json axes = json::array(), axes_px = json::array();
-    for (int k = 0; k < 3; ++k) {
-      axes.push_back(Vec(f.axes_W.col(k)));
-      axes_px.push_back(project(f.cog_W + 0.05 * f.axes_W.col(k)));
-    }
+    json axes_px = json::array();
+    for (int k = 0; k < 3; ++k) axes_px.push_back(project(f.cog_W + 0.05 * f.axes_W.col(k)));
     const Eigen::Vector3i& c = rec.colors[i];
-    facets.push_back({{"id", f.id},
-                      {"pixel_count", f.pixel_count},
-                      {"bbox_px", {f.u_min, f.v_min, f.u_max, f.v_max}},
-                      {"centroid_px", Px(f.centroid_px)},
-                      {"color_rgb", {c.x(), c.y(), c.z()}},
-                      {"cog_m", Vec(f.cog_W)},
-                      {"cog_px", project(f.cog_W)},
-                      {"axes", axes},
-                      {"axes_px", axes_px},
-                      {"extent_m", Vec(f.extent_m)},
-                      {"normal", Vec(f.normal_W)},
-                      {"cog_height_m", f.cog_height_m},
-                      {"top_height_m", f.top_height_m},
-                      {"grasp_width_m", f.grasp_width_m},
-                      {"is_support", f.is_support},
-                      {"object", rec.objects[i].empty() ? json(nullptr) : json(rec.objects[i])},
-                      {"actions", actions}});
+    facets[i]["color_rgb"] = {c.x(), c.y(), c.z()};
+    facets[i]["cog_px"] = project(f.cog_W);
+    facets[i]["axes_px"] = axes_px;
+    facets[i]["object"] = rec.objects[i].empty() ? json(nullptr) : json(rec.objects[i]);
   }
   const std::string base = "/api/v1/facets/" + rec.id;
-  return {{"id", rec.id},
-          {"snapshot_id", rec.snapshot_id},
-          {"width", rec.width},
-          {"height", rec.height},
-          {"support",
-           {{"n", Vec(rec.set.support.n_W)},
-            {"d", rec.set.support.d},
-            {"source", rec.set.support.source}}},
-          {"timings_ms",
-           {{"edges", t.edges_ms},
-            {"normals", t.normals_ms},
-            {"overlay", t.overlay_ms},
-            {"mean_shift", t.mean_shift_ms},
-            {"regions", t.regions_ms},
-            {"analysis", t.analysis_ms},
-            {"total", t.total_ms()}}},
-          {"images",
-           {{"facets", base + "/facets.png"},
-            {"labels16", base + "/labels16.png"},
-            {"edges", base + "/edges.png"},
-            {"normals", base + "/normals.png"},
-            {"overlay", base + "/overlay.png"},
-            {"mean_shift", base + "/mean_shift.png"}}},
-          {"facets", facets}};
+  out["id"] = rec.id;
+  out["snapshot_id"] = rec.snapshot_id;
+  out["width"] = rec.width;
+  out["height"] = rec.height;
+  out["images"] = {{"facets", base + "/facets.png"},   {"labels16", base + "/labels16.png"},
+                   {"edges", base + "/edges.png"},     {"normals", base + "/normals.png"},
+                   {"overlay", base + "/overlay.png"}, {"mean_shift", base + "/mean_shift.png"}};
+  return out;
 }
 
 std::shared_ptr<FacetService> MakeFacetService(Workstation& ws) {

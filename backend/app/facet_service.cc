@@ -6,6 +6,7 @@
 
 #include "planning/ik.h"
 #include "planning/kinematic_chain.h"
+#include "sensor/false_color.h"
 
 namespace tandem::app {
 namespace {
@@ -13,35 +14,6 @@ namespace {
 using perception::Facet;
 using perception::SupportSurface;
 using Kind = FacetError::Kind;
-
-// Distinct colors: hues a golden angle apart, full saturation, bright.
-Eigen::Vector3i FacetColor(int k) {
-  const double h = std::fmod(0.1 + 0.61803398875 * k, 1.0) * 6.0;
-  const double s = k % 2 == 0 ? 0.85 : 0.6, v = 0.95;
-  const int i = static_cast<int>(h);
-  const double f = h - i, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
-  double r = v, g = t, b = p;
-  switch (i % 6) {
-    case 1:
-      r = q, g = v, b = p;
-      break;
-    case 2:
-      r = p, g = v, b = t;
-      break;
-    case 3:
-      r = p, g = q, b = v;
-      break;
-    case 4:
-      r = t, g = p, b = v;
-      break;
-    case 5:
-      r = v, g = p, b = q;
-      break;
-    default:
-      break;
-  }
-  return {static_cast<int>(255 * r), static_cast<int>(255 * g), static_cast<int>(255 * b)};
-}
 
 // The scene object under most of each facet's pixels (labels of simulated frames).
 std::vector<std::string> FacetObjects(const sensor::Snapshot& snap, const FacetRecord& rec) {
@@ -72,8 +44,11 @@ std::vector<std::string> FacetObjects(const sensor::Snapshot& snap, const FacetR
 void Colorize(FacetRecord& rec) {
   const LabelImage& labels = rec.images.labels;
   rec.colors.clear();
-  for (size_t k = 0; k < rec.set.facets.size(); ++k)
-    rec.colors.push_back(FacetColor(static_cast<int>(k)));
+  for (size_t k = 0; k < rec.set.facets.size(); ++k) {
+    uint8_t rgb[3];
+    sensor::LabelColor(static_cast<uint16_t>(k + 1), rgb);  // the label view's palette
+    rec.colors.emplace_back(rgb[0], rgb[1], rgb[2]);
+  }
   rec.colored.Resize(labels.width(), labels.height(), 4, 0);
   for (int v = 0; v < labels.height(); ++v) {
     for (int u = 0; u < labels.width(); ++u) {

@@ -48,9 +48,9 @@ TEST(FacetsCommandTest, WritesImagesLabelsAndJsonForAnOrganizedCloud) {
     const auto& f = facets[i];
     EXPECT_EQ(f.at("id"), static_cast<int>(i + 1));
     EXPECT_GE(f.at("pixel_count").get<int>(), 200);
-    EXPECT_EQ(f.at("cog_W").size(), 3u);
+    EXPECT_EQ(f.at("cog_m").size(), 3u);
     EXPECT_EQ(f.at("extent_m").size(), 3u);
-    EXPECT_EQ(f.at("axes_W").at("tertiary").size(), 3u);
+    EXPECT_EQ(f.at("axes").at(2).size(), 3u);
     ASSERT_EQ(f.at("actions").size(), 3u);
     EXPECT_EQ(f.at("actions")[0].at("kind"), "grasp");
   }

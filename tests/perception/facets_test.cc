@@ -352,7 +352,7 @@ TEST(FacetsTest, ActionsSayWhyAWideBoxIsNotGrasped) {
   ASSERT_EQ(j["facets"].size(), set.facets.size());
   EXPECT_EQ(j["facets"][wide - 1]["id"], wide);
   EXPECT_EQ(j["facets"][wide - 1]["actions"][0]["feasible"], false);
-  EXPECT_EQ(j["facets"][wide - 1]["axes_W"]["principal"].size(), 3u);
+  EXPECT_EQ(j["facets"][wide - 1]["axes"][0].size(), 3u);
   EXPECT_EQ(j["support"]["source"], "ransac");
   EXPECT_GT(j["timings_ms"]["total"].get<double>(), 0.0);
   EXPECT_FALSE(j["facets"][0].contains("points_W"));

@@ -30,3 +30,20 @@ export function formatDeg(rad) {
   const d = (rad * 180) / Math.PI;
   return `${d >= 0 ? '+' : '−'}${Math.abs(d).toFixed(1)}°`;
 }
+
+/**
+ * Sizes an overlay canvas to its box at the device pixel ratio (at most 2), resets its
+ * transform and clears it. Returns null when it has no 2D context.
+ * @param {HTMLCanvasElement} c
+ * @returns {{ctx: CanvasRenderingContext2D, w: number, h: number, dpr: number} | null}
+ */
+export function clearOverlay(c) {
+  const dpr = Math.min(2, window.devicePixelRatio || 1);
+  const w = Math.round(c.clientWidth * dpr), h = Math.round(c.clientHeight * dpr);
+  if (c.width !== w || c.height !== h) { c.width = w; c.height = h; }
+  const ctx = c.getContext('2d');
+  if (!ctx) return null;
+  ctx.setTransform(1, 0, 0, 1, 0, 0);
+  ctx.clearRect(0, 0, w, h);
+  return { ctx, w, h, dpr };
+}

@@ -10,7 +10,7 @@
  */
 import { containFit } from '../state/camera.js';
 import { LONG_PRESS_MS, LONG_PRESS_SLOP_PX, actionable, facetAtPixel, facetById, facetLine, labelsFromRgba, setFor } from '../state/facets.js';
-import { byId } from './dom.js';
+import { byId, clearOverlay } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 /** @typedef {import('../protocol/wire.js').FacetSet} FacetSet */
@@ -262,13 +262,9 @@ export class FacetView {
   /** Paints the layer; synchronous. */
   draw() {
     const c = this.canvas;
-    const dpr = Math.min(2, window.devicePixelRatio || 1);
-    const w = Math.round(c.clientWidth * dpr), h = Math.round(c.clientHeight * dpr);
-    if (c.width !== w || c.height !== h) { c.width = w; c.height = h; }
-    const ctx = c.getContext('2d');
-    if (!ctx) return;
-    ctx.setTransform(1, 0, 0, 1, 0, 0);
-    ctx.clearRect(0, 0, w, h);
+    const layer = clearOverlay(c);
+    if (!layer) return;
+    const { ctx, dpr } = layer;
     const s = this.state;
     const set = this.set();
     c.dataset.facetsId = set?.id ?? '';

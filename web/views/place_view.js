@@ -7,7 +7,7 @@
  */
 import { containFit, project, rigidFromPose } from '../state/camera.js';
 import { awaitingJob, shownPlace } from '../state/robot.js';
-import { byId } from './dom.js';
+import { byId, clearOverlay } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 /** @typedef {import('../state/camera.js').Vec3} Vec3 */
@@ -50,13 +50,9 @@ export class PlaceView {
 
   draw() {
     const c = this.canvas;
-    const dpr = Math.min(2, window.devicePixelRatio || 1);
-    const w = Math.round(c.clientWidth * dpr), h = Math.round(c.clientHeight * dpr);
-    if (c.width !== w || c.height !== h) { c.width = w; c.height = h; }
-    const ctx = c.getContext('2d');
-    if (!ctx) return;
-    ctx.setTransform(1, 0, 0, 1, 0, 0);
-    ctx.clearRect(0, 0, w, h);
+    const layer = clearOverlay(c);
+    if (!layer) return;
+    const { ctx, dpr } = layer;
     const s = this.state;
     const snap = s?.snapshot;
     const table = s?.workstation?.scene.table;
