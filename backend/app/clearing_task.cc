@@ -288,14 +288,7 @@ bool ClearingTask::Step(const ClearingParams& params, std::vector<Eigen::Vector3
     state_.remaining_facets = static_cast<int>(on_table.size());
   }
   Publish();  // the page shows the snapshot and its facets while the robot acts
-  // Drop 10 cm above the bin's rim, and no lower than 10 cm above the table top: a bin on
-  // the floor reached down to from a 0.8 m stand folds tandem_arm's shoulder onto its base.
-  std::optional<Eigen::Vector3d> drop;
-  if (const auto& bin = ws_.scene().bin) {
-    const double table_top = ws_.scene().table.X_WT.translation().z();
-    drop = bin->p_W;
-    drop->z() = std::max(bin->p_W.z() + bin->size_m.z(), table_top) + 0.10;
-  }
+  const std::optional<Eigen::Vector3d> drop = BinDropPoint(ws_.scene());
   std::optional<CompliantRequest> uncovered;
   if (on_table.empty()) {
     // No facet left: an object perception missed is acted on where its points are, as the

@@ -20,14 +20,6 @@ json Px(const Eigen::Vector2d& p) {
   return {std::round(p.x() * 10) / 10, std::round(p.y() * 10) / 10};
 }
 
-HttpError ToHttp(const FacetError& e) {
-  if (e.kind() == FacetError::Kind::kNotFound)
-    return HttpError(404, "not_found", e.what(), e.field());
-  if (e.kind() == FacetError::Kind::kInfeasible)
-    return HttpError(409, "action_infeasible", e.what(), e.field());
-  return HttpError(400, "invalid_field", e.what(), e.field());
-}
-
 std::shared_ptr<const FacetRecord> RecordOr404(const FacetService& svc, const Request& req) {
   const std::string& id = req.path_params.at("id");
   auto rec = svc.Find(id);
@@ -71,6 +63,14 @@ FacetDetectOptions ParseOptions(const json& body) {
 }
 
 }  // namespace
+
+HttpError FacetHttpError(const FacetError& e) {
+  if (e.kind() == FacetError::Kind::kNotFound)
+    return HttpError(404, "not_found", e.what(), e.field());
+  if (e.kind() == FacetError::Kind::kInfeasible)
+    return HttpError(409, "action_infeasible", e.what(), e.field());
+  return HttpError(400, "invalid_field", e.what(), e.field());
+}
 
 json FacetRecordJson(const FacetRecord& rec) {
   // perception's document, plus what the page draws with: colors, image positions, objects.
@@ -120,7 +120,7 @@ void RegisterFacetRoutes(server::HttpServer& srv, std::shared_ptr<FacetService> 
     try {
       return Response::Json(FacetRecordJson(*svc->Detect(req.path_params.at("id"), options)), 201);
     } catch (const FacetError& e) {
-      throw ToHttp(e);
+      throw FacetHttpError(e);
     }
   });
   srv.Handle(Method::kGet, "/api/v1/facets/{id}", [svc](const Request& req) {

@@ -14,6 +14,7 @@
 #include "app/workstation.h"
 #include "server/event_hub.h"
 #include "server/http_server.h"
+#include "server/http_types.h"
 
 namespace tandem::app {
 
@@ -34,6 +35,9 @@ void RegisterFacetRoutes(server::HttpServer& server, std::shared_ptr<FacetServic
  * its changes are published as "clearing" events.
  */
 void RegisterClearingRoutes(server::HttpServer& server, std::shared_ptr<ClearingTask> clearing);
+
+/** A FacetError as the HTTP error the routes answer: 404, 409 action_infeasible, else 400. */
+server::HttpError FacetHttpError(const FacetError& e);
 
 /** A facet set as the routes show it (the wire format of web/protocol). */
 nlohmann::json FacetRecordJson(const FacetRecord& record);

@@ -232,6 +232,15 @@ CompliantRequest RequestForPixel(const sensor::Snapshot& snapshot, int u, int v,
   return r;
 }
 
+std::optional<Eigen::Vector3d> BinDropPoint(const scene::Scene& scene) {
+  if (!scene.bin) return std::nullopt;
+  Eigen::Vector3d drop = scene.bin->p_W;
+  drop.z() =
+      std::max(scene.bin->p_W.z() + scene.bin->size_m.z(), scene.table.X_WT.translation().z()) +
+      0.10;
+  return drop;
+}
+
 SupportSurface TableSupport(const scene::Scene& scene) {
   SupportSurface s;
   s.n_W = scene.table.X_WT.linear().col(2).normalized();

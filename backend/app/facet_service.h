@@ -129,6 +129,13 @@ CompliantRequest RequestForPixel(const sensor::Snapshot& snapshot, int u, int v,
                                  const perception::SupportSurface& support,
                                  const std::optional<Eigen::Vector3d>& drop_W);
 
+/**
+ * Where grasped objects are let go: 10 cm above the middle of the scene's bin, and at least
+ * 10 cm above the table top (a drop point low over a floor bin folds the arm onto itself);
+ * none when the scene has no bin.
+ */
+std::optional<Eigen::Vector3d> BinDropPoint(const scene::Scene& scene);
+
 /** The table top of a scene as the support plane (source "table"). */
 perception::SupportSurface TableSupport(const scene::Scene& scene);
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "app/facet_routes.h"
 #include "common/log.h"
 #include "server/http_types.h"
 #include "server/request_fields.h"
@@ -59,24 +60,6 @@ int MatchObject(const Workstation& ws, const SelectionFit& fit) {
  * and pose), optional "grasp" (index into the object's grasps, best first), "place_xy_m"
  * [x, y] on the table, "confirm_first" (default true), "origin".
  */
-HttpError ToHttp(const FacetError& e) {
-  switch (e.kind()) {
-    case FacetError::Kind::kNotFound:
-      return HttpError(404, "not_found", e.what(), e.field());
-    case FacetError::Kind::kInfeasible:
-      return HttpError(409, "action_infeasible", e.what(), e.field());
-    case FacetError::Kind::kBadInput:
-      break;
-  }
-  return HttpError(400, "invalid_field", e.what(), e.field());
-}
-
-// Where grasped objects go: above the middle of the scene's bin, if it has one.
-std::optional<Eigen::Vector3d> DropPoint(const scene::Scene& sc) {
-  if (!sc.bin) return std::nullopt;
-  return sc.bin->p_W + Eigen::Vector3d(0, 0, sc.bin->size_m.z() + 0.10);
-}
-
 int RequireInt(const json& obj, const char* name, const std::string& path, int lo, int hi) {
   const auto it = obj.find(name);
   if (it == obj.end() || !it->is_number() || it->get<double>() != std::floor(it->get<double>()) ||
@@ -112,7 +95,7 @@ JobRequest ParseCompliantJob(const json& body, const Workstation& ws, FacetServi
       const auto rec = facets->Find(id);
       if (!rec) throw HttpError(404, "not_found", "no facet set '" + id + "'", "facet.facets_id");
       const int k = RequireInt(f, "id", "facet.id", 1, 65535);
-      r.compliant = RequestForFacet(*rec, k, action, DropPoint(ws.scene()));
+      r.compliant = RequestForFacet(*rec, k, action, BinDropPoint(ws.scene()));
       r.facets_id = id;
       r.facet = k;
     } else {
@@ -127,10 +110,10 @@ JobRequest ParseCompliantJob(const json& body, const Workstation& ws, FacetServi
       const int u = RequireInt(px, "u", "pixel.u", 0, snap->depth_m.width() - 1);
       const int v = RequireInt(px, "v", "pixel.v", 0, snap->depth_m.height() - 1);
       const auto support = facets->params().default_support.value_or(TableSupport(ws.scene()));
-      r.compliant = RequestForPixel(*snap, u, v, action, support, DropPoint(ws.scene()));
+      r.compliant = RequestForPixel(*snap, u, v, action, support, BinDropPoint(ws.scene()));
     }
   } catch (const FacetError& e) {
-    throw ToHttp(e);
+    throw FacetHttpError(e);
   }
   r.origin = r.compliant->origin;
   r.confirm_first = false;

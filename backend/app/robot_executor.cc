@@ -75,6 +75,28 @@ struct RobotExecutor::Impl {
   void Process(const std::shared_ptr<Job>& job);
   void ProcessCompliant(const std::shared_ptr<Job>& job);
   /**
+   * Ends a job that ran: publishes the final world (before the job ends, so waiters see it),
+   * stores the outcome in `slot` and sets done / failed / cancelled from it.
+   */
+  template <typename Outcome>
+  void End(const std::shared_ptr<Job>& job, Outcome outcome,
+           std::optional<Outcome> JobInfo::*slot) {
+    PublishWorld(runner->world().time_s());
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      job->info.sim_time_s = outcome.sim_time_s;
+      const bool cancelled = outcome.status == "cancelled" || job->cancel.cancelled();
+      const JobState end = cancelled           ? JobState::kCancelled
+                           : outcome.success() ? JobState::kDone
+                                               : JobState::kFailed;
+      if (end == JobState::kDone) job->info.progress = 1.0;
+      const std::string reason = end == JobState::kFailed ? outcome.reason : std::string();
+      job->info.*slot = std::move(outcome);
+      SetState(*job, end, reason);
+    }
+    Notify(*job);
+  }
+  /**
    * The progress callback of a running job: paces the physics (sim_speed), publishes the
    * world, and reports `label` with `fraction` of the whole job.
    */
@@ -270,20 +292,7 @@ void RobotExecutor::Impl::ProcessCompliant(const std::shared_ptr<Job>& job) {
         "the action ended without a status after its " +
         (outcome.phases.empty() ? std::string("start") : outcome.phases.back().name + " phase");
   }
-  PublishWorld(runner->world().time_s());  // before the job ends: waiters see the final state
-  {
-    std::lock_guard<std::mutex> lock(mu);
-    job->info.sim_time_s = outcome.sim_time_s;
-    const bool cancelled = outcome.status == "cancelled" || job->cancel.cancelled();
-    const JobState end = cancelled           ? JobState::kCancelled
-                         : outcome.success() ? JobState::kDone
-                                             : JobState::kFailed;
-    if (end == JobState::kDone) job->info.progress = 1.0;
-    const std::string reason = outcome.reason;
-    job->info.compliant_outcome = std::move(outcome);
-    SetState(*job, end, end == JobState::kFailed ? reason : std::string());
-  }
-  Notify(*job);
+  End(job, std::move(outcome), &JobInfo::compliant_outcome);
 }
 
 void RobotExecutor::Impl::Process(const std::shared_ptr<Job>& job) {
@@ -337,19 +346,7 @@ void RobotExecutor::Impl::Process(const std::shared_ptr<Job>& job) {
     return std::make_pair(std::string(planning::PickStageName(p.stage)), total);
   });
   PickOutcome outcome = runner->Run(pick, job->cancel, progress);
-  PublishWorld(runner->world().time_s());  // before the job ends: waiters see the final state
-  {
-    std::lock_guard<std::mutex> lock(mu);
-    job->info.sim_time_s = outcome.sim_time_s;
-    const bool cancelled = outcome.status == "cancelled" || job->cancel.cancelled();
-    const JobState end = cancelled           ? JobState::kCancelled
-                         : outcome.success() ? JobState::kDone
-                                             : JobState::kFailed;
-    if (end == JobState::kDone) job->info.progress = 1.0;
-    job->info.outcome = std::move(outcome);
-    SetState(*job, end, end == JobState::kFailed ? job->info.outcome->reason : std::string());
-  }
-  Notify(*job);
+  End(job, std::move(outcome), &JobInfo::outcome);
 }
 
 RobotExecutor::RobotExecutor(const scene::Scene& scene, const scene::RobotModel& robot,
@@ -401,6 +398,7 @@ JobInfo RobotExecutor::Submit(const JobRequest& request) {
                      "object");
   }
   auto job = std::make_shared<Job>();
+  JobInfo queued;
   {
     std::lock_guard<std::mutex> lock(m.mu);
     if (m.estop) {
@@ -419,12 +417,12 @@ JobInfo RobotExecutor::Submit(const JobRequest& request) {
     job->info.request = request;
     job->info.created_unix_ms = NowUnixMs();
     m.jobs.push_back(job);
+    queued = job->info;  // as queued: the executor may take it up as soon as the lock goes
     m.idle_cv.notify_all();
   }
   m.cv.notify_all();
   m.Notify(*job);
-  std::lock_guard<std::mutex> lock(m.mu);
-  return job->info;
+  return queued;
 }
 
 JobInfo RobotExecutor::Confirm(const std::string& id) {
