@@ -1,6 +1,7 @@
 # tandem_app: the wiring (workstation, routes, commands) as a library so tests can drive it;
 # tandem: the executable.
 add_library(tandem_app
+  activity_routes.cc
   api_routes.cc
   cli_args.cc
   live_camera_source.cc
@@ -41,5 +42,5 @@ target_sources(tandem_app PRIVATE experiment.cc experiment_command.cc)
 
 # Facets of natural objects (issue 5, paper 001): facet sets, compliant jobs, the clearing task.
 target_sources(tandem_app PRIVATE facet_service.cc facet_routes.cc clearing_task.cc clearing_command.cc)
-target_sources(tandem_app PRIVATE compliant_runner.cc compliant_experiment.cc)
+target_sources(tandem_app PRIVATE compliant_runner.cc compliant_experiment.cc motion_runner.cc)
 target_sources(tandem_app PRIVATE facets_command.cc)

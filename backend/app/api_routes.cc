@@ -1,5 +1,6 @@
 #include "app/api_routes.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -175,11 +176,15 @@ json StateJson(const Workstation& ws, const RobotExecutor* ex) {
                        {"material", MaterialName(o.material)}});
   }
   const auto q = ws.joint_positions();
+  const std::vector<std::string> jog = ex != nullptr ? ex->JogJoints() : std::vector<std::string>{};
   json joints = json::array();
   for (const auto& j : ws.robot().joints()) {
     if (j.q_index < 0) continue;
-    joints.push_back(
-        {{"name", j.name}, {"position", q[j.q_index]}, {"lower", j.lower}, {"upper", j.upper}});
+    joints.push_back({{"name", j.name},
+                      {"position", q[j.q_index]},
+                      {"lower", j.lower},
+                      {"upper", j.upper},
+                      {"jog", std::find(jog.begin(), jog.end(), j.name) != jog.end()}});
   }
   const auto& k = ws.camera().intrinsics;
   const auto& t = sc.table;
@@ -266,6 +271,7 @@ ApiServices RegisterApiRoutes(server::HttpServer& srv, Workstation& ws, server::
       const perception::Facet& f = rec->set.facets[k - 1];
       v.facet_axes = FacetAxesOverlay{f.cog_W, f.axes_W, 0.12};
     }
+    v.robot_frames = server::QueryInt(req, "frames", 0, 0, 1) == 1;
     FrameTiming timing;
     Response r = Response::Bytes("image/jpeg", ToString(ws.RenderViewJpeg(v, &timing)));
     r.headers["Server-Timing"] = "render;dur=" + std::to_string(timing.render_ms) +

@@ -31,48 +31,15 @@ bool Offers(const Facet& f, const std::string& kind) {
   return a != nullptr && a->feasible;
 }
 
-// Facets of objects on the table: not the support, above it, over the table's top (not the
-// bin, the floor or the robot) and no taller than a pile gets.
-std::vector<const Facet*> TableFacets(const FacetRecord& rec, const scene::Scene& sc) {
+// Facets of objects on the table: not the support, above it, over the support's perceived top
+// (not the bin, the floor or the robot) and no taller than a pile gets (the facet service's
+// work area, judged from the snapshot alone).
+std::vector<const Facet*> TableFacets(const FacetRecord& rec) {
   std::vector<const Facet*> out;
-  const Eigen::Isometry3d X_TW = sc.table.X_WT.inverse();
   for (const Facet& f : rec.set.facets) {
-    if (f.is_support || f.cog_height_m < 0.005 || f.top_height_m > 0.30) continue;
-    const Eigen::Vector3d p_T = X_TW * f.cog_W;
-    if (std::abs(p_T.x()) > 0.5 * sc.table.size_m.x() ||
-        std::abs(p_T.y()) > 0.5 * sc.table.size_m.y())
-      continue;
-    out.push_back(&f);
+    if (OffWorkArea(f, rec.work_area).empty()) out.push_back(&f);
   }
   return out;
-}
-
-/**
- * How many points of the other facets lie where the fingers of a grasp of f go down: two
- * boxes beside the facet across its principal axis, from its grasp width plus the margin
- * outward by a finger's thickness, and a finger's width plus a margin along the axis, at
- * least 1 cm above the support. Zero: the fingers straddle f without landing on a neighbour.
- */
-int FingerConflicts(const Facet& f, const std::vector<const Facet*>& all,
-                    const perception::SupportSurface& support, double margin_m) {
-  const Eigen::Vector3d n = support.n_W;
-  Eigen::Vector3d axis = f.axes_W.col(0) - f.axes_W.col(0).dot(n) * n;
-  if (axis.squaredNorm() < 1e-12) return 0;
-  axis.normalize();
-  const Eigen::Vector3d across = n.cross(axis);
-  const double inner = 0.5 * f.grasp_width_m + margin_m - 0.005;
-  const double outer = 0.5 * f.grasp_width_m + margin_m + 0.02;
-  int count = 0;
-  for (const Facet* g : all) {
-    if (g == &f) continue;
-    for (const auto& p : g->points_W) {
-      const Eigen::Vector3d d = p.cast<double>() - f.cog_W;
-      if (support.Height(p.cast<double>()) < 0.01) continue;
-      const double a = std::abs(d.dot(axis)), c = std::abs(d.dot(across));
-      if (a < 0.025 && c > inner && c < outer) ++count;
-    }
-  }
-  return count;
 }
 
 /**
@@ -179,14 +146,16 @@ ClearingState ClearingTask::Start(const ClearingParams& params) {
   params.Validate();
   {
     std::lock_guard<std::mutex> lock(mu_);
-    if (state_.state == "running")
+    if (ActiveLocked())
       throw JobRefused("bad_state", "a clearing run is in progress: stop it first");
   }
   if (thread_.joinable()) thread_.join();
   {
     std::lock_guard<std::mutex> lock(mu_);
+    const int64_t seq = state_.seq;
     state_ = ClearingState{};
     state_.state = "running";
+    state_.seq = seq + 1;
     stop_ = false;
   }
   thread_ = std::thread([this, params] { Run(params); });
@@ -199,8 +168,10 @@ ClearingState ClearingTask::Stop() {
     std::lock_guard<std::mutex> lock(mu_);
     if (state_.state != "running") return state_;
     stop_ = true;
+    state_.state = "stopping";
     job = job_id_;
   }
+  Publish();
   if (!job.empty()) {
     try {
       ex_.Cancel(job);
@@ -220,11 +191,17 @@ ClearingState ClearingTask::State() const {
 bool ClearingTask::Wait(double timeout_s) const {
   std::unique_lock<std::mutex> lock(mu_);
   return cv_.wait_for(lock, std::chrono::duration<double>(timeout_s),
-                      [&] { return state_.state != "running"; });
+                      [&] { return !ActiveLocked(); });
 }
 
 void ClearingTask::Publish() {
-  if (on_change_) on_change_(State());
+  ClearingState copy;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    ++state_.seq;
+    copy = state_;
+  }
+  if (on_change_) on_change_(copy);
 }
 
 void ClearingTask::Finish(const std::string& state, const std::string& message) {
@@ -258,19 +235,20 @@ void ClearingTask::Run(ClearingParams params) {
 
 bool ClearingTask::Step(const ClearingParams& params, std::vector<Eigen::Vector3d>& failed_grasps,
                         int& failures_in_row) {
+  std::string why;
   {
     std::lock_guard<std::mutex> lock(mu_);
     if (stop_) {
-      state_.state = "stopped";
-      state_.message = "stopped by the operator";
+      why = "stopped by the operator";
     } else if (static_cast<int>(state_.actions.size()) >= params.max_actions) {
-      state_.state = "stopped";
-      state_.message = "max_actions (" + std::to_string(params.max_actions) + ") reached";
-    }
-    if (state_.state != "running") {
-      cv_.notify_all();
+      why = "max_actions (" + std::to_string(params.max_actions) + ") reached";
+    } else if (!ActiveLocked()) {
       return false;
     }
+  }
+  if (!why.empty()) {
+    Finish("stopped", why);  // published: the page's badge follows at once
+    return false;
   }
   if (!ex_.WaitIdle(params.job_timeout_s)) {
     Finish("stopped", "the robot stayed busy with other jobs");
@@ -280,7 +258,7 @@ bool ClearingTask::Step(const ClearingParams& params, std::vector<Eigen::Vector3
   const auto snap = ws_.TakeSnapshot(params.noise, std::nullopt);
   const auto rec = facets_.Detect(snap->id);
   const double perception_ms = 1e3 * Seconds(t0);
-  const std::vector<const Facet*> on_table = TableFacets(*rec, ws_.scene());
+  const std::vector<const Facet*> on_table = TableFacets(*rec);
   {
     std::lock_guard<std::mutex> lock(mu_);
     state_.facets_id = rec->id;
@@ -321,7 +299,7 @@ bool ClearingTask::Step(const ClearingParams& params, std::vector<Eigen::Vector3
   int best_conflicts = 0;
   for (const Facet* f : on_table) {
     if (!Offers(*f, "grasp") || near(failed_grasps, *f)) continue;
-    const int c = FingerConflicts(*f, on_table, rec->set.support, 0.02);
+    const int c = rec->finger_conflicts[f->id - 1];
     const bool better =
         pick == nullptr || c < best_conflicts ||
         (c == best_conflicts && f->top_height_m > pick->top_height_m + 0.01) ||
@@ -424,9 +402,13 @@ std::string ClearingStateToJson(const ClearingState& s) {
                        {"perception_ms", a.perception_ms},
                        {"sim_time_s", a.sim_time_s}});
   }
-  return nlohmann::json{{"state", s.state},         {"message", s.message},
-                        {"actions", actions},       {"remaining_facets", s.remaining_facets},
-                        {"facets_id", s.facets_id}, {"snapshot_id", s.snapshot_id},
+  return nlohmann::json{{"state", s.state},
+                        {"message", s.message},
+                        {"seq", s.seq},
+                        {"actions", actions},
+                        {"remaining_facets", s.remaining_facets},
+                        {"facets_id", s.facets_id},
+                        {"snapshot_id", s.snapshot_id},
                         {"elapsed_s", s.elapsed_s}}
       .dump();
 }

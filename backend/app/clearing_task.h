@@ -54,8 +54,13 @@ struct ClearingAction {
 
 /** Where a run stands. */
 struct ClearingState {
-  /** "idle", "running", "done" (no facet left), "stopped" (asked, or a limit: see message). */
+  /**
+   * "idle", "running", "stopping" (Stop was asked: the current action is being cancelled),
+   * "done" (no facet left), "stopped" (asked, or a limit: see message).
+   */
   std::string state = "idle";
+  /** Grows with every change, across runs: of two copies the larger seq is newer. */
+  int64_t seq = 0;
   std::string message;
   std::vector<ClearingAction> actions;
   int remaining_facets = -1;  ///< object facets in the latest detection (-1 before any)
@@ -82,7 +87,10 @@ class ClearingTask {
   /** Starts a run. Throws JobRefused "bad_state" while one runs; std::invalid_argument for params.
    */
   ClearingState Start(const ClearingParams& params);
-  /** Asks the run to stop; the running action's job is cancelled. No-op when none runs. */
+  /**
+   * Stops the run now: the state becomes "stopping", the running action's job is cancelled
+   * (the arm holds where it is), then "stopped". No-op when none runs.
+   */
   ClearingState Stop();
   ClearingState State() const;
   /** Stops a run and joins its thread: call before the executor or workstation goes. */
@@ -96,7 +104,10 @@ class ClearingTask {
   bool Step(const ClearingParams& params, std::vector<Eigen::Vector3d>& failed_grasps,
             int& failures_in_row);
   void Finish(const std::string& state, const std::string& message);
+  /** Numbers the state (seq) and calls on_change with it. */
   void Publish();
+  /** A run is in progress (running or stopping); under mu_. */
+  bool ActiveLocked() const { return state_.state == "running" || state_.state == "stopping"; }
 
   Workstation& ws_;
   RobotExecutor& ex_;

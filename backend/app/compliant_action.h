@@ -137,6 +137,8 @@ struct CompliantPhase {
   double sim_time_s = 0;
   /** Largest wrist force magnitude seen during the phase, N. */
   double peak_force_N = 0;
+  /** A recovery move after the action failed (release, retreat, home), not part of the action. */
+  bool recovery = false;
 };
 
 /** The outcome of a compliant action, judged by physics. */

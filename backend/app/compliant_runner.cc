@@ -18,15 +18,10 @@ namespace tandem::app {
 namespace {
 
 using internal::Clock;
+using internal::Num;
 using internal::Since;
 using planning::ContactMode;
 using planning::PickStage;
-
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
 
 /** The first bad field of a request, as "field: why"; empty when it is fine. */
 std::string Invalid(const CompliantRequest& r) {
@@ -139,6 +134,7 @@ class CompliantRun {
   void Begin(const std::string& name) {
     CompliantPhase ph;
     ph.name = name;
+    ph.recovery = m_.recovering;
     out_.phases.push_back(ph);
     phase_ = out_.phases.size() - 1;
     phase_t0_ = m_.world->time_s();
@@ -162,7 +158,7 @@ class CompliantRun {
   void Progress(double fraction) {
     if (m_.progress) {
       m_.progress({PickStage::kPregrasp, std::clamp(fraction, 0.0, 1.0), m_.world->time_s(),
-                   out_.phases[*phase_].name});
+                   out_.phases[*phase_].name, m_.recovering});
     }
   }
 
@@ -301,29 +297,6 @@ class CompliantRun {
     };
   }
 
-  /**
-   * A Cartesian move (the transport down to the bin, a slip onto the hand) can leave the
-   * arm where the planner takes no start (folded onto itself, touching an object): the
-   * joints go straight toward `home`, a little at a time, until `valid` accepts the state
-   * (at most 2 s). Returns what it did ("" when the state was valid).
-   */
-  std::string TowardHome(const planning::StageValidityFn& valid, ContactMode mode,
-                         const std::vector<double>& home) {
-    std::string recovered;
-    std::vector<double> q = m_.Now();
-    const double dt = m_.p.tick_s;
-    for (double t = 0; t < 2.0 && !valid(q, mode, 0.0); t += dt) {
-      const double a = std::min(1.0, dt / std::max(2.0 - t, dt));
-      for (size_t i = 0; i < q.size(); ++i) {
-        if (static_cast<int>(i) != m_.finger_q) q[i] += a * (home[i] - q[i]);
-      }
-      if (!m_.Tick(q)) return recovered;
-      q = m_.Now();
-      recovered = "started in collision: joints moved toward home first";
-    }
-    return recovered;
-  }
-
   bool Launch(const Eigen::Isometry3d& X_launch, double finger_m) {
     Begin("launch");
     const auto t0 = Clock::now();
@@ -338,7 +311,7 @@ class CompliantRun {
     // collision.
     std::vector<double> home = q;
     m_.planner->space().Insert(m_.planner->space().Extract(m_.q_home), home);
-    const std::string recovered = TowardHome(m_.Validity(), ContactMode::kFree, home);
+    const std::string recovered = m_.TowardHome(m_.Validity(), ContactMode::kFree, home);
     if (m_.cancel.cancelled()) return Fail("cancelled", "cancelled");
     q = m_.Now();
     q[m_.finger_q] = std::min(m_.finger_upper, finger_m);
@@ -370,7 +343,7 @@ class CompliantRun {
     if (m_.checker->InCollision(m_.Now(), m_.p.plan.linear_padding_m)) {
       mode = ContactMode::kTouchTarget;
     }
-    const std::string recovered = TowardHome(Validity(), mode, home);
+    const std::string recovered = m_.TowardHome(Validity(), mode, home);
     if (m_.cancel.cancelled()) return Fail("cancelled", "cancelled");
     const auto plan =
         m_.planner->PlanToJoints(PickStage::kHome, m_.Now(), home, mode, Validity(), m_.cancel);
@@ -614,18 +587,107 @@ class CompliantRun {
     }
   }
 
-  bool Grasp() {
+  /** The grasp's principal axis and closing direction (in the plane) and its pre-shape opening. */
+  void GraspShape(Eigen::Vector3d& axis, Eigen::Vector3d& close_dir, double& opening) const {
     // Fingers close across the principal axis: G's z along it, y (closing) across it.
-    Eigen::Vector3d axis = InPlane(r_.axis_W);
+    axis = InPlane(r_.axis_W);
     if (axis.squaredNorm() < 1e-12) axis = n_.cross(away_);
     axis.normalize();
-    Eigen::Vector3d close_dir = axis.cross(-n_);
+    close_dir = axis.cross(-n_);
     if (close_dir.dot(away_) < 0) close_dir = -close_dir;  // one of the two, deterministically
-    double opening = 2 * m_.finger_upper;
+    opening = 2 * m_.finger_upper;
     if (r_.grasp_width_m > 0) {
       opening = std::clamp(r_.grasp_width_m + 2 * cp_.grasp_margin_m,
                            std::min(cp_.min_grasp_opening_m, opening), opening);
     }
+  }
+
+  /** Push (away from the robot) or pull: the stroke's direction u and its launch pose. */
+  Eigen::Isometry3d PushLaunch(bool push, Eigen::Vector3d& u) const {
+    u = push ? away_ : Eigen::Vector3d(-away_);
+    Eigen::Isometry3d X_launch = Eigen::Isometry3d::Identity();
+    X_launch.linear() = HandRotation(n_.cross(u));
+    X_launch.translation() =
+        p_s_ - cp_.push_standoff_m * u +
+        (r_.top_height_m + cp_.launch_clearance_m + cp_.tool_tip_offset_m) * n_;
+    return X_launch;
+  }
+
+ public:
+  /**
+   * What Run would do first, planned and not run (PickRunner::PreviewCompliant): the motion
+   * to the launch pose, then the primitive's nominal stroke (down to the support for a grasp;
+   * down, then along the push for a push or pull) as the tool's path about 2 cm apart.
+   */
+  void Preview(PickPreview& pv) {
+    const auto t0 = Clock::now();
+    Eigen::Isometry3d X_launch;
+    double finger_m = 0;
+    std::vector<Eigen::Vector3d> stroke;
+    const double tip_on_support = cp_.tool_tip_offset_m - r_.support_d;  // n . p at the support
+    if (r_.action == "grasp") {
+      Eigen::Vector3d axis, close_dir;
+      double opening = 0;
+      GraspShape(axis, close_dir, opening);
+      X_launch = GraspLaunch(p_s_, close_dir);
+      finger_m = 0.5 * opening;
+      const Eigen::Vector3d p = X_launch.translation();
+      stroke = {p, p - (n_.dot(p) - tip_on_support) * n_};
+    } else {
+      Eigen::Vector3d u;
+      X_launch = PushLaunch(r_.action == "push", u);
+      finger_m = 0.5 * cp_.push_opening_m;
+      const Eigen::Vector3d p = X_launch.translation();
+      const Eigen::Vector3d down = p - (n_.dot(p) - tip_on_support - cp_.push_backoff_m) * n_;
+      stroke = {p, down, down + r_.push_distance_m * u};
+    }
+    m_.target = -1;
+    m_.SyncChecker();
+    m_.ApplyMode(ContactMode::kFree);
+    std::vector<double> q = m_.Now();
+    q[m_.finger_q] = std::min(m_.finger_upper, finger_m);
+    const auto plan = m_.planner->PlanToPose(PickStage::kPregrasp, q, X_launch, ContactMode::kFree,
+                                             m_.Validity(), m_.cancel);
+    pv.plan_s = Since(t0);
+    pv.grasp_kind = r_.action;
+    pv.X_WG = X_launch;
+    pv.q_pregrasp = q;
+    if (m_.cancel.cancelled()) {
+      pv.status = "cancelled";
+      return;
+    }
+    if (!plan.ok()) {
+      pv.status = "unreachable";
+      pv.reason =
+          "launch: " + std::string(planning::StagePlanStatusName(plan.status)) + ": " + plan.reason;
+      return;
+    }
+    const auto add = [&pv](const Eigen::Vector3d& p) {
+      if (pv.tool_path_W.empty() || (p - pv.tool_path_W.back()).norm() >= 0.02) {
+        pv.tool_path_W.push_back(p);
+      }
+    };
+    const double duration = plan.trajectory.duration_s();
+    std::vector<double> q_full = q;
+    for (double t = 0;; t = std::min(duration, t + 0.02)) {
+      m_.planner->space().Insert(plan.trajectory.Sample(t).q, q_full);
+      add(m_.planner->ToolPose(q_full).translation());
+      if (t >= duration) break;
+    }
+    pv.q_grasp = q_full;
+    for (size_t i = 1; i < stroke.size(); ++i) {
+      const double len = (stroke[i] - stroke[i - 1]).norm();
+      const int n = std::max(1, static_cast<int>(std::ceil(len / 0.02)));
+      for (int k = 1; k <= n; ++k) add(stroke[i - 1] + (stroke[i] - stroke[i - 1]) * k / n);
+    }
+    pv.status = "planned";
+  }
+
+ private:
+  bool Grasp() {
+    Eigen::Vector3d axis, close_dir;
+    double opening = 0;
+    GraspShape(axis, close_dir, opening);
     if (!Launch(GraspLaunch(p_s_, close_dir), 0.5 * opening)) return false;
     {
       const auto X_WO = m_.world->ObjectPoses();
@@ -647,7 +709,9 @@ class CompliantRun {
     if (ok && r_.drop_W) ok = Transport() && Drop();
     if (m_.cancel.cancelled()) return false;
     if (!ok) {
-      // Let go of whatever the fingers hold and clear the scene before going home.
+      // Let go of whatever the fingers hold and clear the scene before going home: recovery
+      // moves of a failed action (the job stays failed at the phase that failed).
+      m_.recovering = true;
       Begin("release");
       if (!MoveFingers(m_.finger_upper)) return false;
       Finish("done");
@@ -664,13 +728,8 @@ class CompliantRun {
 
   /** Lowers onto the support beside the object (guarded), shifting back if it lands on it. */
   bool Push(bool push) {
-    const Eigen::Vector3d u = push ? away_ : Eigen::Vector3d(-away_);
-    const Eigen::Vector3d across = n_.cross(u);
-    Eigen::Isometry3d X_launch = Eigen::Isometry3d::Identity();
-    X_launch.linear() = HandRotation(across);
-    X_launch.translation() =
-        p_s_ - cp_.push_standoff_m * u +
-        (r_.top_height_m + cp_.launch_clearance_m + cp_.tool_tip_offset_m) * n_;
+    Eigen::Vector3d u;
+    const Eigen::Isometry3d X_launch = PushLaunch(push, u);
     if (!Launch(X_launch, 0.5 * cp_.push_opening_m)) return false;
     bool ok = false;
     for (int attempt = 0; attempt < 3; ++attempt) {
@@ -692,6 +751,7 @@ class CompliantRun {
     if (m_.cancel.cancelled()) return false;
     if (ok) ok = PushAlong(u);
     if (m_.cancel.cancelled()) return false;
+    m_.recovering = !ok;
     if (!Retreat()) return false;
     Home();
     if (!ok) return false;
@@ -774,6 +834,7 @@ CompliantOutcome PickRunner::RunCompliant(
   m.cancel = cancel;
   m.progress = progress;
   m.target = -1;
+  m.recovering = false;
   Settle();
   m.touching.clear();
   const double sim0 = m.world->time_s();
@@ -781,10 +842,33 @@ CompliantOutcome PickRunner::RunCompliant(
   run.Run();
   if (m.attached) m.ApplyMode(ContactMode::kFree);
   m.target = -1;
+  m.recovering = false;
   m.activity.clear();
   out.sim_time_s = m.world->time_s() - sim0;
   out.wall_s = Since(t0);
   return out;
+}
+
+PickPreview PickRunner::PreviewCompliant(const CompliantRequest& request,
+                                         const CancelToken& cancel) {
+  Impl& m = *impl_;
+  PickPreview pv;
+  pv.grasp_kind = request.action;
+  if (const std::string why = Invalid(request); !why.empty()) {
+    pv.status = "invalid_request";
+    pv.reason = why;
+    return pv;
+  }
+  m.out = nullptr;
+  m.contacts = nullptr;
+  m.cancel = cancel;
+  m.progress = nullptr;
+  Settle();
+  CompliantOutcome unused;
+  internal::CompliantRun run(m, request, unused);
+  run.Preview(pv);
+  m.target = -1;
+  return pv;
 }
 
 std::string CompliantOutcomeToJson(const CompliantOutcome& o) {
@@ -806,7 +890,8 @@ std::string CompliantOutcomeToJson(const CompliantOutcome& o) {
                       {"status", p.status},
                       {"reason", p.reason},
                       {"sim_time_s", p.sim_time_s},
-                      {"peak_force_N", p.peak_force_N}});
+                      {"peak_force_N", p.peak_force_N},
+                      {"recovery", p.recovery}});
   }
   j["phases"] = phases;
   j["plan_ms"] = 1e3 * o.plan_s;

@@ -90,6 +90,10 @@ json FacetRecordJson(const FacetRecord& rec) {
     facets[i]["cog_px"] = project(f.cog_W);
     facets[i]["axes_px"] = axes_px;
     facets[i]["object"] = rec.objects[i].empty() ? json(nullptr) : json(rec.objects[i]);
+    facets[i]["in_work_area"] = rec.work_area_reasons[i].empty();
+    facets[i]["work_area_reason"] = rec.work_area_reasons[i];
+    facets[i]["finger_conflicts"] = rec.finger_conflicts[i];
+    facets[i]["crowded_by"] = rec.crowded_by[i] == 0 ? json(nullptr) : json(rec.crowded_by[i]);
   }
   const std::string base = "/api/v1/facets/" + rec.id;
   out["id"] = rec.id;

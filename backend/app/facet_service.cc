@@ -1,5 +1,6 @@
 #include "app/facet_service.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -57,6 +58,50 @@ void Colorize(FacetRecord& rec) {
       const Eigen::Vector3i& c = rec.colors[k - 1];
       for (int ch = 0; ch < 3; ++ch) rec.colored.at(u, v, ch) = static_cast<uint8_t>(c[ch]);
       rec.colored.at(u, v, 3) = 150;
+    }
+  }
+}
+
+// Renumbers `set` (and its label image) so that a facet that matches one of `previous` (COG
+// within same_m, normals within 25 degrees) keeps that facet's id; the others take the ids
+// left, in detection order. facets[k - 1] keeps id k.
+void KeepIds(perception::FacetSet& set, LabelImage& labels, const perception::FacetSet& previous,
+             double same_m) {
+  const size_t n = set.facets.size();
+  std::vector<int> new_id(n, 0);  // by detection index, 1-based ids
+  std::vector<bool> taken(n + 1, false);
+  for (size_t i = 0; i < n; ++i) {
+    const Facet& f = set.facets[i];
+    double best = same_m;
+    int id = 0;
+    for (const Facet& g : previous.facets) {
+      if (g.id < 1 || static_cast<size_t>(g.id) > n || taken[g.id] || g.is_support != f.is_support)
+        continue;
+      const double d = (g.cog_W - f.cog_W).norm();
+      if (d <= best && g.normal_W.dot(f.normal_W) > std::cos(25 * M_PI / 180)) best = d, id = g.id;
+    }
+    if (id > 0) {
+      new_id[i] = id;
+      taken[id] = true;
+    }
+  }
+  int next = 1;
+  for (size_t i = 0; i < n; ++i) {
+    if (new_id[i] > 0) continue;
+    while (taken[next]) ++next;
+    new_id[i] = next;
+    taken[next] = true;
+  }
+  std::vector<Facet> sorted(n);
+  for (size_t i = 0; i < n; ++i) {
+    sorted[new_id[i] - 1] = std::move(set.facets[i]);
+    sorted[new_id[i] - 1].id = new_id[i];
+  }
+  set.facets = std::move(sorted);
+  for (int v = 0; v < labels.height(); ++v) {
+    for (int u = 0; u < labels.width(); ++u) {
+      uint16_t& k = labels.at(u, v);
+      if (k > 0 && k <= n) k = static_cast<uint16_t>(new_id[k - 1]);
     }
   }
 }
@@ -141,16 +186,76 @@ std::shared_ptr<const FacetRecord> FacetService::Detect(const std::string& snaps
   rec->X_WC = snap->X_WC;
   rec->set = perception::DetectFacets(snap->depth_m, snap->intrinsics, snap->X_WC, fp, rec->images,
                                       support, params_.analysis);
+  std::shared_ptr<const FacetRecord> previous;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    previous = last_;
+  }
+  // The same view (the head has not moved): facets keep their ids.
+  if (previous && params_.same_facet_m > 0 &&
+      (previous->X_WC.translation() - rec->X_WC.translation()).norm() < 1e-3 &&
+      Eigen::AngleAxisd(previous->X_WC.linear().transpose() * rec->X_WC.linear()).angle() < 1e-3) {
+    KeepIds(rec->set, rec->images.labels, previous->set, params_.same_facet_m);
+  }
   perception::AssessActions(rec->set.facets, params_.actions, reach_);
   rec->objects = FacetObjects(*snap, *rec);
+  rec->work_area = params_.work_area;
+  if (!rec->work_area && params_.perceive_work_area) rec->work_area = PerceivedWorkArea(rec->set);
+  for (const Facet& f : rec->set.facets) {
+    std::string why = OffWorkArea(f, rec->work_area);
+    if (why.empty() && !f.actions.empty() &&
+        std::none_of(f.actions.begin(), f.actions.end(),
+                     [](const auto& a) { return a.feasible; }) &&
+        std::all_of(f.actions.begin(), f.actions.end(),
+                    [](const auto& a) { return a.reason.find("reach") != std::string::npos; })) {
+      why = "out of the arm's reach";
+    }
+    rec->work_area_reasons.push_back(why);
+  }
+  // Room for the fingers, among the facets of the work area (what the clearing task ranks by).
+  std::vector<const Facet*> in_area;
+  for (size_t i = 0; i < rec->set.facets.size(); ++i)
+    if (rec->work_area_reasons[i].empty()) in_area.push_back(&rec->set.facets[i]);
+  for (Facet& f : rec->set.facets) {
+    const FingerRoom room =
+        rec->work_area_reasons[f.id - 1].empty()
+            ? FingerConflicts(f, in_area, rec->set.support, params_.finger_margin_m,
+                              params_.finger_clearance_m, params_.grip_depth_m)
+            : FingerRoom{};
+    rec->finger_conflicts.push_back(room.points);
+    rec->crowded_by.push_back(room.facet);
+    // A finger would come down on the neighbour: the grasp closes on it, not on f (issue 9,
+    // item 5: the operator's grasps that failed where the clearing task's, top down, did not).
+    if (params_.crowded_points > 0 && room.points >= params_.crowded_points) {
+      for (auto& a : f.actions) {
+        if (a.kind != "grasp" || !a.feasible) continue;
+        a.feasible = false;
+        a.reason = "facet " + std::to_string(room.facet) +
+                   " stands where a finger must go down: grasp it first, or pull this one out";
+      }
+    }
+  }
   Colorize(*rec);
   std::lock_guard<std::mutex> lock(mu_);
+  last_ = rec;
   char id[24];
   std::snprintf(id, sizeof id, "facets-%04d", ++counter_);
   rec->id = id;
   records_[rec->id] = rec;
   while (static_cast<int>(records_.size()) > params_.keep) records_.erase(records_.begin());
   return rec;
+}
+
+std::string OffWorkArea(const Facet& f, const std::optional<WorkArea>& area) {
+  if (f.is_support) return "the support surface";
+  if (f.cog_height_m < 0.005) return "below the support surface";
+  if (!area) return "";
+  if (f.top_height_m > area->max_top_height_m) return "taller than objects on the support";
+  const Eigen::Vector3d p_T = area->X_WT.inverse() * f.cog_W;
+  if (std::abs(p_T.x()) > 0.5 * area->size_m.x() || std::abs(p_T.y()) > 0.5 * area->size_m.y()) {
+    return "off the support's top";
+  }
+  return "";
 }
 
 std::shared_ptr<const FacetRecord> FacetService::Find(const std::string& id) const {
@@ -302,6 +407,81 @@ perception::ReachCheck MakeReachCheck(const scene::Scene& scene, const scene::Ro
                   X_WG.translation().x(), X_WG.translation().y(), X_WG.translation().z());
     return buf;
   };
+}
+
+FingerRoom FingerConflicts(const Facet& f, const std::vector<const Facet*>& others,
+                           const perception::SupportSurface& support, double margin_m,
+                           double clearance_m, double grip_depth_m) {
+  const Eigen::Vector3d n = support.n_W;
+  Eigen::Vector3d axis = f.axes_W.col(0) - f.axes_W.col(0).dot(n) * n;
+  if (axis.squaredNorm() < 1e-12) return {};
+  axis.normalize();
+  const Eigen::Vector3d across = n.cross(axis);
+  const double inner = 0.5 * f.grasp_width_m + margin_m - 0.005;
+  const double outer = 0.5 * f.grasp_width_m + margin_m + 0.02 + clearance_m;
+  // A neighbour lower than where the fingertips must reach to hold f does not stop them.
+  const double floor_m = std::max(0.01, f.top_height_m - grip_depth_m);
+  FingerRoom room;
+  int most = 0;
+  for (const Facet* g : others) {
+    if (g == &f || g->id == f.id) continue;
+    int count = 0;
+    for (const auto& p : g->points_W) {
+      const Eigen::Vector3d d = p.cast<double>() - f.cog_W;
+      if (support.Height(p.cast<double>()) < floor_m) continue;
+      const double a = std::abs(d.dot(axis)), c = std::abs(d.dot(across));
+      if (a < 0.025 && c > inner && c < outer) ++count;
+    }
+    room.points += count;
+    if (count > most) most = count, room.facet = g->id;
+  }
+  return room;
+}
+
+std::optional<WorkArea> PerceivedWorkArea(const perception::FacetSet& set, double margin_m) {
+  const Eigen::Vector3d n = set.support.n_W.normalized();
+  // A frame in the support plane: x any direction in it, y = n x x.
+  Eigen::Vector3d ex = n.unitOrthogonal();
+  std::vector<Eigen::Vector2d> uv;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  size_t count = 0;
+  for (const Facet& f : set.facets) {
+    if (!f.is_support) continue;
+    for (const auto& p : f.points_W) origin += p.cast<double>();
+    count += f.points_W.size();
+  }
+  if (count < 100) return std::nullopt;
+  origin /= static_cast<double>(count);
+  origin -= set.support.Height(origin) * n;  // onto the plane
+  const Eigen::Vector3d ey = n.cross(ex);
+  uv.reserve(count);
+  for (const Facet& f : set.facets) {
+    if (!f.is_support) continue;
+    for (const auto& p : f.points_W) {
+      const Eigen::Vector3d d = p.cast<double>() - origin;
+      uv.emplace_back(d.dot(ex), d.dot(ey));
+    }
+  }
+  // Principal axes of the points in the plane: the top's edges for a rectangular table.
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const auto& q : uv) cov += q * q.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  const Eigen::Vector2d a = eig.eigenvectors().col(1), b(-a.y(), a.x());
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e9), hi = -lo;
+  for (const auto& q : uv) {
+    const Eigen::Vector2d r(q.dot(a), q.dot(b));
+    lo = lo.cwiseMin(r);
+    hi = hi.cwiseMax(r);
+  }
+  WorkArea area;
+  const Eigen::Vector3d ax = a.x() * ex + a.y() * ey, bx = b.x() * ex + b.y() * ey;
+  area.X_WT.linear().col(0) = ax;
+  area.X_WT.linear().col(1) = bx;
+  area.X_WT.linear().col(2) = n;
+  const Eigen::Vector2d mid = 0.5 * (lo + hi);
+  area.X_WT.translation() = origin + mid.x() * ax + mid.y() * bx;
+  area.size_m = (hi - lo) + Eigen::Vector2d::Constant(2 * margin_m);
+  return area;
 }
 
 }  // namespace tandem::app

@@ -39,6 +39,14 @@ class FacetError : public std::runtime_error {
   std::string field_;
 };
 
+/** The support's top as a rectangle: where objects to act on can lie (world). */
+struct WorkArea {
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();  ///< its center, z up
+  Eigen::Vector2d size_m = Eigen::Vector2d::Zero();        ///< along the frame's x and y
+  /** Facets taller than this above the support are not objects on it (a wall, the robot), m. */
+  double max_top_height_m = 0.30;
+};
+
 /** One detection, kept for the page and for jobs: immutable once made. */
 struct FacetRecord {
   std::string id;  ///< "facets-0001", ...
@@ -54,6 +62,21 @@ struct FacetRecord {
   std::vector<Eigen::Vector3i> colors;
   /** RGBA: each facet in its color (alpha 150) over transparency; support facets left out. */
   Image<uint8_t> colored;
+  /** The work area the reasons below were judged against (none: only "above the support"). */
+  std::optional<WorkArea> work_area;
+  /**
+   * Per facet (facets[k - 1]): "" when it lies in the work area (on the support's top, within
+   * the arm's reach), else why not ("the support", "below the support", "off the table top",
+   * "out of reach"). The page hides the others unless asked (issue 9, item 8).
+   */
+  std::vector<std::string> work_area_reasons;
+  /**
+   * Per facet: how many points of the other facets in the work area lie where a grasp's
+   * fingers go down (FingerConflicts), and the facet most of them belong to (0: none). A
+   * crowded facet's grasp closes on its neighbour: the fingers cannot reach down around it.
+   */
+  std::vector<int> finger_conflicts;
+  std::vector<int> crowded_by;
 };
 
 /** Options of one detection request. */
@@ -72,6 +95,35 @@ struct FacetServiceParams {
   std::optional<perception::SupportSurface> default_support;
   /** Facet sets kept (oldest dropped). */
   int keep = 16;
+  /**
+   * A fixed work area; none (the default) = the one perceived in each set (PerceivedWorkArea:
+   * the support facets' extent), so no scene truth decides what the page hides.
+   */
+  std::optional<WorkArea> work_area;
+  /** Whether to perceive the work area when work_area is unset (false: everything above the
+   * support). */
+  bool perceive_work_area = true;
+  /**
+   * A facet of a new set takes the id of a facet of the previous set seen from the same camera
+   * pose when their COGs lie this close and their normals within 25 degrees, m (>= 0; 0 =
+   * ids in detection order). Facet ids stay the same across snapshots of a still scene.
+   */
+  double same_facet_m = 0.015;
+  /** Clearance beside a facet's grasp width that the fingers need, each side, m (FingerConflicts).
+   */
+  double finger_margin_m = 0.02;
+  /** Room beyond the fingers' outer faces for where the hand really goes (m, >= 0). */
+  double finger_clearance_m = 0.015;
+  /**
+   * How far below a facet's top the fingertips must reach to hold it, m: neighbours lower
+   * than that do not stop them (> 0).
+   */
+  double grip_depth_m = 0.015;
+  /**
+   * A grasp whose fingers land on this many points of other facets or more is not offered
+   * (its reason names the neighbour: grasp that first, or pull this one out); 0 = never.
+   */
+  int crowded_points = 20;
 };
 
 /**
@@ -106,7 +158,40 @@ class FacetService {
   mutable std::mutex mu_;
   std::map<std::string, std::shared_ptr<const FacetRecord>> records_;  // guarded
   int counter_ = 0;                                                    // guarded
+  std::shared_ptr<const FacetRecord> last_;  // guarded: the newest set, for stable ids
 };
+
+/**
+ * Why facet `f` is out of `area` ("" when it is in): the support itself, below or barely above
+ * the support, taller than the area allows, or with its COG off the rectangle. Reach is not
+ * judged here (the facet's actions say it).
+ */
+std::string OffWorkArea(const perception::Facet& f, const std::optional<WorkArea>& area);
+
+/** Where a grasp's fingers would land on other facets: how many points, and whose most. */
+struct FingerRoom {
+  int points = 0;
+  int facet = 0;  ///< the facet with most of those points; 0 when none
+};
+
+/**
+ * How many points of `others` lie where the fingers of a grasp of f go down: two boxes beside
+ * the facet across its principal axis, from its grasp width plus `margin_m` outward by a
+ * finger's thickness (2 cm) plus `clearance_m`, and a finger's width plus a margin (5 cm) along the
+ * axis, at least 1 cm above the support and no lower than `grip_depth_m` below f's top. Zero: the
+ * fingers straddle f without landing on a neighbour.
+ */
+FingerRoom FingerConflicts(const perception::Facet& f,
+                           const std::vector<const perception::Facet*>& others,
+                           const perception::SupportSurface& support, double margin_m,
+                           double clearance_m = 0, double grip_depth_m = 1.0);
+
+/**
+ * The support's top as perceived in `set`: the rectangle, in the support plane and along the
+ * principal axes of the support facets' points, that holds those points (shrunk by nothing,
+ * grown by `margin_m`). None when the set has fewer than 100 support points.
+ */
+std::optional<WorkArea> PerceivedWorkArea(const perception::FacetSet& set, double margin_m = 0.01);
 
 /**
  * The compliant request for `action` ("grasp", "push", "pull") on facet `facet_id` of

@@ -6,6 +6,7 @@
  */
 
 #include <chrono>
+#include <cstdio>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -25,6 +26,13 @@ using Clock = std::chrono::steady_clock;
 /** Wall time since t0, s. */
 inline double Since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/** A number for a message: three significant digits ("0.25", "1.2e+03"). */
+inline std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
 }
 
 /** One grasp to try: the tool pose in the world and the opening to pre-shape to. */
@@ -66,6 +74,8 @@ struct PickRunner::Impl {
   std::function<void(const PickProgress&)> progress;
   /** "drive" or "head" while those move (PickProgress::label); empty during pick stages. */
   std::string activity;
+  /** The action failed; what moves now only recovers from it (PickProgress::recovery). */
+  bool recovering = false;
   /** Where robot contacts with the scene are recorded (the pick's minor collisions, or a drive's).
    */
   std::vector<MinorCollision>* contacts = nullptr;
@@ -96,6 +106,15 @@ struct PickRunner::Impl {
   void Judge(const Eigen::Vector3d& p_W_target, bool placing, const std::vector<bool>& toppled0,
              const std::vector<bool>& fell0);
   std::vector<double> Now() const { return world->joint_positions(); }
+  /**
+   * A state the planner takes no start in (folded onto itself, touching an object): the
+   * joints go straight toward `home`, a little each tick, until `valid` accepts the state (at
+   * most 2 s). Returns what it did ("" when the state was valid). motion_runner.cc.
+   */
+  std::string TowardHome(const planning::StageValidityFn& valid, planning::ContactMode contact,
+                         const std::vector<double>& home);
+  /** The robot's collisions at q (padding: the planner's linear padding), as (a, b) names. */
+  std::set<std::pair<std::string, std::string>> CollidingPairs(const std::vector<double>& q) const;
   /**
    * The place target for the frame origin such that the object's lowest point, as it hangs
    * in the hand now (a pinched rim lets it swing), touches the table at p_W_target.z.

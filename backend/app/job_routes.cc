@@ -1,5 +1,6 @@
 #include "app/job_routes.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -116,14 +117,77 @@ JobRequest ParseCompliantJob(const json& body, const Workstation& ws, FacetServi
     throw FacetHttpError(e);
   }
   r.origin = r.compliant->origin;
-  r.confirm_first = false;
+  // The page asks for the preview (issue 9, item 5); API callers that leave it out get the
+  // action at once, as before.
+  r.confirm_first = server::OptionalBool(body, "confirm_first").value_or(false);
   if (body.contains("origin") && body["origin"].is_string()) r.origin = body["origin"];
   return r;
 }
 
+/**
+ * A recovery motion (issue 9, item 6): {"motion": {"kind": "home"}}, {"kind": "gripper",
+ * "open": bool}, {"kind": "jog", "joint": name, "delta_rad": number}. Runs at once.
+ */
+JobRequest ParseMotionFields(const json& body, const RobotExecutor& ex) {
+  const json& m = body["motion"];
+  if (!m.is_object()) {
+    throw HttpError(400, "invalid_field",
+                    "motion must be {\"kind\": \"home\" | \"gripper\" | \"jog\", ...}", "motion");
+  }
+  const std::string kind = server::RequireString(m, "kind");
+  JobRequest r;
+  r.motion.emplace();
+  if (kind == "home") {
+    r.motion->kind = MotionRequest::Kind::kHome;
+  } else if (kind == "gripper") {
+    r.motion->kind = MotionRequest::Kind::kGripper;
+    const auto open = server::OptionalBool(m, "open");
+    if (!open)
+      throw HttpError(400, "invalid_field", "motion.open must be true or false", "motion.open");
+    r.motion->open = *open;
+  } else if (kind == "jog") {
+    r.motion->kind = MotionRequest::Kind::kJog;
+    r.motion->joint = server::RequireString(m, "joint");
+    const auto joints = ex.JogJoints();
+    if (std::find(joints.begin(), joints.end(), r.motion->joint) == joints.end()) {
+      std::string names;
+      for (const auto& n : joints) names += (names.empty() ? "" : ", ") + n;
+      throw HttpError(
+          400, "invalid_field",
+          "motion.joint: '" + r.motion->joint + "' cannot be jogged (joints: " + names + ")",
+          "motion.joint");
+    }
+    const auto d = server::OptionalNumber(m, "delta_rad", -0.5, 0.5);
+    if (!d || *d == 0) {
+      throw HttpError(400, "invalid_field",
+                      "motion.delta_rad must be a non-zero number in [-0.5, 0.5]",
+                      "motion.delta_rad");
+    }
+    r.motion->delta = *d;
+  } else {
+    throw HttpError(400, "invalid_field",
+                    "motion.kind: '" + kind + "' is not one of home, gripper, jog", "motion.kind");
+  }
+  r.origin = "motion";
+  if (body.contains("origin") && body["origin"].is_string()) r.origin = body["origin"];
+  return r;
+}
+
+JobRequest ParseMotionJob(const json& body, const RobotExecutor& ex) {
+  try {
+    return ParseMotionFields(body, ex);
+  } catch (const HttpError& e) {
+    // Name the nested field ("motion.joint"), as the page shows it.
+    const std::string f = e.field().value_or("");
+    if (f.empty() || f.rfind("motion", 0) == 0) throw;
+    throw HttpError(e.status(), e.code(), "motion." + std::string(e.what()), "motion." + f);
+  }
+}
+
 JobRequest ParseJob(const json& body, const Workstation& ws, SelectionService* selections,
-                    FacetService* facets) {
+                    FacetService* facets, const RobotExecutor& ex) {
   if (!body.is_object()) throw HttpError(400, "invalid_json", "the body must be a JSON object");
+  if (body.contains("motion")) return ParseMotionJob(body, ex);
   if (body.contains("facet") || body.contains("pixel") || body.contains("action"))
     return ParseCompliantJob(body, ws, facets);
   JobRequest r;
@@ -206,69 +270,83 @@ const std::string& Id(const Request& req) { return req.path_params.at("id"); }
 
 json EStopJson(const RobotExecutor& ex) { return {{"engaged", ex.estop_engaged()}}; }
 
-}  // namespace
+json PreviewJson(const PickPreview& pv) {
+  json path = json::array();
+  for (const auto& q : pv.tool_path_W) path.push_back(Xyz(q));
+  return {{"status", pv.status},
+          {"reason", pv.reason},
+          {"grasp_index", pv.grasp_index},
+          {"grasp_kind", pv.grasp_kind},
+          {"grasps_tried", pv.grasps_tried},
+          {"grasp_xyz_m", Xyz(pv.X_WG.translation())},
+          {"tool_path_m", path},
+          {"plan_ms", 1e3 * pv.plan_s}};
+}
 
-json CompliantJobJson(const JobInfo& j) {
-  const CompliantRequest& c = *j.request.compliant;
-  json out = {{"id", j.id},
-              {"kind", "compliant"},
-              {"action", c.action},
-              {"state", JobStateName(j.state)},
-              {"stage", j.stage},
-              {"progress", j.progress},
-              {"sim_time_s", j.sim_time_s},
-              {"message", j.message},
-              {"object", j.compliant_outcome ? j.compliant_outcome->object : ""},
-              {"origin", j.request.origin},
-              {"confirm_first", false},
-              {"target_m", Xyz(c.target_W)},
-              {"facet", j.request.facets_id.empty()
-                            ? json(nullptr)
-                            : json({{"facets_id", j.request.facets_id}, {"id", j.request.facet}})},
-              {"created_unix_ms", j.created_unix_ms},
-              {"started_unix_ms", j.started_unix_ms},
-              {"finished_unix_ms", j.finished_unix_ms},
-              {"preview", nullptr},
-              {"outcome", nullptr}};
-  if (j.compliant_outcome)
-    out["outcome"] = json::parse(CompliantOutcomeToJson(*j.compliant_outcome));
+json MotionJson(const MotionRequest& m) {
+  json out = {{"kind", MotionKindName(m.kind)}};
+  if (m.kind == MotionRequest::Kind::kGripper) out["open"] = m.open;
+  if (m.kind == MotionRequest::Kind::kJog) {
+    out["joint"] = m.joint;
+    out["delta_rad"] = m.delta;
+  }
   return out;
 }
 
+json MotionOutcomeJson(const MotionOutcome& o) {
+  return {{"status", o.status},         {"success", o.success()},
+          {"reason", o.reason},         {"kind", o.kind},
+          {"moved", o.moved},           {"plan_ms", 1e3 * o.plan_s},
+          {"sim_time_s", o.sim_time_s}, {"wall_s", o.wall_s}};
+}
+
+}  // namespace
+
 json JobJson(const JobInfo& j) {
-  if (j.request.compliant) return CompliantJobJson(j);
-  const PickRequest& p = j.request.pick;
-  json out = {
-      {"id", j.id},
-      {"kind", "pick"},
-      {"state", JobStateName(j.state)},
-      {"stage", j.stage},
-      {"progress", j.progress},
-      {"sim_time_s", j.sim_time_s},
-      {"message", j.message},
-      {"object", p.object},
-      {"origin", j.request.origin},
-      {"confirm_first", j.request.confirm_first},
-      {"fitted", p.X_WO_perceived.has_value()},
-      {"grasp", p.grasp_index ? json(*p.grasp_index) : json(nullptr)},
-      {"place_xy_m", p.place_xy_W ? json({p.place_xy_W->x(), p.place_xy_W->y()}) : json(nullptr)},
-      {"created_unix_ms", j.created_unix_ms},
-      {"started_unix_ms", j.started_unix_ms},
-      {"finished_unix_ms", j.finished_unix_ms},
-      {"preview", nullptr},
-      {"outcome", nullptr}};
-  if (j.preview) {
-    json path = json::array();
-    for (const auto& q : j.preview->tool_path_W) path.push_back(Xyz(q));
-    out["preview"] = {{"status", j.preview->status},
-                      {"reason", j.preview->reason},
-                      {"grasp_index", j.preview->grasp_index},
-                      {"grasp_kind", j.preview->grasp_kind},
-                      {"grasps_tried", j.preview->grasps_tried},
-                      {"grasp_xyz_m", Xyz(j.preview->X_WG.translation())},
-                      {"tool_path_m", path},
-                      {"plan_ms", 1e3 * j.preview->plan_s}};
+  json out = {{"id", j.id},
+              {"kind", JobKindName(j.request)},
+              {"state", JobStateName(j.state)},
+              {"seq", j.seq},
+              {"stages", j.stages},
+              {"stage", j.stage},
+              {"failed_stage", j.failed_stage},
+              {"recovery_stage", j.recovery_stage},
+              {"recovered", j.recovered},
+              {"progress", j.progress},
+              {"sim_time_s", j.sim_time_s},
+              {"message", j.message},
+              {"origin", j.request.origin},
+              {"confirm_first", j.request.confirm_first && !j.request.motion},
+              {"created_unix_ms", j.created_unix_ms},
+              {"started_unix_ms", j.started_unix_ms},
+              {"finished_unix_ms", j.finished_unix_ms},
+              {"preview", j.preview ? PreviewJson(*j.preview) : json(nullptr)},
+              {"outcome", nullptr},
+              {"motion", nullptr}};
+  if (j.request.motion) {
+    out["object"] = "";
+    out["motion"] = MotionJson(*j.request.motion);
+    if (j.motion_outcome) out["outcome"] = MotionOutcomeJson(*j.motion_outcome);
+    return out;
   }
+  if (j.request.compliant) {
+    const CompliantRequest& c = *j.request.compliant;
+    out["action"] = c.action;
+    out["object"] = j.compliant_outcome ? j.compliant_outcome->object : "";
+    out["target_m"] = Xyz(c.target_W);
+    out["facet"] = j.request.facets_id.empty()
+                       ? json(nullptr)
+                       : json({{"facets_id", j.request.facets_id}, {"id", j.request.facet}});
+    if (j.compliant_outcome) {
+      out["outcome"] = json::parse(CompliantOutcomeToJson(*j.compliant_outcome));
+    }
+    return out;
+  }
+  const PickRequest& p = j.request.pick;
+  out["object"] = p.object;
+  out["fitted"] = p.X_WO_perceived.has_value();
+  out["grasp"] = p.grasp_index ? json(*p.grasp_index) : json(nullptr);
+  out["place_xy_m"] = p.place_xy_W ? json({p.place_xy_W->x(), p.place_xy_W->y()}) : json(nullptr);
   if (j.outcome) out["outcome"] = json::parse(PickOutcomeToJson(*j.outcome));
   return out;
 }
@@ -278,6 +356,9 @@ RobotExecutor::JobCallback MakeJobPublisher(server::EventHub& events, Workstatio
   return [&events, &ws, recorder](const JobInfo& j) {
     if (j.state == JobState::kAwaitingConfirmation && j.preview && j.preview->ok()) {
       ws.SetPlanOverlay(PlanOverlay{j.preview->tool_path_W, j.preview->q_grasp});
+    } else if (j.state == JobState::kRunning && j.preview && j.preview->ok()) {
+      // The path the arm executes stays in view; the ghost arm gives way to the real one.
+      ws.SetPlanOverlay(PlanOverlay{j.preview->tool_path_W, {}});
     } else if (j.state != JobState::kQueued && j.state != JobState::kPlanning) {
       ws.SetPlanOverlay(std::nullopt);
     }
@@ -300,6 +381,7 @@ RobotExecutor::JobCallback MakeJobPublisher(server::EventHub& events, Workstatio
         r.minor_collisions = static_cast<int>(j.outcome->minor_collisions.size());
         r.major_collisions = static_cast<int>(j.outcome->major_collisions.size());
       }
+      if (j.motion_outcome) r.status = j.motion_outcome->status;
       if (j.compliant_outcome) {
         r.status = j.compliant_outcome->status;
         r.lifted = j.compliant_outcome->lifted;
@@ -323,7 +405,7 @@ void RegisterJobRoutes(server::HttpServer& srv, Workstation& ws, server::EventHu
                        RobotExecutor& ex, std::shared_ptr<SelectionService> selections,
                        std::shared_ptr<FacetService> facets) {
   srv.Handle(Method::kPost, "/api/v1/jobs", [&ws, &ex, selections, facets](const Request& req) {
-    const JobRequest r = ParseJob(req.JsonBody(), ws, selections.get(), facets.get());
+    const JobRequest r = ParseJob(req.JsonBody(), ws, selections.get(), facets.get(), ex);
     return Answer([&] { return ex.Submit(r); }, 201);
   });
   srv.Handle(Method::kGet, "/api/v1/jobs", [&ex](const Request&) {

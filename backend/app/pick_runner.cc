@@ -129,7 +129,8 @@ bool PickRunner::Impl::Follow(const planning::JointSpace& space,
     space.Insert(trajectory.Sample(std::min(t, duration)).q, q);
     if (!Tick(q)) return false;
     if (progress) {
-      progress({stage, std::min(1.0, t / std::max(duration, 1e-9)), world->time_s(), Label()});
+      progress({stage, std::min(1.0, t / std::max(duration, 1e-9)), world->time_s(), Label(),
+                recovering});
     }
   }
   return true;
@@ -177,7 +178,8 @@ bool PickRunner::Impl::MoveGripper(double finger_m) {
     still = std::abs(f - last) < 1e-5 ? still + 1 : 0;
     last = f;
     if (progress)
-      progress({stage, (world->time_s() - sim0) / p.gripper_timeout_s, world->time_s(), Label()});
+      progress({stage, (world->time_s() - sim0) / p.gripper_timeout_s, world->time_s(), Label(),
+                recovering});
   }
   so.status = "done";
   so.execute_s += world->time_s() - sim0;  // adds to a motion's time when it waits after one

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "app/compliant_action.h"
+#include "app/motion_request.h"
 #include "common/cancel.h"
 #include "grasp/grasp_types.h"
 #include "planning/base_placement.h"
@@ -26,7 +27,8 @@
 namespace tandem::app {
 namespace internal {
 class CompliantRun;
-}
+class MotionRun;
+}  // namespace internal
 
 /** What to pick and where to put it. */
 struct PickRequest {
@@ -107,6 +109,8 @@ struct PickRunnerParams {
   double head_speed_scale = 0.5;
   /** The compliant grasp, push and pull (RunCompliant). */
   CompliantParams compliant;
+  /** The recovery motions (RunMotion). */
+  MotionParams motion;
 };
 
 /**
@@ -227,9 +231,15 @@ struct PickProgress {
   double sim_time_s = 0;
   /**
    * What moves: PickStageName(stage) during a pick's stages, "drive" while the base drives
-   * (Drive, or a pick's drive_if_needed), "head" while PointHead turns the head.
+   * (Drive, or a pick's drive_if_needed), "head" while PointHead turns the head; a compliant
+   * action's phase; a recovery motion's kind ("home", "gripper", "jog").
    */
   std::string label;
+  /**
+   * The action has failed and this motion only recovers from it (lets go, backs off, goes
+   * home): the job stays "failed at" the stage where it failed (issue 9, item 4).
+   */
+  bool recovery = false;
 };
 
 /**
@@ -312,6 +322,24 @@ class PickRunner {
   CompliantOutcome RunCompliant(const CompliantRequest& request, const CancelToken& cancel = {},
                                 const std::function<void(const PickProgress&)>& progress = {});
   /**
+   * Plans what RunCompliant(request) would do first from the physics state now, without
+   * moving: the motion to the launch pose and the primitive's approach (the guarded move
+   * down, a push's stroke) as the tool's path; `q_grasp` is the arm at the launch pose and
+   * `grasp_kind` the action. The operator confirms it before it runs; planning is
+   * deterministic, so RunCompliant from the same state takes the same path.
+   */
+  PickPreview PreviewCompliant(const CompliantRequest& request, const CancelToken& cancel = {});
+  /**
+   * Runs a recovery motion (issue 9, item 6): home the arm (planned from wherever it stands,
+   * an object it rests on may be touched), open or close the gripper, or jog one joint of
+   * JogJoints() slowly, its straight path checked for new collisions first (it stops before
+   * one). Checks `cancel` once per control tick; `progress` gets the kind as label.
+   */
+  MotionOutcome RunMotion(const MotionRequest& request, const CancelToken& cancel = {},
+                          const std::function<void(const PickProgress&)>& progress = {});
+  /** The joints a jog may move: the planning joints (arm, and torso where there is one). */
+  std::vector<std::string> JogJoints() const;
+  /**
    * Puts object `index` at X_WO at rest and lets the world settle (settle_s at most):
    * experiments reset an object to the same pose before each trial.
    */
@@ -337,6 +365,7 @@ class PickRunner {
 
  private:
   friend class internal::CompliantRun;  // RunCompliant's primitives (compliant_runner.cc)
+  friend class internal::MotionRun;     // RunMotion's recovery motions (motion_runner.cc)
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -54,6 +54,69 @@ bool IsTerminal(JobState state) {
   return state == JobState::kDone || state == JobState::kFailed || state == JobState::kCancelled;
 }
 
+const char* JobKindName(const JobRequest& request) {
+  if (request.motion) return "motion";
+  if (request.compliant) return "compliant";
+  return "pick";
+}
+
+namespace {
+
+// The phases a compliant action goes through, in order (CompliantPhase names).
+std::vector<std::string> CompliantPhases(const CompliantRequest& r) {
+  if (r.action == "grasp") {
+    std::vector<std::string> p = {"launch", "guarded_move", "close", "lift"};
+    if (r.drop_W) p.insert(p.end(), {"transport", "drop"});
+    p.push_back("home");
+    return p;
+  }
+  return {"launch", "guarded_move", "push", "retreat", "home"};
+}
+
+std::vector<std::string> StagesOf(const JobRequest& r) {
+  if (r.motion) return {MotionKindName(r.motion->kind)};
+  if (r.compliant) return CompliantPhases(*r.compliant);
+  std::vector<std::string> stages;
+  stages.reserve(planning::kNumPickStages);
+  for (int i = 0; i < planning::kNumPickStages; ++i) {
+    stages.push_back(planning::PickStageName(static_cast<planning::PickStage>(i)));
+  }
+  return stages;
+}
+
+/** Where a job that ran ended, by its outcome: the first stage that did not finish. */
+struct EndPoint {
+  std::string stage;                   ///< "" = keep the job's current stage
+  std::vector<std::string> recovered;  ///< recovery moves done after a failure
+};
+
+EndPoint EndOf(const PickOutcome& o) {
+  EndPoint e;
+  for (const auto& st : o.stages) {
+    if (st.status != "done" && st.status != "skipped") {
+      e.stage = st.name;
+      break;
+    }
+  }
+  return e;
+}
+
+EndPoint EndOf(const CompliantOutcome& o) {
+  EndPoint e;
+  for (const auto& ph : o.phases) {
+    if (ph.recovery) {
+      if (ph.status == "done") e.recovered.push_back(ph.name);
+    } else if (e.stage.empty() && (ph.status == "failed" || ph.status == "cancelled")) {
+      e.stage = ph.name;
+    }
+  }
+  return e;
+}
+
+EndPoint EndOf(const MotionOutcome& o) { return {o.kind, {}}; }
+
+}  // namespace
+
 struct RobotExecutor::Impl {
   RobotExecutorParams params;
   std::vector<std::string> object_names;
@@ -74,6 +137,12 @@ struct RobotExecutor::Impl {
   void Loop();
   void Process(const std::shared_ptr<Job>& job);
   void ProcessCompliant(const std::shared_ptr<Job>& job);
+  void ProcessMotion(const std::shared_ptr<Job>& job);
+  /**
+   * Publishes a confirm_first job's preview and, when it is ok, holds the robot until the
+   * operator confirms (true: it runs now) or cancels / the e-stop / a stop ends it (false).
+   */
+  bool AwaitConfirmation(const std::shared_ptr<Job>& job, const PickPreview& preview);
   /**
    * Ends a job that ran: publishes the final world (before the job ends, so waiters see it),
    * stores the outcome in `slot` and sets done / failed / cancelled from it.
@@ -91,6 +160,12 @@ struct RobotExecutor::Impl {
                                                : JobState::kFailed;
       if (end == JobState::kDone) job->info.progress = 1.0;
       const std::string reason = end == JobState::kFailed ? outcome.reason : std::string();
+      // The bar and the outcome say the same: the stage where it failed or was cancelled.
+      EndPoint at = EndOf(outcome);
+      if (end != JobState::kDone && !at.stage.empty()) job->info.stage = at.stage;
+      if (end == JobState::kFailed) job->info.failed_stage = job->info.stage;
+      job->info.recovered = std::move(at.recovered);
+      job->info.recovery_stage.clear();
       job->info.*slot = std::move(outcome);
       SetState(*job, end, reason);
     }
@@ -115,6 +190,7 @@ struct RobotExecutor::Impl {
 
 void RobotExecutor::Impl::SetState(Job& job, JobState state, const std::string& message) {
   job.info.state = state;
+  ++job.info.seq;
   if (!message.empty()) job.info.message = message;
   if (state == JobState::kRunning || state == JobState::kPlanning) {
     if (job.info.started_unix_ms == 0) job.info.started_unix_ms = NowUnixMs();
@@ -193,7 +269,7 @@ void RobotExecutor::Impl::Loop() {
           break;
         }
       }
-      const bool plan_first = job->info.request.confirm_first && !job->info.request.compliant;
+      const bool plan_first = job->info.request.confirm_first && !job->info.request.motion;
       SetState(*job, plan_first ? JobState::kPlanning : JobState::kRunning);
     }
     Notify(*job);
@@ -242,40 +318,83 @@ std::function<void(const PickProgress&)> RobotExecutor::Impl::Progress(
     bool note = false;
     {
       std::lock_guard<std::mutex> lock(mu);
-      job->info.stage = stage;
-      job->info.progress = std::max(job->info.progress, total);
+      if (p.recovery) {
+        // The action failed at the stage it was in; what moves now recovers from it.
+        if (job->info.failed_stage.empty()) job->info.failed_stage = job->info.stage;
+        job->info.recovery_stage = p.label;
+      } else {
+        job->info.stage = stage;
+        job->info.progress = std::max(job->info.progress, total);
+      }
       job->info.sim_time_s = t_sim;
-      note = stage != pace->last_stage ||
+      ++job->info.seq;
+      const std::string shown = p.recovery ? "recovery:" + p.label : stage;
+      note = shown != pace->last_stage ||
              std::chrono::duration<double>(now - pace->last_note).count() >= 0.1;
+      if (note) pace->last_stage = shown;
     }
     if (note) {
-      pace->last_stage = stage;
       pace->last_note = now;
       Notify(*job);
     }
   };
 }
 
-namespace {
-
-// The phases a compliant action goes through, in order (CompliantPhase names).
-std::vector<std::string> CompliantPhases(const CompliantRequest& r) {
-  if (r.action == "grasp") {
-    std::vector<std::string> p = {"launch", "guarded_move", "close", "lift"};
-    if (r.drop_W) p.insert(p.end(), {"transport", "drop"});
-    p.push_back("home");
-    return p;
+bool RobotExecutor::Impl::AwaitConfirmation(const std::shared_ptr<Job>& job,
+                                            const PickPreview& pv) {
+  bool awaiting = false;
+  {
+    std::unique_lock<std::mutex> lock(mu);
+    job->info.preview = pv;
+    if (job->cancel.cancelled()) {
+      SetState(*job, JobState::kCancelled);
+    } else if (!pv.ok()) {
+      SetState(*job, JobState::kFailed, pv.reason);
+    } else {
+      SetState(*job, JobState::kAwaitingConfirmation);
+      awaiting = true;
+    }
   }
-  return {"launch", "guarded_move", "push", "retreat", "home"};
+  Notify(*job);
+  if (!awaiting) return false;
+  std::unique_lock<std::mutex> lock(mu);  // Confirm may already have run: see the predicate
+  cv.wait(lock, [&] { return stop || job->confirmed || job->cancel.cancelled(); });
+  if (stop || job->cancel.cancelled()) {
+    // Cancel and the e-stop end an awaiting job themselves; a stop ends it here.
+    if (IsTerminal(job->info.state)) return false;
+    SetState(*job, JobState::kCancelled, "the executor stopped");
+    lock.unlock();
+    Notify(*job);
+    return false;
+  }
+  if (job->info.state != JobState::kRunning) SetState(*job, JobState::kRunning);
+  lock.unlock();
+  Notify(*job);
+  return true;
 }
 
-}  // namespace
+void RobotExecutor::Impl::ProcessMotion(const std::shared_ptr<Job>& job) {
+  MotionRequest request;
+  {
+    std::lock_guard<std::mutex> lock(mu);
+    request = *job->info.request.motion;
+  }
+  auto progress = Progress(job, [](const PickProgress& p) {
+    return std::make_pair(p.label, std::clamp(p.stage_fraction, 0.0, 1.0));
+  });
+  End(job, runner->RunMotion(request, job->cancel, progress), &JobInfo::motion_outcome);
+}
 
 void RobotExecutor::Impl::ProcessCompliant(const std::shared_ptr<Job>& job) {
   CompliantRequest request;
+  bool confirm_first = false;
   {
     std::lock_guard<std::mutex> lock(mu);
     request = *job->info.request.compliant;
+    confirm_first = job->info.request.confirm_first;
+  }
+  if (confirm_first && !AwaitConfirmation(job, runner->PreviewCompliant(request, job->cancel))) {
+    return;
   }
   const std::vector<std::string> phases = CompliantPhases(request);
   auto progress = Progress(job, [phases](const PickProgress& p) {
@@ -296,6 +415,10 @@ void RobotExecutor::Impl::ProcessCompliant(const std::shared_ptr<Job>& job) {
 }
 
 void RobotExecutor::Impl::Process(const std::shared_ptr<Job>& job) {
+  if (job->info.request.motion) {
+    ProcessMotion(job);
+    return;
+  }
   if (job->info.request.compliant) {
     ProcessCompliant(job);
     return;
@@ -306,38 +429,12 @@ void RobotExecutor::Impl::Process(const std::shared_ptr<Job>& job) {
     pick = job->info.request.pick;
   }
   if (job->info.request.confirm_first) {
-    PickPreview pv = runner->Preview(pick, job->cancel);
-    bool awaiting = false;
-    {
-      std::unique_lock<std::mutex> lock(mu);
-      job->info.preview = pv;
-      if (job->cancel.cancelled()) {
-        SetState(*job, JobState::kCancelled);
-      } else if (!pv.ok()) {
-        SetState(*job, JobState::kFailed, pv.reason);
-      } else {
-        SetState(*job, JobState::kAwaitingConfirmation);
-        awaiting = true;
-      }
-    }
-    Notify(*job);
-    if (!awaiting) return;
-    std::unique_lock<std::mutex> lock(mu);  // Confirm may already have run: see the predicate
-    cv.wait(lock, [&] { return stop || job->confirmed || job->cancel.cancelled(); });
-    if (stop || job->cancel.cancelled()) {
-      // Cancel and the e-stop end an awaiting job themselves; a stop ends it here.
-      if (IsTerminal(job->info.state)) return;
-      SetState(*job, JobState::kCancelled, "the executor stopped");
-      lock.unlock();
-      Notify(*job);
-      return;
-    }
+    const PickPreview pv = runner->Preview(pick, job->cancel);
+    if (!AwaitConfirmation(job, pv)) return;
     // Run what was previewed: the same grasp from the same state plans the same path.
     if (!pick.X_WG) pick.grasp_index = pv.grasp_index;
+    std::lock_guard<std::mutex> lock(mu);
     job->info.request.pick = pick;
-    SetState(*job, JobState::kRunning);
-    lock.unlock();
-    Notify(*job);
   }
 
   auto progress = Progress(job, [](const PickProgress& p) {
@@ -389,8 +486,9 @@ RobotExecutor::~RobotExecutor() {
 
 JobInfo RobotExecutor::Submit(const JobRequest& request) {
   Impl& m = *impl_;
-  if (!request.compliant && std::find(m.object_names.begin(), m.object_names.end(),
-                                      request.pick.object) == m.object_names.end()) {
+  if (!request.compliant && !request.motion &&
+      std::find(m.object_names.begin(), m.object_names.end(), request.pick.object) ==
+          m.object_names.end()) {
     std::string names;
     for (const auto& n : m.object_names) names += (names.empty() ? "" : ", ") + n;
     throw JobRefused("invalid_field",
@@ -415,6 +513,8 @@ JobInfo RobotExecutor::Submit(const JobRequest& request) {
     std::snprintf(id, sizeof id, "job-%04d", ++m.counter);
     job->info.id = id;
     job->info.request = request;
+    job->info.stages = StagesOf(request);
+    job->info.seq = 1;
     job->info.created_unix_ms = NowUnixMs();
     m.jobs.push_back(job);
     queued = job->info;  // as queued: the executor may take it up as soon as the lock goes
@@ -524,6 +624,8 @@ WorldState RobotExecutor::World() const {
 }
 
 std::vector<std::string> RobotExecutor::ObjectNames() const { return impl_->object_names; }
+
+std::vector<std::string> RobotExecutor::JogJoints() const { return impl_->runner->JogJoints(); }
 
 bool RobotExecutor::WaitIdle(double timeout_s) const {
   std::unique_lock<std::mutex> lock(impl_->mu);

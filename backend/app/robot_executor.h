@@ -35,14 +35,17 @@ enum class JobState {
 const char* JobStateName(JobState state);
 bool IsTerminal(JobState state);
 
-/** What a job does: a pick (issue 4), or a compliant action when `compliant` is set. */
+/** What a job does: a pick (issue 4), a compliant action, or a recovery motion. */
 struct JobRequest {
   PickRequest pick;
   /**
    * A compliant grasp, push or pull (paper 001) instead of the pick; `pick` is then unused.
-   * Such jobs do not wait for confirmation (the operator's menu choice is the confirmation).
+   * With confirm_first it plans its launch and approach (PickRunner::PreviewCompliant) and
+   * waits for Confirm, like a pick.
    */
   std::optional<CompliantRequest> compliant;
+  /** A recovery motion (home, gripper, jog; issue 9) instead of the pick; never waits. */
+  std::optional<MotionRequest> motion;
   /** The facet a compliant job acts on ("" and 0 for an operator's pixel or a pick). */
   std::string facets_id;
   int facet = 0;
@@ -52,17 +55,38 @@ struct JobRequest {
   std::string origin;
 };
 
+/** "pick", "compliant" or "motion". */
+const char* JobKindName(const JobRequest& request);
+
 /** A job as the operator sees it: a copy, safe to keep. */
 struct JobInfo {
   std::string id;  ///< "job-0001", ...
   JobRequest request;
   JobState state = JobState::kQueued;
-  std::string stage;                   ///< current pick stage name ("" before it runs)
-  double progress = 0;                 ///< 0..1 over the whole job
+  /**
+   * Grows with every change of the job (state, stage, progress): of two copies the one with
+   * the larger seq is newer, whatever order they arrive in.
+   */
+  int64_t seq = 0;
+  /** The job's stages in order (pick stages, compliant phases, or the motion's one). */
+  std::vector<std::string> stages;
+  /**
+   * The stage now; once the job ended, where it ended: a failed job's stage is the one that
+   * failed (also in failed_stage), a cancelled job's the one it was cancelled in.
+   */
+  std::string stage;
+  double progress = 0;  ///< 0..1 over the whole job; recovery moves do not advance it
+  /** Where the job failed; set from the first recovery move on (and at the end). */
+  std::string failed_stage;
+  /** The recovery move running now (release, retreat, home after a failure), "" when none. */
+  std::string recovery_stage;
+  /** The recovery moves that ran to the end after the failure, in order. */
+  std::vector<std::string> recovered;
   double sim_time_s = 0;               ///< simulated time since the job started running
   std::optional<PickPreview> preview;  ///< after planning (confirm_first jobs)
   std::optional<PickOutcome> outcome;  ///< when it ran (terminal)
   std::optional<CompliantOutcome> compliant_outcome;  ///< a compliant job, when it ran
+  std::optional<MotionOutcome> motion_outcome;        ///< a motion job, when it ran
   std::string message;  ///< why it was cancelled or failed, for the operator
   int64_t created_unix_ms = 0, started_unix_ms = 0, finished_unix_ms = 0;
 };
@@ -153,6 +177,8 @@ class RobotExecutor {
   WorldState World() const;
   /** Names of the scene's objects, scene order. */
   std::vector<std::string> ObjectNames() const;
+  /** The joints a jog job may move (PickRunner::JogJoints). */
+  std::vector<std::string> JogJoints() const;
   /** Blocks until no job is queued, planning or running (tests, CLI); false on timeout. */
   bool WaitIdle(double timeout_s) const;
 

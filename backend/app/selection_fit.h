@@ -22,6 +22,7 @@ struct SelectionGrasp {
   Eigen::Vector3d approach_W = Eigen::Vector3d::UnitZ();   ///< unit approach direction in W
   double width_m = 0;                                      ///< gripper opening
   double score = 0;                                        ///< higher is better
+  std::string kind;  ///< "side", "top", "rim", "edge" (grasp::GraspCandidate::kind)
 };
 
 /** The object model fitted to a selection's 3D points. */

@@ -34,6 +34,7 @@ SelectionFit ToSelectionFit(const perception::ObjectFit& fit,
     w.approach_W = fit.best.X_WO.linear() * g.approach_O();
     w.width_m = g.width_m;
     w.score = g.score;
+    w.kind = g.kind;
     out.grasps.push_back(w);
   }
   return out;

@@ -209,7 +209,8 @@ json FitJson(const std::optional<SelectionFit>& fit) {
     grasps.push_back({{"X_WG", WirePoseJson(g.X_WG)},
                       {"approach", {g.approach_W.x(), g.approach_W.y(), g.approach_W.z()}},
                       {"width_m", g.width_m},
-                      {"score", g.score}});
+                      {"score", g.score},
+                      {"kind", g.kind}});
   }
   json out = {{"status", fit->status},           {"model", fit->model},
               {"X_WO", WirePoseJson(fit->X_WO)}, {"fitness", fit->fitness},

@@ -4,6 +4,7 @@
 #include <set>
 #include <thread>
 
+#include "app/activity_routes.h"
 #include "app/api_routes.h"
 #include "app/cli_args.h"
 #include "app/commands.h"
@@ -108,6 +109,7 @@ int RunServe(const std::vector<std::string>& argv) {
         MakeWorldSync(workstation));
   }
   const ApiServices services = RegisterApiRoutes(http, workstation, events, live, executor.get());
+  RegisterActivityRoutes(http, *db);
   http.SetCompletionHook(StoreHook(*db));
 
   std::signal(SIGINT, OnSignal);

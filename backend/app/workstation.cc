@@ -213,8 +213,26 @@ void Workstation::SetPlanOverlay(std::optional<PlanOverlay> overlay) {
   overlay_ = std::move(overlay);
 }
 
+std::vector<FacetAxesOverlay> Workstation::RobotFrames() const {
+  std::vector<FacetAxesOverlay> frames;
+  const auto add = [&frames](const Eigen::Isometry3d& X, double length_m) {
+    frames.push_back({X.translation(), X.linear(), length_m, false});
+  };
+  add(Eigen::Isometry3d::Identity(), 0.3);
+  const std::vector<double> q = joint_positions();
+  const auto X_WL = scene::ForwardKinematics(*robot_, q, scene_.robot.X_WB);
+  for (const char* link : {"base_link", "gripper_tool_frame", "gripper_palm_link"}) {
+    if (const auto i = robot_->FindLink(link)) {
+      add(X_WL[*i], 0.15);
+      if (std::string(link) == "gripper_tool_frame") break;  // the tool, or else the palm
+    }
+  }
+  add(CameraPose(), 0.12);
+  return frames;
+}
+
 std::vector<render::DrawItem> Workstation::CurrentDrawList(
-    bool with_overlay, const std::optional<FacetAxesOverlay>& axes) const {
+    bool with_overlay, const std::vector<FacetAxesOverlay>& all_axes) const {
   std::vector<double> q;
   std::optional<PlanOverlay> overlay;
   scene::Scene now = scene_;  // small: meshes are shared
@@ -247,13 +265,15 @@ std::vector<render::DrawItem> Workstation::CurrentDrawList(
       items.push_back(d);
     }
   }
-  if (axes) {
+  for (const FacetAxesOverlay& axes : all_axes) {
     // The axes as chains of small spheres (the renderer draws meshes, not lines).
-    render::DrawItem c;
-    c.mesh = cog_marker_;
-    c.X_WM = Eigen::Translation3d(axes->cog_W) * Eigen::Isometry3d::Identity();
-    c.rgba = Eigen::Vector4f(0.9f, 0.1f, 0.1f, 1.0f);
-    items.push_back(c);
+    if (axes.mark_origin) {
+      render::DrawItem c;
+      c.mesh = cog_marker_;
+      c.X_WM = Eigen::Translation3d(axes.cog_W) * Eigen::Isometry3d::Identity();
+      c.rgba = Eigen::Vector4f(0.9f, 0.1f, 0.1f, 1.0f);
+      items.push_back(c);
+    }
     const Eigen::Vector4f colors[3] = {
         {0.95f, 0.15f, 0.15f, 1.0f}, {0.15f, 0.85f, 0.2f, 1.0f}, {0.2f, 0.35f, 1.0f, 1.0f}};
     for (int k = 0; k < 3; ++k) {
@@ -261,8 +281,8 @@ std::vector<render::DrawItem> Workstation::CurrentDrawList(
       for (int i = 1; i <= steps; ++i) {
         render::DrawItem d;
         d.mesh = axis_marker_;
-        d.X_WM = Eigen::Translation3d(axes->cog_W + axes->axes_W.col(k).normalized() *
-                                                        (axes->length_m * i / steps)) *
+        d.X_WM = Eigen::Translation3d(axes.cog_W + axes.axes_W.col(k).normalized() *
+                                                       (axes.length_m * i / steps)) *
                  Eigen::Isometry3d::Identity();
         d.rgba = colors[k];
         items.push_back(d);
@@ -378,8 +398,12 @@ std::vector<uint8_t> Workstation::RenderViewJpeg(const OrbitViewRequest& request
   rr.camera.far_m = 50;
   rr.want_depth = false;
   rr.want_labels = false;
-  return RenderJpeg(rr, request.jpeg_quality, t0, timing, /*with_overlay=*/true,
-                    request.facet_axes);
+  std::vector<FacetAxesOverlay> axes;
+  if (request.facet_axes) axes.push_back(*request.facet_axes);
+  if (request.robot_frames) {
+    for (const auto& f : RobotFrames()) axes.push_back(f);
+  }
+  return RenderJpeg(rr, request.jpeg_quality, t0, timing, /*with_overlay=*/true, axes);
 }
 
 std::vector<uint8_t> Workstation::RenderLiveJpeg(int jpeg_quality, FrameTiming* timing) {
@@ -407,7 +431,7 @@ std::vector<uint8_t> Workstation::RenderLiveJpeg(int jpeg_quality, FrameTiming* 
 std::vector<uint8_t> Workstation::RenderJpeg(const render::RenderRequest& request, int quality,
                                              std::chrono::steady_clock::time_point t0,
                                              FrameTiming* timing, bool with_overlay,
-                                             const std::optional<FacetAxesOverlay>& axes) {
+                                             const std::vector<FacetAxesOverlay>& axes) {
   const std::vector<render::DrawItem> items = CurrentDrawList(with_overlay, axes);
   struct Result {
     std::vector<uint8_t> jpeg;

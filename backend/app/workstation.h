@@ -48,18 +48,25 @@ struct HeadState {
   double tilt_lower_rad = 0, tilt_upper_rad = 0;
 };
 
-/** A facet's COG and principal axes drawn in the 3D view (paper 001, Fig. 5). */
+/**
+ * Axes drawn in the 3D view: a facet's COG and principal axes (paper 001, Fig. 5), or a frame
+ * of the world or the robot (issue 9, item 7).
+ */
 struct FacetAxesOverlay {
   Eigen::Vector3d cog_W = Eigen::Vector3d::Zero();
   /** Principal, secondary, tertiary axes (columns), drawn red, green, blue. */
   Eigen::Matrix3d axes_W = Eigen::Matrix3d::Identity();
   double length_m = 0.12;
+  /** A red sphere at cog_W (a facet's COG); frames have none. */
+  bool mark_origin = true;
 };
 
 /** A free view of robot and scene from an orbit around `target_W`. */
 struct OrbitViewRequest {
   /** Draws this facet's COG (a red sphere) and axes. */
   std::optional<FacetAxesOverlay> facet_axes;
+  /** Draws the world's frame and the robot's base, tool and camera frames as axes. */
+  bool robot_frames = false;
   double azimuth_deg = 200;   ///< about world z, from +x
   double elevation_deg = 35;  ///< above the horizontal, in (-89, 89)
   double distance_m = 2.6;    ///< (0.2, 20]
@@ -169,13 +176,15 @@ class Workstation {
    * at its joint positions); `with_overlay` adds the plan overlay (3D view only).
    */
   std::vector<render::DrawItem> CurrentDrawList(
-      bool with_overlay = false, const std::optional<FacetAxesOverlay>& axes = {}) const;
+      bool with_overlay = false, const std::vector<FacetAxesOverlay>& axes = {}) const;
+  /** The world's frame and the robot's base, tool and camera frames now (RenderViewJpeg). */
+  std::vector<FacetAxesOverlay> RobotFrames() const;
 
  private:
   std::vector<uint8_t> RenderJpeg(const render::RenderRequest& request, int quality,
                                   std::chrono::steady_clock::time_point t0, FrameTiming* timing,
                                   bool with_overlay = false,
-                                  const std::optional<FacetAxesOverlay>& axes = {});
+                                  const std::vector<FacetAxesOverlay>& axes = {});
   std::string NextSnapshotId();
   void Persist(const sensor::Snapshot& snap, const std::optional<std::string>& session_id);
 

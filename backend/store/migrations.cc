@@ -124,8 +124,21 @@ void ApplyOne(internal::Connection& db, internal::Statement& find, internal::Sta
 
 }  // namespace
 
+// The operator's activity log (issue 9, item 8): what the page logged, so a reload shows it.
+constexpr const char* kCoreV2 = R"sql(
+CREATE TABLE activity (
+  id INTEGER PRIMARY KEY,
+  session_id TEXT,
+  time_unix_ms INTEGER NOT NULL,
+  tone TEXT NOT NULL,
+  text TEXT NOT NULL
+);
+CREATE INDEX activity_by_time ON activity(time_unix_ms);
+)sql";
+
 std::vector<Migration> CoreMigrations() {
-  return {{"store", 1, "create sessions, snapshots, requests", kCoreV1}};
+  return {{"store", 1, "create sessions, snapshots, requests", kCoreV1},
+          {"store", 2, "create activity", kCoreV2}};
 }
 
 namespace internal {

@@ -121,7 +121,13 @@ struct Store::Impl {
                                "ORDER BY time_unix_ms, id LIMIT ?2 OFFSET ?3")),
         get_snapshot(db, Sql("SELECT ", kSnapshotColumns, " FROM snapshots WHERE id = ?1")),
         count_requests(db, "SELECT COUNT(*) FROM requests"),
-        list_migrations(db, "SELECT module, version FROM schema_migrations ORDER BY rowid") {}
+        list_migrations(db, "SELECT module, version FROM schema_migrations ORDER BY rowid"),
+        insert_activity(db,
+                        "INSERT INTO activity (session_id, time_unix_ms, tone, text) "
+                        "VALUES (?1, ?2, ?3, ?4)"),
+        list_activity(db,
+                      "SELECT id, session_id, time_unix_ms, tone, text FROM (SELECT * FROM "
+                      "activity ORDER BY id DESC LIMIT ?1) ORDER BY id") {}
 
   fs::path data_dir;
   StoreParams params;
@@ -130,6 +136,7 @@ struct Store::Impl {
   Statement insert_session, insert_snapshot, insert_request;
   Statement list_sessions, list_requests, list_snapshots, get_snapshot, count_requests;
   Statement list_migrations;
+  Statement insert_activity, list_activity;
 };
 
 // The Impl's statements are prepared against tables the migrations create, so the
@@ -218,6 +225,35 @@ int64_t Store::RecordRequest(const RequestRecord& in) {
   s.Bind(13, r.duration_ms);
   s.Run();
   return sqlite3_last_insert_rowid(impl_->db.get());
+}
+
+void Store::RecordActivity(const std::vector<ActivityRecord>& lines) {
+  std::lock_guard lock(impl_->mutex);
+  impl_->db.Exec("BEGIN");
+  try {
+    for (const ActivityRecord& r : lines) {
+      Statement& s = impl_->insert_activity;
+      s.Bind(1, r.session_id);
+      s.Bind(2, r.time_unix_ms);
+      s.Bind(3, r.tone);
+      s.Bind(4, r.text);
+      s.Run();
+    }
+    impl_->db.Exec("COMMIT");
+  } catch (...) {
+    impl_->db.Exec("ROLLBACK");
+    throw;
+  }
+}
+
+std::vector<ActivityRecord> Store::ListActivity(int limit) {
+  std::lock_guard lock(impl_->mutex);
+  Statement& s = impl_->list_activity;
+  s.Bind(1, int64_t{limit});
+  std::vector<ActivityRecord> out;
+  while (s.Step()) out.push_back({s.Int(0), s.OptText(1), s.Int(2), s.Text(3), s.Text(4)});
+  s.Reset();
+  return out;
 }
 
 std::vector<SessionRecord> Store::ListSessions(int limit, int offset) {

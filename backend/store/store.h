@@ -76,6 +76,15 @@ struct RequestRecord {
   double duration_ms = 0;
 };
 
+/** One line of the operator's activity log (the page's log, kept across reloads). */
+struct ActivityRecord {
+  int64_t id = 0;  ///< assigned by RecordActivity
+  std::optional<std::string> session_id;
+  int64_t time_unix_ms = 0;
+  std::string tone;  ///< "info", "ok", "warn", "bad"
+  std::string text;
+};
+
 /**
  * The database. Threading: every method may be called from any thread; one connection is
  * shared under a mutex (SQLite serialises writers anyway, and each call is a short
@@ -118,6 +127,11 @@ class Store {
    * loses no answered request.
    */
   int64_t RecordRequest(const RequestRecord& request);
+
+  /** Inserts activity lines in one transaction; committed when it returns. */
+  void RecordActivity(const std::vector<ActivityRecord>& lines);
+  /** The newest `limit` activity lines (all sessions), oldest first. */
+  std::vector<ActivityRecord> ListActivity(int limit = 200);
 
   /** Sessions, newest first. */
   std::vector<SessionRecord> ListSessions(int limit = 100, int offset = 0);

@@ -55,3 +55,8 @@ tandem_add_test(compliant_runner_test LABELS integration slow
 tandem_add_test(facets_command_test LABELS integration
   SOURCES facets_command_test.cc
   LIBS tandem::app nlohmann_json::nlohmann_json)
+
+# Issue 9: recovery motions (home, gripper, jog), job state after failures, compliant previews.
+tandem_add_test(recovery_test LABELS integration slow
+  SOURCES recovery_test.cc
+  LIBS tandem::app)

@@ -18,6 +18,7 @@
 #include "app/robot_executor.h"
 #include "app/selection_fitter.h"
 #include "app/workstation.h"
+#include "arm_world.h"
 #include "scene/natural_objects.h"
 #include "scene/scene_robot.h"
 #include "store/store.h"
@@ -30,55 +31,12 @@ namespace fs = std::filesystem;
 /** The hand presses the table at most this hard in any action, N (the contact threshold is 3). */
 constexpr double kMaxSupportForce_N = 20.0;
 
-struct ArmWorld {
-  scene::Scene scene;
-  std::unique_ptr<scene::RobotModel> robot;
-  std::vector<double> q_home;
-};
-
-/**
- * The arm_table scene with its table (and the objects on it) lowered to kTableTop_m: at the
- * file's 0.75 m, 9 cm under the shoulder, the arm reaches no palm-down pose above the table
- * without its palm meeting its forearm (wrist flex limit 2 rad), and its home pose
- * intersects the table.
- */
-constexpr double kTableTop_m = 0.60;
-
-ArmWorld LoadArm() {
-  ArmWorld w;
-  w.scene = scene::LoadSceneFile(fs::path(TANDEM_SOURCE_DIR) / "scenes" / "arm_table.json");
-  const double drop = w.scene.table.X_WT.translation().z() - kTableTop_m;
-  w.scene.table.height_m -= drop;
-  w.scene.table.X_WT.translation().z() -= drop;
-  for (auto& o : w.scene.objects) o.X_WO.translation().z() -= drop;
-  w.robot = std::make_unique<scene::RobotModel>(scene::LoadPlacedRobot(w.scene.robot));
-  w.q_home = scene::InitialJointPositions(*w.robot, w.scene.robot);
-  return w;
-}
-
-double TableTop(const scene::Scene& s) { return s.table.X_WT.translation().z(); }
-
-/** The scene with `object` alone on the table at (x, y) and yaw. */
-scene::Scene Alone(const scene::Scene& base, scene::SceneObject object, double x, double y,
-                   double yaw_rad) {
-  scene::Scene s = base;
-  object.X_WO = Eigen::Translation3d(x, y, TableTop(base)) *
-                Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ());
-  object.label = 1;
-  s.objects = {object};
-  return s;
-}
-
-scene::SceneObject Box(const Eigen::Vector3f& size_m, double mass_kg) {
-  scene::TriMesh mesh = scene::MakeBox(size_m);
-  for (auto& p : mesh.positions) p.z() += 0.5f * size_m.z();  // frame at the base center
-  scene::SceneObject o;
-  o.name = "box";
-  o.mesh_uri = "box";
-  o.mesh = std::make_shared<const scene::TriMesh>(std::move(mesh));
-  o.mass_kg = mass_kg;
-  return o;
-}
+using testing::Alone;
+using testing::ArmWorld;
+using testing::Box;
+using testing::kTableTop_m;
+using testing::LoadArm;
+using testing::TableTop;
 
 scene::SceneObject Rock(uint32_t seed, double size_m) {
   const scene::NaturalObject n =

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -155,6 +156,77 @@ TEST_F(FacetApiTest, FacetsOfASnapshotNameTheirObjectsAndServeTheirImages) {
             "&facet=" + std::to_string(k));
   ASSERT_TRUE(plain && axes && plain->status == 200 && axes->status == 200);
   EXPECT_NE(plain->body, axes->body);
+}
+
+// Issue 9, item 8 and item 5: the work area (perceived: the support facets' extent) hides the
+// floor, the bin and the wall; ids stay put across snapshots of a still scene; a grasp whose
+// finger would come down on a taller neighbour is not offered, and says which.
+TEST_F(FacetApiTest, TheWorkAreaHidesWhatIsOffTheTableIdsStayAndCrowdedGraspsAreNotOffered) {
+  auto c = served_->Client();
+  served_->executor().WaitIdle(120);
+  const std::string s1 = Post(c, "/api/v1/snapshots", json::object(), 201)["id"];
+  const json a = Post(c, "/api/v1/snapshots/" + s1 + "/facets", json::object(), 201);
+  const std::string s2 = Post(c, "/api/v1/snapshots", json::object(), 201)["id"];
+  const json b = Post(c, "/api/v1/snapshots/" + s2 + "/facets", json::object(), 201);
+  // The judge's truth: the table's rectangle from /state (perception never saw it).
+  const json table = Get(c, "/api/v1/state")["scene"]["table"];
+  const double cx = table["center_m"][0], cy = table["center_m"][1];
+  const double hx = 0.5 * table["size_m"][0].get<double>(),
+               hy = 0.5 * table["size_m"][1].get<double>();
+  int in = 0, out = 0, crowded = 0;
+  for (const auto& f : a["facets"]) {
+    const bool in_area = f["in_work_area"];
+    EXPECT_EQ(in_area, f["work_area_reason"].get<std::string>().empty()) << f.dump();
+    if (f["is_support"]) {
+      EXPECT_FALSE(in_area);
+      continue;
+    }
+    if (!in_area) {
+      ++out;
+      continue;
+    }
+    ++in;
+    // In the work area: over the table top (a 2 cm margin for the perceived edge).
+    EXPECT_LT(std::abs(f["cog_m"][0].get<double>() - cx), hx + 0.02) << f.dump();
+    EXPECT_LT(std::abs(f["cog_m"][1].get<double>() - cy), hy + 0.02) << f.dump();
+    EXPECT_GT(f["cog_height_m"].get<double>(), 0.0) << f.dump();
+    const json& grasp = f["actions"][0];
+    ASSERT_EQ(grasp["kind"], "grasp");
+    if (f["finger_conflicts"].get<int>() >= 20) {
+      ++crowded;
+      EXPECT_FALSE(grasp["feasible"]) << f.dump();
+      EXPECT_NE(grasp["reason"].get<std::string>().find("facet " + f["crowded_by"].dump()),
+                std::string::npos)
+          << f.dump();
+    }
+  }
+  std::printf("work area: %d facets in, %d out; %d crowded grasps withheld\n", in, out, crowded);
+  EXPECT_GE(in, 4) << "the pile's objects lie in the work area";
+  EXPECT_GE(out, 10) << "the floor, the bin and the wall are out of it";
+  // A still scene, the same camera: a facet of the second set where one of the first lies
+  // (COG within 1.5 cm) has its id. Noise may add or drop a small facet; those take free ids.
+  int kept = 0, renamed = 0, unmatched = 0;
+  for (const auto& f : a["facets"]) {
+    if (!f["in_work_area"]) continue;
+    int match = 0;
+    double best = 0.015;
+    for (const auto& g : b["facets"]) {
+      double d = 0;
+      for (int i = 0; i < 3; ++i)
+        d += std::pow(f["cog_m"][i].get<double>() - g["cog_m"][i].get<double>(), 2);
+      if (std::sqrt(d) < best) best = std::sqrt(d), match = g["id"];
+    }
+    if (match == 0) {
+      ++unmatched;
+    } else {
+      (match == f["id"].get<int>() ? kept : renamed) += 1;
+    }
+  }
+  std::printf(
+      "stable ids: %d of %d work-area facets kept their id, %d renamed, %d not seen again\n", kept,
+      in, renamed, unmatched);
+  EXPECT_EQ(renamed, 0) << "facet ids changed across snapshots of a still scene";
+  EXPECT_GE(kept, in - 1);
 }
 
 TEST_F(FacetApiTest, BadRequestsNameTheirField) {

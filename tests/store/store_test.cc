@@ -82,8 +82,9 @@ TEST(Store, OpenTwiceIsIdempotentAndUsesWal) {
   }
   auto store = Store::Open(data);
   const auto applied = store->AppliedMigrations();
-  ASSERT_EQ(applied.size(), 1u);
+  ASSERT_EQ(applied.size(), 2u);
   EXPECT_EQ(applied[0], std::make_pair(std::string("store"), 1));
+  EXPECT_EQ(applied[1], std::make_pair(std::string("store"), 2));
   EXPECT_EQ(store->ListSessions().size(), 1u);
   EXPECT_EQ(Pragma(data / "tandem.sqlite", "journal_mode"), "wal");
   EXPECT_EQ(store->SnapshotDir("snap-1"), data / "snapshots/snap-1");
@@ -99,8 +100,8 @@ TEST(Store, ModuleMigrationsApplyOnceInOrder) {
   Store::Open(dir.path(), params);
   auto store = Store::Open(dir.path(), params);  // again: nothing re-applied (ALTER would fail)
   const auto applied = store->AppliedMigrations();
-  ASSERT_EQ(applied.size(), 3u);
-  EXPECT_EQ(applied[2], std::make_pair(std::string("grasp"), 2));
+  ASSERT_EQ(applied.size(), 4u);
+  EXPECT_EQ(applied[3], std::make_pair(std::string("grasp"), 2));
   // A renamed released migration and a database newer than the code are refused.
   StoreParams renamed = params;
   renamed.migrations[0].name = "something else";
@@ -126,7 +127,30 @@ TEST(Store, FailingMigrationRollsBack) {
   EXPECT_NE(e.find("already exists"), std::string::npos) << e;  // sqlite3_errmsg
   params.migrations = {{"demo", 1, "half broken", "CREATE TABLE demo_a (id INTEGER);"}};
   auto store = Store::Open(dir.path(), params);  // demo_a was rolled back, so this works
-  EXPECT_EQ(store->AppliedMigrations().size(), 2u);
+  EXPECT_EQ(store->AppliedMigrations().size(), 3u);
+}
+
+// The operator page's activity log (issue 9): lines survive reopening, newest N oldest first.
+TEST(Store, ActivityKeepsTheNewestLinesInOrder) {
+  TempDir dir;
+  {
+    auto store = Store::Open(dir.path());
+    std::vector<ActivityRecord> lines;
+    for (int i = 0; i < 5; ++i) {
+      lines.push_back({0, i % 2 ? std::optional<std::string>("s1") : std::nullopt, 1000 + i,
+                       i == 4 ? "bad" : "info", "line " + std::to_string(i)});
+    }
+    store->RecordActivity(lines);
+  }
+  auto store = Store::Open(dir.path());
+  const auto last3 = store->ListActivity(3);
+  ASSERT_EQ(last3.size(), 3u);
+  EXPECT_EQ(last3[0].text, "line 2");
+  EXPECT_EQ(last3[2].text, "line 4");
+  EXPECT_EQ(last3[2].tone, "bad");
+  EXPECT_EQ(last3[1].session_id, std::optional<std::string>("s1"));
+  EXPECT_LT(last3[0].id, last3[1].id);
+  EXPECT_EQ(store->ListActivity().size(), 5u);
 }
 
 TEST(Store, RecordAndList) {
