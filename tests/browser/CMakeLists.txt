@@ -37,6 +37,11 @@ if(TARGET tandem)
   # an "act here" push as compliant jobs, the long press. Physics as fast as it goes.
   tandem_add_browser_test(browser_facets tandem browser-artifacts facets.test.js)
   set_tests_properties(browser_facets PROPERTIES TIMEOUT 900)
+  # The operator's page (issue 9): the e-stop from every overlay while the arm moves (real
+  # time), the layout at three sizes, Home arm, the enlarged 3D view on a plan, the page
+  # without a token, the activity log after a reload, a facet grasp that fails its lift.
+  tandem_add_browser_test(browser_operator tandem browser-artifacts operator.test.js)
+  set_tests_properties(browser_operator PROPERTIES TIMEOUT 900)
 endif()
 # Against tests/server/fake_workstation: the page and the server library end to end.
 if(TARGET fake_workstation)

@@ -12,7 +12,7 @@ import { after, afterEach, before, describe, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { existsSync } from 'node:fs';
 import path from 'node:path';
-import { REPO, artifactsDir, launchBrowser, startServer } from './harness.js';
+import { REPO, apiClient, artifactsDir, launchBrowser, snapshotByButton, startServer } from './harness.js';
 import { decodeGrayPng } from './png.js';
 import {
   INITIAL_FACETS, facetAtPixel, facetMenuItems, facetsRequest, labelsFromRgba, reduceFacets, stepFacet,
@@ -114,25 +114,18 @@ describe('facet view in Chromium', () => {
     await browser?.close();
     await server?.stop();
   });
-  // A failed test leaves its page open; the next one starts clean.
+  // A failed test leaves its page open and maybe a job waiting; the next one starts clean.
   afterEach(async () => {
     for (const p of browser?.context.pages() ?? []) await p.close();
+    for (const j of (await get('/api/v1/jobs')).jobs) {
+      if (!TERMINAL.includes(j.state)) await call(`/api/v1/jobs/${j.id}/cancel`, { method: 'POST', body: '{}' });
+    }
   });
 
   /** @param {string} url @param {RequestInit} [init] */
-  async function call(url, init = {}) {
-    const res = await fetch(`${server.origin}${url}`, {
-      ...init, headers: { 'X-Tandem-Token': server.token, 'Content-Type': 'application/json' },
-    });
-    const type = res.headers.get('content-type') ?? '';
-    return { status: res.status, body: type.includes('json') ? await res.json() : Buffer.from(await res.arrayBuffer()) };
-  }
+  const call = (url, init) => apiClient(server).call(url, init);
   /** @param {string} url */
-  async function get(url) {
-    const r = await call(url);
-    assert.equal(r.status, 200, `${url}: ${r.status}`);
-    return r.body;
-  }
+  const get = (url) => apiClient(server).get(url);
 
   /** @param {import('playwright-core').Page} page @param {string} name */
   async function screenshot(page, name) {
@@ -145,13 +138,7 @@ describe('facet view in Chromium', () => {
     await page.goto(server.url);
     await page.waitForSelector('#conn[data-tone="ok"]', { timeout: 30000 });
     await page.waitForSelector('#robot-panel[data-available="true"]', { timeout: 30000 });
-    const [taken] = await Promise.all([
-      page.waitForResponse((r) => r.request().method() === 'POST' && new URL(r.url()).pathname === '/api/v1/snapshots', { timeout: 30000 }),
-      page.click('#snapshot-btn'),
-    ]);
-    const snap = await taken.json();
-    await page.waitForFunction((id) => document.querySelector('#snapshot-canvas')?.getAttribute('data-drawn') === `${id}:color`, snap.id, { timeout: 30000 });
-    return snap;
+    return snapshotByButton(page);
   }
 
   /** Shift F, then the facet set the page drew. @param {import('playwright-core').Page} page */
@@ -269,6 +256,23 @@ describe('facet view in Chromium', () => {
     const body = await posted.json();
     assert.equal(posted.status(), 201, JSON.stringify(body));
     await page.waitForSelector('#facet-menu', { state: 'hidden' });
+    // The robot does not move until Enter (issue 9, item 5): the job plans its launch and
+    // approach, waits with the preview shown and the path in the 3D view.
+    await page.waitForSelector(`#robot-panel[data-job="${body.id}"][data-job-state="awaiting_confirmation"]`, { timeout: LONG_MS, state: 'attached' });
+    const waiting = await get(`/api/v1/jobs/${body.id}`);
+    assert.equal(waiting.state, 'awaiting_confirmation');
+    assert.equal(waiting.preview?.status, 'planned', JSON.stringify(waiting.preview));
+    assert.ok(waiting.preview.tool_path_m.length >= 2, 'no previewed path');
+    const moved = (await get('/api/v1/state')).robot;
+    await page.waitForSelector(`#orbit-overlay[data-plan="${body.id}"]`, { timeout: 30000, state: 'attached' });
+    assert.ok(Number(await page.getAttribute('#orbit-overlay', 'data-plan-cover')) > 0, 'the previewed path is outside the 3D view');
+    assert.match(await page.textContent('#job-preview') ?? '', /\w/, 'no preview text');
+    // Still waiting a moment later: nothing ran without the operator.
+    await page.waitForTimeout(500);
+    assert.equal((await get(`/api/v1/jobs/${body.id}`)).state, 'awaiting_confirmation', 'the facet job ran without Enter');
+    const still = (await get('/api/v1/state')).robot;
+    assert.deepEqual(still.joints.map((/** @type {any} */ j) => j.position.toFixed(3)), moved.joints.map((/** @type {any} */ j) => j.position.toFixed(3)), 'the arm moved before Enter');
+    await page.keyboard.press('Enter');
     await page.waitForFunction((id) => {
       const st = document.querySelector(`#job-list li[data-job="${id}"]`)?.getAttribute('data-state');
       return st === 'done' || st === 'failed' || st === 'cancelled';
@@ -300,10 +304,15 @@ describe('facet view in Chromium', () => {
     const set = await showFacets(page);
     assert.equal(set.snapshot_id, snap.id);
     const doc = await get(`/api/v1/facets/${set.id}`);
-    const facets = doc.facets.filter((/** @type {any} */ f) => !f.is_support);
-    console.log(`# ${set.id}: ${facets.length} facets (+${doc.facets.length - facets.length} support), ${Math.round(doc.timings_ms.total)} ms, support ${doc.support.source}`);
+    // Facets off the support or out of the arm's reach are hidden unless Y shows them all.
+    const all = doc.facets.filter((/** @type {any} */ f) => !f.is_support);
+    const facets = all.filter((/** @type {any} */ f) => f.in_work_area);
+    const offArea = all.filter((/** @type {any} */ f) => !f.in_work_area);
+    console.log(`# ${set.id}: ${facets.length} facets in the work area (+${offArea.length} off it, +${doc.facets.length - all.length} support), ${Math.round(doc.timings_ms.total)} ms, support ${doc.support.source}`);
     assert.ok(facets.length > 0, 'no facets on the scene');
+    for (const f of offArea) assert.ok(f.work_area_reason, `facet ${f.id} is off the work area without a reason`);
     assert.match(await page.textContent('#facet-count') ?? '', new RegExp(`^${facets.length} facet`));
+    if (offArea.length) assert.match(await page.textContent('#facet-count') ?? '', new RegExp(`\\(\\+${offArea.length} hidden\\)`));
     const labels = decodeGrayPng(/** @type {Buffer} */ (await get(`/api/v1/facets/${set.id}/labels16.png`)));
     assert.equal(labels.width, doc.width);
 
@@ -358,6 +367,13 @@ describe('facet view in Chromium', () => {
 
     // Right-click a facet: the menu shows grasp, push and pull as the doc says (the hit test
     // reads the facet ids, so any interior pixel of a facet will do, marks or not).
+    // Pixels of hidden facets are not drawn: no hidden facet's color over its pixels.
+    const hiddenSamples = offArea.map((/** @type {any} */ f) => ({ f, px: interiorPixel(labels, f, []) })).filter((/** @type {any} */ x) => x.px).slice(0, 8);
+    const hiddenColors = await layerPixels(page, hiddenSamples.map((/** @type {any} */ x) => map.device(x.px[0], x.px[1])));
+    const drawnHidden = hiddenSamples.filter((/** @type {any} */ x, /** @type {number} */ i) => hiddenColors[i][3] > 100
+      && Math.max(...x.f.color_rgb.map((/** @type {number} */ k, /** @type {number} */ j) => Math.abs(k - hiddenColors[i][j]))) <= 12);
+    assert.equal(drawnHidden.length, 0, `hidden facets drawn: ${drawnHidden.map((/** @type {any} */ x) => x.f.id)}`);
+
     const targets = facets.map((/** @type {any} */ f) => ({ f, px: interiorPixel(labels, f, []) })).filter((/** @type {any} */ x) => x.px);
     const withInfeasible = targets.find((/** @type {any} */ x) => x.f.actions.some((/** @type {any} */ a) => !a.feasible));
     for (const x of [...new Set([withInfeasible, ...targets])].filter(Boolean).slice(0, 2)) {
@@ -397,7 +413,7 @@ describe('facet view in Chromium', () => {
     const { request, job, progress } = await chooseAndWatch(page, '#facet-menu button[data-target="facet"][data-action="grasp"]');
     assert.deepEqual(request.facet, { facets_id: set.id, id: graspable.f.id });
     assert.equal(request.action, 'grasp');
-    assert.equal(request.confirm_first, false);
+    assert.equal(request.confirm_first, true, 'the page asks for the preview unless "act now" is on');
     assert.deepEqual(job.facet, { facets_id: set.id, id: graspable.f.id });
     assert.equal(job.action, 'grasp');
     assertTerminal(job, progress);

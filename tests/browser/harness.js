@@ -5,6 +5,7 @@ import { mkdtempSync, mkdirSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import assert from 'node:assert/strict';
 import { chromium } from 'playwright-core';
 
 export const REPO = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
@@ -84,4 +85,43 @@ export async function launchBrowser(viewport = { width: 1440, height: 900 }) {
       rmSync(profile, { recursive: true, force: true });
     },
   };
+}
+
+/**
+ * Calls to a started server with its token: `call` answers status and body (JSON parsed, else
+ * a Buffer), `get` must answer 200, `post` sends a JSON body.
+ * @param {{ origin: string, token: string }} server
+ */
+export function apiClient(server) {
+  /** @param {string} url @param {RequestInit} [init] */
+  async function call(url, init = {}) {
+    const res = await fetch(`${server.origin}${url}`, {
+      ...init, headers: { 'X-Tandem-Token': server.token, 'Content-Type': 'application/json' },
+    });
+    const type = res.headers.get('content-type') ?? '';
+    return { status: res.status, body: type.includes('json') ? await res.json() : Buffer.from(await res.arrayBuffer()) };
+  }
+  /** @param {string} url */
+  async function get(url) {
+    const r = await call(url);
+    assert.equal(r.status, 200, `${url}: ${r.status} ${r.body instanceof Buffer ? '' : JSON.stringify(r.body)}`);
+    return r.body;
+  }
+  /** @param {string} url @param {unknown} body */
+  const post = (url, body) => call(url, { method: 'POST', body: JSON.stringify(body) });
+  return { call, get, post };
+}
+
+/**
+ * Takes a snapshot with the page's Snapshot button; resolves to its JSON once the page drew it.
+ * @param {import('playwright-core').Page} page
+ */
+export async function snapshotByButton(page) {
+  const [taken] = await Promise.all([
+    page.waitForResponse((r) => r.request().method() === 'POST' && new URL(r.url()).pathname === '/api/v1/snapshots', { timeout: 30000 }),
+    page.click('#snapshot-btn'),
+  ]);
+  const snap = await taken.json();
+  await page.waitForFunction((id) => document.querySelector('#snapshot-canvas')?.getAttribute('data-drawn') === `${id}:color`, snap.id, { timeout: 30000 });
+  return snap;
 }

@@ -8,7 +8,7 @@
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
 import path from 'node:path';
-import { artifactsDir, launchBrowser, startServer } from './harness.js';
+import { apiClient, artifactsDir, launchBrowser, snapshotByButton, startServer } from './harness.js';
 import { decodeGrayPng, labelBoxes } from './png.js';
 import { project, rigidFromPose } from '../../web/state/camera.js';
 
@@ -36,21 +36,10 @@ after(async () => {
   await server?.stop();
 });
 
-/** A request with the token; returns status and JSON body. @param {string} url @param {RequestInit} [init] */
-async function call(url, init = {}) {
-  const res = await fetch(`${server.origin}${url}`, {
-    ...init, headers: { 'X-Tandem-Token': server.token, 'Content-Type': 'application/json' },
-  });
-  const type = res.headers.get('content-type') ?? '';
-  return { status: res.status, body: type.includes('json') ? await res.json() : await res.arrayBuffer() };
-}
-
+/** Requests with the token (after `before` started the server). @param {string} url @param {RequestInit} [init] */
+const call = (url, init) => apiClient(server).call(url, init);
 /** GET that must answer 200. @param {string} url */
-async function get(url) {
-  const r = await call(url);
-  assert.equal(r.status, 200, `${url}: ${r.status}`);
-  return r.body;
-}
+const get = (url) => apiClient(server).get(url);
 
 /** @param {string} snapshotId */
 async function labelsOf(snapshotId) {
@@ -65,16 +54,7 @@ async function objectNamed(name) {
   return { object: o, state };
 }
 
-/** Takes a snapshot with the page's button; resolves to its full JSON once drawn. @param {import('playwright-core').Page} page */
-async function snapshot(page) {
-  const [taken] = await Promise.all([
-    page.waitForResponse((r) => r.request().method() === 'POST' && new URL(r.url()).pathname === '/api/v1/snapshots', { timeout: 30000 }),
-    page.click('#snapshot-btn'),
-  ]);
-  const snap = await taken.json();
-  await page.waitForFunction((id) => document.querySelector('#snapshot-canvas')?.getAttribute('data-drawn') === `${id}:color`, snap.id, { timeout: 30000 });
-  return snap;
-}
+const snapshot = snapshotByButton;
 
 /** Client coordinates of image point (u, v) (pixel-edge coordinates) on the snapshot. @param {import('playwright-core').Page} page */
 async function imageToClient(page) {
@@ -173,9 +153,21 @@ test('select, place at a clicked table point, pick, preview, confirm, done: the 
   assert.ok(!(await page.isDisabled('#pick-btn')), 'Pick disabled with a fitted selection');
   const selectionId = await page.getAttribute('#selection-canvas', 'data-selection');
   const sel = await get(`/api/v1/selections/${selectionId}`);
-  const grasps = await page.$$eval('#grasp-list button', (bs) => bs.map((x) => x.getAttribute('data-grasp')));
-  assert.equal(grasps.length, sel.fit.grasps.length + 1, 'grasp list: auto plus one per fitted grasp');
+  // Auto, then the first 8 grasps as chips ("3 side 0.81": index, kind, score) and "+N more",
+  // which shows them all (issue 9, item 8).
+  const n = sel.fit.grasps.length;
+  const chipsShown = n <= 9 ? n : 8;
+  let grasps = await page.$$eval('#grasp-list button[data-grasp]', (bs) => bs.map((x) => x.getAttribute('data-grasp')));
+  assert.equal(grasps.length, chipsShown + 1, `grasp list: auto plus ${chipsShown} of ${n} grasps`);
   assert.equal(grasps[0], 'auto');
+  const first = await page.textContent('#grasp-list button[data-grasp="0"]') ?? '';
+  assert.match(first, new RegExp(`^1 ${sel.fit.grasps[0].kind ? `${sel.fit.grasps[0].kind} ` : ''}${sel.fit.grasps[0].score.toFixed(2)}$`), `chip "${first}"`);
+  if (n > chipsShown) {
+    assert.equal(await page.textContent('#grasp-list button.more'), `+${n - chipsShown} more`);
+    await page.click('#grasp-list button.more');
+    grasps = await page.$$eval('#grasp-list button[data-grasp]', (bs) => bs.map((x) => x.getAttribute('data-grasp')));
+    assert.equal(grasps.length, n + 1, 'grasp list after "+N more": auto plus one per fitted grasp');
+  }
   // G steps through the grasps and back to auto.
   await page.keyboard.press('g');
   assert.equal(await page.getAttribute('#grasp-list button[aria-checked="true"]', 'data-grasp'), '0');

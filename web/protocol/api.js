@@ -24,6 +24,8 @@ import { API_PREFIX } from './wire.js';
 /** @typedef {import('./wire.js').FacetImage} FacetImage */
 /** @typedef {import('./wire.js').ClearingDoc} ClearingDoc */
 /** @typedef {import('./wire.js').ClearingRequest} ClearingRequest */
+/** @typedef {import('./wire.js').ActivityList} ActivityList */
+/** @typedef {import('./wire.js').LogEntry} LogEntry */
 /** @typedef {import('../transport/http.js').HttpClient} HttpClient */
 
 export class TandemApi {
@@ -197,7 +199,26 @@ export class TandemApi {
       q.set('facets_id', p.facets_id);
       q.set('facet', String(p.facet));
     }
+    if (p.frames) q.set('frames', '1');
     return `${API_PREFIX}/view.jpg?${q}`;
+  }
+
+  /**
+   * URL of one of a snapshot's files ("cloud.pcd", "color.jpg", ...).
+   * @param {string} id @param {string} name
+   */
+  snapshotFileUrl(id, name) {
+    return `${API_PREFIX}/snapshots/${encodeURIComponent(id)}/${name}`;
+  }
+
+  /** The last `limit` lines of the activity log, oldest first. @param {number} limit @returns {Promise<ActivityList>} */
+  activity(limit) {
+    return this.http.json('GET', `${API_PREFIX}/activity?limit=${limit}`);
+  }
+
+  /** Appends lines to the activity log. @param {LogEntry[]} entries @returns {Promise<{ added: number }>} */
+  addActivity(entries) {
+    return this.http.json('POST', `${API_PREFIX}/activity`, { entries });
   }
 
   /** URL of the head camera's MJPEG stream. */

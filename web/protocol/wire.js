@@ -31,7 +31,10 @@ export const API_PREFIX = '/api/v1';
  * @property {SceneObject[]} objects
  */
 
-/** @typedef {{ name: string, position: number, lower: number, upper: number }} Joint */
+/**
+ * A joint of the robot (radians or meters); `jog`: the joint jog moves it (arm and torso).
+ * @typedef {{ name: string, position: number, lower: number, upper: number, jog?: boolean }} Joint
+ */
 
 /**
  * @typedef {object} HeadState
@@ -105,7 +108,14 @@ export const API_PREFIX = '/api/v1';
  * @property {[number, number, number]=} target  World point looked at, meters.
  * @property {string=} facets_id  With `facet`: draw that facet's COG and axes (issue 5).
  * @property {number=} facet
+ * @property {boolean=} frames  Draw the world's and the robot's frames (base, tool, camera) as axes.
  */
+
+/**
+ * A line of the activity log (GET/POST /api/v1/activity), kept by the server.
+ * @typedef {{ time_ms: number, text: string, tone: 'info' | 'ok' | 'warn' | 'bad' }} LogEntry
+ */
+/** @typedef {{ entries: LogEntry[] }} ActivityList */
 
 // --- Interactive selection (issue 3) ------------------------------------------------------
 
@@ -144,6 +154,7 @@ export const API_PREFIX = '/api/v1';
  * @property {[number, number, number]} approach  Unit approach direction in W.
  * @property {number} width_m
  * @property {number} score
+ * @property {string} [kind]  "side", "top", "rim", "edge" (the object database's grasp kinds).
  */
 
 /**
@@ -241,10 +252,18 @@ export const API_PREFIX = '/api/v1';
  * POST /api/v1/jobs (201), GET /api/v1/jobs/{id}, SSE "job" (on every change).
  * @typedef {object} Job
  * @property {string} id  "job-0001", ...
- * @property {'pick' | 'compliant'} kind  "compliant": a grasp, push or pull on a facet or pixel (issue 5).
+ * @property {'pick' | 'compliant' | 'motion'} kind  "compliant": a grasp, push or pull on a facet or pixel (issue 5);
+ *   "motion": a recovery motion (home, gripper, joint jog; issue 9).
  * @property {JobStateName} state
+ * @property {number} [seq]  Grows with every change of this job: the copy with the larger one is newer.
  * @property {string} stage  Picks: pregrasp, approach, close, lift, carry, lower, release, retreat, home; compliant
- *   jobs: the phase (launch, guarded_move, close, lift, transport, drop, push, retreat, home); "" before it runs.
+ *   jobs: the phase (launch, guarded_move, close, lift, transport, drop, push, retreat, home); motions: their one
+ *   stage; "" before it runs. A failed job's stage is where it failed (`failed_stage`).
+ * @property {string[]} [stages]  The job's stages in order ("lift 4/9" counts in it).
+ * @property {string} [failed_stage]  Where a failed job failed ("" otherwise).
+ * @property {string} [recovery_stage]  After a failure: the recovery move running now (release, retreat, home), "" when none.
+ * @property {string[]} [recovered]  The recovery moves that ran after the failure.
+ * @property {MotionRequest | null} [motion]  Motion jobs: what moves.
  * @property {number} progress  0..1 over the whole job.
  * @property {number} sim_time_s
  * @property {string} message  Why it was cancelled or failed.
@@ -267,7 +286,13 @@ export const API_PREFIX = '/api/v1';
 /**
  * POST /api/v1/jobs body: exactly one of selection_id, object, facet and pixel; facet and
  * pixel need `action` (compliant jobs, issue 5).
+ * A recovery motion (issue 9, item 6): home the arm (planned, collision-checked), open or close
+ * the gripper, or jog one joint by delta_rad (slow, limit- and collision-checked).
+ * @typedef {{ kind: 'home' } | { kind: 'gripper', open: boolean } | { kind: 'jog', joint: string, delta_rad: number }} MotionRequest
+ */
+/**
  * @typedef {object} JobRequest
+ * @property {MotionRequest} [motion]  A recovery motion instead of a pick.
  * @property {string} [selection_id]  Pick the object its fit stands for, at the fitted pose.
  * @property {string} [object]        A scene object by name.
  * @property {FacetRef} [facet]       Act on a facet of a facet set: 409 action_infeasible (field "action",
@@ -334,6 +359,11 @@ export const API_PREFIX = '/api/v1';
  * @property {number} top_height_m
  * @property {number} grasp_width_m
  * @property {boolean} is_support  The supporting surface: no actions, not drawn in facets.png.
+ * @property {boolean} [in_work_area]  On the support and within the arm's reach; false: the wall, the floor,
+ *   the table's edge, out of reach (the page hides these unless "all" is on).
+ * @property {string} [work_area_reason]  Why a facet is out of the work area.
+ * @property {number} [finger_conflicts]  Points of other facets where a grasp's fingers go down.
+ * @property {number | null} [crowded_by]  The facet most of those points belong to (a crowded grasp is not offered).
  * @property {string | null} object  Simulation only: the scene object most of its pixels show.
  * @property {FacetAction[]} actions
  */
@@ -365,7 +395,7 @@ export const API_PREFIX = '/api/v1';
 export const FACET_IMAGES = /** @type {const} */ (['facets.png', 'labels16.png', 'edges.png', 'normals.png', 'overlay.png', 'mean_shift.png']);
 /** @typedef {typeof FACET_IMAGES[number]} FacetImage */
 
-/** @typedef {'idle' | 'running' | 'done' | 'stopped'} ClearingStateName */
+/** "stopping": Stop was asked; the current action is being cancelled. @typedef {'idle' | 'running' | 'stopping' | 'done' | 'stopped'} ClearingStateName */
 
 /**
  * One action of the clearing task.
@@ -388,6 +418,7 @@ export const FACET_IMAGES = /** @type {const} */ (['facets.png', 'labels16.png',
  * GET /api/v1/clearing, POST /api/v1/clearing, SSE "clearing" (paper 001, Fig. 9).
  * @typedef {object} ClearingDoc
  * @property {ClearingStateName} state
+ * @property {number} [seq]  Grows with every change of the task (across runs): the newest doc wins.
  * @property {string} [message]  Why it ended.
  * @property {ClearingRecord[]} actions
  * @property {number} remaining_facets  Object facets in the latest detection (-1 before any).

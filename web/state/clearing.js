@@ -22,16 +22,22 @@ export const INITIAL_CLEARING = { doc: null, busy: false, error: null };
 /**
  * @typedef {{ type: 'clearing/doc', doc: ClearingDoc, fresh?: boolean }
  *   | { type: 'clearing/busy' }
- *   | { type: 'clearing/failed', message: string }} ClearingAction
+ *   | { type: 'clearing/failed', message: string }
+ *   | { type: 'clearing/estop-released' }} ClearingAction
  */
 
 /**
- * Whether `next` may replace `prev`: an answer to our own start (`fresh`) always does; else a
- * running doc with fewer actions than the one shown is an older copy.
+ * Whether `next` may replace `prev`. The server numbers its docs (`seq` grows with every
+ * change, a new run included), so an answer that crossed a newer event on the way (a Stop's
+ * answer saying "stopping" after the event saying "stopped") never takes the panel back.
+ * Without numbers: an answer to our own start (`fresh`) always does, and a running doc with
+ * fewer actions than the one shown is an older copy.
  * @param {ClearingDoc | null} prev @param {ClearingDoc} next @param {boolean} fresh
  */
 export function isNewerClearing(prev, next, fresh) {
-  if (!prev || fresh) return true;
+  if (!prev) return true;
+  if (typeof prev.seq === 'number' && typeof next.seq === 'number') return next.seq >= prev.seq;
+  if (fresh) return true;
   if (prev.state === 'running' && next.state === 'running') return next.actions.length >= prev.actions.length;
   if (prev.state !== 'running' && next.state === 'running') return next.actions.length === 0 || next.actions.length >= prev.actions.length;
   return true;
@@ -47,11 +53,12 @@ export function reduceClearing(s, a) {
     }
     case 'clearing/busy': return { ...s, busy: true, error: null };
     case 'clearing/failed': return { ...s, busy: false, error: a.message };
+    case 'clearing/estop-released': return s.error ? { ...s, error: null } : s;
   }
 }
 
-/** True while the task runs. @param {ClearingState} s */
-export const clearingRunning = (s) => s.doc?.state === 'running';
+/** True while the task runs (and until a stop has taken effect). @param {ClearingState} s */
+export const clearingRunning = (s) => s.doc?.state === 'running' || s.doc?.state === 'stopping';
 
 /**
  * Totals of the actions so far: how many, how many succeeded, the mean time per action (s).

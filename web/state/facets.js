@@ -41,6 +41,8 @@
  * @property {string | null} supportSnapshotId
  * @property {string | null} acting  What a POST /jobs in flight asks ("grasp facet 3"), else null.
  * @property {string | null} lastJob  The job the last menu choice started.
+ * @property {boolean} showAll  Also facets the server marks out of the work area (off the support,
+ *   out of reach: wall, floor, table edge); hidden by default (issue 9, item 8).
  */
 
 export const FACET_SET_LIMIT = 12;
@@ -67,6 +69,7 @@ export const INITIAL_FACETS = {
   supportSnapshotId: null,
   acting: null,
   lastJob: null,
+  showAll: false,
 };
 
 /**
@@ -82,7 +85,8 @@ export const INITIAL_FACETS = {
  *   | { type: 'facets/support-clear' }
  *   | { type: 'facets/acting', what: string }
  *   | { type: 'facets/acted', jobId: string }
- *   | { type: 'facets/snapshot-changed', snapshotId: string }} FacetsAction
+ *   | { type: 'facets/snapshot-changed', snapshotId: string }
+ *   | { type: 'facets/show-all', on: boolean }} FacetsAction
  */
 
 /** @param {FacetsState} s @param {FacetsAction} a @returns {FacetsState} */
@@ -116,6 +120,12 @@ export function reduceFacets(s, a) {
     case 'facets/support-clear': return { ...s, supportPoints: [], supportSnapshotId: null, markingSupport: false };
     case 'facets/acting': return { ...s, acting: a.what, error: null, menu: null };
     case 'facets/acted': return { ...s, acting: null, error: null, lastJob: a.jobId };
+    case 'facets/show-all': {
+      // A hidden facet cannot stay chosen.
+      const set = s.sets.find((x) => x.facets.some((f) => f.id === s.selected));
+      const keep = a.on || !set || isShown(facetById(set, s.selected), false);
+      return { ...s, showAll: a.on, selected: keep ? s.selected : null, hover: null, menu: keep ? s.menu : null };
+    }
     case 'facets/snapshot-changed': {
       // Hover, choice and menu belong to the facets of the snapshot shown; support points to theirs.
       const keep = s.supportSnapshotId === a.snapshotId;
@@ -147,9 +157,19 @@ export function needsFacets(s, snapshotId) {
   return s.on && !!snapshotId && !setFor(s, snapshotId) && s.computing === null && s.failedSnapshotId !== snapshotId;
 }
 
-/** The facets an operator acts on (not the support), by id. @param {FacetSet | null} set @returns {Facet[]} */
-export function actionable(set) {
-  return set ? set.facets.filter((f) => !f.is_support).sort((a, b) => a.id - b.id) : [];
+/**
+ * Whether a facet is shown: never the support; facets out of the work area only with `all`.
+ * @param {Facet | null} f @param {boolean} all
+ */
+export const isShown = (f, all) => !!f && !f.is_support && (all || f.in_work_area !== false);
+
+/**
+ * The facets an operator acts on (not the support), by id; with `all` false only those in
+ * the work area.
+ * @param {FacetSet | null} set @param {boolean} [all] @returns {Facet[]}
+ */
+export function actionable(set, all = true) {
+  return set ? set.facets.filter((f) => isShown(f, all)).sort((a, b) => a.id - b.id) : [];
 }
 
 /** @param {FacetSet | null} set @param {number | null} id @returns {Facet | null} */
@@ -161,10 +181,12 @@ export function facetById(set, id) {
 /**
  * The next (step 1) or previous (-1) facet after `current`, wrapping; the first (or last)
  * when nothing is chosen.
- * @param {FacetSet | null} set @param {number | null} current @param {1 | -1} step @returns {number | null}
+ * @param {FacetSet | null} set @param {number | null} current @param {1 | -1} step
+ * @param {boolean} [all]  Step through the facets out of the work area too.
+ * @returns {number | null}
  */
-export function stepFacet(set, current, step) {
-  const list = actionable(set);
+export function stepFacet(set, current, step, all = true) {
+  const list = actionable(set, all);
   if (list.length === 0) return null;
   const i = list.findIndex((f) => f.id === current);
   if (i < 0) return (step > 0 ? list[0] : list[list.length - 1]).id;
@@ -229,15 +251,20 @@ export function labelsFromRgba(rgba, width, height, set) {
 /**
  * The facet under image pixel (u, v) (centers at integers): from the label map when there is
  * one, else the smallest facet whose bounding box holds the pixel.
+ * A facet hidden (out of the work area, without `all`) is not found.
  * @param {FacetSet} set @param {Uint16Array | null} labels @param {number} u @param {number} v
+ * @param {boolean} [all]
  * @returns {number | null}
  */
-export function facetAtPixel(set, labels, u, v) {
+export function facetAtPixel(set, labels, u, v, all = true) {
   const x = Math.round(u), y = Math.round(v);
   if (x < 0 || y < 0 || x >= set.width || y >= set.height) return null;
-  if (labels) return labels[y * set.width + x] || null;
+  if (labels) {
+    const id = labels[y * set.width + x] || null;
+    return id !== null && (all || isShown(facetById(set, id), false)) ? id : null;
+  }
   let best = null, area = Infinity;
-  for (const f of actionable(set)) {
+  for (const f of actionable(set, all)) {
     const [u0, v0, u1, v1] = f.bbox_px;
     if (x >= u0 && x <= u1 && y >= v0 && y <= v1 && f.pixel_count < area) { best = f.id; area = f.pixel_count; }
   }

@@ -70,6 +70,8 @@ export const isTerminal = (state) => state === 'done' || state === 'failed' || s
  * @param {Job} prev @param {Job} next
  */
 export function isNewer(prev, next) {
+  // The server numbers every change of a job: with numbers, the larger is newer.
+  if (typeof prev.seq === 'number' && typeof next.seq === 'number') return next.seq >= prev.seq;
   if (isTerminal(prev.state)) return isTerminal(next.state) && next.finished_unix_ms >= prev.finished_unix_ms;
   if (isTerminal(next.state)) return true;
   const rank = (/** @type {JobStateName} */ s) => ['queued', 'planning', 'awaiting_confirmation', 'running'].indexOf(s);
@@ -100,7 +102,8 @@ export function reduceRobot(s, a) {
       return { ...s, jobs, estop: a.estop };
     }
     case 'robot/job': return { ...s, jobs: upsert(s.jobs, a.job) };
-    case 'robot/estop': return { ...s, estop: a.estop };
+    // Released: a refusal because of the e-stop no longer holds.
+    case 'robot/estop': return { ...s, estop: a.estop, error: !a.estop.engaged && s.estop.engaged ? null : s.error };
     case 'robot/grasp': return { ...s, grasp: a.grasp };
     case 'robot/choose-place': return { ...s, choosingPlace: a.on };
     case 'robot/place': return { ...s, place: a.place, choosingPlace: false };
@@ -115,12 +118,28 @@ export function reduceRobot(s, a) {
 }
 
 /**
- * The job the panel features: the newest that has not ended, else the newest.
+ * The job the panel features: the one that holds the robot (running, planning or awaiting
+ * confirmation; the newest of them), else the next queued one, else the newest. A job queued
+ * behind a running one never takes the card from it.
  * @param {RobotState} s @returns {Job | null}
  */
 export function focusJob(s) {
-  for (let i = s.jobs.length - 1; i >= 0; i--) if (!isTerminal(s.jobs[i].state)) return s.jobs[i];
-  return s.jobs.at(-1) ?? null;
+  for (let i = s.jobs.length - 1; i >= 0; i--) {
+    const st = s.jobs[i].state;
+    if (st === 'running' || st === 'planning' || st === 'awaiting_confirmation') return s.jobs[i];
+  }
+  const queued = s.jobs.find((j) => j.state === 'queued');
+  return queued ?? s.jobs.at(-1) ?? null;
+}
+
+/**
+ * How many jobs the robot runs before `job` (0 when it is next or not queued).
+ * @param {RobotState} s @param {Job} job
+ */
+export function jobsAhead(s, job) {
+  if (job.state !== 'queued') return 0;
+  return s.jobs.filter((j) => j.id !== job.id && !isTerminal(j.state) && (j.state !== 'queued' || j.created_unix_ms < job.created_unix_ms ||
+    (j.created_unix_ms === job.created_unix_ms && j.id < job.id))).length;
 }
 
 /** The newest job waiting for Confirm. @param {RobotState} s @returns {Job | null} */
@@ -142,6 +161,13 @@ export function shownPlace(s) {
 
 /** True while some job moves the robot. @param {RobotState} s */
 export const robotMoving = (s) => s.jobs.some((j) => j.state === 'running');
+
+/**
+ * True while anything may move the robot: a running job, or the clearing task (it moves
+ * between its jobs too: snapshots, the next action). Esc is the e-stop then, whatever is open.
+ * @param {RobotState} s @param {import('./clearing.js').ClearingState} clearing
+ */
+export const somethingMoves = (s, clearing) => robotMoving(s) || clearing.doc?.state === 'running' || clearing.doc?.state === 'stopping';
 
 /** Length of a polyline, m. @param {[number, number, number][]} path */
 export function pathLengthM(path) {
@@ -175,6 +201,13 @@ export function jobSucceeded(j) {
  */
 export function jobTitle(j) {
   const obj = (j.object ?? '').replaceAll('_', ' ');
+  if (j.kind === 'motion') {
+    const m = j.motion;
+    if (!m) return 'motion';
+    if (m.kind === 'home') return 'home the arm';
+    if (m.kind === 'gripper') return m.open ? 'open the gripper' : 'close the gripper';
+    return `jog ${m.joint} ${m.delta_rad >= 0 ? '+' : '−'}${Math.abs((m.delta_rad * 180) / Math.PI).toFixed(0)}°`;
+  }
   if (j.kind !== 'compliant') return obj;
   const what = `${j.action ?? 'act'} ${j.facet ? `facet ${j.facet.id}` : 'here'}`;
   return obj ? `${what} · ${obj}` : what;
@@ -188,6 +221,7 @@ export function jobTitle(j) {
  */
 export function outcomeLine(j) {
   const yes = (/** @type {boolean} */ b) => (b ? 'yes' : 'no');
+  if (j.kind === 'motion') return j.state === 'done' ? 'done' : j.message || j.state;
   const c = compliantOutcome(j);
   if (c) {
     const parts = c.action === 'grasp' ? [`lifted ${yes(c.lifted)}`, `in bin ${yes(c.in_bin)}`] : [];
@@ -205,13 +239,40 @@ export function outcomeLine(j) {
 }
 
 /**
- * The stage's position in the pick: "lift 4/9"; a compliant job's phase by name ("guarded move").
- * @param {string} stage @param {Job['kind']} [kind] @returns {string}
+ * The stage's position in its job: "lift 4/9", "guarded move 2/7", from the job's own stage
+ * list (`stages`, the server's); picks without one count in STAGES.
+ * @param {string} stage @param {string[]} [stages] @returns {string}
  */
-export function stageLabel(stage, kind = 'pick') {
-  if (kind === 'compliant') return stage.replaceAll('_', ' ');
-  const i = STAGES.indexOf(/** @type {typeof STAGES[number]} */ (stage));
-  return i < 0 ? stage : `${stage} ${i + 1}/${STAGES.length}`;
+export function stageLabel(stage, stages = [...STAGES]) {
+  const name = stage.replaceAll('_', ' ');
+  const i = stages.indexOf(stage);
+  return i < 0 || stages.length < 2 ? name : `${name} ${i + 1}/${stages.length}`;
+}
+
+/**
+ * The progress bar's words, consistent with the outcome line: "lift 4/9 · 41%" while it runs,
+ * "lift failed · recovering: home" after a failure while the arm recovers, "failed at lift 4/9"
+ * once it ended there, "cancelled at close 3/9", "done", "queued · 1 ahead".
+ * @param {Job} j @param {number} [ahead]  Jobs before it in the queue.
+ */
+export function progressText(j, ahead = 0) {
+  const stages = j.stages ?? (j.kind === 'pick' ? [...STAGES] : []);
+  const where = j.stage ? stageLabel(j.stage, stages) : '';
+  const pct = `${Math.round(100 * (j.state === 'done' ? 1 : Math.min(1, Math.max(0, j.progress))))}%`;
+  switch (j.state) {
+    case 'queued': return ahead > 0 ? `queued · ${ahead} ahead` : 'queued · next';
+    case 'planning': return 'planning…';
+    case 'awaiting_confirmation': return 'planned · Enter runs it';
+    case 'running':
+      if (j.failed_stage) return `${j.failed_stage.replaceAll('_', ' ')} failed · recovering${j.recovery_stage ? `: ${j.recovery_stage.replaceAll('_', ' ')}` : ''}`;
+      return where ? `${where} · ${pct}` : `running · ${pct}`;
+    case 'done': return 'done · 100%';
+    case 'failed': {
+      const rec = j.recovered?.length ? ` · recovered (${j.recovered.join(', ')})` : '';
+      return `failed${where ? ` at ${where}` : ''}${rec}`;
+    }
+    case 'cancelled': return `cancelled${where ? ` at ${where}` : ''}`;
+  }
 }
 
 /**

@@ -252,7 +252,9 @@ export function percentile(values, p) {
  */
 
 /**
- * @param {SelectionFit} fit @param {{ axisM?: number, approachM?: number, maxGrasps?: number }} [o]
+ * `only`: the index (into fit.grasps) of the one grasp to show, the operator's choice while
+ * stepping through them (issue 9, item 7); null or absent: the best `maxGrasps`.
+ * @param {SelectionFit} fit @param {{ axisM?: number, approachM?: number, maxGrasps?: number, only?: number | null }} [o]
  * @returns {FitMarkers | null} null unless the fit's status is "ok".
  */
 export function fitMarkers(fit, o = {}) {
@@ -261,7 +263,8 @@ export function fitMarkers(fit, o = {}) {
   const X_WO = rigidFromPose(fit.X_WO);
   const origin = X_WO.t;
   const axes = /** @type {[Vec3, Vec3, Vec3]} */ ([0, 1, 2].map((i) => add(origin, scale(axis(X_WO, /** @type {0|1|2} */ (i)), axisM))));
-  const ranked = [...fit.grasps].sort((a, b) => b.score - a.score).slice(0, maxGrasps);
+  const one = o.only !== undefined && o.only !== null ? fit.grasps[o.only] : undefined;
+  const ranked = one ? [one] : [...fit.grasps].sort((a, b) => b.score - a.score).slice(0, maxGrasps);
   const grasps = ranked.map((g, i) => {
     const X_WG = rigidFromPose(g.X_WG);
     const to = X_WG.t;

@@ -28,7 +28,7 @@ import { INITIAL_CLEARING, reduceClearing } from './clearing.js';
  * facets were computed on).
  * @typedef {'color' | 'depth' | 'labels' | 'normals' | 'live'} SnapshotMode
  */
-/** @typedef {{ azimuth_deg: number, elevation_deg: number, distance_m: number }} Orbit */
+/** `target_m`: the point looked at (world, m); absent: the table's center. @typedef {{ azimuth_deg: number, elevation_deg: number, distance_m: number, target_m?: [number, number, number] }} Orbit */
 
 /**
  * @typedef {object} AppState
@@ -51,14 +51,24 @@ import { INITIAL_CLEARING, reduceClearing } from './clearing.js';
  * @property {RobotState} robot  Jobs, e-stop and the next pick's choices.
  * @property {FacetsState} facets  The facet view on the snapshot (issue 5).
  * @property {ClearingState} clearing  The clearing task (issue 5).
+ * @property {boolean} orbitEnlarged  The 3D view takes the snapshot's place (issue 9, item 7).
+ * @property {OrbitLayers} orbitLayers  What the 3D view shows besides robot and scene.
+ * @property {boolean} jogOpen  The joint jog dialog is open (issue 9, item 6).
+ * @property {boolean} actNow  Facet actions run at once instead of waiting for Enter (off by default).
  */
 
-/** @typedef {{ time_ms: number, text: string, tone: 'info' | 'ok' | 'warn' | 'bad' }} LogEntry */
+/**
+ * @typedef {object} OrbitLayers
+ * @property {boolean} cloud   The shown snapshot's point cloud.
+ * @property {boolean} frames  The robot's frames (base, tool, camera) and the world's.
+ */
+
+/** @typedef {import('../protocol/wire.js').LogEntry} LogEntry */
 export const LOG_LIMIT = 200;
 
 /** @type {Orbit} */
 export const DEFAULT_ORBIT = { azimuth_deg: 215, elevation_deg: 28, distance_m: 3.2 };
-export const ORBIT_LIMITS = { elevation_deg: [-10, 85], distance_m: [0.6, 12] };
+export const ORBIT_LIMITS = { elevation_deg: [-10, 85], distance_m: [0.25, 12] };
 
 /** @type {AppState} */
 export const INITIAL_STATE = {
@@ -81,6 +91,10 @@ export const INITIAL_STATE = {
   robot: INITIAL_ROBOT,
   facets: INITIAL_FACETS,
   clearing: INITIAL_CLEARING,
+  orbitEnlarged: false,
+  orbitLayers: { cloud: false, frames: false },
+  jogOpen: false,
+  actNow: false,
 };
 
 /**
@@ -104,6 +118,11 @@ export const INITIAL_STATE = {
  *   | { type: 'error', message: string }
  *   | { type: 'snapshot/detail', snapshot: SnapshotInfo }
  *   | { type: 'help', open: boolean }
+ *   | { type: 'log/loaded', entries: LogEntry[] }
+ *   | { type: 'orbit/enlarge', on: boolean }
+ *   | { type: 'orbit/layer', layer: keyof OrbitLayers, on: boolean }
+ *   | { type: 'jog/open', open: boolean }
+ *   | { type: 'act-now', on: boolean }
  *   | SelectionAction
  *   | RobotAction
  *   | FacetsAction
@@ -208,20 +227,28 @@ export function reduce(s, a) {
     case 'latency': return { ...s, status: { ...s.status, latencyMs: a.latencyMs } };
     case 'error': return { ...s, status: { ...s.status, error: a.message } };
     case 'help': return { ...s, helpOpen: a.open };
+    case 'log/loaded': return { ...s, log: mergeLog(a.entries, s.log) };
+    case 'orbit/enlarge': return { ...s, orbitEnlarged: a.on };
+    case 'orbit/layer': return { ...s, orbitLayers: { ...s.orbitLayers, [a.layer]: a.on } };
+    case 'jog/open': return { ...s, jogOpen: a.open };
+    case 'act-now': return { ...s, actNow: a.on };
     case 'robot/available': case 'robot/jobs': case 'robot/job': case 'robot/estop': case 'robot/grasp':
     case 'robot/choose-place': case 'robot/place': case 'robot/submitting': case 'robot/submitted': case 'robot/accepted':
     case 'robot/refused': case 'robot/selection-changed': {
       const robot = reduceRobot(s.robot, a);
-      return robot === s.robot ? s : { ...s, robot };
+      if (robot === s.robot) return s;
+      // Released: refusals that said "the e-stop is engaged" are no longer true.
+      const released = a.type === 'robot/estop' && !a.estop.engaged && s.robot.estop.engaged;
+      return released ? { ...s, robot, clearing: reduceClearing(s.clearing, { type: 'clearing/estop-released' }), status: { ...s.status, error: null } } : { ...s, robot };
     }
     case 'facets/show': case 'facets/computing': case 'facets/computed': case 'facets/failed':
     case 'facets/hover': case 'facets/select': case 'facets/menu': case 'facets/marking-support':
     case 'facets/support-point': case 'facets/support-clear': case 'facets/acting': case 'facets/acted':
-    case 'facets/snapshot-changed': {
+    case 'facets/snapshot-changed': case 'facets/show-all': {
       const facets = reduceFacets(s.facets, a);
       return facets === s.facets ? s : { ...s, facets };
     }
-    case 'clearing/doc': case 'clearing/busy': case 'clearing/failed':
+    case 'clearing/doc': case 'clearing/busy': case 'clearing/failed': case 'clearing/estop-released':
       return { ...s, clearing: reduceClearing(s.clearing, a) };
     default: {
       const selection = reduceSelection(s.selection, a);
@@ -231,6 +258,16 @@ export function reduce(s, a) {
       return { ...s, selection, robot };
     }
   }
+}
+
+/**
+ * The server's log lines (oldest first) followed by this page's that it does not have yet.
+ * @param {LogEntry[]} server @param {LogEntry[]} local @returns {LogEntry[]}
+ */
+export function mergeLog(server, local) {
+  const key = (/** @type {LogEntry} */ e) => `${e.time_ms}|${e.text}`;
+  const known = new Set(server.map(key));
+  return [...server, ...local.filter((e) => !known.has(key(e)))].slice(-LOG_LIMIT);
 }
 
 /**

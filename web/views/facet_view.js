@@ -9,7 +9,7 @@
  * and touch behave the same.
  */
 import { containFit } from '../state/camera.js';
-import { LONG_PRESS_MS, LONG_PRESS_SLOP_PX, actionable, facetAtPixel, facetById, facetLine, labelsFromRgba, setFor } from '../state/facets.js';
+import { LONG_PRESS_MS, LONG_PRESS_SLOP_PX, actionable, facetAtPixel, facetById, facetLine, isShown, labelsFromRgba, setFor } from '../state/facets.js';
 import { byId, clearOverlay } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
@@ -25,6 +25,8 @@ import { byId, clearOverlay } from './dom.js';
  * @property {() => void} onToggle  The Facets button.
  * @property {() => void} onMarkSupport
  * @property {() => void} onClearSupport
+ * @property {() => void} onShowAll  The "All" toggle: facets out of the work area too.
+ * @property {(on: boolean) => void} onActNow  The "act now" setting (no preview, no Enter).
  * @property {(url: string) => Promise<Blob>} fetchBlob
  * @property {(facetsId: string) => string} facetsPngUrl
  */
@@ -48,11 +50,16 @@ export class FacetView {
     this.supportBtn = byId('support-btn', HTMLButtonElement);
     this.supportOut = byId('support-out', HTMLElement);
     this.supportClear = byId('support-clear', HTMLButtonElement);
+    this.allBtn = byId('facets-all-btn', HTMLButtonElement);
+    this.actNow = byId('act-now', HTMLInputElement);
     /** @type {AppState | null} */
     this.state = null;
     /** facets.png of one set: the bitmap drawn and the facet id per pixel. */
-    /** @type {{ id: string, bitmap: ImageBitmap | null, labels: Uint16Array | null, failed: boolean }} */
-    this.image = { id: '', bitmap: null, labels: null, failed: false };
+    /**
+     * `shown`: the same image without the facets out of the work area (drawn unless "All").
+     * @type {{ id: string, bitmap: ImageBitmap | null, shown: ImageBitmap | null, labels: Uint16Array | null, failed: boolean }}
+     */
+    this.image = { id: '', bitmap: null, shown: null, labels: null, failed: false };
     /** Outlined facets, by "set:facet:kind". @type {Map<string, OffscreenCanvas>} */
     this.masks = new Map();
     /** A touch held down: opens the menu after LONG_PRESS_MS unless it moves or lifts. */
@@ -64,6 +71,8 @@ export class FacetView {
     this.button.addEventListener('click', () => cb.onToggle());
     this.supportBtn.addEventListener('click', () => cb.onMarkSupport());
     this.supportClear.addEventListener('click', () => cb.onClearSupport());
+    this.allBtn.addEventListener('click', () => cb.onShowAll());
+    this.actNow.addEventListener('change', () => cb.onActNow(this.actNow.checked));
     new ResizeObserver(() => this.draw()).observe(this.canvas);
   }
 
@@ -91,7 +100,7 @@ export class FacetView {
   facetAt(at) {
     const set = this.set();
     if (!set) return null;
-    return facetAtPixel(set, this.image.id === set.id ? this.image.labels : null, at[0], at[1]);
+    return facetAtPixel(set, this.image.id === set.id ? this.image.labels : null, at[0], at[1], this.state?.facets.showAll ?? true);
   }
 
   bindPointer() {
@@ -168,7 +177,7 @@ export class FacetView {
     this.selTools.hidden = f.on;
     this.renderTools(s, set);
     if (set && this.image.id !== set.id) void this.load(set);
-    const from = [f.on, set, f.hover, f.selected, f.supportPoints, s.snapshot, this.image];
+    const from = [f.on, set, f.hover, f.selected, f.supportPoints, s.snapshot, this.image, f.showAll];
     if (from.some((v, i) => v !== this.drawnFrom[i])) {
       this.drawnFrom = from;
       this.draw();
@@ -178,8 +187,13 @@ export class FacetView {
   /** @param {AppState} s @param {FacetSet | null} set */
   renderTools(s, set) {
     const f = s.facets;
-    const list = actionable(set);
-    this.count.textContent = set ? `${list.length} facet${list.length === 1 ? '' : 's'} · ${Math.round(set.timings_ms.total ?? 0)} ms · support ${set.support.source}` : '';
+    const list = actionable(set, f.showAll);
+    const hidden = actionable(set).length - actionable(set, false).length;
+    this.count.textContent = set ? `${list.length} facet${list.length === 1 ? '' : 's'}${hidden && !f.showAll ? ` (+${hidden} hidden)` : ''} · ${Math.round(set.timings_ms.total ?? 0)} ms · support ${set.support.source}` : '';
+    this.allBtn.setAttribute('aria-pressed', String(f.showAll));
+    this.allBtn.disabled = !set || hidden === 0;
+    this.allBtn.title = hidden ? `${f.showAll ? 'Hide' : 'Show'} the ${hidden} facet${hidden === 1 ? '' : 's'} off the support or out of reach (wall, floor, table edge) (Y)` : 'Every facet lies in the work area (Y)';
+    this.actNow.checked = s.actNow;
     this.count.title = set ? `${set.id}: ${Object.entries(set.timings_ms).map(([k, v]) => `${k} ${v.toFixed(1)} ms`).join(', ')}` : '';
     const shown = facetById(set, f.hover ?? f.selected);
     const busy = f.computing !== null && f.computing === s.snapshot?.id;
@@ -204,7 +218,7 @@ export class FacetView {
    * @param {FacetSet} set
    */
   async load(set) {
-    this.image = { id: set.id, bitmap: null, labels: null, failed: false };
+    this.image = { id: set.id, bitmap: null, shown: null, labels: null, failed: false };
     try {
       const blob = await this.cb.fetchBlob(this.cb.facetsPngUrl(set.id));
       const [bitmap, raw] = await Promise.all([
@@ -217,12 +231,14 @@ export class FacetView {
       ctx.drawImage(raw, 0, 0);
       const sameSize = raw.width === set.width && raw.height === set.height;
       raw.close();
-      const labels = sameSize ? labelsFromRgba(ctx.getImageData(0, 0, set.width, set.height).data, set.width, set.height, set) : null;
-      if (this.image.id !== set.id) { bitmap.close(); return; }
-      this.image = { id: set.id, bitmap, labels, failed: false };
+      const data = sameSize ? ctx.getImageData(0, 0, set.width, set.height) : null;
+      const labels = data ? labelsFromRgba(data.data, set.width, set.height, set) : null;
+      const shown = data && labels ? await withoutHidden(bitmap, data, labels, set) : null;
+      if (this.image.id !== set.id) { bitmap.close(); shown?.close(); return; }
+      this.image = { id: set.id, bitmap, shown, labels, failed: false };
     } catch {
       // Without the image the facets still show their COG and axes, hit-tested by bounding box.
-      if (this.image.id === set.id) this.image = { id: set.id, bitmap: null, labels: null, failed: true };
+      if (this.image.id === set.id) this.image = { id: set.id, bitmap: null, shown: null, labels: null, failed: true };
     }
     this.masks.clear();
     this.draw();
@@ -276,11 +292,12 @@ export class FacetView {
     const px = 1 / f.scale;
     if (set) {
       ctx.imageSmoothingEnabled = false;
-      if (this.image.id === set.id && this.image.bitmap) ctx.drawImage(this.image.bitmap, 0, 0);
+      const img = this.image.id === set.id ? (s.facets.showAll ? this.image.bitmap : this.image.shown ?? this.image.bitmap) : null;
+      if (img) ctx.drawImage(img, 0, 0);
       const { hover, selected } = s.facets;
       if (selected !== null) this.drawHighlight(ctx, set, selected, 'selected', px);
       if (hover !== null && hover !== selected) this.drawHighlight(ctx, set, hover, 'hover', px);
-      for (const facet of actionable(set)) this.drawMarks(ctx, facet, px, facet.id === selected || facet.id === hover);
+      for (const facet of actionable(set, s.facets.showAll)) this.drawMarks(ctx, facet, px, facet.id === selected || facet.id === hover);
       c.dataset.drawn = this.image.id === set.id && (this.image.bitmap || this.image.failed) ? set.id : '';
     }
     c.dataset.hover = String(s.facets.hover ?? '');
@@ -373,4 +390,18 @@ export class FacetView {
     }
     ctx.restore();
   }
+}
+
+/**
+ * facets.png without the facets out of the work area (their pixels made transparent), or the
+ * same bitmap when every facet is in it.
+ * @param {ImageBitmap} bitmap @param {ImageData} data  The image's straight-alpha pixels.
+ * @param {Uint16Array} labels @param {FacetSet} set @returns {Promise<ImageBitmap>}
+ */
+async function withoutHidden(bitmap, data, labels, set) {
+  const hidden = new Set(set.facets.filter((f) => !isShown(f, false)).map((f) => f.id));
+  if (hidden.size === 0) return bitmap;
+  const out = new ImageData(new Uint8ClampedArray(data.data), data.width, data.height);
+  for (let i = 0; i < labels.length; i++) if (hidden.has(labels[i])) out.data[4 * i + 3] = 0;
+  return createImageBitmap(out, { premultiplyAlpha: 'default' });
 }

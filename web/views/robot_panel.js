@@ -5,7 +5,7 @@
  * the progress bar, the outcome) and the list of jobs, each with its progress and outcome.
  * Draws from AppState and reports clicks; never calls the API.
  */
-import { focusJob, isTerminal, jobSucceeded, jobTitle, outcomeLine, pathLengthM, stageLabel } from '../state/robot.js';
+import { focusJob, isTerminal, jobSucceeded, jobTitle, jobsAhead, outcomeLine, pathLengthM, progressText } from '../state/robot.js';
 import { byId, make } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
@@ -20,11 +20,17 @@ import { byId, make } from './dom.js';
  * @property {(grasp: number | null) => void} onGrasp
  * @property {() => void} onChoosePlace
  * @property {() => void} onClearPlace
+ * @property {() => void} onHome  Recovery: home the arm.
+ * @property {(open: boolean) => void} onGripper  Recovery: open / close the gripper.
+ * @property {() => void} onJog  Recovery: open / close the joint jog dialog.
  */
+
+/** Grasp chips shown before "+N more" (the rest by G or by expanding). */
+const GRASP_CHIPS = 8;
 
 /** @type {Record<Job['state'], string>} */
 const STATE_TEXT = {
-  queued: 'waiting for the robot…',
+  queued: 'queued: waits for the robot',
   planning: 'planning…',
   awaiting_confirmation: 'plan ready: confirm to run',
   running: 'running',
@@ -63,6 +69,16 @@ export class RobotPanel {
     this.cancel = byId('job-cancel', HTMLButtonElement);
     this.error = byId('robot-error', HTMLElement);
     this.list = byId('job-list', HTMLOListElement);
+    this.home = byId('home-btn', HTMLButtonElement);
+    this.open = byId('gripper-open-btn', HTMLButtonElement);
+    this.close = byId('gripper-close-btn', HTMLButtonElement);
+    this.jog = byId('jog-btn', HTMLButtonElement);
+    this.home.addEventListener('click', () => cb.onHome());
+    this.open.addEventListener('click', () => cb.onGripper(true));
+    this.close.addEventListener('click', () => cb.onGripper(false));
+    this.jog.addEventListener('click', () => cb.onJog());
+    /** All grasp chips shown (after "+N more"). */
+    this.allGrasps = false;
     this.count = byId('jobs-count', HTMLElement);
     /** @type {unknown[]} */
     this.drawnGrasps = [];
@@ -92,10 +108,11 @@ export class RobotPanel {
     this.renderTarget(s, fit);
     this.renderGrasps(fit, r.grasp);
     this.renderPlace(s);
-    this.renderCard(focus);
+    this.renderCard(focus, focus ? jobsAhead(r, focus) : 0);
+    this.renderRecovery(s);
     this.error.hidden = !r.error;
     this.error.textContent = r.error ?? '';
-    this.renderList(r.jobs);
+    this.renderList(r);
   }
 
   /** @param {AppState} s @param {FittedModel | null} fit */
@@ -107,8 +124,14 @@ export class RobotPanel {
       this.target.textContent = `${fit.model.replaceAll('_', ' ')} · fit ${fit.fitness.toFixed(2)} · ${a?.id ?? ''}`;
     } else if (a?.fit?.status === 'pending') {
       this.target.textContent = 'fitting the selected object…';
+    } else if (a?.fit && a.fit.status !== 'ok') {
+      // The server says why: a mask that is too small, or a clean mask of an object the
+      // database has no model of (then refining does not help).
+      const why = a.fit.message ? `: ${a.fit.message}` : '';
+      this.target.textContent = a.fit.status === 'error' ? `the fit failed${why}` : `no model fits the selection${why}`;
+      this.target.title = this.target.textContent;
     } else if (a) {
-      this.target.textContent = 'no model fits the selection: refine the mask';
+      this.target.textContent = 'the selection has no 3D points to fit: draw the rectangle again';
     } else {
       this.target.textContent = 'Select an object on the snapshot (drag a rectangle).';
     }
@@ -120,11 +143,18 @@ export class RobotPanel {
     if (this.drawnGrasps[0] === fit && this.drawnGrasps[1] === chosen) return;
     this.drawnGrasps = [fit, chosen];
     const items = [{ index: /** @type {number | null} */ (null), text: 'auto', title: 'The server picks the best reachable grasp' }];
-    fit?.grasps.forEach((g, i) => items.push({
-      index: i, text: `${i + 1} · ${g.score.toFixed(2)}`,
-      title: `Grasp ${i + 1}: score ${g.score.toFixed(3)}, opening ${(100 * g.width_m).toFixed(1)} cm`,
-    }));
-    this.grasps.replaceChildren(...items.map((it) => {
+    const all = fit?.grasps ?? [];
+    // The chosen one always shows, even past the first GRASP_CHIPS.
+    const shown = this.allGrasps || all.length <= GRASP_CHIPS + 1 ? all.length : GRASP_CHIPS;
+    all.forEach((g, i) => {
+      if (i >= shown && i !== chosen) return;
+      const kind = g.kind ? `${g.kind} ` : '';
+      items.push({
+        index: i, text: `${i + 1} ${kind}${g.score.toFixed(2)}`,
+        title: `Grasp ${i + 1}${g.kind ? ` (${g.kind})` : ''}: score ${g.score.toFixed(3)}, opening ${(100 * g.width_m).toFixed(1)} cm, approach ${approachWord(g.approach)}`,
+      });
+    });
+    const chips = items.map((it) => {
       const b = make('button', '', it.text);
       b.type = 'button';
       b.setAttribute('role', 'radio');
@@ -134,7 +164,37 @@ export class RobotPanel {
       b.disabled = !fit;
       b.addEventListener('click', () => this.cb.onGrasp(it.index));
       return b;
-    }));
+    });
+    if (shown < all.length) {
+      const more = make('button', 'more', `+${all.length - shown} more`);
+      more.type = 'button';
+      more.title = 'Show every grasp (G steps through all of them)';
+      more.addEventListener('click', () => {
+        this.allGrasps = true;
+        this.drawnGrasps = [];
+        this.renderGrasps(fit, chosen);
+      });
+      chips.push(more);
+    }
+    this.grasps.replaceChildren(...chips);
+  }
+
+  /** Home arm, gripper and jog: offered while the robot stands still and the e-stop is released. @param {AppState} s */
+  renderRecovery(s) {
+    const r = s.robot;
+    const why = !r.available ? 'This server runs no robot jobs'
+      : r.estop.engaged ? 'The e-stop is engaged: release it first (Ctrl Shift E)' : '';
+    for (const b of [this.home, this.open, this.close, this.jog]) {
+      b.disabled = why !== '';
+      if (why) b.title = why;
+    }
+    if (!why) {
+      this.home.title = 'Home the arm: a planned, collision-checked motion (H)';
+      this.open.title = 'Open the gripper (,)';
+      this.close.title = 'Close the gripper (.)';
+      this.jog.title = 'Jog one joint at a time (E)';
+    }
+    this.jog.setAttribute('aria-pressed', String(s.jogOpen));
   }
 
   /** @param {AppState} s */
@@ -149,29 +209,32 @@ export class RobotPanel {
     this.placeClear.disabled = r.place === null;
   }
 
-  /** @param {Job | null} j */
-  renderCard(j) {
+  /** @param {Job | null} j @param {number} ahead  Jobs before it in the queue. */
+  renderCard(j, ahead) {
     this.card.hidden = j === null;
     this.root.dataset.job = j?.id ?? '';
     this.root.dataset.jobState = j?.state ?? '';
     if (!j) return;
     this.cardTitle.textContent = `${j.id} · ${jobTitle(j)}`;
-    this.cardState.textContent = STATE_TEXT[j.state];
+    this.cardState.textContent = j.state === 'queued' && ahead > 0 ? `queued: ${ahead} job${ahead === 1 ? '' : 's'} ahead` : STATE_TEXT[j.state];
     this.cardState.dataset.state = j.state;
     const p = j.preview;
     if (p) {
       const ok = p.status === 'planned';
       this.preview.hidden = false;
       this.preview.dataset.status = p.status;
+      const what = j.kind === 'compliant' ? `${j.action ?? p.grasp_kind}: launch and approach`
+        : `grasp ${p.grasp_index + 1} (${p.grasp_kind || '—'})`;
+      const tried = j.kind === 'compliant' ? '' : ` · ${p.grasps_tried} tried`;
       this.preview.textContent = ok
-        ? `grasp ${p.grasp_index + 1} (${p.grasp_kind || '—'}) · plan ${Math.round(p.plan_ms)} ms · path ${pathLengthM(p.tool_path_m).toFixed(2)} m · ${p.grasps_tried} tried`
+        ? `${what} · plan ${Math.round(p.plan_ms)} ms · path ${pathLengthM(p.tool_path_m).toFixed(2)} m${tried}${awaitingHint(j)}`
         : `no plan: ${p.status}${p.reason ? ` · ${p.reason}` : ''}`;
     } else {
       this.preview.hidden = true;
     }
     const showBar = j.state === 'running' || isTerminal(j.state);
     this.bar.hidden = !showBar;
-    if (showBar) this.drawBar(this.bar, this.barFill, this.barText, j);
+    if (showBar) this.drawBar(this.bar, this.barFill, this.barText, j, ahead);
     this.outcome.hidden = !isTerminal(j.state);
     this.outcome.textContent = outcomeLine(j);
     this.outcome.dataset.success = String(jobSucceeded(j));
@@ -183,20 +246,20 @@ export class RobotPanel {
 
   /**
    * @param {HTMLElement} bar @param {HTMLElement} fill @param {HTMLElement} text @param {Job} j
+   * @param {number} ahead  Jobs before it in the queue.
    */
-  drawBar(bar, fill, text, j) {
+  drawBar(bar, fill, text, j, ahead) {
     const f = j.state === 'done' ? 1 : Math.min(1, Math.max(0, j.progress));
     fill.style.width = `${(100 * f).toFixed(1)}%`;
     bar.dataset.state = j.state;
     bar.dataset.progress = f.toFixed(3);
-    const stage = j.stage ? stageLabel(j.stage, j.kind) : '';
-    const name = j.state.replace('_', ' ');
-    text.textContent = j.state === 'running' ? `${stage} · ${Math.round(100 * f)}%`
-      : isTerminal(j.state) ? `${name}${stage && j.state !== 'done' ? ` at ${stage}` : ''} · ${Math.round(100 * f)}%` : name;
+    bar.dataset.recovering = String(j.state === 'running' && !!j.failed_stage);
+    text.textContent = progressText(j, ahead);
   }
 
-  /** @param {Job[]} jobs */
-  renderList(jobs) {
+  /** @param {import('../state/robot.js').RobotState} r */
+  renderList(r) {
+    const jobs = r.jobs;
     if (this.drawnJobs === jobs) return;
     this.drawnJobs = jobs;
     this.count.textContent = jobs.length ? String(jobs.length) : '';
@@ -210,12 +273,12 @@ export class RobotPanel {
       li.dataset.state = j.state;
       const head = make('div', 'job-head');
       head.append(make('span', 'mono', j.id), make('span', 'job-obj', jobTitle(j)),
-        make('span', 'spacer'), make('span', 'job-st', j.state.replace('_', ' ')));
+        make('span', 'spacer'), make('span', 'job-st', j.state.replaceAll('_', ' ')));
       const bar = make('div', 'bar small');
       const fill = make('div', 'bar-fill');
       const text = make('span', 'bar-text mono');
       bar.append(fill, text);
-      this.drawBar(bar, fill, text, j);
+      this.drawBar(bar, fill, text, j, jobsAhead(r, j));
       li.append(head, bar);
       const line = outcomeLine(j);
       if (isTerminal(j.state) && line) {
@@ -226,4 +289,19 @@ export class RobotPanel {
       return li;
     }));
   }
+}
+
+/**
+ * The approach direction in a word: "top" (down), "side", "bottom" (up).
+ * @param {[number, number, number]} a  Unit approach direction, world.
+ */
+function approachWord(a) {
+  if (a[2] < -0.7) return 'from the top';
+  if (a[2] > 0.7) return 'from below';
+  return 'from the side';
+}
+
+/** " · 3D view: D enlarges" while a plan waits for Enter. @param {Job} j */
+function awaitingHint(j) {
+  return j.state === 'awaiting_confirmation' ? ' · check it in the 3D view (D enlarges)' : '';
 }

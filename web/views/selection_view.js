@@ -206,7 +206,7 @@ export class SelectionView {
     this.hint.hidden = !s.snapshot || sel.rect !== null;
     this.renderInfo(sel);
     // Redraw only when something drawn changed: the answer, the strokes, the tools, the image.
-    const from = [sel, s.snapshot];
+    const from = [sel, s.snapshot, s.robot.grasp];
     if (from.some((v, i) => v !== this.drawnFrom[i])) {
       this.drawnFrom = from;
       this.draw();
@@ -293,7 +293,7 @@ export class SelectionView {
     } else if (d) {
       this.drawStroke(ctx, d.stroke, px, 0.9);
     }
-    if (a?.fit && sel.overlay) this.drawFit(ctx, s.snapshot, a, px);
+    if (a?.fit && sel.overlay) this.drawFit(ctx, s.snapshot, a, px, s.robot.grasp);
     if (this.hover && sel.rect && !d) this.drawCursor(ctx, this.hover, sel.brushPx, sel.tool === 'bg' ? 'bg' : 'fg', px);
     c.dataset.revision = a ? String(a.revision) : '';
     c.dataset.selection = a ? a.id : '';
@@ -410,10 +410,10 @@ export class SelectionView {
    * The fitted model's axes and its grasps, projected with the snapshot's camera (needs the
    * snapshot's full JSON: intrinsics and X_WC).
    * @param {CanvasRenderingContext2D} ctx @param {SnapshotInfo} snap @param {SelectionAnswer} a
-   * @param {number} px
+   * @param {number} px @param {number | null} only  The one grasp to show (the operator's choice), or all.
    */
-  drawFit(ctx, snap, a, px) {
-    const m = a.fit ? fitMarkers(a.fit) : null;
+  drawFit(ctx, snap, a, px, only) {
+    const m = a.fit ? fitMarkers(a.fit, { only }) : null;
     if (!m || !snap.intrinsics || !snap.X_WC) return;
     const cam = { K: { width: snap.width, height: snap.height, ...snap.intrinsics }, X_WC: rigidFromPose(snap.X_WC) };
     drawMarkers(ctx, m, (p) => {

@@ -12,7 +12,8 @@
  *   | 'sel-clear' | 'sel-mode' | 'sel-overlay' | 'pick' | 'confirm' | 'cancel-job' | 'estop'
  *   | 'estop-release' | 'place-choose' | 'place-clear' | 'grasp-next' | 'grasp-prev' | 'mode-normals'
  *   | 'mode-live' | 'facets' | 'facet-next' | 'facet-prev' | 'facet-menu' | 'support-mark'
- *   | 'support-clear' | 'clear-table'} ActionId
+ *   | 'support-clear' | 'clear-table' | 'facets-all' | 'home-arm' | 'gripper-open' | 'gripper-close' | 'jog'
+ *   | 'orbit-enlarge' | 'orbit-cloud' | 'orbit-frames'} ActionId
  */
 
 /**
@@ -47,6 +48,9 @@ export const SHORTCUTS = [
   { id: 'zoom-in', keys: ['+', '='], label: 'Zoom in', group: '3D view', shown: '+' },
   { id: 'zoom-out', keys: ['-', '_'], label: 'Zoom out', group: '3D view', shown: '−' },
   { id: 'orbit-reset', keys: ['0'], label: 'Reset the view', group: '3D view' },
+  { id: 'orbit-enlarge', keys: ['d', 'D'], label: "Enlarge the 3D view (in the snapshot's place) / back", group: '3D view', shown: 'D' },
+  { id: 'orbit-cloud', keys: ['w', 'W'], label: "Show the snapshot's point cloud in the 3D view", group: '3D view', shown: 'W' },
+  { id: 'orbit-frames', keys: ['a', 'A'], label: "Show the robot's frames (base, tool, camera)", group: '3D view', shown: 'A' },
   { id: 'sel-rect', keys: ['n', 'N'], label: 'New rectangle around an object', group: 'Selection', shown: 'N' },
   { id: 'sel-fg', keys: ['f'], label: 'Paint the object (red)', group: 'Selection', shown: 'F' },
   { id: 'sel-bg', keys: ['b', 'B'], label: 'Paint background (blue); or right-drag', group: 'Selection', shown: 'B' },
@@ -58,7 +62,7 @@ export const SHORTCUTS = [
   { id: 'sel-clear', keys: ['x', 'X', 'Delete'], label: 'Clear the strokes (undoable)', group: 'Selection', shown: 'X / Del' },
   { id: 'sel-mode', keys: ['m', 'M'], label: 'Cycle cues: RGB, range, RGB+D', group: 'Selection', shown: 'M' },
   { id: 'sel-overlay', keys: ['v', 'V'], label: 'Show / hide the mask overlay', group: 'Selection', shown: 'V' },
-  { id: 'estop', keys: ['Pause', 'Escape'], label: 'E-STOP: stop the robot now (Esc with the help closed; with the robot still, Esc first closes a facet menu)', group: 'Robot', shown: 'Pause / Esc' },
+  { id: 'estop', keys: ['Pause', 'Escape'], label: 'E-STOP: stop the robot now (Esc always while it moves; when still, Esc first closes what is open)', group: 'Robot', shown: 'Pause / Esc' },
   { id: 'estop-release', keys: ['e', 'E'], mod: true, shift: true, label: 'Release the e-stop', group: 'Robot', shown: 'Ctrl Shift E' },
   { id: 'pick', keys: ['p', 'P'], label: 'Pick the selected object (plan, then confirm)', group: 'Robot', shown: 'P' },
   { id: 'confirm', keys: ['Enter'], label: 'Confirm the previewed plan: the robot moves', group: 'Robot', shown: 'Enter' },
@@ -67,16 +71,21 @@ export const SHORTCUTS = [
   { id: 'grasp-prev', keys: ['G'], label: 'Previous grasp', group: 'Robot', help: false },
   { id: 'place-choose', keys: ['t', 'T'], label: 'Place at: click a point on the table in the snapshot', group: 'Robot', shown: 'T' },
   { id: 'place-clear', keys: ['u', 'U'], label: 'Put it back where it was (no place target)', group: 'Robot', shown: 'U' },
+  { id: 'home-arm', keys: ['h', 'H'], label: 'Home the arm (planned, collision-checked)', group: 'Recovery', shown: 'H' },
+  { id: 'gripper-open', keys: [','], label: 'Open the gripper', group: 'Recovery', shown: ',' },
+  { id: 'gripper-close', keys: ['.'], label: 'Close the gripper', group: 'Recovery', shown: '.' },
+  { id: 'jog', keys: ['e'], label: 'Jog joints: one joint at a time, slowly, within its limits', group: 'Recovery', shown: 'E' },
   { id: 'facets', keys: ['F'], label: 'Facets on / off (computes them for the snapshot)', group: 'Facets', shown: 'Shift F' },
   { id: 'facet-next', keys: ['Tab'], shift: false, label: 'Next facet (facets on; → too)', group: 'Facets', shown: 'Tab / →' },
   { id: 'facet-prev', keys: ['Tab'], shift: true, label: 'Previous facet (facets on; ← too)', group: 'Facets', shown: 'Shift Tab / ←' },
   { id: 'facet-menu', keys: ['ContextMenu'], label: 'Actions for the chosen facet (right-click, long-press)', group: 'Facets', shown: 'Enter / Menu' },
   { id: 'support-mark', keys: ['o'], label: 'Mark the support: click 3 points (or Shift-click)', group: 'Facets', shown: 'O' },
   { id: 'support-clear', keys: ['O'], label: 'Forget the marked support', group: 'Facets', shown: 'Shift O' },
-  { id: 'clear-table', keys: ['q', 'Q'], label: 'Clear the table (auto) / stop clearing', group: 'Facets', shown: 'Q' },
+  { id: 'facets-all', keys: ['y', 'Y'], label: 'Show all facets (also off the support and out of reach)', group: 'Facets', shown: 'Y' },
+  { id: 'clear-table', keys: ['q', 'Q'], label: 'Clear the table (auto) / stop clearing now', group: 'Facets', shown: 'Q' },
   { id: 'reconnect', keys: ['r', 'R'], label: 'Reconnect now', group: 'Page', shown: 'R' },
   { id: 'help', keys: ['?'], label: 'Show / hide this help', group: 'Page' },
-  { id: 'close', keys: ['Escape'], label: 'Close the help', group: 'Page', shown: 'Esc' },
+  { id: 'close', keys: ['Escape'], label: 'Close the help, a menu or a dialog (the robot standing still)', group: 'Page', shown: 'Esc' },
 ];
 
 /**
@@ -87,7 +96,7 @@ export const SHORTCUTS = [
 export function actionForKey(e) {
   if (e.altKey) return null;
   const t = e.target;
-  if (t instanceof HTMLInputElement && t.type !== 'range') return null;
+  if (t instanceof HTMLInputElement && t.type !== 'range' && t.type !== 'checkbox') return null;
   const mod = e.ctrlKey || e.metaKey;
   const hit = SHORTCUTS.find((s) => s.keys.includes(e.key) && (s.mod === true) === mod &&
     (s.shift === undefined || s.shift === e.shiftKey));
