@@ -580,4 +580,56 @@ describe('facet view in Chromium', () => {
     assert.deepEqual(errors, [], 'uncaught errors in the page');
     await page.close();
   });
+
+  test('clear table: Q while e-stopped says why; Stop cancels the current action and the badge follows the server to "stopped"', async () => {
+    const page = await browser.context.newPage();
+    /** @type {string[]} */
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    await openWithSnapshot(page);
+    // E-stopped: Q is refused with the reason in the panel.
+    await page.keyboard.press('Pause');
+    await page.waitForSelector('#estop-btn[data-engaged="true"]', { timeout: 5000 });
+    await page.keyboard.press('q');
+    await page.waitForFunction(() => /e-stop/.test(document.querySelector('#clearing-error')?.textContent ?? ''), null, { timeout: 5000 });
+    assert.equal((await get('/api/v1/clearing')).state === 'running', false, 'the clearing started while e-stopped');
+    await page.keyboard.press('Control+Shift+E');
+    await page.waitForSelector('#estop-btn[data-engaged="false"]', { timeout: 10000 });
+    await page.waitForSelector('#clearing-error', { state: 'hidden', timeout: 5000 });
+    // Every badge value the page shows, and the server's record at the end.
+    await page.evaluate(() => {
+      const b = /** @type {HTMLElement} */ (document.querySelector('#clearing-state'));
+      const w = /** @type {any} */ (window);
+      w.badges = [b.textContent];
+      new MutationObserver(() => w.badges.push(b.textContent)).observe(b, { childList: true, characterData: true, subtree: true });
+    });
+    await page.keyboard.press('q');
+    await page.waitForSelector('#clearing-state:text("running")', { timeout: 30000 });
+    // Stop once the task's first job moves the arm: that job is cancelled at once.
+    const deadline = Date.now() + LONG_MS;
+    /** @type {any} */
+    let running = null;
+    while (!running && Date.now() < deadline) {
+      running = (await get('/api/v1/jobs')).jobs.find((/** @type {any} */ j) => j.origin === 'clearing' && j.state === 'running');
+      if (!running) await page.waitForTimeout(50);
+    }
+    assert.ok(running, 'the clearing task never moved the arm');
+    await page.click('#clearing-stop');
+    await page.waitForSelector('#clearing-state:text("stopped")', { timeout: 30000 });
+    const doc = await get('/api/v1/clearing');
+    assert.equal(doc.state, 'stopped', JSON.stringify(doc));
+    const job = await get(`/api/v1/jobs/${running.id}`);
+    assert.equal(job.state, 'cancelled', `Stop did not cancel the running action: ${job.state}`);
+    const badges = /** @type {string[]} */ (await page.evaluate(() => /** @type {any} */ (window).badges));
+    console.log(`# clearing badge: ${badges.join(' -> ')}; job ${job.id} ${job.state} at ${job.stage}`);
+    assert.equal(badges.at(-1), 'stopped');
+    assert.ok(!badges.slice(badges.indexOf('stopped')).includes('running'), `the badge went back to running: ${badges}`);
+    // Still "stopped" a moment later, as the server says.
+    await page.waitForTimeout(1000);
+    assert.equal(await page.textContent('#clearing-state'), 'stopped');
+    assert.equal((await get('/api/v1/clearing')).state, 'stopped');
+    await screenshot(page, 'f_clearing_stopped.png');
+    assert.deepEqual(errors, [], 'uncaught errors in the page');
+    await page.close();
+  });
 });
