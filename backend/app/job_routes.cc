@@ -221,7 +221,7 @@ JobRequest ParseJob(const json& body, const Workstation& ws, SelectionService* s
     if (sel->fit->status != "ok") {
       throw HttpError(409, "no_fit",
                       "selection " + id + " fits no model (" + sel->fit->status + ": " +
-                          sel->fit->message + "): refine the mask",
+                          sel->fit->message + ")",
                       "selection_id");
     }
     const int k = MatchObject(ws, *sel->fit);

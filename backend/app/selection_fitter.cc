@@ -1,6 +1,8 @@
 #include "app/selection_fitter.h"
 
+#include <cstdio>
 #include <mutex>
+#include <string>
 
 #include "store/store.h"
 
@@ -40,12 +42,52 @@ SelectionFit ToSelectionFit(const perception::ObjectFit& fit,
   return out;
 }
 
+double DepthCoverage(const sensor::Snapshot& snapshot, const Image<uint8_t>& mask) {
+  const auto& depth = snapshot.depth_m;
+  if (mask.width() != depth.width() || mask.height() != depth.height()) return 0;
+  size_t in = 0, seen = 0;
+  for (int v = 0; v < mask.height(); ++v) {
+    for (int u = 0; u < mask.width(); ++u) {
+      if (mask.at(u, v) == 0) continue;
+      ++in;
+      if (depth.at(u, v) > 0) ++seen;
+    }
+  }
+  return in == 0 ? 0 : static_cast<double>(seen) / static_cast<double>(in);
+}
+
+std::string NoFitAdvice(const std::string& message, double depth_coverage) {
+  char pct[16];
+  std::snprintf(pct, sizeof pct, "%.0f %%", 100 * depth_coverage);
+  if (depth_coverage < 0.6) {
+    return message + "; only " + pct +
+           " of the mask has depth (glass, shiny or dark surfaces return little): refining the "
+           "mask will not help";
+  }
+  return message +
+         "; refine the mask if it misses part of the object or takes in the table (a clean mask "
+         "of an object the database lacks fits nothing)";
+}
+
+namespace {
+
+/** The fit of one selection, with advice when it failed. */
+SelectionFit FitSelection(const sensor::Snapshot& snapshot, const Image<uint8_t>& mask,
+                          const perception::ObjectDatabase& db,
+                          const perception::ObjectFitParams& params, const CancelToken& cancel) {
+  SelectionFit out = ToSelectionFit(perception::FitObject(snapshot, mask, db, params, cancel), db);
+  if (out.status == "no_fit") out.message = NoFitAdvice(out.message, DepthCoverage(snapshot, mask));
+  return out;
+}
+
+}  // namespace
+
 FitHook MakeFitHook(std::shared_ptr<const perception::ObjectDatabase> db,
                     perception::ObjectFitParams params) {
   params.Validate();
   return [db = std::move(db), params](const sensor::Snapshot& snapshot, const Image<uint8_t>& mask,
                                       const CancelToken& cancel) -> std::optional<SelectionFit> {
-    return ToSelectionFit(perception::FitObject(snapshot, mask, *db, params, cancel), *db);
+    return FitSelection(snapshot, mask, *db, params, cancel);
   };
 }
 
@@ -70,7 +112,7 @@ FitHook MakeSceneFitHook(const Workstation& workstation) {
       lazy->db = std::make_shared<const perception::ObjectDatabase>(
           perception::ObjectDatabase::FromScene(*scene, params));
     });
-    return ToSelectionFit(perception::FitObject(snapshot, mask, *lazy->db, {}, cancel), *lazy->db);
+    return FitSelection(snapshot, mask, *lazy->db, {}, cancel);
   };
 }
 

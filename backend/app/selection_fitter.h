@@ -23,6 +23,17 @@ namespace tandem::app {
  */
 SelectionFit ToSelectionFit(const perception::ObjectFit& fit, const perception::ObjectDatabase& db);
 
+/** The share of the mask's pixels (255) that have depth in `snapshot` (0 for an empty mask). */
+double DepthCoverage(const sensor::Snapshot& snapshot, const Image<uint8_t>& mask);
+
+/**
+ * What the operator can do about a failed fit, appended to its message (issue 9, item 8): with
+ * little depth under the mask (coverage < 0.6: glass, shiny or dark surfaces) refining the
+ * mask does not help; with depth, a mask that misses part of the object or takes in the table
+ * can be refined, and a clean one of an object the database lacks fits nothing.
+ */
+std::string NoFitAdvice(const std::string& message, double depth_coverage);
+
 /**
  * A FitHook over `db` (shared: the hook may outlive its maker and run on several threads at
  * once; the database is immutable).

@@ -167,6 +167,35 @@ TEST(Select, HookReturnsTheFitAndNoFitForTheTable) {
   EXPECT_NE(sel->status, "ok");
 }
 
+// Issue 9, item 8: the red glass's clean mask fits nothing because the sensor sees little of
+// it; the advice says so instead of "refine the mask". The table patch (full depth) is told
+// the mask may be refined.
+TEST(Select, ANoFitSaysWhetherRefiningTheMaskCanHelp) {
+  const auto& f = Scene();
+  const FitHook hook = MakeFitHook(f.db);
+  const scene::SceneObject* glass = nullptr;
+  for (const auto& o : f.ws->scene().objects)
+    if (o.name == "red_glass") glass = &o;
+  ASSERT_NE(glass, nullptr);
+  int area = 0;
+  const Image<uint8_t> mask = LabelMask(*f.noisy, glass->label, &area);
+  ASSERT_GT(area, 1000);
+  const double coverage = DepthCoverage(*f.noisy, mask);
+  const auto sel = hook(*f.noisy, mask, CancelToken{});
+  ASSERT_TRUE(sel.has_value());
+  std::printf("red glass: %d px, %.0f %% with depth: %s: %s\n", area, 100 * coverage,
+              sel->status.c_str(), sel->message.c_str());
+  // Structured light mostly misses the translucent glass (scene::Material::kTranslucent).
+  ASSERT_EQ(sel->status, "no_fit") << sel->model;
+  EXPECT_LT(coverage, 0.6);
+  EXPECT_NE(sel->message.find("will not help"), std::string::npos) << sel->message;
+  EXPECT_EQ(NoFitAdvice("m", 0.9).find("will not help"), std::string::npos);
+  EXPECT_NE(NoFitAdvice("m", 0.9).find("refine the mask"), std::string::npos);
+  EXPECT_NE(NoFitAdvice("m", 0.2).find("only 20 %"), std::string::npos);
+  Image<uint8_t> none(mask.width(), mask.height(), 1, 0);
+  EXPECT_EQ(DepthCoverage(*f.noisy, none), 0);
+}
+
 int RunShell(const std::string& cmd, std::string* out) {
   FILE* pipe = popen(cmd.c_str(), "r");
   if (pipe == nullptr) return -1;
