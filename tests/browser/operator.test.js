@@ -288,7 +288,14 @@ describe('the e-stop from every overlay while the arm moves', () => {
         // The key stopped the robot and left the overlay; a second Esc closes what Esc closes.
         assert.ok(await o.isOpen(), `${o.stop} closed the ${o.name} instead of only stopping`);
       }
-      if (o.name === 'help') await screenshot(page, 'o_estop_help.png');
+      if (o.name === 'help') {
+        await screenshot(page, 'o_estop_help.png');
+        for (const [name, width, height] of SIZES) {
+          await page.setViewportSize({ width, height });
+          await screenshot(page, `o_${name}_estopped_help.png`);
+        }
+        await page.setViewportSize({ width: 1440, height: 900 });
+      }
       await page.keyboard.press('Escape');
       if (o.name !== 'place mode') {
         let open = true;
@@ -439,7 +446,12 @@ describe('a facet grasp that fails its lift', () => {
     const job = await posted.json();
     assert.equal(posted.status(), 201, JSON.stringify(job));
     await page.waitForSelector(`#robot-panel[data-job="${job.id}"][data-job-state="awaiting_confirmation"]`, { timeout: LONG_MS, state: 'attached' });
-    await screenshot(page, 'o_desktop_facet_grasp_awaiting.png');
+    for (const [name, width, height] of SIZES) {
+      await page.setViewportSize({ width, height });
+      await page.evaluate(() => document.querySelector('#job-card')?.scrollIntoView({ block: 'center' }));
+      await screenshot(page, `o_${name}_facet_grasp_awaiting.png`);
+    }
+    await page.setViewportSize({ width: 1440, height: 900 });
     // Everything the job card shows, every time it changes.
     await page.evaluate(() => {
       const w = /** @type {any} */ (window);
