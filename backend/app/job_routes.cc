@@ -270,6 +270,26 @@ const std::string& Id(const Request& req) { return req.path_params.at("id"); }
 
 json EStopJson(const RobotExecutor& ex) { return {{"engaged", ex.estop_engaged()}}; }
 
+/**
+ * The reason of a POST /estop: its body's "reason" when the body is a JSON object with a
+ * string there (whatever the content type), else the page's default. Printable ASCII only (other
+ * bytes become '?'), 200 characters at most. Never throws.
+ */
+std::string EStopReason(const std::string& body) {
+  std::string reason = "e-stop from the operator page";
+  try {
+    const json j = json::parse(body, nullptr, /*allow_exceptions=*/false);
+    if (j.is_object() && j.contains("reason") && j["reason"].is_string()) {
+      std::string r = j["reason"].get<std::string>().substr(0, 200);
+      for (char& c : r)
+        if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
+      if (!r.empty()) reason = r;
+    }
+  } catch (...) {  // NOLINT(bugprone-empty-catch): the default reason stands
+  }
+  return reason;
+}
+
 json PreviewJson(const PickPreview& pv) {
   json path = json::array();
   for (const auto& q : pv.tool_path_W) path.push_back(Xyz(q));
@@ -424,14 +444,10 @@ void RegisterJobRoutes(server::HttpServer& srv, Workstation& ws, server::EventHu
              [&ex](const Request& req) { return Answer([&] { return ex.Cancel(Id(req)); }); });
   srv.Handle(Method::kGet, "/api/v1/estop",
              [&ex](const Request&) { return Response::Json(EStopJson(ex)); });
+  // Any authenticated POST engages, whatever its body (issue 10, item 1): the body only
+  // lends the reason, when it can; nothing in it can be refused.
   srv.Handle(Method::kPost, "/api/v1/estop", [&ex, &events](const Request& req) {
-    std::string reason = "e-stop from the operator page";
-    if (!req.body.empty()) {
-      const json body = req.JsonBody();
-      if (body.is_object() && body.contains("reason") && body["reason"].is_string()) {
-        reason = body["reason"].get<std::string>().substr(0, 200);
-      }
-    }
+    const std::string reason = EStopReason(req.body);
     ex.EngageEStop(reason);
     events.Publish("estop", {{"engaged", true}, {"reason", reason}});
     return Response::Json(EStopJson(ex));

@@ -323,5 +323,59 @@ TEST_F(FacetApiTest, AClearingRunRecordsEachActionAndItsTime) {
   EXPECT_EQ(Get(c, "/api/v1/jobs/" + a["job_id"].get<std::string>())["origin"], "clearing");
 }
 
+// Issue 10, item 3: the e-stop during a compliant grasp and during the clearing task freezes
+// the arm (30 ticks within 1 mrad) and ends the job cancelled; the clearing task stops.
+TEST(FacetEStop, TheEStopFreezesACompliantGraspAndTheClearingTask) {
+  ServedOptions o = Rubble();
+  o.sim_speed = 1.0;  // real time: the motion is under way when the stop comes
+  ServedWorkstation srv("facet_estop", o);
+  srv.executor().WaitIdle(120);
+  auto c = srv.Client();
+  const std::string sid = Post(c, "/api/v1/snapshots", json::object(), 201)["id"];
+  const json fs = Post(c, "/api/v1/snapshots/" + sid + "/facets", json::object(), 201);
+  const int k = FirstWith(fs, "grasp");
+  ASSERT_GT(k, 0);
+  const json job =
+      Post(c, "/api/v1/jobs",
+           {{"facet", {{"facets_id", fs["id"]}, {"id", k}}}, {"action", "grasp"}}, 201);
+  const std::string id = job["id"];
+  json j;
+  const auto deadline = Clock::now() + std::chrono::seconds(120);
+  do {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    j = Get(c, "/api/v1/jobs/" + id);
+  } while (Clock::now() < deadline &&
+           !(j["state"] == "running" && j["progress"].get<double>() > 0.05));
+  ASSERT_EQ(j["state"], "running") << j.dump();
+  EXPECT_GT(JointMotion(c, 150), 1e-3) << "the arm was not moving: the freeze would prove nothing";
+  EXPECT_TRUE(Post(c, "/api/v1/estop", json::object(), 200)["engaged"]);
+  ExpectFrozen(c, "a compliant grasp at " + j["stage"].get<std::string>());
+  EXPECT_EQ(WaitJob(c, id)["state"], "cancelled");
+  EXPECT_FALSE(Post(c, "/api/v1/estop/release", json::object(), 200)["engaged"]);
+
+  // The clearing task: stopped while its first job moves the arm.
+  Post(c, "/api/v1/clearing", {{"max_actions", 3}}, 201);
+  std::string cj;
+  const auto deadline2 = Clock::now() + std::chrono::seconds(120);
+  while (cj.empty() && Clock::now() < deadline2) {
+    const json jobs = Get(c, "/api/v1/jobs");
+    for (const auto& x : jobs["jobs"])
+      if (x["origin"] == "clearing" && x["state"] == "running" &&
+          x["progress"].get<double>() > 0.05)
+        cj = x["id"];
+    if (cj.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_GT(JointMotion(c, 150), 1e-3) << "the clearing's arm was not moving";
+  ASSERT_FALSE(cj.empty()) << "the clearing task never moved the arm: "
+                           << Get(c, "/api/v1/clearing").dump().substr(0, 1500);
+  EXPECT_TRUE(Post(c, "/api/v1/estop", json::object(), 200)["engaged"]);
+  ExpectFrozen(c, "the clearing task's job");
+  EXPECT_EQ(WaitJob(c, cj)["state"], "cancelled");
+  ASSERT_TRUE(srv.services().clearing->Wait(60));
+  EXPECT_NE(Get(c, "/api/v1/clearing")["state"], "running");
+  // Still frozen once the task has given up: it sent nothing more.
+  ExpectFrozen(c, "after the clearing task stopped");
+}
+
 }  // namespace
 }  // namespace tandem::app

@@ -246,5 +246,71 @@ TEST(JobApi, BadRequestsAre4xxNamingTheFieldAndTheEStopRefusesJobsUntilReleased)
   EXPECT_FALSE(list["estop"]["engaged"]);
 }
 
+// Issue 10, item 1: no body can refuse the e-stop. Each class of bad body engages it (200,
+// engaged), a job waiting is cancelled, and the reason is kept only when it is a clean string.
+TEST(JobApi, EveryPostToTheEStopEngagesItWhateverItsBody) {
+  Served srv("estop_bodies", WithRobot());
+  auto c = srv.Client();
+  struct Body {
+    const char* what;
+    std::string body, type;
+  };
+  const std::vector<Body> bodies = {
+      {"empty", "", "application/json"},
+      {"malformed JSON", "{\"reason\": ", "application/json"},
+      {"text/plain", "stop!", "text/plain"},
+      {"not UTF-8", std::string("{\"reason\": \"\xff\xfe\x80\"}"), "application/json"},
+      {"not UTF-8 outside JSON", std::string("\xc3\x28\xa0\xa1"), "application/octet-stream"},
+      {"an array", "[1, 2]", "application/json"},
+      {"a number out of range", "{\"reason\": 1e309}", "application/json"},
+      {"reason of the wrong type", "{\"reason\": {\"a\": 1}}", "application/json"},
+      {"deep nesting", std::string(5000, '[') + std::string(5000, ']'), "application/json"},
+      {"control characters", "{\"reason\": \"a\\u0000b\\nc\"}", "application/json"},
+  };
+  for (const Body& b : bodies) {
+    const json j = Post(c, "/api/v1/jobs", {{"object", kTarget}}, 201);
+    WaitJob(c, j["id"], {"awaiting_confirmation"});
+    const auto r = c.Post("/api/v1/estop", b.body, b.type);
+    ASSERT_TRUE(r) << b.what;
+    EXPECT_EQ(r->status, 200) << b.what << ": " << r->body;
+    EXPECT_TRUE(Get(c, "/api/v1/estop")["engaged"]) << b.what;
+    const json stopped = WaitJob(c, j["id"], {"cancelled"});
+    const std::string reason = stopped["message"];
+    for (const char ch : reason) {
+      EXPECT_TRUE(ch >= 0x20 && ch <= 0x7e) << b.what << ": reason \"" << reason << "\"";
+    }
+    EXPECT_FALSE(Post(c, "/api/v1/estop/release", json::object(), 200)["engaged"]) << b.what;
+  }
+  // A clean reason is kept, at most 200 characters.
+  const json j = Post(c, "/api/v1/jobs", {{"object", kTarget}}, 201);
+  WaitJob(c, j["id"], {"awaiting_confirmation"});
+  EXPECT_TRUE(Post(c, "/api/v1/estop", {{"reason", std::string(300, 'x')}}, 200)["engaged"]);
+  EXPECT_EQ(WaitJob(c, j["id"], {"cancelled"})["message"], std::string(200, 'x'));
+}
+
+// Issue 10, item 3: the e-stop during a running pick freezes the arm: /state's joints stay
+// within 1 mrad over the next 30 control ticks (0.5 s), the job ends cancelled.
+TEST(JobApi, TheEStopFreezesARunningPick) {
+  ServedOptions o = WithRobot();
+  o.sim_speed = 1.0;  // real time: the pick is still moving when the stop comes
+  Served srv("estop_running_pick", o);
+  auto c = srv.Client();
+  const json j = Post(c, "/api/v1/jobs", {{"object", kTarget}, {"confirm_first", false}}, 201);
+  json running = WaitJob(c, j["id"], {"running"});
+  // Well into the motion: past the first stage.
+  for (int i = 0; i < 400 && running["progress"].get<double>() < 0.15; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    running = Get(c, "/api/v1/jobs/" + j["id"].get<std::string>());
+  }
+  ASSERT_EQ(running["state"], "running") << running.dump();
+  EXPECT_GT(JointMotion(c, 150), 1e-3) << "the arm was not moving: the freeze would prove nothing";
+  EXPECT_TRUE(Post(c, "/api/v1/estop", json::object(), 200)["engaged"]);
+  ExpectFrozen(c, "a running pick at " + running["stage"].get<std::string>());
+  const json end = WaitJob(c, j["id"], {"cancelled"});
+  EXPECT_NE(end["outcome"].is_null() ? "" : end["outcome"]["status"].get<std::string>(), "success");
+  std::printf("stopped %s at %s (%.0f %%)\n", j["id"].get<std::string>().c_str(),
+              running["stage"].get<std::string>().c_str(), 100 * running["progress"].get<double>());
+}
+
 }  // namespace
 }  // namespace tandem::app

@@ -3,9 +3,19 @@
 // temp folder, as the API tests use it; with `robot` also the robot executor (physics as
 // fast as it runs, jobs recorded in the folder's tandem.sqlite).
 
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <system_error>
+#include <thread>
+#include <vector>
 
 #include "app/api_routes.h"
 #include "app/job_record.h"
@@ -25,6 +35,8 @@ namespace tandem::app {
 struct ServedOptions {
   WorkstationParams workstation;
   bool robot = false;
+  /** The executor's physics pace: 0 = as fast as it runs, 1 = real time. */
+  double sim_speed = 0;
 };
 
 inline ServedOptions WithRobot() {
@@ -44,14 +56,16 @@ class ServedWorkstation {
   static constexpr const char* kToken = "test-token";
 
   explicit ServedWorkstation(const std::string& name, ServedOptions options = {}) {
-    dir_ = std::filesystem::temp_directory_path() / ("tandem_served_" + name);
+    // pid-unique: tests of the same name in parallel ctest runs never share a folder.
+    dir_ = std::filesystem::temp_directory_path() /
+           ("tandem_served_" + name + "_" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir_);
     db_ = store::Store::Open(dir_);
     options.workstation.store = db_.get();
     ws_ = std::make_unique<Workstation>(options.workstation);
     if (options.robot) {
       RobotExecutorParams ep;
-      ep.sim_speed = 0;
+      ep.sim_speed = options.sim_speed;
       recorder_ = std::make_shared<JobRecorder>(dir_);
       executor_ = std::make_unique<RobotExecutor>(
           ws_->scene(), ws_->robot(), ws_->joint_positions(), ep,
@@ -68,6 +82,10 @@ class ServedWorkstation {
     events_.CloseAll();
     http_->Stop();
     if (services_.clearing) services_.clearing->Shutdown();
+    executor_.reset();
+    live_.reset();
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
   }
   ServedWorkstation(const ServedWorkstation&) = delete;
   ServedWorkstation& operator=(const ServedWorkstation&) = delete;
@@ -99,5 +117,47 @@ class ServedWorkstation {
   ApiServices services_;
   int port_ = 0;
 };
+
+/** The positions of /api/v1/state's joints, in its order. */
+inline std::vector<double> JointPositions(httplib::Client& c) {
+  std::vector<double> q;
+  const auto r = c.Get("/api/v1/state");
+  EXPECT_TRUE(r && r->status == 200);
+  if (!r) return q;
+  const nlohmann::json state = nlohmann::json::parse(r->body);
+  for (const auto& j : state["robot"]["joints"]) q.push_back(j["position"].get<double>());
+  return q;
+}
+
+/** How far /state's joints move over `ms` milliseconds, rad (the largest of any joint). */
+inline double JointMotion(httplib::Client& c, int ms) {
+  const std::vector<double> q0 = JointPositions(c);
+  std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+  const std::vector<double> q1 = JointPositions(c);
+  double d = 0;
+  for (size_t k = 0; k < std::min(q0.size(), q1.size()); ++k)
+    d = std::max(d, std::abs(q1[k] - q0[k]));
+  return d;
+}
+
+/**
+ * After an e-stop: /state's joints stay within 1 mrad of where they are now for 30 control
+ * ticks (1/60 s each, read every tick), the issue 10 criterion of a frozen arm.
+ */
+inline void ExpectFrozen(httplib::Client& c, const std::string& what) {
+  // The stop lands within a tick; the first reading after it is the reference.
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const std::vector<double> q0 = JointPositions(c);
+  double worst = 0;
+  for (int tick = 0; tick < 30; ++tick) {
+    std::this_thread::sleep_for(std::chrono::microseconds(16667));
+    const std::vector<double> q = JointPositions(c);
+    ASSERT_EQ(q.size(), q0.size());
+    for (size_t k = 0; k < q.size(); ++k) worst = std::max(worst, std::abs(q[k] - q0[k]));
+  }
+  std::printf("%s: joints moved at most %.2e rad over 30 ticks after the e-stop\n", what.c_str(),
+              worst);
+  EXPECT_LT(worst, 1e-3) << what << ": the arm still moves after the e-stop";
+}
 
 }  // namespace tandem::app
