@@ -1,8 +1,11 @@
 #include "app/activity_routes.h"
 
 #include <cmath>
+#include <mutex>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "server/http_types.h"
@@ -77,6 +80,33 @@ void RegisterActivityRoutes(server::HttpServer& srv, store::Store& store) {
     }
     return Response::Json({{"entries", entries}});
   });
+}
+
+server::CompletionHook StoreHook(store::Store& db) {
+  auto seen = std::make_shared<std::pair<std::mutex, std::set<std::string>>>();
+  return [&db, seen](const server::RequestLog& log) {
+    if (log.session_id) {
+      std::lock_guard<std::mutex> lock(seen->first);
+      if (seen->second.insert(*log.session_id).second) {
+        db.RecordSession({*log.session_id, log.time_unix_ms, "", ""});
+      }
+    }
+    store::RequestRecord r;
+    r.session_id = log.session_id;
+    r.time_unix_ms = log.time_unix_ms;
+    r.method = std::string(server::MethodName(log.method));
+    r.path = log.path;
+    for (const auto& [k, v] : log.query) {
+      if (!r.query.empty()) r.query += '&';
+      r.query.append(k).append("=").append(v);
+    }
+    r.request_body = log.request_body;
+    r.status = log.status;
+    r.response_content_type = log.response_content_type;
+    r.response_body = log.response_body;
+    r.duration_ms = log.duration_ms;
+    db.RecordRequest(r);
+  };
 }
 
 }  // namespace tandem::app

@@ -1,7 +1,5 @@
 #include <csignal>
 #include <iostream>
-#include <mutex>
-#include <set>
 #include <thread>
 
 #include "app/activity_routes.h"
@@ -23,35 +21,6 @@ namespace {
 
 volatile std::sig_atomic_t g_stop_signal = 0;  // set by the signal handler only
 void OnSignal(int sig) { g_stop_signal = sig; }
-
-// Writes every answered /api request to the store before the client sees the answer (the
-// server calls the hook inside the handler), so killing the process loses nothing answered.
-server::CompletionHook StoreHook(store::Store& db) {
-  auto seen = std::make_shared<std::pair<std::mutex, std::set<std::string>>>();
-  return [&db, seen](const server::RequestLog& log) {
-    if (log.session_id) {
-      std::lock_guard<std::mutex> lock(seen->first);
-      if (seen->second.insert(*log.session_id).second) {
-        db.RecordSession({*log.session_id, log.time_unix_ms, "", ""});
-      }
-    }
-    store::RequestRecord r;
-    r.session_id = log.session_id;
-    r.time_unix_ms = log.time_unix_ms;
-    r.method = std::string(server::MethodName(log.method));
-    r.path = log.path;
-    for (const auto& [k, v] : log.query) {
-      if (!r.query.empty()) r.query += '&';
-      r.query.append(k).append("=").append(v);
-    }
-    r.request_body = log.request_body;
-    r.status = log.status;
-    r.response_content_type = log.response_content_type;
-    r.response_body = log.response_body;
-    r.duration_ms = log.duration_ms;
-    db.RecordRequest(r);
-  };
-}
 
 }  // namespace
 

@@ -62,7 +62,8 @@ int64_t EventHub::Publish(std::string_view name, const nlohmann::json& data) {
   Event event;
   {
     std::lock_guard lock(mutex_);
-    event = Event{next_id_++, std::string(name), data.dump()};
+    event = Event{next_id_++, std::string(name),
+                  data.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)};
     history_.push_back(event);
     while (history_.size() > params_.history_capacity) history_.pop_front();
     std::erase_if(subscribers_, [](const auto& weak) { return weak.expired(); });
@@ -174,7 +175,9 @@ Handler EventStreamHandler(EventHub& hub, EventStreamParams params, HelloFunctio
     stream->preamble = "retry: " + std::to_string(params.retry.count()) + "\n\n";
     if (hello) {
       if (auto first = hello(request)) {
-        stream->preamble += FormatSseEvent({0, first->first, first->second.dump()});
+        stream->preamble += FormatSseEvent(
+            {0, first->first,
+             first->second.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)});
       }
     }
     Response response;

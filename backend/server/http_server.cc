@@ -407,6 +407,10 @@ HttpServer::HttpServer(ServerParams params) : impl_(std::make_unique<Impl>(std::
 
 HttpServer::~HttpServer() { Stop(); }
 
+std::vector<std::pair<Method, std::string>> HttpServer::Routes() const {
+  return impl_->router.List();
+}
+
 void HttpServer::Handle(Method method, std::string pattern, Handler handler) {
   if (impl_->started) throw std::logic_error("HttpServer::Handle(" + pattern + ") after Start()");
   impl_->router.Add(method, pattern, std::move(handler));

@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "server/http_types.h"
 
@@ -80,6 +82,8 @@ class HttpServer {
 
   /** Registers a route. Throws std::logic_error after Start() or for a duplicate route. */
   void Handle(Method method, std::string pattern, Handler handler);
+  /** The registered routes, in registration order: method and pattern ("/api/v1/jobs/{id}"). */
+  std::vector<std::pair<Method, std::string>> Routes() const;
   /** Sets the hook called for every /api/ request (see RequestLog). Before Start(). */
   void SetCompletionHook(CompletionHook hook);
 

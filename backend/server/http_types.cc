@@ -63,6 +63,9 @@ nlohmann::json Request::JsonBody() const {
         400, "malformed_json",
         "request body is not valid JSON at byte " + std::to_string(e.byte) + ": " + e.what(),
         "body");
+  } catch (const nlohmann::json::exception& e) {
+    // A number out of range (1e309) and other values JSON cannot hold.
+    throw HttpError(400, "malformed_json", std::string("request body: ") + e.what(), "body");
   }
   if (!value.is_object()) {
     throw HttpError(400, "malformed_json",
@@ -76,7 +79,9 @@ Response Response::Json(const nlohmann::json& value, int status) {
   Response r;
   r.status = status;
   r.content_type = "application/json";
-  r.body = value.dump();
+  // Strings may carry bytes that are not UTF-8 (a path or body echoed in an error message):
+  // they become U+FFFD instead of an exception that would turn the answer into a 500.
+  r.body = value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   return r;
 }
 

@@ -88,4 +88,11 @@ Router::Result Router::Find(Method method, std::string_view path) const {
   return result;
 }
 
+std::vector<std::pair<Method, std::string>> Router::List() const {
+  std::vector<std::pair<Method, std::string>> out;
+  out.reserve(routes_.size());
+  for (const Route& r : routes_) out.emplace_back(r.method, r.pattern);
+  return out;
+}
+
 }  // namespace tandem::server::internal

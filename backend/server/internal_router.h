@@ -4,6 +4,7 @@
 #include <map>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "server/http_types.h"
@@ -29,6 +30,8 @@ class Router {
   /** Throws std::invalid_argument for a malformed pattern, std::logic_error for a duplicate. */
   void Add(Method method, const std::string& pattern, Handler handler);
   Result Find(Method method, std::string_view path) const;
+  /** Every route's method and pattern, in the order added. */
+  std::vector<std::pair<Method, std::string>> List() const;
 
  private:
   struct Route {

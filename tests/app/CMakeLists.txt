@@ -60,3 +60,8 @@ tandem_add_test(facets_command_test LABELS integration
 tandem_add_test(recovery_test LABELS integration slow
   SOURCES recovery_test.cc
   LIBS tandem::app)
+
+# Issue 10, item 4: every route of the served workstation walked from its route table.
+tandem_add_test(route_walk_test LABELS integration
+  SOURCES route_walk_test.cc
+  LIBS tandem::app PkgConfig::HTTPLIB)

@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "app/activity_routes.h"
 #include "app/api_routes.h"
 #include "app/job_record.h"
 #include "app/job_routes.h"
@@ -76,6 +77,9 @@ class ServedWorkstation {
     http_ = std::make_unique<server::HttpServer>(sp);
     live_ = std::make_unique<LiveCameraSource>(*ws_, 20.0);
     services_ = RegisterApiRoutes(*http_, *ws_, events_, *live_, executor_.get());
+    // As `tandem serve` wires it: the activity log and every request recorded.
+    RegisterActivityRoutes(*http_, *db_);
+    http_->SetCompletionHook(StoreHook(*db_));
     port_ = http_->Start();
   }
   ~ServedWorkstation() {
@@ -103,6 +107,7 @@ class ServedWorkstation {
   RobotExecutor& executor() { return *executor_; }
   Workstation& workstation() { return *ws_; }
   const ApiServices& services() const { return services_; }
+  server::HttpServer& http() { return *http_; }
   JobRecorder& recorder() { return *recorder_; }
 
  private:
