@@ -1,5 +1,8 @@
 #include "grasp/grasp_cache.h"
 
+#include <unistd.h>
+
+#include <atomic>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -79,8 +82,10 @@ std::string ReadFile(const std::filesystem::path& path) {
 }
 
 void WriteAtomically(const std::filesystem::path& path, const std::string& text) {
-  const size_t tid = std::hash<std::thread::id>{}(std::this_thread::get_id());
-  const std::filesystem::path tmp = path.string() + ".tmp-" + std::to_string(tid);
+  // Unique across processes (pid) and threads (a counter): two writers never share a temp file.
+  static std::atomic<uint64_t> counter{0};
+  const std::filesystem::path tmp = path.string() + ".tmp-" + std::to_string(::getpid()) + "-" +
+                                    std::to_string(counter.fetch_add(1));
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     out << text;

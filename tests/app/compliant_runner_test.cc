@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "../common/temp_dir.h"
 #include "app/clearing_task.h"
 #include "app/compliant_experiment.h"
 #include "app/facet_routes.h"
@@ -286,8 +287,7 @@ TEST(CompliantRunnerTest, GraspTrialsRunsThePaperExperimentOnce) {
 // the 8 objects of the dropped pile end in the bin (physics decides), within the run's 16
 // actions.
 TEST(CompliantRunnerTest, ClearingRunPutsMostOfThePileIntoTheBin) {
-  const fs::path dir = fs::temp_directory_path() / "tandem_clearing_test";
-  fs::remove_all(dir);
+  const fs::path dir = tandem::testing::UniqueTempDir("clearing_test");
   auto db = store::Store::Open(dir);
   WorkstationParams wp;
   wp.scene_path = fs::path(TANDEM_SOURCE_DIR) / "scenes" / "rubble.json";

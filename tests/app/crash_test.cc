@@ -14,6 +14,7 @@
 #include <string>
 #include <thread>
 
+#include "../common/temp_dir.h"
 #include "store/store.h"
 
 namespace tandem {
@@ -59,8 +60,7 @@ struct ServeProcess {
 };
 
 TEST(Durability, EveryAnsweredRequestSurvivesSigkill) {
-  const fs::path dir = fs::temp_directory_path() / "tandem_crash_test";
-  fs::remove_all(dir);
+  const fs::path dir = tandem::testing::UniqueTempDir("crash_test");
   ServeProcess serve;
   ASSERT_NO_FATAL_FAILURE(serve.Start(dir));
 

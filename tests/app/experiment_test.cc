@@ -10,6 +10,7 @@
 #include <random>
 #include <set>
 
+#include "../common/temp_dir.h"
 #include "perception/simulated_operator.h"
 
 namespace tandem::app {
@@ -119,7 +120,7 @@ TEST(ExperimentTest, OneSceneTwoObjectsRunsTheWholeProtocol) {
   p.scenes = 1;
   p.seed = 2;
   p.objects = {"coffee_cup", "soup_can"};
-  p.scene_dir = std::filesystem::temp_directory_path() / "tandem-experiment-test";
+  p.scene_dir = tandem::testing::UniqueTempDir("experiment_test");
   int progress_calls = 0;
   const ExperimentResult r = RunExperiment(p, [&](const ExperimentTrial&) { ++progress_calls; });
   ASSERT_EQ(r.scenes.size(), 1u);

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "../common/temp_dir.h"
 #include "app/cli_args.h"
 #include "app/commands.h"
 #include "common/image_io.h"
@@ -20,8 +21,7 @@ namespace fs = std::filesystem;
 const fs::path kData = TANDEM_SHARED_DATA_DIR;
 
 fs::path TempDir(const std::string& name) {
-  fs::path dir = fs::temp_directory_path() / ("tandem_facets_command_test_" + name);
-  fs::remove_all(dir);
+  fs::path dir = tandem::testing::UniqueTempDir("facets_command_test_" + name);
   return dir;
 }
 

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "../common/temp_dir.h"
 #include "app/selection_fitter.h"
 #include "app/workstation.h"
 #include "common/image_io.h"
@@ -29,9 +30,7 @@ namespace fs = std::filesystem;
 using perception::ModelSymmetry;
 
 fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("tandem_select_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = tandem::testing::UniqueTempDir("select_" + name);
   return dir;
 }
 

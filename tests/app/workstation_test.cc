@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../common/temp_dir.h"
 #include "common/image_io.h"
 #include "scene/object_generator.h"
 #include "sensor/depth_model.h"
@@ -20,9 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("tandem_ws_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = tandem::testing::UniqueTempDir("ws_" + name);
   return dir;
 }
 

@@ -97,11 +97,11 @@ test('page shows the live camera, takes a snapshot and orbits the 3D view', asyn
   assert.match(readout ?? '', /az \d+°/);
   assert.doesNotMatch(readout ?? '', /az 215° +el 28°/, 'orbit pose unchanged by the drag');
   await page.waitForFunction((n) => Number(document.querySelector('#orbit-canvas')?.getAttribute('data-frames') ?? 0) > n, framesBefore, { timeout: 30000 });
-  // The latest-wins loader may still be fetching the final pose; let it settle.
+  // The latest-wins loader may still be fetching the final pose: wait until the image shown is
+  // of the newest orbit asked for (an event, not a quiet period).
   await page.waitForFunction(() => {
     const c = document.querySelector('#orbit-canvas');
-    const f = c?.getAttribute('data-frames');
-    return new Promise((r) => setTimeout(() => r(c?.getAttribute('data-frames') === f), 400));
+    return !!c?.getAttribute('data-wanted') && c.getAttribute('data-orbit') === c.getAttribute('data-wanted');
   }, null, { timeout: 30000 });
   const after3d = await canvasStats(page, '#orbit-canvas');
   assertNotBlank(after3d, '3D view after orbit');

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 
+#include "temp_dir.h"
+
 namespace tandem {
 namespace {
 
@@ -74,8 +76,7 @@ TEST(ImageIo, BadDataIsAnError) {
 }
 
 TEST(ImageIo, FilesAreWrittenWholeAndReadBack) {
-  const auto dir = std::filesystem::temp_directory_path() / "tandem_image_io_test";
-  std::filesystem::create_directories(dir);
+  const auto dir = tandem::testing::UniqueTempDir("image_io_test");
   const auto path = dir / "g.png";
   WriteFileBytes(path, EncodePng(Gradient(8, 8)));
   EXPECT_EQ(ReadColorImage(path).vector(), Gradient(8, 8).vector());

@@ -243,7 +243,7 @@ TEST(DepthModel, BadInputsNameTheField) {
   }
 }
 
-TEST(DepthModel, TimingAt640x480) {
+TEST(DepthModel, RunsAt640x480AndNoisesTheReadings) {
   const DepthNoiseParams p;
   const DepthImage scene = BoxOnWall();
   LabelImage labels(kW, kH, 1, 1);
@@ -256,14 +256,20 @@ TEST(DepthModel, TimingAt640x480) {
     const auto t1 = std::chrono::steady_clock::now();
     best_ms = std::min(best_ms, std::chrono::duration<double, std::milli>(t1 - t0).count());
   }
+  // Printed, not asserted (issue 10: no wall-clock bounds in tests); the target (< 5 ms) is
+  // shown by tests/bench/workstation_bench, whose snapshot includes the depth model.
   std::printf("ApplyDepthModel 640x480: best of 10 = %.2f ms\n", best_ms);
-  // The target is < 5 ms in an optimised build (measured ~4.6 ms); the bound leaves room for
-  // a loaded shared CPU. Debug and sanitizer builds are ~15x slower and only sanity-checked.
-#if defined(NDEBUG) && !defined(__SANITIZE_ADDRESS__)
-  EXPECT_LT(best_ms, 20.0);
-#else
-  EXPECT_LT(best_ms, 1000.0);
-#endif
+  // What it must do at that size: noise moves many readings (a third here; quantized disparity
+  // keeps the rest), none becomes NaN or negative.
+  int changed = 0, bad = 0;
+  for (int v = 0; v < kH; ++v) {
+    for (int u = 0; u < kW; ++u) {
+      if (d.at(u, v) != scene.at(u, v)) ++changed;
+      if (!(d.at(u, v) >= 0)) ++bad;
+    }
+  }
+  EXPECT_GT(changed, kW * kH / 5);
+  EXPECT_EQ(bad, 0);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <future>
 #include <nlohmann/json.hpp>
 
+#include "../common/temp_dir.h"
 #include "server/json_error.h"
 #include "server/request_fields.h"
 
@@ -343,7 +344,7 @@ TEST(HttpServerLifecycle, RoutesAfterStartAndDuplicatesAreRefused) {
 }
 
 TEST(HttpServerLifecycle, ServesPageFromWebRootAndRefusesEscapes) {
-  const auto root = std::filesystem::temp_directory_path() / "tandem_server_test_root";
+  const auto root = tandem::testing::UniqueTempDir("server_test_root");
   std::filesystem::create_directories(root / "sub");
   { std::ofstream(root / "index.html") << "<p>hi</p>"; }
   { std::ofstream(root / "sub" / "a.css") << "p{}"; }

@@ -79,6 +79,9 @@ export function frameOrbit(o, pts, fill = 0.8, width = 480, height = 360) {
   return { ...o, distance_m: distance, target_m: target };
 }
 
+/** An orbit as "az el distance" (data-orbit, data-wanted). @param {Orbit} o */
+const orbitKey = (o) => `${o.azimuth_deg.toFixed(1)} ${o.elevation_deg.toFixed(1)} ${o.distance_m.toFixed(3)}`;
+
 /**
  * The points that stand for a plan: its tool path and a box of ±8 cm around the grasp.
  * @param {{ path: Vec3[], grasp: Vec3 | null }} plan @returns {Vec3[]}
@@ -197,7 +200,7 @@ export class OrbitView {
     this.drawOverlay();
     this.painted_count += 1;
     this.canvas.dataset.frames = String(this.painted_count);
-    this.canvas.dataset.orbit = `${orbit.azimuth_deg.toFixed(1)} ${orbit.elevation_deg.toFixed(1)} ${orbit.distance_m.toFixed(3)}`;
+    this.canvas.dataset.orbit = orbitKey(orbit);
     this.msg.hidden = true;
   }
 
@@ -355,6 +358,8 @@ export class OrbitView {
       this.facet = facet;
       this.frames = s.orbitLayers.frames;
       this.loader.push({ orbit: o, facet, frames: this.frames });
+      // The newest orbit asked for, written like data-orbit: equal once the view has caught up.
+      this.canvas.dataset.wanted = orbitKey(o);
     }
     if (facet) this.readout.textContent += `  · facet ${facet.id} axes`;
   }
