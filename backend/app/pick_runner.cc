@@ -371,6 +371,14 @@ void PickRunner::Impl::Judge(const Eigen::Vector3d& p_W_target, bool placing,
                   " cm from the target" + (on_table ? "" : ", not resting on the table") +
                   (in_hand ? ", still in the hand" : "") +
                   (out->upright || !out->started_upright ? "" : ", toppled");
+    // The job ends failed at the stage that went wrong (issue 10, item 2), not with every stage
+    // "done": the release when the object stayed in the hand, else the lowering.
+    const std::string at = PickStageName(in_hand ? PickStage::kRelease : PickStage::kLower);
+    for (auto& st : out->stages) {
+      if (st.name != at) continue;
+      st.status = "place_failed";
+      st.reason = out->reason;
+    }
   }
 }
 

@@ -122,7 +122,11 @@ PickRunnerParams PickRunnerParamsFor(const scene::RobotModel& robot, PickRunnerP
 /** One stage as it went. */
 struct StageOutcome {
   std::string name;
-  /** "done", "unreachable", "planning_failed", "grasp_failed", "cancelled", "skipped". */
+  /**
+   * "done", "unreachable", "planning_failed", "grasp_failed", "cancelled", "skipped";
+   * "place_failed" on the release (the object stayed in the hand) or the lowering (it ended
+   * off the target) of a pick whose place the judge failed.
+   */
   std::string status = "skipped";
   std::string reason;
   /** "cartesian", the planner's name, or "gripper". */

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -99,6 +100,19 @@ TEST(PickRunnerTest, EachHouseholdObjectOfTheDefaultSceneIsLifted) {
         EXPECT_GT(s.plan_s, 0.0) << s.name;
         EXPECT_GE(s.waypoints, 2) << s.name;
       }
+    }
+    // A pick that did not succeed says at which stage (issue 10, item 2): never every stage
+    // "done" beside a failed status; a failed place is marked on the release or the lowering.
+    if (!o.success()) {
+      const bool marked = std::any_of(o.stages.begin(), o.stages.end(), [](const StageOutcome& s) {
+        return s.status != "done" && s.status != "skipped";
+      });
+      EXPECT_TRUE(marked) << object.name << ": " << o.status << " with every stage done";
+    }
+    if (o.status == "place_failed") {
+      const auto& release = o.stages[static_cast<size_t>(planning::PickStage::kRelease)];
+      const auto& lower = o.stages[static_cast<size_t>(planning::PickStage::kLower)];
+      EXPECT_TRUE(release.status == "place_failed" || lower.status == "place_failed") << o.reason;
     }
   }
   std::printf("placed back within 3 cm: %d of %zu\n", placed, w.scene.objects.size());
