@@ -829,12 +829,7 @@ CompliantOutcome PickRunner::RunCompliant(
     out.reason = why;
     return out;
   }
-  m.out = nullptr;
-  m.contacts = nullptr;
-  m.cancel = cancel;
-  m.progress = progress;
-  m.target = -1;
-  m.recovering = false;
+  m.BeginAction(cancel, progress);
   Settle();
   m.touching.clear();
   const double sim0 = m.world->time_s();
@@ -859,10 +854,7 @@ PickPreview PickRunner::PreviewCompliant(const CompliantRequest& request,
     pv.reason = why;
     return pv;
   }
-  m.out = nullptr;
-  m.contacts = nullptr;
-  m.cancel = cancel;
-  m.progress = nullptr;
+  m.BeginAction(cancel, nullptr);
   Settle();
   CompliantOutcome unused;
   internal::CompliantRun run(m, request, unused);

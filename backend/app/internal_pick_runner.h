@@ -80,6 +80,16 @@ struct PickRunner::Impl {
    */
   std::vector<MinorCollision>* contacts = nullptr;
 
+  /** The start of a compliant action, a preview or a recovery motion: nothing carried over. */
+  void BeginAction(const CancelToken& c, std::function<void(const PickProgress&)> report) {
+    out = nullptr;
+    contacts = nullptr;
+    cancel = c;
+    progress = std::move(report);
+    target = -1;
+    recovering = false;
+  }
+
   StageOutcome& Stage(planning::PickStage s) { return out->stages[static_cast<int>(s)]; }
   std::string Label() const { return activity.empty() ? PickStageName(stage) : activity; }
   /** Runs a trajectory of `space`'s joints tick by tick, then holds hold_s; false if cancelled. */

@@ -248,11 +248,7 @@ MotionOutcome PickRunner::RunMotion(const MotionRequest& request, const CancelTo
   Impl& m = *impl_;
   const auto t0 = Clock::now();
   MotionOutcome out;
-  m.out = nullptr;
-  m.contacts = nullptr;
-  m.cancel = cancel;
-  m.progress = progress;
-  m.target = -1;
+  m.BeginAction(cancel, progress);
   m.activity = MotionKindName(request.kind);
   Settle();
   const double sim0 = m.world->time_s();
