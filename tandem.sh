@@ -107,7 +107,13 @@ case "${1:-help}" in
     ;;
   bench)
     install_packages; build default
-    for b in build/tests/bench/*_bench; do log "$b"; "$b"; done
+    # The segmentation bench compares at 2448x2050 on a native 5 MP snapshot, not an upscale.
+    large=build/bench_snapshot_5mp
+    [ -f "$large/color.png" ] || build/backend/app/tandem snapshot --prosilica --out "$large"
+    for b in build/tests/bench/*_bench; do
+      log "$b"
+      if [ "$(basename "$b")" = segmentation_bench ]; then "$b" --large "$large"; else "$b"; fi
+    done
     ;;
   lint) lint ;;
   help|--help|-h)

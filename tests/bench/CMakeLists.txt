@@ -15,10 +15,12 @@ add_executable(workstation_bench workstation_bench.cc)
 target_link_libraries(workstation_bench PRIVATE tandem::app)
 tandem_target_warnings(workstation_bench)
 
-# Interactive segmentation (issue 3) against cv::grabCut on the GrabCut benchmark.
+# Interactive segmentation (issues 3, 10) against cv::grabCut on the GrabCut benchmark: tuned on
+# one half of the images, reported on the other; speed at 640x480 and on a 2448x2050 snapshot.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_executable(segmentation_bench segmentation_bench.cc)
-target_link_libraries(segmentation_bench PRIVATE tandem::perception ${OpenCV_LIBS})
+target_link_libraries(segmentation_bench PRIVATE
+  tandem::perception ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 target_include_directories(segmentation_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(segmentation_bench PRIVATE
   TANDEM_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

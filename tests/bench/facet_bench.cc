@@ -1,8 +1,12 @@
 // Facet benchmark (issue 5, paper 001 section 4): on every organized mOSD tabletop cloud the
-// object coverage (objects with a facet of >= 200 px lying for >= 80 % on them) and purity,
-// then the time of each detection step at 640x480 (median of N runs, share of the total),
-// with PCL's IntegralImageNormalEstimation alone on the same frame as the baseline measured in
-// the same run. Prints tables; asserts nothing.
+// object coverage, then the time of each detection step at 640x480 (median of N runs, share
+// of the total), with PCL's IntegralImageNormalEstimation alone on the same frame as the
+// baseline measured in the same run. Coverage is scored two ways per labelled object:
+// - strict (issue 10): the best facet lying >= 80 % on the object covers >= 50 % of the
+//   object's labelled pixels; the mean of that best share is printed too;
+// - purity, as before: some facet of >= 200 px lies >= 80 % on the object. An
+//   over-segmenting detector passes it (any small pure piece will do), hence the strict one.
+// Prints tables; asserts nothing (tests/perception/facet_figures_test.cc guards the figures).
 //
 //   build/tests/bench/facet_bench [--mosd DIR] [--runs N] [--scene NAME] [--no-coverage]
 //       [--set key=value]...
@@ -81,13 +85,66 @@ std::vector<fs::path> OrganizedScenes(const std::string& dir) {
   return files;
 }
 
-// Coverage and purity per scene (mOSD labels: 1-9 table, 10 k .. 10 k + 9 parts of object k).
+// What one scene's facets do for its labelled objects (mOSD labels: 1-9 table, 10 k ..
+// 10 k + 9 parts of object k).
+struct SceneScore {
+  int objects = 0;
+  int strict = 0;   // objects whose best pure facet covers >= 50 % of them
+  int covered = 0;  // objects with a facet of >= 200 px lying >= 80 % on them (as before)
+  double coverage_sum = 0, any_coverage_sum = 0, purity_sum = 0;
+  long majority_px = 0, facet_px = 0;  // facet pixels on their facet's majority label
+};
+
+SceneScore Score(const tp::FacetSet& set, const tandem::LabelImage& facets,
+                 const tandem::LabelImage& truth) {
+  std::map<int, int> object_px;
+  for (uint16_t l : truth.vector())
+    if (l >= 10) ++object_px[l / 10];
+  std::vector<std::map<int, int>> on(set.facets.size() + 1);  // facet -> label -> px
+  for (size_t i = 0; i < facets.size(); ++i)
+    if (facets.data()[i]) ++on[facets.data()[i]][truth.data()[i] / 10];
+  SceneScore r;
+  for (const auto& [object, px] : object_px) {
+    double best_purity = 0, best_coverage = 0, any_coverage = 0;
+    for (const tp::Facet& f : set.facets) {
+      const auto it = on[f.id].find(object);
+      if (it == on[f.id].end()) continue;
+      const double purity = double(it->second) / f.pixel_count;
+      const double coverage = double(it->second) / px;
+      any_coverage = std::max(any_coverage, coverage);
+      if (purity >= 0.8) best_coverage = std::max(best_coverage, coverage);
+      if (f.pixel_count >= 200) best_purity = std::max(best_purity, purity);
+    }
+    ++r.objects;
+    r.strict += best_coverage >= 0.5;
+    r.covered += best_purity >= 0.8;
+    r.coverage_sum += best_coverage;
+    r.any_coverage_sum += any_coverage;
+    r.purity_sum += best_purity;
+  }
+  for (size_t id = 1; id < on.size(); ++id) {
+    int top = 0;
+    for (const auto& entry : on[id]) {
+      top = std::max(top, entry.second);
+      r.facet_px += entry.second;
+    }
+    r.majority_px += top;
+  }
+  return r;
+}
+
 void CoverageTable(const Options& o) {
-  std::printf("\n## Coverage on mosd-tabletop (facets >= 200 px, >= 80 %% on one object)\n\n");
-  std::printf("| scene | objects | covered | mean best purity | facets | facet purity | ms |\n");
-  std::printf("| --- | ---: | ---: | ---: | ---: | ---: | ---: |\n");
+  std::printf(
+      "\n## Coverage on mosd-tabletop\n\n"
+      "strict: the best facet lying >= 80 %% on the object covers >= 50 %% of its pixels "
+      "(mean best coverage: that share; any facet: the same without the purity bound);\n"
+      "purity (as before): a facet of >= 200 px lies >= 80 %% on the object.\n\n");
+  std::printf(
+      "| scene | objects | strict >= 50 %% | mean best coverage | any facet | purity: covered "
+      "| mean best purity | facets | facet purity | ms |\n");
+  std::printf("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
   tp::FacetImages images;
-  int all_objects = 0, all_covered = 0;
+  SceneScore all;
   for (const fs::path& file : OrganizedScenes(o.mosd)) {
     tandem::sensor::Snapshot s;
     try {
@@ -97,42 +154,22 @@ void CoverageTable(const Options& o) {
       continue;
     }
     const tp::FacetSet set = tp::DetectFacets(s.depth_m, s.intrinsics, s.X_WC, o.params, images);
-    std::map<int, int> object_px;
-    for (uint16_t l : s.labels->vector())
-      if (l >= 10) ++object_px[l / 10];
-    std::vector<std::map<int, int>> on(set.facets.size() + 1);
-    for (size_t i = 0; i < images.labels.size(); ++i)
-      if (images.labels.data()[i]) ++on[images.labels.data()[i]][s.labels->data()[i] / 10];
-    int covered = 0;
-    double purity_sum = 0;
-    for (const auto& entry : object_px) {
-      double best = 0;
-      for (const tp::Facet& f : set.facets) {
-        if (f.pixel_count < 200) continue;
-        const auto it = on[f.id].find(entry.first);
-        if (it != on[f.id].end()) best = std::max(best, double(it->second) / f.pixel_count);
-      }
-      covered += best >= 0.8;
-      purity_sum += best;
-    }
-    // Facet purity: share of facet pixels on their facet's majority label (table counts).
-    long majority = 0, total = 0;
-    for (size_t id = 1; id < on.size(); ++id) {
-      int top = 0, sum = 0;
-      for (const auto& entry : on[id]) {
-        top = std::max(top, entry.second);
-        sum += entry.second;
-      }
-      majority += top;
-      total += sum;
-    }
-    all_objects += static_cast<int>(object_px.size());
-    all_covered += covered;
-    std::printf("| %s | %zu | %d | %.3f | %zu | %.3f | %.1f |\n", file.stem().c_str(),
-                object_px.size(), covered, purity_sum / std::max<size_t>(1, object_px.size()),
-                set.facets.size(), total ? double(majority) / total : 0.0, set.timings.total_ms());
+    const SceneScore r = Score(set, images.labels, *s.labels);
+    const double n = std::max(1, r.objects);
+    std::printf("| %s | %d | %d | %.3f | %.3f | %d | %.3f | %zu | %.3f | %.1f |\n",
+                file.stem().c_str(), r.objects, r.strict, r.coverage_sum / n,
+                r.any_coverage_sum / n, r.covered, r.purity_sum / n, set.facets.size(),
+                r.facet_px ? double(r.majority_px) / r.facet_px : 0.0, set.timings.total_ms());
+    all.objects += r.objects;
+    all.strict += r.strict;
+    all.covered += r.covered;
+    all.coverage_sum += r.coverage_sum;
+    all.any_coverage_sum += r.any_coverage_sum;
+    all.purity_sum += r.purity_sum;
   }
-  std::printf("| all | %d | %d | | | | |\n", all_objects, all_covered);
+  const double n = std::max(1, all.objects);
+  std::printf("| all | %d | %d | %.3f | %.3f | %d | %.3f | | | |\n", all.objects, all.strict,
+              all.coverage_sum / n, all.any_coverage_sum / n, all.covered, all.purity_sum / n);
 }
 
 // Thread CPU time, ms: robust to other processes on a shared machine, unlike wall time.

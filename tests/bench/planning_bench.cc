@@ -3,7 +3,11 @@
 // padding) for RRTConnect, RRT and KPIECE1, against a cheap baseline measured in the same
 // run: RRTConnect with a sphere checker (link bounding spheres against the table top and the
 // objects' boxes, no self collisions), which shows what planning costs beyond collision
-// checking. Also time per collision check (Bullet vs spheres) and the physics real-time
+// checking. Every compared median and p95 is taken over the queries that both compared
+// configurations solved (their count printed): a query one of them fails (a goal invalid for
+// the sphere checker returns at once, a timeout costs the whole budget) would otherwise move
+// its figures for reasons other than speed. Each run's all-queries figures are printed too,
+// labelled. Also time per collision check (Bullet vs spheres) and the physics real-time
 // factor headless. Plain main, prints; no timed assertions. Usage: planning_bench [queries] [seed]
 #include <algorithm>
 #include <chrono>
@@ -12,6 +16,7 @@
 #include <cstdlib>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "planning/ik.h"
@@ -35,8 +40,52 @@ double Since(Clock::time_point t0) {
 double Percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
-  const size_t i = std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5));
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(std::lround(p * (v.size() - 1))));
   return v[i];
+}
+
+/** One planning run of every query with one planner and checker. */
+struct Run {
+  const char* label;
+  const char* planner;
+  const planning::ValidityFn* valid;
+  std::vector<bool> solved;     // per query
+  std::vector<double> plan_s;   // per query: planning time
+  std::vector<double> total_s;  // per query: planning and simplification, wall
+};
+
+/** Median and p95 of `v` over the queries both runs solved. */
+std::pair<double, double> OverBoth(const std::vector<double>& v, const Run& a, const Run& b) {
+  std::vector<double> kept;
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (a.solved[i] && b.solved[i]) kept.push_back(v[i]);
+  }
+  return {Percentile(kept, 0.5), Percentile(kept, 0.95)};
+}
+
+int BothSolved(const Run& a, const Run& b) {
+  int n = 0;
+  for (size_t i = 0; i < a.solved.size(); ++i) n += a.solved[i] && b.solved[i] ? 1 : 0;
+  return n;
+}
+
+/**
+ * `a` against the reference `b` over the queries both solved: median and p95 of each,
+ * planning alone and with simplification, and the ratio of the planning medians a / b.
+ */
+void PrintPair(const Run& a, const Run& b) {
+  const auto [a_plan_med, a_plan_p95] = OverBoth(a.plan_s, a, b);
+  const auto [b_plan_med, b_plan_p95] = OverBoth(b.plan_s, a, b);
+  const auto [a_total_med, a_total_p95] = OverBoth(a.total_s, a, b);
+  const auto [b_total_med, b_total_p95] = OverBoth(b.total_s, a, b);
+  std::printf("%s vs %s: %d of %zu queries both solved\n", a.label, b.label, BothSolved(a, b),
+              a.solved.size());
+  std::printf(
+      "  planning median / p95 %.1f / %.1f ms vs %.1f / %.1f ms (medians %.2fx); with "
+      "simplification %.1f / %.1f ms vs %.1f / %.1f ms\n",
+      1e3 * a_plan_med, 1e3 * a_plan_p95, 1e3 * b_plan_med, 1e3 * b_plan_p95,
+      a_plan_med / std::max(1e-9, b_plan_med), 1e3 * a_total_med, 1e3 * a_total_p95,
+      1e3 * b_total_med, 1e3 * b_total_p95);
 }
 
 /** A grasp-like tool pose above the table: forward, yawed +-45 deg, pitched 0-60 deg down. */
@@ -180,18 +229,13 @@ int main(int argc, char** argv) {
   };
   const std::vector<double> start = space.Extract(q_home);
   std::vector<std::vector<double>> first_path;
-  struct Run {
-    const char* label;
-    const char* planner;
-    const planning::ValidityFn* valid;
-  };
-  const Run runs[] = {{"RRTConnect, Bullet", "RRTConnect", &valid},
-                      {"RRT, Bullet", "RRT", &valid},
-                      {"KPIECE1, Bullet", "KPIECE1", &valid},
-                      {"RRTConnect, spheres (baseline)", "RRTConnect", &sphere_valid}};
-  double bullet_median = 0, sphere_median = 0;
-  for (const Run& run : runs) {
-    std::vector<double> plan_s, total_s;
+  std::vector<Run> runs = {
+      {"RRTConnect, Bullet", "RRTConnect", &valid, {}, {}, {}},
+      {"RRT, Bullet", "RRT", &valid, {}, {}, {}},
+      {"KPIECE1, Bullet", "KPIECE1", &valid, {}, {}, {}},
+      {"RRTConnect, spheres (baseline)", "RRTConnect", &sphere_valid, {}, {}, {}}};
+  std::printf("each run, all queries (as before: failures counted at the time they took)\n");
+  for (Run& run : runs) {
     int solved = 0, invalid_goal = 0;
     long checks = 0;
     for (size_t i = 0; i < goals.size(); ++i) {
@@ -201,8 +245,9 @@ int main(int argc, char** argv) {
       params.seed = i;
       const auto t0 = Clock::now();
       const auto r = planning::PlanJointPath(space, start, goals[i], *run.valid, params);
-      total_s.push_back(Since(t0));
-      plan_s.push_back(r.planning_time_s);
+      run.total_s.push_back(Since(t0));
+      run.plan_s.push_back(r.planning_time_s);
+      run.solved.push_back(r.status == planning::PlanStatus::kSolved);
       checks += r.validity_checks;
       if (r.status == planning::PlanStatus::kSolved) {
         ++solved;
@@ -211,12 +256,6 @@ int main(int argc, char** argv) {
         ++invalid_goal;
       }
     }
-    const double median = Percentile(plan_s, 0.5);
-    if (run.valid == &sphere_valid) {
-      sphere_median = median;
-    } else if (std::string(run.planner) == "RRTConnect") {
-      bullet_median = median;
-    }
     std::printf(
         "%-31s %3d of %zu solved (%.1f%%)%s\n", run.label, solved, goals.size(),
         100.0 * solved / std::max<size_t>(1, goals.size()),
@@ -224,14 +263,26 @@ int main(int argc, char** argv) {
             ? (", " + std::to_string(invalid_goal) + " goals invalid for this checker").c_str()
             : "");
     std::printf(
-        "  planning  median %.1f ms, p95 %.1f ms, max %.1f ms; with simplification "
-        "median %.1f ms, p95 %.1f ms; %.0f checks a query\n",
-        1e3 * median, 1e3 * Percentile(plan_s, 0.95), 1e3 * Percentile(plan_s, 1.0),
-        1e3 * Percentile(total_s, 0.5), 1e3 * Percentile(total_s, 0.95),
+        "  all queries: planning median %.1f ms, p95 %.1f ms, max %.1f ms; with "
+        "simplification median %.1f ms, p95 %.1f ms; %.0f checks a query\n",
+        1e3 * Percentile(run.plan_s, 0.5), 1e3 * Percentile(run.plan_s, 0.95),
+        1e3 * Percentile(run.plan_s, 1.0), 1e3 * Percentile(run.total_s, 0.5),
+        1e3 * Percentile(run.total_s, 0.95),
         static_cast<double>(checks) / std::max<size_t>(1, goals.size()));
   }
-  std::printf("RRTConnect median planning time, Bullet / sphere baseline: %.1fx\n",
-              bullet_median / std::max(1e-9, sphere_median));
+  // Each run against RRTConnect with Bullet, over the queries both solved.
+  std::printf("compared over the queries both solved (this run vs RRTConnect, Bullet)\n");
+  const Run& reference = runs[0];
+  for (size_t k = 1; k < runs.size(); ++k) PrintPair(runs[k], reference);
+  const Run& baseline = runs.back();
+  const double both_ratio = OverBoth(reference.plan_s, reference, baseline).first /
+                            std::max(1e-9, OverBoth(baseline.plan_s, reference, baseline).first);
+  const double all_ratio =
+      Percentile(reference.plan_s, 0.5) / std::max(1e-9, Percentile(baseline.plan_s, 0.5));
+  std::printf(
+      "RRTConnect median planning time, Bullet / sphere baseline: %.1fx over the %d queries "
+      "both solved (all queries, as before: %.1fx)\n",
+      both_ratio, BothSolved(reference, baseline), all_ratio);
 
   // 3. Collision check cost: at home, and at uniformly random configurations.
   {
@@ -243,20 +294,22 @@ int main(int argc, char** argv) {
             std::uniform_real_distribution<double>(space.lower[j], space.upper[j])(rng);
       }
     }
-    int hits = 0;
+    int bullet_hits = 0, home_hits = 0, sphere_hits = 0;
     auto t0 = Clock::now();
-    for (const auto& q : qs) hits += checker.InCollision(q, 0.01) ? 1 : 0;
+    for (const auto& q : qs) bullet_hits += checker.InCollision(q, 0.01) ? 1 : 0;
     const double random_us = 1e6 * Since(t0) / n;
     t0 = Clock::now();
-    for (int i = 0; i < n; ++i) hits += checker.InCollision(q_home, 0.01) ? 1 : 0;
+    for (int i = 0; i < n; ++i) home_hits += checker.InCollision(q_home, 0.01) ? 1 : 0;
     const double home_us = 1e6 * Since(t0) / n;
     t0 = Clock::now();
-    for (const auto& q : qs) hits += spheres.InCollision(q, 0.01) ? 1 : 0;
+    for (const auto& q : qs) sphere_hits += spheres.InCollision(q, 0.01) ? 1 : 0;
     const double sphere_us = 1e6 * Since(t0) / n;
     std::printf(
         "collision check: Bullet %.2f us at random configurations, %.2f us at home; "
-        "spheres %.2f us (Bullet / spheres %.1fx)\n",
-        random_us, home_us, sphere_us, random_us / std::max(1e-9, sphere_us));
+        "spheres %.2f us (Bullet / spheres %.1fx); in collision of %d random: Bullet %d, "
+        "spheres %d (home: %d of %d)\n",
+        random_us, home_us, sphere_us, random_us / std::max(1e-9, sphere_us), n, bullet_hits,
+        sphere_hits, home_hits, n);
   }
 
   // 4. Physics real-time factor: the default scene's objects, the arm following a planned

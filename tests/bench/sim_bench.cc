@@ -1,9 +1,18 @@
 // Physics benchmark (issue 4): real-time factor of SimWorld headless on the default scene,
 // (a) resting (the robot at home, every object standing) and (b) a scripted pick (a side
 // grasp of the soup can: approach, close, lift, hold, at PickRunner's 1/60 s ticks with its
-// per-tick contact queries), each with the old parameters (no sleeping, the old solver and
-// hull settings, uncached queries) and the current defaults, measured in the same run and
-// reported as ratios. Plain main, prints; no timed assertions.
+// per-tick contact queries), each with the old SimParams and the current defaults, measured
+// in the same run and reported as ratios. "Old" is the five settings that the sleeping and
+// islands change (issue 4, commit 7f8c282) gave new defaults, set back to their values before:
+// Bullet's own sleeping rule (0.8 m/s, 1 rad/s for 2 s; now 0.01 m/s, 0.1 rad/s for 0.25 s),
+// Bullet's islands from overlapping broadphase boxes (now from contact points), the floor
+// as an infinite plane (now a box), friction along the sliding direction only (now two
+// directions) and rolling friction 0.002 m (now 0.005). Everything else is the same in
+// both, as that change left them: solver iterations, object hulls (slabs, sectors, margin),
+// the time step, the per-tick queries (SimWorld caches none) and the gripper's support
+// springs (added later, issue 5; with the floor a plane they leave the floor out, which the
+// gripper never reaches here).
+// Plain main, prints; no timed assertions.
 // Usage: sim_bench [repeats]
 #include <algorithm>
 #include <chrono>
@@ -204,8 +213,8 @@ int main(int argc, char** argv) {
 
   const sim::SimParams now;
   // The parameters before sleeping, contact islands, the floor box, two friction
-  // directions and more rolling friction: Bullet's own sleeping rule and islands, an infinite floor
-  // plane.
+  // directions and more rolling friction (see the header): Bullet's own sleeping rule and
+  // islands, an infinite floor plane.
   sim::SimParams old = now;
   old.sleep_linear_mps = 0.8;
   old.sleep_angular_radps = 1.0;
@@ -218,6 +227,14 @@ int main(int argc, char** argv) {
       "sim_bench: default scene, %zu objects, %.0f Hz physics, %.0f Hz control ticks; "
       "%d interleaved repeats, the best of each reported\n",
       su.scene.objects.size(), 1.0 / now.time_step_s, 1.0 / kTick_s, repeats);
+  std::printf(
+      "old: sleeping %.2f m/s, %.1f rad/s for %.2f s, Bullet's islands, floor plane, one "
+      "friction direction, rolling friction %.3f m; new: %.2f m/s, %.1f rad/s for %.2f s, "
+      "contact islands, floor box, two friction directions, %.3f m; both: %d solver "
+      "iterations, %d slabs\n",
+      old.sleep_linear_mps, old.sleep_angular_radps, old.sleep_after_s, old.object_rolling_friction,
+      now.sleep_linear_mps, now.sleep_angular_radps, now.sleep_after_s, now.object_rolling_friction,
+      now.solver_iterations, now.object_slabs);
   Best b_old, b_now;
   for (int i = 0; i < repeats; ++i) {  // interleaved: a shared machine's load hits both
     b_old.Add(Resting(su, old, 5.0), Pick(su, old));

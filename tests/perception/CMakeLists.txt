@@ -9,3 +9,15 @@ tandem_add_test(object_fitter_test LABELS unit
 tandem_add_test(facets_test LABELS unit
   SOURCES facets_test.cc
   LIBS tandem::perception nlohmann_json::nlohmann_json)
+# Issue 10: the README's facet figures on the mOSD clouds (strict coverage and purity), scored
+# as facet_bench scores them.
+tandem_add_test(facet_figures_test LABELS integration
+  SOURCES facet_figures_test.cc
+  LIBS tandem::perception)
+# Issue 10: the README's GrabCut figures (default parameters, 34 images, segmentation_bench's
+# protocol); OpenCV reads the images as the bench does (7 are BMP).
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+tandem_add_test(grabcut_figures_test LABELS integration
+  SOURCES grabcut_figures_test.cc
+  LIBS tandem::perception ${OpenCV_LIBS})
+target_include_directories(grabcut_figures_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

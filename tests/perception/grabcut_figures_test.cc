@@ -1,0 +1,150 @@
+// The README's GrabCut figures (issue 10, item 7): the segmenter with its default parameters
+// on the 34 images of ../shared/data/grabcut-msrc, by segmentation_bench's protocol (its
+// manifest rectangle, a whole-image one shrunk by 1 px a side; error rate over the rect
+// trimap's unknown pixels and IoU with ground truth 128 ignored; NoC: a 5 px disc stroke at
+// each perception::ClickSimulator correction, up to 20, 20 when not reached). A change that
+// makes the defaults worse than the bounds fails here instead of leaving the README wrong.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "perception/graph_cut_segmenter.h"
+#include "perception/simulated_operator.h"
+
+namespace tandem::perception {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Measured with the defaults (issue 10): mean error 7.56 %, NoC@85 2.26, NoC@90 3.41. The
+// bounds sit a little above, so a regression of a few tenths fails.
+constexpr double kMeanErrorPctAtMost = 7.8;
+constexpr double kMeanNoc85AtMost = 2.5;
+constexpr double kMeanNoc90AtMost = 3.6;
+constexpr int kImages = 34;
+constexpr int kMaxClicks = 20;
+constexpr double kClickRadiusPx = 5.0;
+
+struct Sample {
+  std::string name;
+  ImageRgb8 color;
+  Image<uint8_t> truth, trimap;  // truth: 0 / kTruthIgnore / 255; trimap 128 = unknown
+  PixelRect rect;
+};
+
+Image<uint8_t> Gray(const fs::path& path) {
+  const cv::Mat m = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
+  Image<uint8_t> img(m.cols, m.rows, 1);
+  for (int v = 0; v < m.rows; ++v)
+    for (int u = 0; u < m.cols; ++u) img.at(u, v) = m.at<uint8_t>(v, u);
+  return img;
+}
+
+// Images through OpenCV as the bench reads them (7 are BMP; JPEG decoders may differ).
+ImageRgb8 Color(const fs::path& path) {
+  const cv::Mat m = cv::imread(path.string(), cv::IMREAD_COLOR);
+  ImageRgb8 img(m.cols, m.rows, 3);
+  for (int v = 0; v < m.rows; ++v) {
+    for (int u = 0; u < m.cols; ++u) {
+      const cv::Vec3b& bgr = m.at<cv::Vec3b>(v, u);
+      for (int c = 0; c < 3; ++c) img.at(u, v, c) = bgr[2 - c];
+    }
+  }
+  return img;
+}
+
+std::vector<Sample> LoadSamples(const fs::path& dir) {
+  std::ifstream csv(dir / "manifest.csv");
+  std::string line;
+  std::getline(csv, line);
+  std::vector<Sample> out;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    if (f.size() < 12) continue;
+    Sample s;
+    s.name = f[0];
+    s.color = Color(dir / "images" / f[1]);
+    s.truth = Gray(dir / "gt" / (f[0] + ".png"));
+    s.trimap = Gray(dir / "rect" / (f[0] + ".png"));
+    const int x0 = std::stoi(f[8]), y0 = std::stoi(f[9]);
+    s.rect = {x0, y0, std::stoi(f[10]) - x0 + 1, std::stoi(f[11]) - y0 + 1};
+    if (s.rect.width == s.color.width() && s.rect.height == s.color.height())
+      s.rect = {1, 1, s.color.width() - 2, s.color.height() - 2};
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+// % of the trimap's unknown pixels mislabelled, ground truth kTruthIgnore left out.
+double ErrorPct(const Image<uint8_t>& mask, const Sample& s) {
+  size_t wrong = 0, unknown = 0;
+  for (size_t i = 0; i < mask.size(); ++i) {
+    const uint8_t t = s.truth.data()[i];
+    if (t == kTruthIgnore || s.trimap.data()[i] != 128) continue;
+    ++unknown;
+    wrong += (mask.data()[i] != 0) != (t == 255);
+  }
+  return unknown ? 100.0 * static_cast<double>(wrong) / static_cast<double>(unknown) : 0.0;
+}
+
+struct Figures {
+  double error_pct = 0;
+  int noc85 = kMaxClicks, noc90 = kMaxClicks;
+};
+
+Figures RunDefaults(const Sample& s) {
+  SegmentationSession session(s.color);
+  SegmentationRequest req;
+  req.rect = s.rect;
+  Image<uint8_t> mask = session.Segment(req).mask;
+  Figures f;
+  f.error_pct = ErrorPct(mask, s);
+  double iou = MaskIoU(mask, s.truth);
+  if (iou >= 0.85) f.noc85 = 0;
+  if (iou >= 0.90) f.noc90 = 0;
+  ClickSimulator sim;
+  for (int c = 1; c <= kMaxClicks && f.noc90 == kMaxClicks; ++c) {
+    const std::optional<Correction> k = sim.Next(mask, s.truth);
+    if (!k) break;
+    req.strokes.push_back({k->label, kClickRadiusPx, {Eigen::Vector2d(k->u, k->v)}});
+    mask = session.Segment(req).mask;
+    iou = MaskIoU(mask, s.truth);
+    if (iou >= 0.85 && f.noc85 == kMaxClicks) f.noc85 = c;
+    if (iou >= 0.90) f.noc90 = c;
+  }
+  return f;
+}
+
+TEST(GrabCutFiguresTest, DefaultsKeepTheReadmeErrorRateAndClicks) {
+  const fs::path dir = fs::path(TANDEM_SHARED_DATA_DIR) / "grabcut-msrc";
+  ASSERT_TRUE(fs::exists(dir / "manifest.csv")) << dir;
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<Sample> samples = LoadSamples(dir);
+  ASSERT_EQ(static_cast<int>(samples.size()), kImages);
+  double error = 0, noc85 = 0, noc90 = 0;
+  for (const Sample& s : samples) {
+    const Figures f = RunDefaults(s);
+    std::printf("%-10s err %6.2f %%  NoC@85 %2d  NoC@90 %2d\n", s.name.c_str(), f.error_pct,
+                f.noc85, f.noc90);
+    error += f.error_pct, noc85 += f.noc85, noc90 += f.noc90;
+  }
+  const double n = static_cast<double>(samples.size());
+  error /= n, noc85 /= n, noc90 /= n;
+  std::printf("mean: err %.2f %%  NoC@85 %.2f  NoC@90 %.2f  (%.1f s)\n", error, noc85, noc90,
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  EXPECT_LE(error, kMeanErrorPctAtMost);
+  EXPECT_LE(noc85, kMeanNoc85AtMost);
+  EXPECT_LE(noc90, kMeanNoc90AtMost);
+}
+
+}  // namespace
+}  // namespace tandem::perception
