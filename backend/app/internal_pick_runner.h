@@ -88,6 +88,7 @@ struct PickRunner::Impl {
     progress = std::move(report);
     target = -1;
     recovering = false;
+    planner->set_seed(0);  // a compliant action or a motion plans the same way each time
   }
 
   StageOutcome& Stage(planning::PickStage s) { return out->stages[static_cast<int>(s)]; }

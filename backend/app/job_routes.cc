@@ -262,6 +262,8 @@ JobRequest ParseJob(const json& body, const Workstation& ws, SelectionService* s
     r.pick.place_xy_W = Eigen::Vector2d(x, y);
   }
   r.confirm_first = server::OptionalBool(body, "confirm_first").value_or(true);
+  // Out of the arm's reach from where the base stands (the back row): drive there first.
+  r.pick.drive_if_needed = server::OptionalBool(body, "drive").value_or(true);
   if (body.contains("origin") && body["origin"].is_string()) r.origin = body["origin"];
   return r;
 }
@@ -298,6 +300,7 @@ json PreviewJson(const PickPreview& pv) {
           {"grasp_index", pv.grasp_index},
           {"grasp_kind", pv.grasp_kind},
           {"grasps_tried", pv.grasps_tried},
+          {"drive_first", pv.drive_first},
           {"grasp_xyz_m", Xyz(pv.X_WG.translation())},
           {"tool_path_m", path},
           {"plan_ms", 1e3 * pv.plan_s}};

@@ -14,7 +14,7 @@ namespace tandem::app {
 
 const char* const kPickUsage =
     "tandem pick [--scene FILE] --object NAME [--grasp N] [--place x,y] [--grasp-cache DIR]\n"
-    "            [--no-drive]\n"
+    "            [--no-drive] [--seed S (0)]\n"
     "tandem pick [--scene FILE] --list-objects\n"
     "Picks the object with its grasps tried best first (or grasp N of that list) and places\n"
     "it at world (x, y) m on the table (default: where it stood), in Bullet physics with the\n"
@@ -23,7 +23,8 @@ const char* const kPickUsage =
     "When the arm reaches none of the grasps from where the base stands, the base first\n"
     "drives to a pose near the table that does (collision checked; \"drove\", \"base\" and\n"
     "\"drive\" in the JSON); --no-drive refuses and the pick fails as unreachable.\n"
-    "--scene defaults to the scene `tandem serve` starts with. Exit 0 success, 1 the pick\n"
+    "--seed seeds the planning (IK restarts, planner, shortcuts): the same seed plans the same\n"
+    "way. --scene defaults to the scene `tandem serve` starts with. Exit 0 success, 1 the pick\n"
     "failed (JSON says why), 2 bad options, unknown object or grasp out of range.";
 
 namespace {
@@ -42,6 +43,7 @@ Eigen::Vector2d ParsePlace(const std::string& text) {
 int RunPick(const std::vector<std::string>& argv) {
   CliArgs args;
   args.Option("scene").Option("object").Option("grasp").Option("place").Option("grasp-cache");
+  args.Option("seed");
   args.Flag("list-objects").Flag("no-drive");
   args.Parse(argv);
   if (!args.positional().empty()) {
@@ -74,6 +76,7 @@ int RunPick(const std::vector<std::string>& argv) {
   PickRequest request;
   request.object = *object;
   request.drive_if_needed = !args.Has("no-drive");
+  request.seed = static_cast<uint64_t>(args.GetInt("seed", 0, 0, 1 << 30));
   if (args.Has("grasp")) {
     const int n = static_cast<int>(runner.Grasps(runner.FindObject(*object)).size());
     if (n == 0) throw UsageError("--grasp: '" + *object + "' has no grasps");

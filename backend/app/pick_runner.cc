@@ -596,10 +596,22 @@ PickPreview PickRunner::Preview(const PickRequest& request, const CancelToken& c
   out.status = "planned";
   m.out = &out;
   m.cancel = cancel;
+  m.planner->set_seed(request.seed);  // plans as Run will
   planning::GraspApproachPlan plan;
   Candidate used;
   const bool ok = m.SelectAndApproach(request, 0, plan, used);
   m.out = nullptr;
+  if (!ok && request.drive_if_needed && m.base && !cancel.cancelled() &&
+      (out.status == "unreachable" || out.status == "planning_failed")) {
+    // As Run does: the base drives near the object, then the pick is planned from there.
+    pv.status = "planned";
+    pv.drive_first = true;
+    pv.reason = "no grasp plans from where the base stands (" + out.reason +
+                "): the base drives near the object first";
+    pv.grasps_tried = out.grasps_tried;
+    pv.plan_s = Since(t0);
+    return pv;
+  }
   pv.status = ok ? "planned" : (cancel.cancelled() ? "cancelled" : out.status);
   pv.reason = out.reason;
   pv.grasp_index = used.index;
@@ -642,6 +654,7 @@ PickOutcome PickRunner::Run(const PickRequest& request, const CancelToken& cance
   m.out = &out;
   m.cancel = cancel;
   m.progress = progress;
+  m.planner->set_seed(request.seed);
   m.contacts = &out.minor_collisions;
   m.activity.clear();
   m.target = FindObject(request.object);

@@ -57,6 +57,11 @@ struct PickRequest {
    * PickOutcome::drive. Off: such a pick fails as "unreachable" without moving the base.
    */
   bool drive_if_needed = false;
+  /**
+   * Seed of the pick's planning (IK restarts, planner, path simplifier): the same request,
+   * seed and physics state plan the same way whatever ran before (tests run several seeds).
+   */
+  uint64_t seed = 0;
 };
 
 /**
@@ -262,6 +267,11 @@ struct PickPreview {
   std::vector<Eigen::Vector3d> tool_path_W;
   /** Full position vectors (model order) at the pre-grasp and at the grasp. */
   std::vector<double> q_pregrasp, q_grasp;
+  /**
+   * No grasp plans from where the base stands and the request may drive: Run drives the base
+   * near the object first and plans the pick there (no tool path yet, grasp_index -1).
+   */
+  bool drive_first = false;
   Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();  ///< the grasp's tool pose
   double plan_s = 0;                                       ///< wall time of selection and planning
   bool ok() const { return status == "planned"; }

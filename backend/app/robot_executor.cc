@@ -432,12 +432,14 @@ void RobotExecutor::Impl::Process(const std::shared_ptr<Job>& job) {
     const PickPreview pv = runner->Preview(pick, job->cancel);
     if (!AwaitConfirmation(job, pv)) return;
     // Run what was previewed: the same grasp from the same state plans the same path.
-    if (!pick.X_WG) pick.grasp_index = pv.grasp_index;
+    if (!pick.X_WG && !pv.drive_first) pick.grasp_index = pv.grasp_index;
     std::lock_guard<std::mutex> lock(mu);
     job->info.request.pick = pick;
   }
 
   auto progress = Progress(job, [](const PickProgress& p) {
+    // The drive before a back-row pick is its own stage; the bar starts after it.
+    if (p.label == "drive") return std::make_pair(std::string("drive"), 0.0);
     const double total = (static_cast<int>(p.stage) + std::clamp(p.stage_fraction, 0.0, 1.0)) /
                          planning::kNumPickStages;
     return std::make_pair(std::string(planning::PickStageName(p.stage)), total);
@@ -624,6 +626,8 @@ WorldState RobotExecutor::World() const {
 }
 
 std::vector<std::string> RobotExecutor::ObjectNames() const { return impl_->object_names; }
+
+uint64_t RobotExecutor::robot_commands() const { return impl_->runner->world().command_count(); }
 
 std::vector<std::string> RobotExecutor::JogJoints() const { return impl_->runner->JogJoints(); }
 

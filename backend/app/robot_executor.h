@@ -179,6 +179,11 @@ class RobotExecutor {
   std::vector<std::string> ObjectNames() const;
   /** The joints a jog job may move (PickRunner::JogJoints). */
   std::vector<std::string> JogJoints() const;
+  /**
+   * Commands that reached the simulated robot so far (sim::SimWorld::command_count): a test
+   * reads it around an e-stop. Any thread.
+   */
+  uint64_t robot_commands() const;
   /** Blocks until no job is queued, planning or running (tests, CLI); false on timeout. */
   bool WaitIdle(double timeout_s) const;
 

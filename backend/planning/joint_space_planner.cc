@@ -29,9 +29,11 @@ namespace {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
-// OMPL's RNGs not seeded by us (the path simplifier's, the planners' own) draw their seeds
-// from one process-wide generator, randomly seeded unless set before the first RNG exists:
-// a fixed seed makes a process plan the same way every run (CI sees what a developer saw).
+// The RNGs of a plan (the samplers, the planner's own, the path simplifier's) are seeded from
+// PlanParams::seed, so a plan depends on its inputs and seed and not on the plans before it.
+// OMPL's process-wide generator, which seeds every RNG we cannot reach (BIT*'s implicit
+// graph, KPIECE1's random projection, GNAT's pivot choice, which changes speed and not
+// results), gets a fixed seed too.
 const bool kOmplSeeded = [] {
   ompl::RNG::setSeed(20261215u);
   return true;
@@ -50,6 +52,31 @@ class SeededSampler : public ob::RealVectorStateSampler {
   }
 };
 
+/** A seed for one of a plan's RNGs: `seed` mixed with the stream's number. */
+uint32_t StreamSeed(uint64_t seed, uint32_t stream) {
+  uint64_t z = seed + 0x9E3779B97F4A7C15ull * (stream + 1u);  // splitmix64
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return static_cast<uint32_t>(z ^ (z >> 31));
+}
+
+/** An OMPL planner whose own RNG (goal bias, PRM's expansion, KPIECE's cell choice) is seeded. */
+template <class Planner>
+class SeededPlanner : public Planner {
+ public:
+  SeededPlanner(const ob::SpaceInformationPtr& si, uint32_t seed) : Planner(si) {
+    this->rng_.setLocalSeed(seed);
+  }
+};
+
+/** OMPL's path simplifier with its RNG (which shortcut to try) seeded instead of process-wide. */
+class SeededSimplifier : public og::PathSimplifier {
+ public:
+  SeededSimplifier(const ob::SpaceInformationPtr& si, uint32_t seed) : og::PathSimplifier(si) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
 std::shared_ptr<ob::RealVectorStateSpace> MakeSpace(const JointSpace& space, uint64_t seed) {
   auto ss = std::make_shared<ob::RealVectorStateSpace>(space.size());
   ob::RealVectorBounds bounds(space.size());
@@ -61,7 +88,7 @@ std::shared_ptr<ob::RealVectorStateSpace> MakeSpace(const JointSpace& space, uin
   // Each sampler the planner allocates gets its own seed derived from ours.
   auto counter = std::make_shared<uint32_t>(0);
   ss->setStateSamplerAllocator([seed, counter](const ob::StateSpace* s) {
-    const auto local = static_cast<uint32_t>(seed * 2654435761u + 97u * (*counter)++ + 1u);
+    const uint32_t local = StreamSeed(seed, 3u + (*counter)++);
     return std::make_shared<SeededSampler>(s, local);
   });
   return ss;
@@ -73,15 +100,18 @@ const std::vector<std::string>& PlannerNames() {
   return kNames;
 }
 
-ob::PlannerPtr MakePlanner(const std::string& name, const ob::SpaceInformationPtr& si) {
-  if (name == "RRTConnect") return std::make_shared<og::RRTConnect>(si);
-  if (name == "RRT") return std::make_shared<og::RRT>(si);
-  if (name == "PRM") return std::make_shared<og::PRM>(si);
+ob::PlannerPtr MakePlanner(const std::string& name, const ob::SpaceInformationPtr& si,
+                           uint64_t seed) {
+  const uint32_t s = StreamSeed(seed, 1);
+  if (name == "RRTConnect") return std::make_shared<SeededPlanner<og::RRTConnect>>(si, s);
+  if (name == "RRT") return std::make_shared<SeededPlanner<og::RRT>>(si, s);
+  if (name == "PRM") return std::make_shared<SeededPlanner<og::PRM>>(si, s);
+  // LazyPRM and BIT* keep no RNG of their own that a subclass can reach.
   if (name == "LazyPRM") return std::make_shared<og::LazyPRM>(si);
   // k-nearest BIT* (its default) must be named kBITstar, or OMPL warns on every query.
   if (name == "BITstar") return std::make_shared<og::BITstar>(si, "kBITstar");
-  if (name == "KPIECE1") return std::make_shared<og::KPIECE1>(si);
-  if (name == "RRTstar") return std::make_shared<og::RRTstar>(si);
+  if (name == "KPIECE1") return std::make_shared<SeededPlanner<og::KPIECE1>>(si, s);
+  if (name == "RRTstar") return std::make_shared<SeededPlanner<og::RRTstar>>(si, s);
   throw std::invalid_argument("PlanParams.planner = '" + name +
                               "' is not one of RRTConnect, RRT, PRM, LazyPRM, BITstar, KPIECE1, "
                               "RRTstar");
@@ -205,7 +235,7 @@ PlanResult PlanJointPath(const JointSpace& space, const std::vector<double>& sta
   ValidateParams(params);
   if (std::find(PlannerNames().begin(), PlannerNames().end(), params.planner) ==
       PlannerNames().end()) {
-    MakePlanner(params.planner, nullptr);  // throws, naming the known planners
+    MakePlanner(params.planner, nullptr, 0);  // throws, naming the known planners
   }
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   PlanResult r;
@@ -225,7 +255,7 @@ PlanResult PlanJointPath(const JointSpace& space, const std::vector<double>& sta
     objective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
   }
   pdef->setOptimizationObjective(objective);
-  auto planner = MakePlanner(params.planner, si);
+  auto planner = MakePlanner(params.planner, si, params.seed);
   planner->setProblemDefinition(pdef);
   planner->setup();
 
@@ -257,7 +287,7 @@ PlanResult PlanJointPath(const JointSpace& space, const std::vector<double>& sta
   if (params.simplify) {
     // Shortcuts only: OMPL's full simplify() ends with B-spline smoothing, which adds
     // waypoints (each one a stop in our rest-to-rest timing) and cost ~60 ms a query here.
-    og::PathSimplifier simplifier(si);
+    SeededSimplifier simplifier(si, StreamSeed(params.seed, 2));
     const double left = std::max(0.0, params.timeout_s - r.planning_time_s);
     const ob::PlannerTerminationCondition sptc =
         ob::timedPlannerTerminationCondition(left + params.simplify_time_s);

@@ -45,7 +45,12 @@ struct PlanParams {
    * in which case they use the whole budget to shorten the path.
    */
   bool optimize = false;
-  /** Seed of the state samplers (OMPL's simplifier keeps its own, process-wide RNG). */
+  /**
+   * Seed of the plan's RNGs: the state samplers, the planner's own and the path simplifier's.
+   * RRTConnect (default), RRT, RRTstar: the same query and seed give the same path whatever ran
+   * before (not PRM: a second thread; nor KPIECE1, LazyPRM, BIT*: OMPL's process-wide numbers).
+   * Time budgets still end a search early on a slow machine.
+   */
   uint64_t seed = 0;
 };
 

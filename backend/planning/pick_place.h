@@ -178,6 +178,15 @@ class PickPlacePlanner {
   const JointSpace& space() const { return space_; }
   const KinematicChain& chain() const { return chain_; }
   const PickPlaceParams& params() const { return params_; }
+  /**
+   * Seeds what the plans draw (IK restarts, the planner's and the simplifier's RNGs,
+   * PlanParams::seed and IkParams::seed): the same query and seed plan the same way,
+   * whatever was planned before.
+   */
+  void set_seed(uint64_t seed) {
+    params_.plan.seed = seed;
+    params_.ik.seed = seed;
+  }
   /** Tool pose X_WG at full positions q. */
   Eigen::Isometry3d ToolPose(const std::vector<double>& q_full) const;
 

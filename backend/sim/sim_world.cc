@@ -4,6 +4,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 
@@ -115,6 +116,7 @@ struct SupportSpring : btCollisionWorld::ContactResultCallback {
 
 struct SimWorld::Impl {
   const scene::RobotModel* robot = nullptr;
+  std::atomic<uint64_t> commands{0};
   SimParams p;
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
   double table_top_z = 0;
@@ -517,12 +519,17 @@ void SimWorld::SetJointTargets(const std::vector<double>& q) {
     throw std::invalid_argument("SimWorld::SetJointTargets: q has " + std::to_string(q.size()) +
                                 " entries, robot " + std::to_string(m.q.size()));
   }
+  if (q != m.q_to) m.commands.fetch_add(1, std::memory_order_relaxed);
   m.q_to = q;
 }
 
+uint64_t SimWorld::command_count() const { return impl_->commands.load(std::memory_order_relaxed); }
+
 void SimWorld::SetGripperTarget(double finger_position_m) {
   Impl& m = *impl_;
-  m.finger_target = std::clamp(finger_position_m, m.finger_lower, m.finger_upper);
+  const double target = std::clamp(finger_position_m, m.finger_lower, m.finger_upper);
+  if (target != m.finger_target) m.commands.fetch_add(1, std::memory_order_relaxed);
+  m.finger_target = target;
 }
 
 void SimWorld::Step(double duration_s) {

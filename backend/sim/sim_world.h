@@ -2,6 +2,7 @@
 /** @file The physics world: table and objects as rigid bodies, the robot kinematic (Bullet). */
 
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -140,6 +141,12 @@ class SimWorld {
   void SetJointTargets(const std::vector<double>& q);
   /** Gripper opening (finger joint position, m), clamped to its limits. */
   void SetGripperTarget(double finger_position_m);
+  /**
+   * Commands that changed a target so far (SetJointTargets with other positions,
+   * SetGripperTarget with another opening). Any thread may read it: a test checks that no
+   * command reaches the robot after an e-stop.
+   */
+  uint64_t command_count() const;
   /** Advances by round(duration_s / time_step_s) (at least one) fixed physics steps. */
   void Step(double duration_s);
   /** Steps until every object is at rest (see SimParams) or max_s; returns the time taken, s. */

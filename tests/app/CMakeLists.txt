@@ -65,3 +65,12 @@ tandem_add_test(recovery_test LABELS integration slow
 tandem_add_test(route_walk_test LABELS integration
   SOURCES route_walk_test.cc
   LIBS tandem::app PkgConfig::HTTPLIB)
+
+# Issue 10, item 2: every default-scene object picked under three seeds and judged as a whole
+# (placed, released, nothing disturbed), run as one process in shuffled order.
+add_executable(pick_outcome_test pick_outcome_test.cc)
+target_link_libraries(pick_outcome_test PRIVATE tandem::app GTest::gtest GTest::gtest_main)
+tandem_target_warnings(pick_outcome_test)
+add_test(NAME pick_outcome_shuffled
+  COMMAND pick_outcome_test --gtest_shuffle --gtest_random_seed=7)
+set_tests_properties(pick_outcome_shuffled PROPERTIES LABELS "integration;slow" TIMEOUT 1500)

@@ -90,7 +90,7 @@ CompliantOutcome RunOn(const ArmWorld& w, const scene::Scene& scene,
                        const std::function<CompliantRequest(const PickRunner&)>& make) {
   PickRunner runner(scene, *w.robot, w.q_home, PickRunnerParamsFor(*w.robot));
   runner.Settle();
-  const CompliantOutcome o = runner.RunCompliant(make(runner));
+  CompliantOutcome o = runner.RunCompliant(make(runner));
   Print(o);
   return o;
 }
@@ -264,6 +264,26 @@ TEST(CompliantRunnerTest, OutcomeJsonHasThePhasesAndUnits) {
   EXPECT_TRUE(j.contains("peak_support_force_N"));
 }
 
+// The README's figure (issue 10, item 7): the whole 5 x 5 of `tandem grasp-trials`, 25 / 25
+// from the exact target and 23 / 25 with 1-2 cm / 5 deg of error; bounds one under each.
+TEST(CompliantRunnerTest, GraspTrialsReachTheReadmeFigures) {
+  GraspTrialsParams p;
+  p.scene_path = (fs::path(TANDEM_SOURCE_DIR) / "scenes" / "arm_table.json").string();
+  const GraspTrialsResult r = RunGraspTrials(p);
+  std::printf("grasp trials: exact %d / %d, with error %d / %d\n", r.exact_successes,
+              r.exact_trials, r.error_successes, r.error_trials);
+  for (const auto& t : r.trials) {
+    if (!t.success) {
+      std::printf("  failed: %-10s error %d: %s %s\n", t.object.c_str(), t.with_error,
+                  t.outcome.status.c_str(), t.outcome.reason.c_str());
+    }
+  }
+  EXPECT_EQ(r.exact_trials, 25);
+  EXPECT_EQ(r.error_trials, 25);
+  EXPECT_GE(r.exact_successes, 24);
+  EXPECT_GE(r.error_successes, 22);
+}
+
 TEST(CompliantRunnerTest, GraspTrialsRunsThePaperExperimentOnce) {
   // One grasp per object and condition (the full 5 x 5 is `tandem grasp-trials`).
   GraspTrialsParams p;
@@ -283,9 +303,9 @@ TEST(CompliantRunnerTest, GraspTrialsRunsThePaperExperimentOnce) {
 }
 
 // Paper 001's clearing task (Fig. 9) on scenes/rubble.json, built as `tandem clear` builds it:
-// snapshot -> facets -> the chosen compliant action, until no facet remains. At least 6 of
-// the 8 objects of the dropped pile end in the bin (physics decides), within the run's 16
-// actions.
+// snapshot -> facets -> the chosen compliant action, until no facet remains. All 8 objects of
+// the dropped pile end in the bin (physics decides; the README's figure), within the run's 16
+// actions, at least 9 of them successful.
 TEST(CompliantRunnerTest, ClearingRunPutsMostOfThePileIntoTheBin) {
   const fs::path dir = tandem::testing::UniqueTempDir("clearing_test");
   auto db = store::Store::Open(dir);
@@ -336,7 +356,8 @@ TEST(CompliantRunnerTest, ClearingRunPutsMostOfThePileIntoTheBin) {
               s.state.c_str(), s.message.c_str(), static_cast<int>(s.actions.size()), grasps, ok,
               in_bin, pile);
   EXPECT_EQ(pile, 8);
-  EXPECT_GE(in_bin, 6);
+  EXPECT_EQ(in_bin, 8);  // the README's figure (issue 10, item 7): all of the pile
+  EXPECT_GE(ok, 9);
   // The run ends by itself: no facet left, or (the small rocks perception finds no facet on,
   // grasped where their points are, slip out in the transport) failures in a row.
   EXPECT_TRUE(s.state == "done" || s.state == "stopped") << s.state << ": " << s.message;

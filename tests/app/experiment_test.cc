@@ -151,7 +151,10 @@ TEST(ExperimentTest, OneSceneTwoObjectsRunsTheWholeProtocol) {
     if (!t.selection.reached) {
       EXPECT_EQ(t.selection.strokes, p.operator_params.max_strokes);
     }
-    EXPECT_GT(t.selection.iou, 0.5);
+    // These two opaque front-row objects reach the operator's target IoU within the stroke
+    // budget (issue 10, item 2: not merely "some overlap").
+    EXPECT_TRUE(t.selection.reached) << "IoU " << t.selection.iou;
+    EXPECT_GE(t.selection.iou, p.operator_params.target_iou);
     EXPECT_GT(t.selection.segment_ms, 0.0);
     // The fit ran and, for these two opaque objects in the front row, found them.
     EXPECT_EQ(t.fit_status, "ok") << t.reason;
@@ -164,13 +167,9 @@ TEST(ExperimentTest, OneSceneTwoObjectsRunsTheWholeProtocol) {
     const auto pick = nlohmann::json::parse(t.pick_json);
     EXPECT_EQ(pick["object"], t.object);
     EXPECT_EQ(pick["lifted"].get<bool>(), t.lifted);
-    // Success is paper 000's: lifted (a later stage may still fail, e.g. the place).
-    if (t.status == "success") {
-      EXPECT_TRUE(t.lifted);
-    }
-    if (t.status == "unreachable" || t.status == "no_grasps") {
-      EXPECT_FALSE(t.lifted);
-    }
+    // Success is paper 000's: lifted. Both are: the fitted model's grasps lift them.
+    EXPECT_EQ(t.status, "success") << t.reason;
+    EXPECT_TRUE(t.lifted) << t.reason;
   }
   EXPECT_EQ(seen, (std::set<std::string>{"coffee_cup", "soup_can"}));
   // The report: both tables name the objects and the scene; the JSON has every trial.

@@ -86,6 +86,14 @@ class FacetApiTest : public ::testing::Test {
 };
 ServedWorkstation* FacetApiTest::served_ = nullptr;
 
+/** Scene index of a named object, or -1. */
+int ObjectIndex(const Workstation& ws, const std::string& name) {
+  for (size_t i = 0; i < ws.scene().objects.size(); ++i) {
+    if (ws.scene().objects[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
 int FirstWith(const json& facets, const std::string& action) {
   for (const auto& f : facets["facets"]) {
     if (f["is_support"] || f["object"].is_null()) continue;
@@ -271,6 +279,8 @@ TEST_F(FacetApiTest, AGraspOnAFacetAndAPushWhereTheOperatorPointsRunAsCompliantJ
   const int k = FirstWith(fs, "grasp");
   ASSERT_GT(k, 0) << fs.dump();
   const json facet = fs["facets"][k - 1];
+  Workstation& ws = served_->workstation();
+  const auto before = ws.object_poses();
   const json job =
       Post(c, "/api/v1/jobs",
            {{"facet", {{"facets_id", fs["id"]}, {"id", k}}}, {"action", "grasp"}}, 201);
@@ -280,8 +290,18 @@ TEST_F(FacetApiTest, AGraspOnAFacetAndAPushWhereTheOperatorPointsRunAsCompliantJ
   ASSERT_FALSE(end["outcome"].is_null()) << end.dump();
   EXPECT_EQ(end["outcome"]["action"], "grasp");
   EXPECT_FALSE(end["outcome"]["phases"].empty());
-  EXPECT_EQ(end["state"] == "done", end["outcome"]["status"] == "success") << end.dump();
+  // Judged by physics (issue 10, item 2): the object left the table in the hand and lies in
+  // the bin, where it was not before.
+  EXPECT_EQ(end["state"], "done") << end.dump();
+  EXPECT_EQ(end["outcome"]["status"], "success") << end.dump();
+  EXPECT_TRUE(end["outcome"]["lifted"]) << end.dump();
+  EXPECT_TRUE(end["outcome"]["in_bin"]) << end.dump();
   EXPECT_GT(end["outcome"]["sim_time_s"].get<double>(), 0.5);
+  const int held = ObjectIndex(ws, end["outcome"]["object"].get<std::string>());
+  ASSERT_GE(held, 0) << end.dump();
+  EXPECT_FALSE(ws.scene().bin->Contains(before[held].translation()));
+  EXPECT_TRUE(ws.scene().bin->Contains(ws.object_poses()[held].translation()))
+      << ws.scene().objects[held].name << " is not in the bin";
   std::printf("grasp on facet %d (%s): %s\n", k, facet["object"].dump().c_str(),
               end["outcome"].dump().substr(0, 400).c_str());
 
@@ -291,6 +311,7 @@ TEST_F(FacetApiTest, AGraspOnAFacetAndAPushWhereTheOperatorPointsRunAsCompliantJ
   const int p = FirstWith(fs2, "push");
   ASSERT_GT(p, 0) << fs2.dump();
   const json px = fs2["facets"][p - 1]["centroid_px"];
+  const auto before_push = ws.object_poses();
   const json push = Post(c, "/api/v1/jobs",
                          {{"pixel",
                            {{"snapshot_id", sid2},
@@ -302,7 +323,22 @@ TEST_F(FacetApiTest, AGraspOnAFacetAndAPushWhereTheOperatorPointsRunAsCompliantJ
   const json pend = WaitJob(c, push["id"]);
   ASSERT_FALSE(pend["outcome"].is_null()) << pend.dump();
   EXPECT_EQ(pend["outcome"]["action"], "push");
-  EXPECT_NE(pend["outcome"]["status"], "invalid_request") << pend.dump();
+  // The object under the hand moved at least 3 cm away from the robot (paper 001, 5.2: a
+  // push moves it away from the base, in the support plane).
+  EXPECT_EQ(pend["state"], "done") << pend.dump();
+  EXPECT_EQ(pend["outcome"]["status"], "success") << pend.dump();
+  const int moved = ObjectIndex(ws, pend["outcome"]["object"].get<std::string>());
+  ASSERT_GE(moved, 0) << pend.dump();
+  const Eigen::Vector3d target(pend["target_m"][0].get<double>(), pend["target_m"][1].get<double>(),
+                               0.0);
+  Eigen::Vector3d away = target - ws.scene().robot.X_WB.translation();
+  away.z() = 0;
+  const Eigen::Vector3d d =
+      ws.object_poses()[moved].translation() - before_push[moved].translation();
+  std::printf("pushed %s by (%.3f %.3f %.3f) m, %.3f m away from the base\n",
+              ws.scene().objects[moved].name.c_str(), d.x(), d.y(), d.z(),
+              d.dot(away.normalized()));
+  EXPECT_GE(d.dot(away.normalized()), 0.03) << pend.dump();
   std::printf("push at (%s): %s\n", px.dump().c_str(),
               pend["outcome"].dump().substr(0, 400).c_str());
 }
@@ -322,6 +358,55 @@ TEST_F(FacetApiTest, AClearingRunRecordsEachActionAndItsTime) {
   EXPECT_FALSE(a["status"].get<std::string>().empty());
   EXPECT_EQ(Get(c, "/api/v1/jobs/" + a["job_id"].get<std::string>())["origin"], "clearing");
 }
+
+/**
+ * A compliant `action` on the first facet that offers it, at real time, stopped by the e-stop
+ * when its job reports `phase`: the joints in /state stay within 1 mrad for 30 ticks and no
+ * command reaches the simulated robot (issue 10, item 3).
+ */
+void EStopAtPhase(const std::string& action, const std::string& phase) {
+  ServedOptions o = Rubble();
+  o.sim_speed = 1.0;
+  ServedWorkstation srv("facet_estop_" + action + "_" + phase, o);
+  srv.executor().WaitIdle(120);
+  auto c = srv.Client();
+  const std::string sid = Post(c, "/api/v1/snapshots", json::object(), 201)["id"];
+  const json fs = Post(c, "/api/v1/snapshots/" + sid + "/facets", json::object(), 201);
+  const int k = FirstWith(fs, action);
+  ASSERT_GT(k, 0) << "no facet offers " << action;
+  const json job = Post(c, "/api/v1/jobs",
+                        {{"facet", {{"facets_id", fs["id"]}, {"id", k}}},
+                         {"action", action},
+                         {"confirm_first", false}},
+                        201);
+  const std::string id = job["id"];
+  json j;
+  const auto deadline = Clock::now() + std::chrono::seconds(300);
+  while (Clock::now() < deadline) {
+    j = Get(c, "/api/v1/jobs/" + id);
+    const std::string state = j["state"];
+    if ((state == "running" && j["stage"] == phase) || state == "done" || state == "failed" ||
+        state == "cancelled") {
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_EQ(j["state"], "running") << action << " never reached " << phase << ": " << j.dump();
+  ASSERT_EQ(j["stage"], phase) << j.dump();
+  EXPECT_GT(JointMotion(c, 60), 1e-4) << "nothing moved during " << phase;
+  EXPECT_TRUE(Post(c, "/api/v1/estop", json::object(), 200)["engaged"]);
+  ExpectFrozen(c, action + " stopped at " + phase, &srv.executor());
+  EXPECT_EQ(WaitJob(c, id)["state"], "cancelled");
+}
+
+class EStopAtGraspPhase : public ::testing::TestWithParam<const char*> {};
+TEST_P(EStopAtGraspPhase, FreezesTheArm) { EStopAtPhase("grasp", GetParam()); }
+INSTANTIATE_TEST_SUITE_P(CompliantGrasp, EStopAtGraspPhase,
+                         ::testing::Values("launch", "guarded_move", "close", "lift", "transport",
+                                           "drop", "home"),
+                         [](const auto& info) { return std::string(info.param); });
+
+TEST(FacetEStop, TheEStopFreezesAPush) { EStopAtPhase("push", "push"); }
 
 // Issue 10, item 3: the e-stop during a compliant grasp and during the clearing task freezes
 // the arm (30 ticks within 1 mrad) and ends the job cancelled; the clearing task stops.

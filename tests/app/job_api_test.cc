@@ -312,5 +312,56 @@ TEST(JobApi, TheEStopFreezesARunningPick) {
               running["stage"].get<std::string>().c_str(), 100 * running["progress"].get<double>());
 }
 
+/**
+ * Runs a pick of `object` at real time until its job reports `stage`, engages the e-stop and
+ * checks the freeze: the joints in /state within 1 mrad for 30 ticks and no command reaching
+ * the simulated robot (issue 10, item 3).
+ */
+void EStopAt(const std::string& object, const std::string& stage) {
+  ServedOptions o = WithRobot();
+  o.sim_speed = 1.0;  // real time: each stage lasts long enough to be caught
+  Served srv("estop_at_" + stage, o);
+  auto c = srv.Client();
+  const json j = Post(c, "/api/v1/jobs", {{"object", object}, {"confirm_first", false}}, 201);
+  const std::string id = j["id"];
+  json now;
+  const auto deadline = Clock::now() + std::chrono::seconds(300);
+  while (Clock::now() < deadline) {
+    now = Get(c, "/api/v1/jobs/" + id);
+    const std::string state = now["state"];
+    if ((state == "running" && now["stage"] == stage) || state == "done" || state == "failed" ||
+        state == "cancelled") {
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_EQ(now["state"], "running") << "the pick never reached " << stage << ": " << now.dump();
+  ASSERT_EQ(now["stage"], stage) << now.dump();
+  // Something moves at this stage (the arm, the fingers or the base), or the freeze would
+  // prove nothing.
+  const double moved = JointMotion(c, 120);
+  std::printf("%s: joints moved %.2e rad in 120 ms before the stop\n", stage.c_str(), moved);
+  EXPECT_GT(moved, 1e-4) << "nothing moved during " << stage;
+  EXPECT_TRUE(Post(c, "/api/v1/estop", json::object(), 200)["engaged"]);
+  ExpectFrozen(c, object + " stopped at " + stage, &srv.executor());
+  const json end = WaitJob(c, id, {"cancelled", "failed", "done"});
+  EXPECT_EQ(end["state"], "cancelled") << end.dump();
+  // A new job is refused while the e-stop is engaged, and nothing moves.
+  ExpectError(c, "/api/v1/jobs", {{"object", object}}, 409, "estop_engaged", "");
+  ExpectFrozen(c, object + " after the refused job", &srv.executor());
+}
+
+class EStopAtStage : public ::testing::TestWithParam<const char*> {};
+
+// Every stage of a front-row pick (the gripper stages too), and the drive of a back-row one.
+TEST_P(EStopAtStage, FreezesTheRobot) { EStopAt(kTarget, GetParam()); }
+
+INSTANTIATE_TEST_SUITE_P(PickStages, EStopAtStage,
+                         ::testing::Values("pregrasp", "approach", "close", "lift", "carry",
+                                           "lower", "release", "retreat", "home"),
+                         [](const auto& info) { return std::string(info.param); });
+
+TEST(JobApi, TheEStopFreezesTheDriveBeforeABackRowPick) { EStopAt("saucer", "drive"); }
+
 }  // namespace
 }  // namespace tandem::app

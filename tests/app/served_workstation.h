@@ -149,9 +149,11 @@ inline double JointMotion(httplib::Client& c, int ms) {
  * After an e-stop: /state's joints stay within 1 mrad of where they are now for 30 control
  * ticks (1/60 s each, read every tick), the issue 10 criterion of a frozen arm.
  */
-inline void ExpectFrozen(httplib::Client& c, const std::string& what) {
+inline void ExpectFrozen(httplib::Client& c, const std::string& what,
+                         const RobotExecutor* executor = nullptr) {
   // The stop lands within a tick; the first reading after it is the reference.
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const uint64_t commands0 = executor ? executor->robot_commands() : 0;
   const std::vector<double> q0 = JointPositions(c);
   double worst = 0;
   for (int tick = 0; tick < 30; ++tick) {
@@ -163,6 +165,11 @@ inline void ExpectFrozen(httplib::Client& c, const std::string& what) {
   std::printf("%s: joints moved at most %.2e rad over 30 ticks after the e-stop\n", what.c_str(),
               worst);
   EXPECT_LT(worst, 1e-3) << what << ": the arm still moves after the e-stop";
+  if (executor) {
+    // Nothing was commanded meanwhile: no target of the simulated robot changed.
+    EXPECT_EQ(executor->robot_commands(), commands0)
+        << what << ": commands reached the robot after the e-stop";
+  }
 }
 
 }  // namespace tandem::app

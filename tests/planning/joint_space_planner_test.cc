@@ -78,6 +78,47 @@ TEST(JointSpacePlannerTest, PlannedPathIsCollisionFreeWhenDenselyRechecked) {
   }
 }
 
+// Issue 10, item 5: a plan depends on its query and seed, not on the plans before it (OMPL's
+// process-wide generator no longer feeds the planner's or the simplifier's RNG).
+TEST(JointSpacePlannerTest, ThePlansBeforeAQueryDoNotChangeItsPath) {
+  DefaultWorld w = DefaultWorld::Load();
+  sim::CollisionChecker checker(w.scene, *w.robot, {w.q_home});
+  const JointSpace space = MakeJointSpace(*w.robot, testing::ArmJoints());
+  const ValidityFn valid = BulletValidity(checker, space, w.q_home, 0.01);
+  const std::vector<double> start = space.Extract(w.q_home);
+  const auto goal = GoalFor(w, space, valid, ForwardGrasp({0.62, 0.0, 0.86}, 0.5));
+  const auto other = GoalFor(w, space, valid, ForwardGrasp({0.60, 0.15, 0.90}, 0.3));
+  for (const char* planner : {"RRTConnect", "RRT", "RRTstar"}) {
+    SCOPED_TRACE(planner);
+    PlanParams params;
+    params.planner = planner;
+    // Budgets that never bind, even on a loaded machine: a budget that ends the shortcuts
+    // early changes the path (the one way time still enters a plan).
+    params.timeout_s = 60.0;
+    params.simplify_time_s = 60.0;
+    params.seed = 11;
+    const PlanResult first = PlanJointPath(space, start, goal, valid, params);
+    ASSERT_EQ(first.status, PlanStatus::kSolved) << first.reason;
+    // Other plans in between, with other seeds, drawing from every RNG a plan has.
+    for (uint64_t s = 1; s <= 3; ++s) {
+      PlanParams between = params;
+      between.seed = 100 + s;
+      EXPECT_EQ(PlanJointPath(space, start, other, valid, between).status, PlanStatus::kSolved);
+    }
+    const PlanResult again = PlanJointPath(space, start, goal, valid, params);
+    ASSERT_EQ(again.status, PlanStatus::kSolved) << again.reason;
+    EXPECT_EQ(again.path, first.path) << "same query, same seed, another path";
+    EXPECT_EQ(again.raw_waypoints, first.raw_waypoints);
+    // And the seed matters: another seed samples another tree (RRT-like planners' raw paths
+    // differ in length almost surely).
+    PlanParams reseeded = params;
+    reseeded.seed = 12;
+    const PlanResult third = PlanJointPath(space, start, goal, valid, reseeded);
+    ASSERT_EQ(third.status, PlanStatus::kSolved) << third.reason;
+    EXPECT_NE(third.validity_checks, first.validity_checks);
+  }
+}
+
 TEST(JointSpacePlannerTest, EndpointsInCollisionAreStatuses) {
   DefaultWorld w = DefaultWorld::Load();
   sim::CollisionChecker checker(w.scene, *w.robot, {w.q_home});

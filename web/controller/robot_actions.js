@@ -42,7 +42,10 @@ export function createRobotActions(ctx, refreshView) {
     const what = `${job.id} ${jobTitle(job)}`;
     if (job.state === 'planning') log(`${what}: planning…`);
     if (job.state === 'awaiting_confirmation' && job.preview) {
-      log(`${what}: plan ready in ${Math.round(job.preview.plan_ms)} ms · Enter runs it`, 'ok');
+      const plan = job.preview.drive_first
+        ? 'out of reach from here: the base drives near it first, then plans the pick'
+        : `plan ready in ${Math.round(job.preview.plan_ms)} ms`;
+      log(`${what}: ${plan} · Enter runs it`, 'ok');
     }
     if (job.state === 'running') log(`${what}: running`);
     if (isTerminal(job.state)) {

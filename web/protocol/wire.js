@@ -222,6 +222,7 @@ export const API_PREFIX = '/api/v1';
  * @property {number} grasp_index
  * @property {string} grasp_kind
  * @property {number} grasps_tried
+ * @property {boolean} [drive_first]  Out of reach from where the base stands: the base drives near the object first, then the pick is planned (no tool path yet).
  * @property {[number, number, number]} grasp_xyz_m  Tool frame origin at the grasp, world.
  * @property {[number, number, number][]} tool_path_m  Tool origin along pre-grasp, approach and lift, world.
  * @property {number} plan_ms

@@ -46,6 +46,7 @@ export function shownPlan(s) {
   const j = focusJob(s.robot);
   if (!j || isTerminal(j.state) || !j.preview || j.preview.status !== 'planned') return null;
   if (j.state !== 'awaiting_confirmation' && j.state !== 'running') return null;
+  if (j.preview.drive_first) return null;  // no arm path until the base has driven
   return { id: j.id, path: j.preview.tool_path_m, grasp: j.preview.grasp_xyz_m ?? null };
 }
 

@@ -226,7 +226,9 @@ export class RobotPanel {
       const what = j.kind === 'compliant' ? `${j.action ?? p.grasp_kind}: launch and approach`
         : `grasp ${p.grasp_index + 1} (${p.grasp_kind || '—'})`;
       const tried = j.kind === 'compliant' ? '' : ` · ${p.grasps_tried} tried`;
-      this.preview.textContent = ok
+      this.preview.textContent = ok && p.drive_first
+        ? `out of reach from here: the base drives near it first, then plans the grasp${awaitingHint(j)}`
+        : ok
         ? `${what} · plan ${Math.round(p.plan_ms)} ms · path ${pathLengthM(p.tool_path_m).toFixed(2)} m${tried}${awaitingHint(j)}`
         : `no plan: ${p.status}${p.reason ? ` · ${p.reason}` : ''}`;
     } else {
