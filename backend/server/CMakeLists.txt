@@ -13,7 +13,7 @@ file(GLOB TANDEM_WEB_FILES CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/web
   ${PROJECT_SOURCE_DIR}/web/transport/*.js
   ${PROJECT_SOURCE_DIR}/web/state/*.js
   ${PROJECT_SOURCE_DIR}/web/views/*.js
-  ${PROJECT_SOURCE_DIR}/web/controller/*.js)
+  ${PROJECT_SOURCE_DIR}/web/actions/*.js)
 
 set(web_abs "")
 set(web_names "")

@@ -3,6 +3,8 @@
 import { byId, make } from './dom.js';
 import { SHORTCUTS } from './shortcuts.js';
 
+/** @typedef {import('../state/update.js').AppState} AppState */
+
 export class HelpOverlay {
   /** @param {(open: boolean) => void} onToggle */
   constructor(onToggle) {
@@ -27,8 +29,8 @@ export class HelpOverlay {
     this.root.addEventListener('pointerdown', (e) => { if (e.target === this.root) onToggle(false); });
   }
 
-  /** @param {boolean} open */
-  render(open) {
-    this.root.hidden = !open;
+  /** @param {AppState} s */
+  render(s) {
+    this.root.hidden = !s.helpOpen;
   }
 }

@@ -1,40 +1,41 @@
 // @ts-check
 /**
  * @file The live head camera: an <img> on the MJPEG stream. The browser decodes the stream
- * itself; when it fails we retry with a backoff, and the app restarts it on every reconnect.
+ * itself; the view reports its first frame and its failure, and the connection actions
+ * (actions/connection_actions.js) open it again: with a backoff after a failure, at once on
+ * every reconnect.
  */
-import { backoffMs } from '../transport/connection.js';
 import { byId, formatDeg } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 
+/**
+ * @typedef {object} LiveViewCallbacks
+ * @property {() => void} onFrame  The stream shows a frame (after open()).
+ * @property {() => void} onError  The stream failed.
+ */
+
 export class LiveView {
   /**
    * @param {string} url  MJPEG stream URL.
-   * @param {(live: AppState['live']) => void} onLive
+   * @param {LiveViewCallbacks} cb
    */
-  constructor(url, onLive) {
+  constructor(url, cb) {
     this.url = url;
-    this.onLive = onLive;
+    this.cb = cb;
     this.img = byId('live-img', HTMLImageElement);
     this.msg = byId('live-msg', HTMLElement);
     this.badge = byId('live-badge', HTMLElement);
     this.meta = byId('live-meta', HTMLElement);
     this.foot = byId('live-foot', HTMLElement);
-    this.attempt = 0;
-    /** @type {ReturnType<typeof setTimeout> | null} */
-    this.retry = null;
     /** @type {ReturnType<typeof setInterval> | null} */
     this.watch = null;
     this.img.addEventListener('load', () => this.onFrame());
-    this.img.addEventListener('error', () => this.onError());
+    this.img.addEventListener('error', () => cb.onError());
   }
 
   /** (Re)opens the stream now. */
-  restart() {
-    if (this.retry) clearTimeout(this.retry);
-    this.retry = null;
-    this.onLive('loading');
+  open() {
     // A fresh URL makes the browser open a new connection instead of reusing a dead one.
     this.img.src = `${this.url}?t=${Date.now()}`;
     // Not every browser fires 'load' for a multipart stream: also watch for the first frame.
@@ -45,16 +46,8 @@ export class LiveView {
   onFrame() {
     if (this.watch) clearInterval(this.watch);
     this.watch = null;
-    this.attempt = 0;
     this.meta.textContent = `${this.img.naturalWidth}×${this.img.naturalHeight} · MJPEG`;
-    this.onLive('live');
-  }
-
-  onError() {
-    this.onLive('lost');
-    this.attempt += 1;
-    if (this.retry) clearTimeout(this.retry);
-    this.retry = setTimeout(() => this.restart(), backoffMs(this.attempt));
+    this.cb.onFrame();
   }
 
   /** @param {AppState} s */

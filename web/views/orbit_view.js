@@ -2,12 +2,12 @@
 /**
  * @file The 3D view: a server-rendered image of robot and scene from an orbit camera. Drag
  * (mouse, pen or one finger) orbits, wheel or two-finger pinch zooms; images are requested
- * with at most one in flight, the newest pose winning. Issue 9, item 7: `D` enlarges it into
- * the snapshot's place; a previewed plan is framed (orbit target and distance) and its tool
- * path stays drawn while the job runs; the snapshot's point cloud and the robot's frames can
- * be shown; with one grasp chosen, only that gripper is drawn.
+ * through requestView (actions/orbit_actions.js: at most one in flight, the newest pose
+ * winning) and come back to show(). Issue 9, item 7: `D` enlarges it into the snapshot's
+ * place; a previewed plan is framed (orbit target and distance) and its tool path stays drawn
+ * while the job runs; the snapshot's point cloud and the robot's frames can be shown; with one
+ * grasp chosen, only that gripper is drawn.
  */
-import { LatestWins } from '../transport/http.js';
 import { DEFAULT_ORBIT, orbitDrag, orbitZoom } from '../state/update.js';
 import { apply, orbitCamera, project as orbitProject, rigidFromPose } from '../state/camera.js';
 import { fitMarkers } from '../state/selection.js';
@@ -22,12 +22,24 @@ import { drawMarkers } from './selection_view.js';
 /** @typedef {import('../protocol/wire.js').SelectionFit} SelectionFit */
 /** @typedef {import('../protocol/wire.js').FacetRef} FacetRef */
 /** @typedef {import('../state/camera.js').Vec3} Vec3 */
-/** @typedef {{ facets_id?: string, facet?: number, frames?: boolean }} ViewExtras */
+
+/**
+ * @typedef {object} ViewRequest  One image of the 3D view.
+ * @property {Orbit} orbit
+ * @property {FacetRef | null} facet  The facet whose COG and axes the server draws in.
+ * @property {boolean} frames  The robot's frames drawn in.
+ */
+
+/**
+ * @typedef {object} ViewSink  Where a requested image goes (the view itself).
+ * @property {() => { w: number, h: number }} requestSize  Pixel size to request, asked when the request goes out.
+ * @property {(bitmap: ImageBitmap, req: ViewRequest) => void} show  Draws the answer.
+ */
 
 /**
  * @typedef {object} OrbitViewOptions
- * @property {(orbit: Orbit, width: number, height: number, extra: ViewExtras) => Promise<Blob>} fetchView
- * @property {(snapshotId: string) => Promise<ArrayBuffer>} fetchCloud  The snapshot's cloud.pcd.
+ * @property {(req: ViewRequest, sink: ViewSink) => void} requestView  One request in flight, the newest winning (actions/orbit_actions.js).
+ * @property {(snapshotId: string) => Promise<ArrayBuffer>} loadCloud  The snapshot's cloud.pcd.
  * @property {() => Orbit} getOrbit
  * @property {(orbit: Orbit) => void} setOrbit
  * @property {(message: string) => void} onError
@@ -104,10 +116,11 @@ export function shownFacet(s) {
   return s.facets.on && set && s.facets.selected !== null ? { facets_id: set.id, id: s.facets.selected } : null;
 }
 
+/** @implements {ViewSink} */
 export class OrbitView {
   /** @param {OrbitViewOptions} opt */
   constructor(opt) {
-    const { fetchView, getOrbit, setOrbit, onError } = opt;
+    const { getOrbit, setOrbit } = opt;
     this.opt = opt;
     this.getOrbit = getOrbit;
     this.setOrbit = setOrbit;
@@ -158,19 +171,6 @@ export class OrbitView {
     /** @type {{ id: string, xyz: Float32Array, rgb: Uint8Array, n: number } | null} */
     this.cloud = null;
     this.cloudLoading = '';
-    this.loader = new LatestWins(async (/** @type {{ orbit: Orbit, facet: FacetRef | null, frames: boolean }} */ req) => {
-      const { w, h } = this.requestSize();
-      const { orbit, facet, frames } = req;
-      try {
-        const extra = { ...(facet ? { facets_id: facet.facets_id, facet: facet.id } : {}), ...(frames ? { frames: true } : {}) };
-        const bitmap = await createImageBitmap(await fetchView(orbit, w, h, extra));
-        this.paint(bitmap, orbit);
-        this.canvas.dataset.facet = facet ? `${facet.facets_id}:${facet.id}` : '';
-        this.canvas.dataset.axes = String(frames);
-      } catch (e) {
-        onError(`3D view: ${e instanceof Error ? e.message : e}`);
-      }
-    });
     this.bindPointer();
     byId('orbit-reset', HTMLButtonElement).addEventListener('click', () => setOrbit(DEFAULT_ORBIT));
   }
@@ -180,7 +180,7 @@ export class OrbitView {
    * moving). At most one request is in flight; refreshes meanwhile collapse into one.
    */
   refresh() {
-    this.loader.push({ orbit: this.getOrbit(), facet: this.facet, frames: this.frames });
+    this.opt.requestView({ orbit: this.getOrbit(), facet: this.facet, frames: this.frames }, this);
   }
 
   /** Pixel size to request: the canvas's CSS size times the device pixel ratio (max 2). */
@@ -189,6 +189,14 @@ export class OrbitView {
     const dpr = Math.min(2, window.devicePixelRatio || 1);
     const w = Math.max(160, Math.min(1280, Math.round(r.width * dpr)));
     return { w, h: Math.round((w * 3) / 4) };
+  }
+
+  /** An image asked for with requestView. @param {ImageBitmap} bitmap @param {ViewRequest} req */
+  show(bitmap, req) {
+    const { facet, frames } = req;
+    this.paint(bitmap, req.orbit);
+    this.canvas.dataset.facet = facet ? `${facet.facets_id}:${facet.id}` : '';
+    this.canvas.dataset.axes = String(frames);
   }
 
   /** @param {ImageBitmap} bitmap @param {Orbit} orbit */
@@ -259,7 +267,7 @@ export class OrbitView {
     if (this.cloudLoading === snap.id || this.cloud?.id === snap.id || !snap.X_WC) return;
     this.cloudLoading = snap.id;
     try {
-      const pcd = parsePcd(await this.opt.fetchCloud(snap.id), CLOUD_POINTS);
+      const pcd = parsePcd(await this.opt.loadCloud(snap.id), CLOUD_POINTS);
       const X_WC = rigidFromPose(snap.X_WC);
       const xyz = new Float32Array(3 * pcd.n);
       for (let i = 0; i < pcd.n; i++) {
@@ -358,7 +366,7 @@ export class OrbitView {
       this.facetKey = key;
       this.facet = facet;
       this.frames = s.orbitLayers.frames;
-      this.loader.push({ orbit: o, facet, frames: this.frames });
+      this.opt.requestView({ orbit: o, facet, frames: this.frames }, this);
       // The newest orbit asked for, written like data-orbit: equal once the view has caught up.
       this.canvas.dataset.wanted = orbitKey(o);
     }

@@ -19,6 +19,11 @@ export class ScrollCue {
     new ResizeObserver(() => this.update()).observe(this.box);
   }
 
+  /** After every state change: panels may have appeared or grown. */
+  render() {
+    this.update();
+  }
+
   /** Recomputes what lies below the fold (cheap: a few bounding boxes). */
   update() {
     const box = this.box.getBoundingClientRect();

@@ -1,9 +1,27 @@
 // @ts-check
 /** @file The top bar: scene name and the connection indicator. */
-import { describeConnection } from '../transport/connection.js';
 import { byId } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
+
+/**
+ * The dot color and words for the connection indicator.
+ * @param {AppState['connection']} c @param {number} nowMs  performance.now().
+ * @returns {{ tone: 'ok' | 'warn' | 'bad', text: string }}
+ */
+export function describeConnection(c, nowMs) {
+  switch (c.kind) {
+    case 'connected': return { tone: 'ok', text: 'connected' };
+    case 'connecting': return { tone: 'warn', text: 'connecting…' };
+    case 'unauthorized': return { tone: 'bad', text: 'no access: open the URL printed by tandem serve' };
+    case 'reconnecting':
+    case 'offline': {
+      const s = c.retryAtMs === null ? 0 : Math.max(0, Math.ceil((c.retryAtMs - nowMs) / 1000));
+      const prefix = c.kind === 'offline' ? 'offline' : 'reconnecting';
+      return { tone: c.kind === 'offline' ? 'bad' : 'warn', text: s > 0 ? `${prefix} · retry in ${s}s` : `${prefix}…` };
+    }
+  }
+}
 
 export class TopBar {
   /** @param {() => void} onReconnect */
@@ -15,8 +33,8 @@ export class TopBar {
     this.conn.addEventListener('click', onReconnect);
   }
 
-  /** @param {AppState} s @param {number} nowMs */
-  render(s, nowMs) {
+  /** @param {AppState} s @param {number} [nowMs]  For the reconnect countdown. */
+  render(s, nowMs = performance.now()) {
     const w = s.workstation;
     this.sceneName.textContent = w ? w.scene.name : '—';
     this.sceneMeta.textContent = w

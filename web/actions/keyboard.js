@@ -68,8 +68,8 @@ function applies(s, id) {
 /**
  * Installs the key handlers.
  * @param {Context} ctx
- * @param {(id: ActionId, fine: boolean) => void} perform  Runs an action (app.js).
- * @param {(what: ReturnType<typeof escapeMeaning>) => void} onEscape  Esc and Pause.
+ * @param {(id: ActionId, fine: boolean) => void} perform  Runs a shortcut's action (shortcut_actions.js).
+ * @param {(what: ReturnType<typeof escapeMeaning>) => void} onEscape  Esc and Pause (shortcut_actions.js).
  */
 export function installKeyboard(ctx, perform, onEscape) {
   // Capture phase on the window: before any element's own handler, whatever has focus.

@@ -4,7 +4,7 @@
  * place target and the grasp choice. Jobs are the server's: every answer and SSE "job" event
  * goes through onJob into the store, which never lets a late copy move a job back.
  */
-import { isTerminal, jobTitle, outcomeLine, robotMoving, tablePointAtPixel } from '../state/robot.js';
+import { awaitingJob, focusJob, isTerminal, jobTitle, outcomeLine, robotMoving, tablePointAtPixel } from '../state/robot.js';
 import { clearingRunning } from '../state/clearing.js';
 import { pickableFit } from '../views/robot_panel.js';
 import { messageOf, refusal } from './context.js';
@@ -192,5 +192,26 @@ export function createRobotActions(ctx, refreshView) {
     const i = ((g === null ? 0 : g + 1) + step + n) % n;
     dispatch({ type: 'robot/grasp', grasp: i === 0 ? null : i - 1 });
   }
-  return { onJob, pick, confirmJob, cancelJob, engageEStop, releaseEStop, placeAtPixel, stepGrasp, homeArm, gripper, jog };
+  return {
+    onJob, pick, confirmJob, cancelJob, engageEStop, releaseEStop, placeAtPixel, stepGrasp, homeArm, gripper, jog,
+    /** Enter: runs the job that awaits confirmation. */
+    confirmAwaiting() {
+      const j = awaitingJob(store.get().robot);
+      if (j) void confirmJob(j.id);
+    },
+    /** Backspace: cancels the featured job unless it has ended. */
+    cancelFocused() {
+      const j = focusJob(store.get().robot);
+      if (j && !isTerminal(j.state)) void cancelJob(j.id);
+    },
+    /** A grasp chip (null: auto). @param {number | null} grasp */
+    chooseGrasp: (grasp) => dispatch({ type: 'robot/grasp', grasp }),
+    /** T, Place at: the next click on the snapshot chooses the place target (again: not). */
+    toggleChoosePlace: () => dispatch({ type: 'robot/choose-place', on: !store.get().robot.choosingPlace }),
+    /** U: no place target (put it back where it was). */
+    clearPlace: () => dispatch({ type: 'robot/place', place: null }),
+    /** E, Jog…: the jog dialog open / closed. */
+    toggleJog: () => dispatch({ type: 'jog/open', open: !store.get().jogOpen }),
+    closeJog: () => dispatch({ type: 'jog/open', open: false }),
+  };
 }

@@ -5,13 +5,14 @@
  * which comes later (SSE "selection_fit"), is fetched if its event does not come.
  */
 import { ApiError } from '../transport/http.js';
-import { currentDoc, fitPending, needsResync } from '../state/selection.js';
+import { currentDoc, fitPending, MODES, needsResync, shownMode } from '../state/selection.js';
 import { messageOf } from './context.js';
 
 /** @typedef {import('./context.js').Context} Context */
 /** @typedef {import('../protocol/wire.js').SelectionAnswer} SelectionAnswer */
 /** @typedef {import('../protocol/wire.js').SegmentationMode} SegmentationMode */
 /** @typedef {import('../state/selection.js').SelectionOp} SelectionOp */
+/** @typedef {import('../state/selection.js').SelectionTool} SelectionTool */
 
 /** @param {Context} ctx */
 export function createSelectionActions(ctx) {
@@ -148,5 +149,33 @@ export function createSelectionActions(ctx) {
     if (currentDoc(sel)?.mode !== mode) void sendSelectionOp({ op: 'mode', mode }, performance.now());
   }
 
-  return { startSelection, sendSelectionOp, setSelectionMode };
+  /** @param {number} brushPx */
+  const setBrush = (brushPx) => dispatch({ type: 'selection/brush', brushPx });
+
+  return {
+    startSelection,
+    sendSelectionOp,
+    setSelectionMode,
+    /** A stroke released on the snapshot. @param {import('../protocol/wire.js').Stroke} stroke @param {number} releasedAt */
+    stroke: (stroke, releasedAt) => sendSelectionOp({ op: 'stroke', stroke }, releasedAt),
+    /** Undo, redo, clear (buttons and keys). @param {'undo' | 'redo' | 'clear'} op */
+    edit: (op) => sendSelectionOp({ op }, performance.now()),
+    /** M: the next cues (RGB, range, RGB+D). */
+    cycleMode() {
+      const m = shownMode(store.get().selection) ?? 'color+range';
+      setSelectionMode(MODES[(MODES.indexOf(m) + 1) % MODES.length]);
+    },
+    /** The tool buttons. @param {SelectionTool} tool */
+    setTool: (tool) => dispatch({ type: 'selection/tool', tool }),
+    /** N, F, B: the tool, and the selection layer back (the facet layer would hide it). @param {SelectionTool} tool */
+    useTool(tool) {
+      if (store.get().facets.on) dispatch({ type: 'facets/show', on: false });
+      dispatch({ type: 'selection/tool', tool });
+    },
+    setBrush,
+    /** [ / ]: the brush by `stepPx`. @param {number} stepPx */
+    stepBrush: (stepPx) => setBrush(store.get().selection.brushPx + stepPx),
+    /** V: the mask overlay on / off. */
+    toggleOverlay: () => dispatch({ type: 'selection/overlay', overlay: !store.get().selection.overlay }),
+  };
 }

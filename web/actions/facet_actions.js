@@ -1,8 +1,8 @@
 // @ts-check
 /**
  * @file Facets and compliant actions (issue 5; paper 001, sections 4-8): the facet view on a
- * snapshot, the context menu's actions as compliant jobs, the operator's support points, and
- * the clearing task.
+ * snapshot, the context menu's actions as compliant jobs and the operator's support points.
+ * The clearing task is in clearing_actions.js.
  */
 import { facetById, facetsRequest, needsFacets, setFor, stepFacet } from '../state/facets.js';
 import { clearingRunning } from '../state/clearing.js';
@@ -15,11 +15,10 @@ import { refusal } from './context.js';
 
 /**
  * @param {Context} ctx
- * @param {(job: Job) => void} onJob  The robot controller's job intake.
+ * @param {(job: Job) => void} onJob  The job intake of robot_actions.js.
  */
 export function createFacetActions(ctx, onJob) {
   const { store, dispatch, api, log, refuse } = ctx;
-  // --- Facets and compliant actions (issue 5; paper 001) ------------------------------------
 
   /**
    * Computes the facets of a snapshot (with the operator's support points when three are
@@ -149,60 +148,25 @@ export function createFacetActions(ctx, onJob) {
     if (s.snapshot && set?.support.source === 'operator') await computeFacets(s.snapshot.id);
   }
 
-  // --- Clearing task (issue 5, item 6) ------------------------------------------------------
-
-  /** SSE "clearing". @param {import('../protocol/wire.js').ClearingDoc} doc */
-  function onClearing(doc) {
-    const before = store.get().clearing.doc;
-    dispatch({ type: 'clearing/doc', doc });
-    const last = doc.actions.at(-1);
-    if (last && last.n !== before?.actions.at(-1)?.n) {
-      log(`clearing #${last.n}: ${last.action} facet ${last.facet}${last.object ? ` (${last.object.replaceAll('_', ' ')})` : ''} · ${last.status} · ${last.time_s.toFixed(1)} s`,
-        last.status === 'success' ? 'ok' : 'warn');
-    }
-    // The task's latest facet set (on the snapshot it took, which SSE "snapshot" shows).
-    const id = doc.facets_id;
-    if (id && !store.get().facets.sets.some((x) => x.id === id)) {
-      api.facetSet(id).then((set) => dispatch({ type: 'facets/computed', set }), () => {});
-    }
-    if (doc.state !== before?.state && (doc.state === 'done' || doc.state === 'stopped')) {
-      log(`clearing ${doc.state}: ${doc.actions.length} actions, ${doc.remaining_facets} facets left`, doc.state === 'done' ? 'ok' : 'warn');
-    }
-  }
-
-  async function startClearing() {
-    const s = store.get();
-    if (!s.robot.available) return refuse('clear table: this server runs no robot jobs');
-    if (s.clearing.busy || clearingRunning(s.clearing)) return;
-    if (s.robot.estop.engaged) {
-      dispatch({ type: 'clearing/failed', message: 'the e-stop is engaged: release it first (Ctrl Shift E)' });
-      return refuse('clear table: the e-stop is engaged: release it first (Ctrl Shift E)');
-    }
-    dispatch({ type: 'clearing/busy' });
-    try {
-      dispatch({ type: 'clearing/doc', doc: await api.startClearing({ mode: 'auto' }), fresh: true });
-      log('clearing the table (auto)…');
-      dispatch({ type: 'action', action: 'clearing started' });
-    } catch (e) {
-      dispatch({ type: 'clearing/failed', message: refusal(e) });
-      log(`clearing: ${refusal(e)}`, 'bad');
-    }
-  }
-
-  async function stopClearing() {
-    if (!clearingRunning(store.get().clearing)) return;
-    dispatch({ type: 'clearing/busy' });
-    try {
-      dispatch({ type: 'clearing/doc', doc: await api.stopClearing(), fresh: true });
-      dispatch({ type: 'action', action: 'clearing stopped' });
-    } catch (e) {
-      dispatch({ type: 'clearing/failed', message: refusal(e) });
-      log(`clearing stop: ${refusal(e)}`, 'bad');
-    }
-  }
+  /** @param {number | null} facet */
+  const select = (facet) => {
+    dispatch({ type: 'facets/menu', menu: null });
+    dispatch({ type: 'facets/select', facet });
+  };
 
   return {
     computeFacets, toggleFacets, openFacetMenu, openMenuOnSelected, cycleFacet, actFromMenu,
-    addSupportPoint, markSupport, clearSupport, onClearing, startClearing, stopClearing,
+    addSupportPoint, markSupport, clearSupport, select,
+    /** The facet under the pointer (null: none). @param {number | null} facet */
+    hover: (facet) => dispatch({ type: 'facets/hover', facet }),
+    /** A right-click or long press on the snapshot. @param {number} u @param {number} v @param {number | null} facet */
+    openMenuAt: (u, v, facet) => openFacetMenu(u, v, facet, 'pointer'),
+    closeMenu: () => dispatch({ type: 'facets/menu', menu: null }),
+    /** Y, All: facets out of the work area shown too (or not). */
+    toggleShowAll: () => dispatch({ type: 'facets/show-all', on: !store.get().facets.showAll }),
+    /** The "act now" setting (no preview, no Enter). @param {boolean} on */
+    setActNow: (on) => dispatch({ type: 'act-now', on }),
+    /** facets.png of a set. @param {string} facetsId */
+    facetsPngUrl: (facetsId) => api.facetImageUrl(facetsId, 'facets.png'),
   };
 }
