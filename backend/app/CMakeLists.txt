@@ -25,7 +25,7 @@ add_library(tandem::app ALIAS tandem_app)
 target_link_libraries(tandem_app
   PUBLIC tandem::common tandem::scene tandem::render tandem::sensor tandem::perception
          tandem::store tandem::server
-  PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3)
+  PRIVATE nlohmann_json::nlohmann_json)
 tandem_target_warnings(tandem_app)
 
 add_executable(tandem main.cc)
@@ -33,8 +33,9 @@ target_link_libraries(tandem PRIVATE tandem_app)
 tandem_target_warnings(tandem)
 
 # Issue 4: pick and place run in physics, `tandem pick` and `tandem plan` (robot_commands.h).
-target_sources(tandem_app PRIVATE pick_runner.cc pick_command.cc plan_command.cc)
-target_sources(tandem_app PRIVATE robot_executor.cc job_routes.cc job_record.cc)
+target_sources(tandem_app PRIVATE pick_runner.cc pick_execution.cc pick_stages.cc base_motion.cc pick_wire.cc
+  pick_command.cc plan_command.cc)
+target_sources(tandem_app PRIVATE robot_executor.cc robot_jobs.cc job_routes.cc job_record.cc)
 target_link_libraries(tandem_app PUBLIC tandem::planning tandem::sim tandem::grasp)
 
 # Issue 4: paper 000's experiment protocol (`tandem experiment`).
@@ -42,5 +43,6 @@ target_sources(tandem_app PRIVATE experiment.cc experiment_command.cc)
 
 # Facets of natural objects (issue 5, paper 001): facet sets, compliant jobs, the clearing task.
 target_sources(tandem_app PRIVATE facet_service.cc facet_routes.cc clearing_task.cc clearing_command.cc)
-target_sources(tandem_app PRIVATE compliant_runner.cc compliant_experiment.cc motion_runner.cc)
+target_sources(tandem_app PRIVATE compliant_runner.cc compliant_motion.cc compliant_grasp.cc
+  compliant_push.cc compliant_wire.cc compliant_experiment.cc motion_runner.cc)
 target_sources(tandem_app PRIVATE facets_command.cc)

@@ -65,7 +65,7 @@ json SummaryJson(const SnapshotSummary& s) {
           {"source", s.source}, {"urls", SnapshotUrls(s.id, s.source == "sim")}};
 }
 
-json SnapshotJson(const sensor::Snapshot& s) {
+json SnapshotJson(const Snapshot& s) {
   json out = SummaryJson({s.id, s.time_unix_ms, s.source, s.intrinsics.width, s.intrinsics.height});
   out["urls"] = SnapshotUrls(s.id, s.labels.has_value());
   out["intrinsics"] = {{"fx_px", s.intrinsics.fx_px},
@@ -77,7 +77,7 @@ json SnapshotJson(const sensor::Snapshot& s) {
   return out;
 }
 
-std::shared_ptr<const sensor::Snapshot> SnapshotOr404(Workstation& ws, const Request& req) {
+std::shared_ptr<const Snapshot> SnapshotOr404(Workstation& ws, const Request& req) {
   const std::string& id = req.path_params.at("id");
   auto snap = ws.FindSnapshot(id);
   if (!snap) throw HttpError(404, "not_found", "no snapshot with id '" + id + "'", "id");
@@ -116,8 +116,18 @@ void RegisterSnapshotRoutes(server::HttpServer& srv, Workstation& ws, server::Ev
   });
   srv.Handle(Method::kGet, "/api/v1/snapshots", [&ws](const Request& req) {
     const int limit = server::QueryInt(req, "limit", 50, 1, 1000);
+    // `before`: a snapshot id; the page of `limit` taken before it (the first id of a page).
+    std::optional<std::string> before;
+    if (const auto it = req.query.find("before"); it != req.query.end() && !it->second.empty()) {
+      before = it->second;
+    }
+    const auto page = ws.ListSnapshots(limit, before);
+    if (!page) {
+      throw HttpError(400, "invalid_field", "before: no snapshot with id '" + *before + "'",
+                      "before");
+    }
     json list = json::array();
-    for (const auto& s : ws.ListSnapshots(limit)) list.push_back(SummaryJson(s));
+    for (const auto& s : *page) list.push_back(SummaryJson(s));
     return Response::Json({{"snapshots", list}});
   });
   srv.Handle(Method::kGet, "/api/v1/snapshots/{id}", [&ws](const Request& req) {

@@ -7,17 +7,14 @@
 #include <nlohmann/json.hpp>
 
 #include "common/log.h"
-#include "sensor/snapshot.h"
+#include "common/snapshot.h"
+#include "common/stopwatch.h"
 
 namespace tandem::app {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 using perception::Facet;
-
-double Seconds(Clock::time_point since) {
-  return std::chrono::duration<double>(Clock::now() - since).count();
-}
 
 const perception::FacetAction* Find(const Facet& f, const std::string& kind) {
   for (const auto& a : f.actions) {
@@ -50,9 +47,11 @@ std::vector<const Facet*> TableFacets(const FacetRecord& rec) {
  * their principal axis in the support plane, its width their extent across it. None when
  * fewer than min_points such points are left.
  */
-std::optional<CompliantRequest> UncoveredObject(
-    const sensor::Snapshot& snap, const FacetRecord& rec, const std::vector<const Facet*>& on_table,
-    const scene::Scene& sc, const std::vector<Eigen::Vector3d>& avoid, double avoid_radius_m) {
+std::optional<CompliantRequest> UncoveredObject(const Snapshot& snap, const FacetRecord& rec,
+                                                const std::vector<const Facet*>& on_table,
+                                                const scene::Scene& sc,
+                                                const std::vector<Eigen::Vector3d>& avoid,
+                                                double avoid_radius_m) {
   constexpr int kStride = 2, kMinPoints = 12;
   const perception::SupportSurface& support = rec.set.support;
   std::vector<bool> covered(rec.set.facets.size() + 1, false);
@@ -224,13 +223,13 @@ void ClearingTask::Run(ClearingParams params) {
   try {
     while (Step(params, failed_grasps, failures_in_row)) {
       std::lock_guard<std::mutex> lock(mu_);
-      state_.elapsed_s = Seconds(t0);
+      state_.elapsed_s = SecondsSince(t0);
     }
   } catch (const std::exception& e) {
     Finish("stopped", std::string("error: ") + e.what());
   }
   std::lock_guard<std::mutex> lock(mu_);
-  state_.elapsed_s = Seconds(t0);
+  state_.elapsed_s = SecondsSince(t0);
 }
 
 bool ClearingTask::Step(const ClearingParams& params, std::vector<Eigen::Vector3d>& failed_grasps,
@@ -257,7 +256,7 @@ bool ClearingTask::Step(const ClearingParams& params, std::vector<Eigen::Vector3
   const auto t0 = Clock::now();
   const auto snap = ws_.TakeSnapshot(params.noise, std::nullopt);
   const auto rec = facets_.Detect(snap->id);
-  const double perception_ms = 1e3 * Seconds(t0);
+  const double perception_ms = 1e3 * SecondsSince(t0);
   const std::vector<const Facet*> on_table = TableFacets(*rec);
   {
     std::lock_guard<std::mutex> lock(mu_);
@@ -352,7 +351,7 @@ bool ClearingTask::Step(const ClearingParams& params, std::vector<Eigen::Vector3
   a.facets_on_table = static_cast<int>(on_table.size());
   a.action = action;
   a.job_id = submitted.id;
-  a.time_s = Seconds(t0);
+  a.time_s = SecondsSince(t0);
   a.perception_ms = perception_ms;
   if (done && done->compliant_outcome) {
     a.object = done->compliant_outcome->object;

@@ -18,8 +18,9 @@
 #include <thread>
 
 #include "app/workstation.h"
+#include "common/stopwatch.h"
+#include "grasp/object_database.h"
 #include "perception/graph_cut_segmenter.h"
-#include "perception/object_database.h"
 #include "scene/scene_robot.h"
 #include "sim/sim_world.h"
 
@@ -28,10 +29,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using nlohmann::json;
-
-double SecondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 // ---------------------------------------------------------------------------------------------
 // Layouts.
@@ -192,11 +189,11 @@ struct SceneContext {
   std::string name;
   const Workstation* ws = nullptr;
   std::vector<double> q_home;
-  const perception::ObjectDatabase* db = nullptr;
+  const grasp::ObjectDatabase* db = nullptr;
   const ExperimentParams* params = nullptr;
 };
 
-Image<uint8_t> TruthOf(const sensor::Snapshot& snap, uint16_t label, int* pixels) {
+Image<uint8_t> TruthOf(const Snapshot& snap, uint16_t label, int* pixels) {
   Image<uint8_t> truth(snap.color.width(), snap.color.height(), 1, 0);
   *pixels = 0;
   if (!snap.labels) return truth;
@@ -223,7 +220,7 @@ const char* SegStatusName(perception::SegmentationStatus s) {
   return "?";
 }
 
-void Select(const SceneContext& c, const sensor::Snapshot& snap, int object, uint64_t seed,
+void Select(const SceneContext& c, const Snapshot& snap, int object, uint64_t seed,
             ExperimentTrial& t, Image<uint8_t>& mask) {
   const ExperimentParams& p = *c.params;
   const Image<uint8_t> truth =
@@ -252,9 +249,8 @@ struct Picks {
 };
 
 /** The fitted model's grasps, best first, as explicit grasps, until one lifts. */
-void TryGrasps(PickRunner& runner, const perception::ObjectModel& model,
-               const Eigen::Isometry3d& X_WO, int max_executed, bool after_drive,
-               ExperimentTrial& t, Picks& picks) {
+void TryGrasps(PickRunner& runner, const grasp::ObjectModel& model, const Eigen::Isometry3d& X_WO,
+               int max_executed, bool after_drive, ExperimentTrial& t, Picks& picks) {
   for (size_t i = 0; i < model.grasps.size(); ++i) {
     const auto& g = model.grasps[i];
     PickRequest request;
@@ -280,8 +276,8 @@ void TryGrasps(PickRunner& runner, const perception::ObjectModel& model,
  * Picks with the fitted model's grasps in a fresh world; when the arm reaches none of them
  * from where the base stands, the base drives (PickRunner::Drive) and they are tried again.
  */
-void Pick(const SceneContext& c, const perception::ObjectModel& model,
-          const Eigen::Isometry3d& X_WO, ExperimentTrial& t) {
+void Pick(const SceneContext& c, const grasp::ObjectModel& model, const Eigen::Isometry3d& X_WO,
+          ExperimentTrial& t) {
   const ExperimentParams& p = *c.params;
   const auto t0 = Clock::now();
   PickRunnerParams rp = p.pick;
@@ -322,8 +318,7 @@ void Pick(const SceneContext& c, const perception::ObjectModel& model,
   t.reason = o.reason;
 }
 
-ExperimentTrial RunTrial(const SceneContext& c, const sensor::Snapshot& snap, int object,
-                         uint64_t seed) {
+ExperimentTrial RunTrial(const SceneContext& c, const Snapshot& snap, int object, uint64_t seed) {
   const auto t0 = Clock::now();
   const scene::SceneObject& obj = c.ws->scene().objects[object];
   ExperimentTrial t;
@@ -339,7 +334,8 @@ ExperimentTrial RunTrial(const SceneContext& c, const sensor::Snapshot& snap, in
     return t;
   }
   const auto t_fit = Clock::now();
-  const perception::ObjectFit fit = perception::FitObject(snap, mask, *c.db, c.params->fit);
+  const perception::ObjectFit fit =
+      perception::FitObject(snap, mask, c.db->point_models(), c.params->fit);
   t.fit_ms = 1e3 * SecondsSince(t_fit);
   t.fit_status = perception::ObjectFitStatusName(fit.status);
   t.fitness = fit.best.fitness;
@@ -349,7 +345,7 @@ ExperimentTrial RunTrial(const SceneContext& c, const sensor::Snapshot& snap, in
     t.wall_s = SecondsSince(t0);
     return t;
   }
-  const perception::ObjectModel& model = c.db->models()[fit.model_index];
+  const grasp::ObjectModel& model = c.db->models()[fit.model_index];
   t.fit_model = model.name;
   t.model_correct = model.mesh_uri == obj.mesh_uri;
   t.position_error_m = (fit.best.X_WO.translation() - obj.X_WO.translation()).norm();
@@ -359,10 +355,12 @@ ExperimentTrial RunTrial(const SceneContext& c, const sensor::Snapshot& snap, in
 }
 
 /** Runs trials on `jobs` threads; results in `order`'s order; the first exception rethrown. */
-std::vector<ExperimentTrial> RunTrials(
-    const SceneContext& c, const std::vector<std::shared_ptr<const sensor::Snapshot>>& snaps,
-    const std::vector<int>& objects, const std::vector<uint64_t>& seeds, int jobs,
-    const std::function<void(const ExperimentTrial&)>& progress, const CancelToken& cancel) {
+std::vector<ExperimentTrial> RunTrials(const SceneContext& c,
+                                       const std::vector<std::shared_ptr<const Snapshot>>& snaps,
+                                       const std::vector<int>& objects,
+                                       const std::vector<uint64_t>& seeds, int jobs,
+                                       const std::function<void(const ExperimentTrial&)>& progress,
+                                       const CancelToken& cancel) {
   std::vector<ExperimentTrial> out(objects.size());
   std::vector<bool> done(objects.size(), false);
   std::atomic<size_t> next{0};
@@ -514,9 +512,9 @@ ExperimentResult RunExperiment(const ExperimentParams& params_in,
   std::sort(objects.begin(), objects.end());
   objects.erase(std::unique(objects.begin(), objects.end()), objects.end());
 
-  perception::ObjectDatabaseParams dbp;
+  grasp::ObjectDatabaseParams dbp;
   dbp.grasp_cache_dir = p.grasp_cache_dir;
-  const perception::ObjectDatabase db = perception::ObjectDatabase::FromScene(base, dbp);
+  const grasp::ObjectDatabase db = grasp::ObjectDatabase::FromScene(base, dbp);
   const std::vector<ExperimentScene> scenes =
       GenerateExperimentScenes(base, p.scenes, p.seed, p.layout);
   const std::filesystem::path dir = SceneDir(p);
@@ -547,7 +545,7 @@ ExperimentResult RunExperiment(const ExperimentParams& params_in,
     wp.egl_platform = p.egl_platform;
     Workstation ws(wp);
     SceneContext c{static_cast<int>(k), rec.name, &ws, q_home, &db, &p};
-    std::vector<std::shared_ptr<const sensor::Snapshot>> snaps;
+    std::vector<std::shared_ptr<const Snapshot>> snaps;
     std::vector<uint64_t> seeds;
     for (int i : objects) {
       snaps.push_back(ws.TakeSnapshot(p.depth_noise, std::nullopt));

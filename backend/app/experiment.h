@@ -187,7 +187,7 @@ struct ExperimentResult {
  * snapshot` uses, so the snapshot shows the physics state); per object: a snapshot (depth
  * noise seeded by seed, scene and object), the truth mask = the object's label, the simulated
  * selection (perception::SimulateSelection), perception::FitObject over the base scene's
- * ObjectDatabase, then the fitted model's grasps X_WO X_OG best first as explicit grasps to
+ * grasp::ObjectDatabase, then the fitted model's grasps X_WO X_OG best first as explicit grasps to
  * a fresh PickRunner of the settled scene until one lifts, max_executed_grasps were
  * executed, or none is left. `progress` (may be empty) gets each finished trial, on the
  * thread that ran it, one at a time. Polls `cancel` between trials.

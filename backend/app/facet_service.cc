@@ -17,7 +17,7 @@ using perception::SupportSurface;
 using Kind = FacetError::Kind;
 
 // The scene object under most of each facet's pixels (labels of simulated frames).
-std::vector<std::string> FacetObjects(const sensor::Snapshot& snap, const FacetRecord& rec) {
+std::vector<std::string> FacetObjects(const Snapshot& snap, const FacetRecord& rec) {
   std::vector<std::string> out(rec.set.facets.size());
   if (!snap.labels) return out;
   std::vector<std::map<uint16_t, int>> counts(rec.set.facets.size());
@@ -107,7 +107,7 @@ void KeepIds(perception::FacetSet& set, LabelImage& labels, const perception::Fa
 }
 
 // The world point under pixel (u, v): median depth of the valid pixels of a 5x5 window.
-std::optional<Eigen::Vector3d> PointAt(const sensor::Snapshot& snap, int u, int v) {
+std::optional<Eigen::Vector3d> PointAt(const Snapshot& snap, int u, int v) {
   std::vector<float> z;
   for (int dv = -2; dv <= 2; ++dv) {
     for (int du = -2; du <= 2; ++du) {
@@ -264,7 +264,7 @@ std::shared_ptr<const FacetRecord> FacetService::Find(const std::string& id) con
   return it == records_.end() ? nullptr : it->second;
 }
 
-std::shared_ptr<const sensor::Snapshot> FacetService::FindSnapshot(const std::string& id) const {
+std::shared_ptr<const Snapshot> FacetService::FindSnapshot(const std::string& id) const {
   return snapshots_(id);
 }
 
@@ -301,8 +301,8 @@ CompliantRequest RequestForFacet(const FacetRecord& record, int facet_id, const 
   return r;
 }
 
-CompliantRequest RequestForPixel(const sensor::Snapshot& snapshot, int u, int v,
-                                 const std::string& action, const SupportSurface& support,
+CompliantRequest RequestForPixel(const Snapshot& snapshot, int u, int v, const std::string& action,
+                                 const SupportSurface& support,
                                  const std::optional<Eigen::Vector3d>& drop_W) {
   CheckAction(action);
   const std::string where = "(" + std::to_string(u) + ", " + std::to_string(v) + ")";

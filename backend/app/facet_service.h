@@ -18,10 +18,10 @@
 #include <vector>
 
 #include "app/compliant_action.h"
+#include "common/snapshot.h"
 #include "perception/facets.h"
 #include "scene/robot_model.h"
 #include "scene/world.h"
-#include "sensor/snapshot.h"
 
 namespace tandem::app {
 
@@ -132,8 +132,7 @@ struct FacetServiceParams {
  */
 class FacetService {
  public:
-  using SnapshotLookup =
-      std::function<std::shared_ptr<const sensor::Snapshot>(const std::string& id)>;
+  using SnapshotLookup = std::function<std::shared_ptr<const Snapshot>(const std::string& id)>;
 
   FacetService(SnapshotLookup snapshots, FacetServiceParams params,
                perception::ReachCheck reach = {});
@@ -148,7 +147,7 @@ class FacetService {
   /** A kept set, or nullptr. */
   std::shared_ptr<const FacetRecord> Find(const std::string& id) const;
   /** A snapshot by id (the lookup), or nullptr. */
-  std::shared_ptr<const sensor::Snapshot> FindSnapshot(const std::string& id) const;
+  std::shared_ptr<const Snapshot> FindSnapshot(const std::string& id) const;
   const FacetServiceParams& params() const { return params_; }
 
  private:
@@ -209,8 +208,7 @@ CompliantRequest RequestForFacet(const FacetRecord& record, int facet_id, const 
  * the support. Throws FacetError kBadInput ("pixel": outside the image, or no depth there,
  * or the point not above the support) or ("action").
  */
-CompliantRequest RequestForPixel(const sensor::Snapshot& snapshot, int u, int v,
-                                 const std::string& action,
+CompliantRequest RequestForPixel(const Snapshot& snapshot, int u, int v, const std::string& action,
                                  const perception::SupportSurface& support,
                                  const std::optional<Eigen::Vector3d>& drop_W);
 

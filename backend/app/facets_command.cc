@@ -11,6 +11,7 @@
 #include "app/commands.h"
 #include "app/segment_inputs.h"
 #include "common/image_io.h"
+#include "common/stopwatch.h"
 #include "perception/facets.h"
 
 namespace tandem::app {
@@ -114,7 +115,7 @@ int RunFacetsCommand(const std::vector<std::string>& argv) {
         "facets need depth: give --cloud PCD, --color --depth --intrinsics or "
         "--snapshot DIR");
   const perception::FacetParams params = ParamsFromArgs(args);
-  const sensor::Snapshot frame = LoadSegmentInputs(args, /*rect_required=*/false).frame;
+  const Snapshot frame = LoadSegmentInputs(args, /*rect_required=*/false).frame;
   if (frame.depth_m.empty())
     throw std::runtime_error("the frame has no valid depth reading: nothing to find facets in");
 
@@ -140,7 +141,7 @@ int RunFacetsCommand(const std::vector<std::string>& argv) {
     graspable += std::any_of(f.actions.begin(), f.actions.end(),
                              [](const auto& a) { return a.kind == "grasp" && a.feasible; });
   }
-  const double total_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  const double total_ms = MsSince(t0);
   std::printf(
       "%zu facets (%d support, %d graspable) in %dx%d, detection %.1f ms, total %.1f ms"
       " -> %s\n",

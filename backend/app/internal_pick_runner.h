@@ -1,8 +1,10 @@
 #pragma once
 /**
- * @file The state of a PickRunner (its pimpl), shared by pick_runner.cc (picks, drives, head
- * motions) and compliant_runner.cc (compliant grasp, push and pull, paper 001 section 5).
- * Private to tandem_app.
+ * @file The state of a PickRunner (its pimpl), shared by pick_runner.cc (construction,
+ * preview, the pick's attempts), pick_execution.cc (ticks, trajectories, the gripper),
+ * pick_stages.cc (grasp choice, lift, carry, place, the judge), base_motion.cc (drives, head
+ * motions), compliant_runner.cc (paper 001's compliant grasp, push and pull) and
+ * motion_runner.cc (recovery motions). Private to tandem_app.
  */
 
 #include <chrono>
@@ -16,6 +18,7 @@
 #include <vector>
 
 #include "app/pick_runner.h"
+#include "common/stopwatch.h"
 #include "sim/collision_checker.h"
 
 namespace tandem::app {
@@ -23,9 +26,15 @@ namespace internal {
 
 using Clock = std::chrono::steady_clock;
 
-/** Wall time since t0, s. */
-inline double Since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
+/** A stage plan's status as a stage outcome's ("done" when planned). */
+inline std::string StatusOf(planning::StagePlanStatus s) {
+  return s == planning::StagePlanStatus::kPlanned ? "done" : planning::StagePlanStatusName(s);
+}
+
+/** A base pose with theta wrapped to [-pi, pi). */
+inline planning::BasePose Wrapped(planning::BasePose b) {
+  b.theta_rad = planning::WrapAngle(b.theta_rad);
+  return b;
 }
 
 /** A number for a message: three significant digits ("0.25", "1.2e+03"). */
@@ -116,6 +125,17 @@ struct PickRunner::Impl {
   bool ReleaseRetreatHome(double open_finger_m);
   void Judge(const Eigen::Vector3d& p_W_target, bool placing, const std::vector<bool>& toppled0,
              const std::vector<bool>& fell0);
+  /** Resets every stage outcome to "skipped" (before the drive, or a retry with another grasp). */
+  void ResetStages() const;
+  /**
+   * The attempts of a pick (pick_runner.cc): a grasp planned and executed, a drive first when
+   * none plans from here, the next candidate after a lift that failed. True when the object
+   * was lifted and its place ran.
+   */
+  bool Attempts(const PickRequest& request, const Eigen::Vector3d& p_W_target);
+  /** One executed grasp: pre-grasp, approach, close, lift; then carry, place and release. */
+  bool ExecuteGrasp(const internal::Candidate& used, const planning::GraspApproachPlan& approach,
+                    const Eigen::Vector3d& p_W_target, bool& lifted);
   std::vector<double> Now() const { return world->joint_positions(); }
   /**
    * A state the planner takes no start in (folded onto itself, touching an object): the

@@ -31,8 +31,9 @@ struct JobRecord {
 std::vector<store::Migration> JobMigrations();
 
 /**
- * Writes JobRecords into <data_dir>/tandem.sqlite on a connection of its own (applies
- * JobMigrations on open). Thread-safe. Throws std::runtime_error with SQLite's message.
+ * Writes JobRecords into <data_dir>/tandem.sqlite through a store::Table on a store of its own
+ * (opening it applies JobMigrations; WAL lets it sit beside the server's store). Thread-safe.
+ * Throws std::runtime_error with SQLite's message.
  */
 class JobRecorder {
  public:

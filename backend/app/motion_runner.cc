@@ -12,7 +12,6 @@ namespace tandem::app {
 namespace {
 
 using internal::Clock;
-using internal::Since;
 using planning::ContactMode;
 using planning::PickStage;
 
@@ -118,7 +117,7 @@ class MotionRun {
     if (m_.cancel.cancelled()) return;
     const auto plan = m_.planner->PlanToJoints(PickStage::kHome, m_.Now(), home, contact,
                                                m_.Validity(), m_.cancel);
-    out_.plan_s = Since(t0);
+    out_.plan_s = SecondsSince(t0);
     if (m_.cancel.cancelled()) return;
     if (!plan.ok()) {
       std::string why = "no collision-free path home: " +
@@ -211,7 +210,7 @@ class MotionRun {
       if (!blocked.empty()) break;
       free_to = qs[qi];
     }
-    out_.plan_s = Since(t0);
+    out_.plan_s = SecondsSince(t0);
     if (std::abs(free_to - from) < 1e-6) {
       return Done("blocked", "a jog of " + r_.joint + " would collide at once (" + blocked + ")");
     }
@@ -257,7 +256,7 @@ MotionOutcome PickRunner::RunMotion(const MotionRequest& request, const CancelTo
   m.target = -1;
   m.activity.clear();
   out.sim_time_s = m.world->time_s() - sim0;
-  out.wall_s = Since(t0);
+  out.wall_s = SecondsSince(t0);
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include "app/selection_outline.h"
 #include "app/selection_wire.h"
 #include "common/image_io.h"
+#include "common/stopwatch.h"
 #include "perception/graph_cut_segmenter.h"
 
 namespace tandem::app {
@@ -16,10 +17,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using nlohmann::json;
-
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 }  // namespace
 

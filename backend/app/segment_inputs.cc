@@ -15,9 +15,9 @@ using nlohmann::json;
 using perception::SegmentationMode;
 
 // The frame from --snapshot, --cloud [--color], --color --depth --intrinsics, or --color.
-sensor::Snapshot LoadFrame(const CliArgs& args) {
+Snapshot LoadFrame(const CliArgs& args) {
   const auto color_path = args.Get("color");
-  sensor::Snapshot s;
+  Snapshot s;
   if (args.Has("snapshot")) {
     if (args.Has("cloud") || args.Has("depth") || args.Has("intrinsics") || color_path)
       throw UsageError("--snapshot DIR replaces --color, --depth, --intrinsics and --cloud");

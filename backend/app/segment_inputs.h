@@ -4,8 +4,8 @@
 #include <vector>
 
 #include "app/cli_args.h"
+#include "common/snapshot.h"
 #include "perception/segmentation_types.h"
-#include "sensor/snapshot.h"
 
 namespace tandem::app {
 
@@ -19,7 +19,7 @@ struct SegmentInputs {
    * intrinsics JSON's "X_WC" or snapshot.json; identity for a PCD). depth_m is empty when
    * there is no valid depth.
    */
-  sensor::Snapshot frame;
+  Snapshot frame;
   perception::SegmentationRequest request;
 };
 

@@ -12,6 +12,7 @@
 #include "app/selection_fitter.h"
 #include "app/selection_wire.h"
 #include "common/image_io.h"
+#include "common/stopwatch.h"
 #include "perception/graph_cut_segmenter.h"
 #include "scene/world.h"
 
@@ -20,10 +21,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using nlohmann::json;
-
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 json PoseJson(const Eigen::Isometry3d& X) {
   const Eigen::Quaterniond q(X.linear());
@@ -39,8 +36,8 @@ std::vector<std::string> SplitList(const std::string& text) {
   return out;
 }
 
-perception::ObjectDatabase LoadDatabase(const CliArgs& args) {
-  perception::ObjectDatabaseParams params;
+grasp::ObjectDatabase LoadDatabase(const CliArgs& args) {
+  grasp::ObjectDatabaseParams params;
   params.grasp_cache_dir = args.GetOr(
       "grasp-cache", (std::filesystem::temp_directory_path() / "tandem-grasps").string());
   if (auto models = args.Get("models")) {
@@ -48,7 +45,7 @@ perception::ObjectDatabase LoadDatabase(const CliArgs& args) {
     const auto entries = SplitList(*models);
     if (entries.empty()) throw UsageError("--models: an empty list");
     try {
-      return perception::ObjectDatabase::FromEntries(entries, params);
+      return grasp::ObjectDatabase::FromEntries(entries, params);
     } catch (const std::invalid_argument& e) {
       throw UsageError(std::string("--models: ") + e.what());
     }
@@ -58,7 +55,7 @@ perception::ObjectDatabase LoadDatabase(const CliArgs& args) {
   const scene::Scene scene = scene::LoadSceneFile(scene_path);
   if (scene.objects.empty())
     throw std::runtime_error(scene_path.string() + ": the scene has no objects to fit");
-  return perception::ObjectDatabase::FromScene(scene, params);
+  return grasp::ObjectDatabase::FromScene(scene, params);
 }
 
 // The mask: from --mask, or segmented from the rectangle and strokes.
@@ -117,7 +114,7 @@ int RunSelect(const std::vector<std::string>& argv) {
   const double load_ms = MsSince(t0);
 
   auto t1 = Clock::now();
-  const perception::ObjectDatabase db = LoadDatabase(args);
+  const grasp::ObjectDatabase db = LoadDatabase(args);
   const double db_ms = MsSince(t1);
 
   t1 = Clock::now();
@@ -125,12 +122,11 @@ int RunSelect(const std::vector<std::string>& argv) {
   const Image<uint8_t> mask = MaskOf(args, in, &segmentation);
   const double segment_ms = MsSince(t1);
 
-  const perception::ObjectFit fit = perception::FitObject(in.frame, mask, db);
+  const perception::ObjectFit fit = perception::FitObject(in.frame, mask, db.point_models());
   const SelectionFit sel = ToSelectionFit(fit, db);
 
   json grasps = json::array();
-  const perception::ObjectModel* model =
-      fit.model_index >= 0 ? &db.models()[fit.model_index] : nullptr;
+  const grasp::ObjectModel* model = fit.model_index >= 0 ? &db.models()[fit.model_index] : nullptr;
   for (size_t i = 0; i < sel.grasps.size() && static_cast<int>(i) < max_grasps; ++i) {
     const SelectionGrasp& g = sel.grasps[i];
     json j = {{"pose", PoseJson(g.X_WG)},
@@ -162,7 +158,7 @@ int RunSelect(const std::vector<std::string>& argv) {
   if (!sel.message.empty()) out["message"] = sel.message;
   if (sel.status == "ok") {
     out["pose"] = PoseJson(sel.X_WO);
-    out["symmetry"] = perception::SymmetryName(model->symmetry);
+    out["symmetry"] = perception::SymmetryName(db.point_models()[fit.model_index].symmetry);
   } else {
     out["pose"] = nullptr;
   }

@@ -12,7 +12,7 @@
 
 #include "common/cancel.h"
 #include "common/image.h"
-#include "sensor/snapshot.h"
+#include "common/snapshot.h"
 
 namespace tandem::app {
 
@@ -51,6 +51,6 @@ struct SelectionFit {
  * the object database of the workstation's scene (MakeSceneFitHook).
  */
 using FitHook = std::function<std::optional<SelectionFit>(
-    const sensor::Snapshot& snapshot, const Image<uint8_t>& mask, const CancelToken& cancel)>;
+    const Snapshot& snapshot, const Image<uint8_t>& mask, const CancelToken& cancel)>;
 
 }  // namespace tandem::app

@@ -8,8 +8,7 @@
 
 namespace tandem::app {
 
-SelectionFit ToSelectionFit(const perception::ObjectFit& fit,
-                            const perception::ObjectDatabase& db) {
+SelectionFit ToSelectionFit(const perception::ObjectFit& fit, const grasp::ObjectDatabase& db) {
   SelectionFit out;
   switch (fit.status) {
     case perception::ObjectFitStatus::kOk:
@@ -26,7 +25,7 @@ SelectionFit ToSelectionFit(const perception::ObjectFit& fit,
   out.message = fit.message;
   out.fitness = fit.best.fitness;
   if (fit.status != perception::ObjectFitStatus::kOk || fit.model_index < 0) return out;
-  const perception::ObjectModel& model = db.models()[static_cast<size_t>(fit.model_index)];
+  const grasp::ObjectModel& model = db.models()[static_cast<size_t>(fit.model_index)];
   out.model = model.name;
   out.X_WO = fit.best.X_WO;
   out.grasps.reserve(model.grasps.size());
@@ -42,7 +41,7 @@ SelectionFit ToSelectionFit(const perception::ObjectFit& fit,
   return out;
 }
 
-double DepthCoverage(const sensor::Snapshot& snapshot, const Image<uint8_t>& mask) {
+double DepthCoverage(const Snapshot& snapshot, const Image<uint8_t>& mask) {
   const auto& depth = snapshot.depth_m;
   if (mask.width() != depth.width() || mask.height() != depth.height()) return 0;
   size_t in = 0, seen = 0;
@@ -72,20 +71,21 @@ std::string NoFitAdvice(const std::string& message, double depth_coverage) {
 namespace {
 
 /** The fit of one selection, with advice when it failed. */
-SelectionFit FitSelection(const sensor::Snapshot& snapshot, const Image<uint8_t>& mask,
-                          const perception::ObjectDatabase& db,
+SelectionFit FitSelection(const Snapshot& snapshot, const Image<uint8_t>& mask,
+                          const grasp::ObjectDatabase& db,
                           const perception::ObjectFitParams& params, const CancelToken& cancel) {
-  SelectionFit out = ToSelectionFit(perception::FitObject(snapshot, mask, db, params, cancel), db);
+  SelectionFit out =
+      ToSelectionFit(perception::FitObject(snapshot, mask, db.point_models(), params, cancel), db);
   if (out.status == "no_fit") out.message = NoFitAdvice(out.message, DepthCoverage(snapshot, mask));
   return out;
 }
 
 }  // namespace
 
-FitHook MakeFitHook(std::shared_ptr<const perception::ObjectDatabase> db,
+FitHook MakeFitHook(std::shared_ptr<const grasp::ObjectDatabase> db,
                     perception::ObjectFitParams params) {
   params.Validate();
-  return [db = std::move(db), params](const sensor::Snapshot& snapshot, const Image<uint8_t>& mask,
+  return [db = std::move(db), params](const Snapshot& snapshot, const Image<uint8_t>& mask,
                                       const CancelToken& cancel) -> std::optional<SelectionFit> {
     return FitSelection(snapshot, mask, *db, params, cancel);
   };
@@ -100,17 +100,17 @@ FitHook MakeSceneFitHook(const Workstation& workstation) {
   // shared_ptr: every copy of the hook shares the one database, built once.
   struct Lazy {
     std::once_flag once;
-    std::shared_ptr<const perception::ObjectDatabase> db;
+    std::shared_ptr<const grasp::ObjectDatabase> db;
   };
   auto lazy = std::make_shared<Lazy>();
   const scene::Scene* scene = &workstation.scene();
-  perception::ObjectDatabaseParams params;
+  grasp::ObjectDatabaseParams params;
   params.grasp_cache_dir = GraspCacheDir(workstation);
-  return [lazy, scene, params](const sensor::Snapshot& snapshot, const Image<uint8_t>& mask,
+  return [lazy, scene, params](const Snapshot& snapshot, const Image<uint8_t>& mask,
                                const CancelToken& cancel) -> std::optional<SelectionFit> {
     std::call_once(lazy->once, [&] {
-      lazy->db = std::make_shared<const perception::ObjectDatabase>(
-          perception::ObjectDatabase::FromScene(*scene, params));
+      lazy->db = std::make_shared<const grasp::ObjectDatabase>(
+          grasp::ObjectDatabase::FromScene(*scene, params));
     });
     return FitSelection(snapshot, mask, *lazy->db, {}, cancel);
   };

@@ -10,7 +10,7 @@
 
 #include "app/selection_fit.h"
 #include "app/workstation.h"
-#include "perception/object_database.h"
+#include "grasp/object_database.h"
 #include "perception/object_fitter.h"
 
 namespace tandem::app {
@@ -21,10 +21,10 @@ namespace tandem::app {
  * grasps moved into the world (X_WG = X_WO X_OG, approach_W = R_WO approach_O), best first.
  * Only an ok fit carries grasps.
  */
-SelectionFit ToSelectionFit(const perception::ObjectFit& fit, const perception::ObjectDatabase& db);
+SelectionFit ToSelectionFit(const perception::ObjectFit& fit, const grasp::ObjectDatabase& db);
 
 /** The share of the mask's pixels (255) that have depth in `snapshot` (0 for an empty mask). */
-double DepthCoverage(const sensor::Snapshot& snapshot, const Image<uint8_t>& mask);
+double DepthCoverage(const Snapshot& snapshot, const Image<uint8_t>& mask);
 
 /**
  * What the operator can do about a failed fit, appended to its message (issue 9, item 8): with
@@ -38,7 +38,7 @@ std::string NoFitAdvice(const std::string& message, double depth_coverage);
  * A FitHook over `db` (shared: the hook may outlive its maker and run on several threads at
  * once; the database is immutable).
  */
-FitHook MakeFitHook(std::shared_ptr<const perception::ObjectDatabase> db,
+FitHook MakeFitHook(std::shared_ptr<const grasp::ObjectDatabase> db,
                     perception::ObjectFitParams params = {});
 
 /**

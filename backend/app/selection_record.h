@@ -25,10 +25,11 @@ struct SelectionRecord {
 };
 
 /**
- * Writes SelectionRecords into <data_dir>/tandem.sqlite on a connection of its own (WAL lets
- * it sit beside the store's). Opening applies SelectionMigrations() through store::Store::Open,
- * so the table exists even when the server opened its store without them.
- * Thread-safe (one connection under a mutex). Throws std::runtime_error with SQLite's message.
+ * Writes SelectionRecords into <data_dir>/tandem.sqlite through a store::Table on a store of
+ * its own (WAL lets it sit beside the server's). Opening applies SelectionMigrations(), so the
+ * table exists even when the server opened its store without them.
+ * Thread-safe (the store's one connection under its mutex). Throws std::runtime_error with
+ * SQLite's message.
  */
 class SelectionRecorder {
  public:

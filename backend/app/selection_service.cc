@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "common/log.h"
+#include "common/stopwatch.h"
 #include "perception/graph_cut_segmenter.h"
 
 namespace tandem::app {
@@ -16,10 +17,6 @@ using Kind = SelectionError::Kind;
 using perception::SegmentationMode;
 using perception::SegmentationStatus;
 using perception::Stroke;
-
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 int64_t NowUnixMs() {
   return std::chrono::duration_cast<std::chrono::milliseconds>(
@@ -100,7 +97,7 @@ struct SelectionService::Entry {
 };
 
 struct SelectionService::Selection {
-  Selection(std::string id_in, std::shared_ptr<const sensor::Snapshot> snap,
+  Selection(std::string id_in, std::shared_ptr<const Snapshot> snap,
             const perception::PixelRect& rect_in, perception::SegmentationSession session_in)
       : id(std::move(id_in)),
         snapshot(std::move(snap)),
@@ -109,7 +106,7 @@ struct SelectionService::Selection {
         session(std::move(session_in)) {}
 
   const std::string id;
-  const std::shared_ptr<const sensor::Snapshot> snapshot;
+  const std::shared_ptr<const Snapshot> snapshot;
   const perception::PixelRect rect;
   const bool has_depth;
   uint64_t last_used = 0;  // guarded by the service's mu_

@@ -20,9 +20,9 @@
 #include "app/selection_record.h"
 #include "app/selection_wire.h"
 #include "app/selection_worker.h"
+#include "common/snapshot.h"
 #include "perception/segmentation_params.h"
 #include "perception/segmentation_types.h"
-#include "sensor/snapshot.h"
 
 namespace tandem::app {
 
@@ -86,7 +86,7 @@ using FitListener = std::function<void(const SelectionFitEvent& event)>;
 
 /** Finds a snapshot by id; nullptr when unknown. Must be thread-safe. */
 using SnapshotLookup =
-    std::function<std::shared_ptr<const sensor::Snapshot>(const std::string& snapshot_id)>;
+    std::function<std::shared_ptr<const Snapshot>(const std::string& snapshot_id)>;
 
 /**
  * Selection sessions over snapshots. Each operation changes the selection's document (mode +

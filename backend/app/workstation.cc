@@ -1,5 +1,6 @@
 #include "app/workstation.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -7,6 +8,7 @@
 
 #include "common/image_io.h"
 #include "common/log.h"
+#include "common/stopwatch.h"
 #include "planning/base_placement.h"
 #include "scene/kinematics.h"
 #include "scene/scene_robot.h"
@@ -17,10 +19,6 @@ namespace tandem::app {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 int64_t NowUnixMs() {
   return std::chrono::duration_cast<std::chrono::milliseconds>(
@@ -299,10 +297,10 @@ std::string Workstation::NextSnapshotId() {
   return id_prefix_ + buf;
 }
 
-std::shared_ptr<const sensor::Snapshot> Workstation::TakeSnapshot(
+std::shared_ptr<const Snapshot> Workstation::TakeSnapshot(
     bool noise, const std::optional<std::string>& session_id, SnapshotTiming* timing) {
   const std::string id = NextSnapshotId();
-  sensor::Snapshot snap;
+  Snapshot snap;
   if (recorded_) {
     const auto t0 = Clock::now();
     {
@@ -320,7 +318,7 @@ std::shared_ptr<const sensor::Snapshot> Workstation::TakeSnapshot(
                             noise, seed, timing != nullptr ? &timing->capture : nullptr);
   }
   snap.id = id;
-  auto shared = std::make_shared<const sensor::Snapshot>(std::move(snap));
+  auto shared = std::make_shared<const Snapshot>(std::move(snap));
   const auto t_persist = Clock::now();
   Persist(*shared, session_id);
   if (timing != nullptr) timing->persist_ms = MsSince(t_persist);
@@ -330,8 +328,7 @@ std::shared_ptr<const sensor::Snapshot> Workstation::TakeSnapshot(
   return shared;
 }
 
-void Workstation::Persist(const sensor::Snapshot& snap,
-                          const std::optional<std::string>& session_id) {
+void Workstation::Persist(const Snapshot& snap, const std::optional<std::string>& session_id) {
   if (params_.store == nullptr) return;
   // Files first, record last: a record always points at complete files.
   sensor::WriteSnapshotFiles(snap, params_.store->SnapshotDir(snap.id));
@@ -348,7 +345,7 @@ void Workstation::Persist(const sensor::Snapshot& snap,
   params_.store->RecordSnapshot(rec);
 }
 
-std::shared_ptr<const sensor::Snapshot> Workstation::FindSnapshot(const std::string& id) const {
+std::shared_ptr<const Snapshot> Workstation::FindSnapshot(const std::string& id) const {
   {
     std::lock_guard<std::mutex> lock(mu_);
     for (const auto& s : snapshots_) {
@@ -358,24 +355,34 @@ std::shared_ptr<const sensor::Snapshot> Workstation::FindSnapshot(const std::str
   if (params_.store == nullptr) return nullptr;
   const auto rec = params_.store->GetSnapshot(id);
   if (!rec) return nullptr;
-  return std::make_shared<const sensor::Snapshot>(
+  return std::make_shared<const Snapshot>(
       sensor::ReadSnapshotFiles(params_.store->data_dir() / rec->files_dir));
 }
 
-std::vector<SnapshotSummary> Workstation::ListSnapshots(int limit) const {
-  std::vector<SnapshotSummary> out;
+std::optional<std::vector<SnapshotSummary>> Workstation::ListSnapshots(
+    int limit, const std::optional<std::string>& before) const {
+  std::vector<SnapshotSummary> out;  // newest first, reversed at the end
   if (params_.store != nullptr) {
-    for (const auto& r : params_.store->ListSnapshots("", 1 << 30)) {
-      out.push_back({r.id, r.time_unix_ms, r.source, r.width, r.height});
-    }
+    store::SnapshotPageQuery q;
+    q.limit = limit;
+    q.before = before;
+    const auto page = params_.store->ListSnapshotPage(q);
+    if (!page) return std::nullopt;
+    for (const auto& r : *page) out.push_back({r.id, r.time_unix_ms, r.source, r.width, r.height});
   } else {
     std::lock_guard<std::mutex> lock(mu_);
-    for (auto it = snapshots_.rbegin(); it != snapshots_.rend(); ++it) {
+    auto it = snapshots_.begin();  // newest first
+    if (before) {
+      it = std::find_if(it, snapshots_.end(), [&](const auto& s) { return s->id == *before; });
+      if (it == snapshots_.end()) return std::nullopt;
+      ++it;
+    }
+    for (; it != snapshots_.end() && static_cast<int>(out.size()) < limit; ++it) {
       const auto& s = **it;
       out.push_back({s.id, s.time_unix_ms, s.source, s.intrinsics.width, s.intrinsics.height});
     }
   }
-  if (static_cast<int>(out.size()) > limit) out.erase(out.begin(), out.end() - limit);
+  std::reverse(out.begin(), out.end());
   return out;
 }
 
@@ -409,7 +416,7 @@ std::vector<uint8_t> Workstation::RenderViewJpeg(const OrbitViewRequest& request
 std::vector<uint8_t> Workstation::RenderLiveJpeg(int jpeg_quality, FrameTiming* timing) {
   const auto t0 = Clock::now();
   if (recorded_) {
-    sensor::Snapshot snap;
+    Snapshot snap;
     {
       std::lock_guard<std::mutex> lock(recorded_mu_);
       snap = recorded_->Load(0);

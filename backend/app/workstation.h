@@ -16,13 +16,13 @@
 #include <string>
 #include <vector>
 
+#include "common/snapshot.h"
 #include "render/draw_list.h"
 #include "render/render_thread.h"
 #include "scene/robot_model.h"
 #include "scene/world.h"
 #include "sensor/recorded_source.h"
 #include "sensor/simulated_camera.h"
-#include "sensor/snapshot.h"
 #include "store/store.h"
 
 namespace tandem::app {
@@ -157,13 +157,18 @@ class Workstation {
    * Takes a snapshot (rendered, or the next recorded frame), stores it (files + record when
    * a store is set) and returns it. `session_id` is recorded with it.
    */
-  std::shared_ptr<const sensor::Snapshot> TakeSnapshot(bool noise,
-                                                       const std::optional<std::string>& session_id,
-                                                       SnapshotTiming* timing = nullptr);
+  std::shared_ptr<const Snapshot> TakeSnapshot(bool noise,
+                                               const std::optional<std::string>& session_id,
+                                               SnapshotTiming* timing = nullptr);
   /** A snapshot by id from memory or the store's files; nullptr if unknown. */
-  std::shared_ptr<const sensor::Snapshot> FindSnapshot(const std::string& id) const;
-  /** The latest `limit` snapshots taken (kept in the store, or in memory), oldest first. */
-  std::vector<SnapshotSummary> ListSnapshots(int limit) const;
+  std::shared_ptr<const Snapshot> FindSnapshot(const std::string& id) const;
+  /**
+   * The latest `limit` snapshots taken (kept in the store, or in memory), oldest first; with
+   * `before`, the latest `limit` taken before that one (one page back). Reads only that page
+   * from the store. nullopt when `before` names no kept snapshot.
+   */
+  std::optional<std::vector<SnapshotSummary>> ListSnapshots(
+      int limit, const std::optional<std::string>& before = std::nullopt) const;
 
   /** JPEG of a free orbit view. Throws std::invalid_argument naming the bad field. */
   std::vector<uint8_t> RenderViewJpeg(const OrbitViewRequest& request,
@@ -186,7 +191,7 @@ class Workstation {
                                   bool with_overlay = false,
                                   const std::vector<FacetAxesOverlay>& axes = {});
   std::string NextSnapshotId();
-  void Persist(const sensor::Snapshot& snap, const std::optional<std::string>& session_id);
+  void Persist(const Snapshot& snap, const std::optional<std::string>& session_id);
 
   WorkstationParams params_;
   scene::MeshCache mesh_cache_;
@@ -210,8 +215,8 @@ class Workstation {
   scene::MeshPtr path_marker_;           // sphere drawn along an overlay's tool path
   scene::MeshPtr cog_marker_;            // sphere at a facet's COG
   scene::MeshPtr axis_marker_;           // spheres along a facet's axes
-  std::deque<std::shared_ptr<const sensor::Snapshot>> snapshots_;  // newest first, guarded
-  uint64_t snapshot_counter_ = 0;                                  // guarded
+  std::deque<std::shared_ptr<const Snapshot>> snapshots_;  // newest first, guarded
+  uint64_t snapshot_counter_ = 0;                          // guarded
   std::string id_prefix_;
 };
 

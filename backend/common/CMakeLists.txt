@@ -3,6 +3,7 @@ add_library(tandem_common
   check.cc
   image_io.cc
   log.cc
+  snapshot.cc
 )
 add_library(tandem::common ALIAS tandem_common)
 target_include_directories(tandem_common PUBLIC ${PROJECT_SOURCE_DIR}/backend)

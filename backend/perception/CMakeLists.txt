@@ -11,21 +11,22 @@ add_library(tandem_perception
   internal_energy.cc
   internal_model_fit.cc
   internal_validate.cc
-  object_database.cc
   object_fitter.cc
+  point_model.cc
   simulated_operator.cc
 )
 add_library(tandem::perception ALIAS tandem_perception)
+# Perception depends on common (and may on scene) only: never render, sensor, grasp or server
+# (ARCHITECTURE.md; tests/common/dependency_rules_test checks the includes).
 target_link_libraries(tandem_perception
   PUBLIC tandem::common
   PRIVATE ${OpenCV_LIBS})
 target_include_directories(tandem_perception SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 tandem_target_warnings(tandem_perception)
-# Model fitting (issue 3, item 2): the object database and its grasps; PCL (ICP, RANSAC,
-# clustering) is included by object_fitter.cc only.
-target_link_libraries(tandem_perception
-  PUBLIC tandem::grasp tandem::scene tandem::sensor
-  PRIVATE tandem_pcl)
+# Model fitting (issue 3, item 2) against the caller's point models (the object database and
+# its grasps live in grasp, which consumes the fits); PCL (ICP, RANSAC, clustering) is
+# included by object_fitter.cc and internal_facet_pcl.cc only.
+target_link_libraries(tandem_perception PRIVATE tandem_pcl)
 # GCC 12 reports a false -Warray-bounds inside Eigen's umeyama (instantiated by PCL's ICP,
 # Eigen 3.4's SSE load of a 3-float vector); only this file instantiates it.
 set_source_files_properties(object_fitter.cc PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)

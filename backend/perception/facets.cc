@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/stopwatch.h"
 #include "perception/internal_facet_steps.h"
 
 namespace tandem::perception {
@@ -18,10 +19,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using nlohmann::json;
-
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 template <typename T>
 void RequireRange(const char* field, T value, T lo, T hi, const char* what) {

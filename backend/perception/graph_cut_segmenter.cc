@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "common/stopwatch.h"
 #include "perception/internal_graph_level.h"
 #include "perception/internal_validate.h"
 
@@ -13,10 +14,6 @@ using internal::GraphLevel;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 bool SameRect(const PixelRect& a, const PixelRect& b) {
   return a.x == b.x && a.y == b.y && a.width == b.width && a.height == b.height;

@@ -23,16 +23,14 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "common/stopwatch.h"
+
 namespace tandem::perception {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 using NormalCloud = pcl::PointCloud<pcl::PointNormal>;
-
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 void Require(bool ok, const char* field, double value, const char* limit) {
   if (!ok)
@@ -152,7 +150,6 @@ double Yaw(const Eigen::Isometry3d& X) { return std::atan2(X.linear()(1, 0), X.l
 struct FitContext {
   const FitView* view = nullptr;
   const ObjectFitParams* params = nullptr;
-  double spacing_m = 0.0025;  // of the models' samples
   Eigen::Isometry3d X_WS;
   Eigen::Isometry3d X_CS;  // S in the camera frame
   std::vector<Eigen::Vector3f> points_S;
@@ -172,7 +169,7 @@ constexpr size_t kIcpPoints = 400;
 
 // One model's search structures.
 struct ModelContext {
-  const ObjectModel* model = nullptr;
+  const PointModel* model = nullptr;
   NormalCloud::Ptr points_O;                        // samples with their normals
   pcl::search::KdTree<pcl::PointNormal>::Ptr tree;  // for ICP
   std::unique_ptr<RadiusGrid> grid;                 // for scoring
@@ -185,7 +182,7 @@ struct ModelContext {
 std::vector<Eigen::Vector3f> VisiblePoints(const FitContext& ctx, const ModelContext& mc,
                                            const Eigen::Isometry3d& X_SO) {
   const auto& k = ctx.view->intrinsics;
-  const double spacing = ctx.spacing_m;
+  const double spacing = mc.model->point_spacing_m;
   const int cell = std::max(
       1, static_cast<int>(std::ceil(1.5 * spacing * k.fx_px / std::max(ctx.median_depth_m, 0.1))));
   const double tol_m = 2 * spacing + cell * ctx.median_depth_m / k.fx_px;
@@ -350,7 +347,7 @@ ModelFitScore FitModel(const FitContext& ctx, const ModelContext& mc, const Canc
 }
 
 // RANSAC for a near-horizontal plane in a band of pixels around the mask's bounding box.
-std::optional<SupportPlane> FindSupport(const sensor::Snapshot& snap, const Image<uint8_t>& mask,
+std::optional<SupportPlane> FindSupport(const Snapshot& snap, const Image<uint8_t>& mask,
                                         const Eigen::AlignedBox2i& box, const ObjectFitParams& p) {
   const int band = p.support_band_px;
   const int u0 = std::max(0, box.min().x() - band), v0 = std::max(0, box.min().y() - band);
@@ -485,9 +482,10 @@ void ObjectFitParams::Validate() const {
 }
 
 ObjectFit FitObjectToPoints(const std::vector<Eigen::Vector3f>& points_W, const FitView& view,
-                            const SupportPlane& support, const ObjectDatabase& db,
+                            const SupportPlane& support, const std::vector<PointModel>& models,
                             const ObjectFitParams& params, const CancelToken& cancel) {
   params.Validate();
+  for (const PointModel& m : models) m.Validate();
   const auto t0 = Clock::now();
   ObjectFit fit;
   fit.used_points = static_cast<int>(points_W.size());
@@ -496,12 +494,11 @@ ObjectFit FitObjectToPoints(const std::vector<Eigen::Vector3f>& points_W, const 
   if (fit.used_points < params.min_points)
     return NoFit(fit, "too few object points (" + std::to_string(fit.used_points) + " < " +
                           std::to_string(params.min_points) + ")");
-  if (db.size() == 0) return NoFit(fit, "the object database is empty");
+  if (models.empty()) return NoFit(fit, "there are no models to fit");
 
   FitContext ctx;
   ctx.view = &view;
   ctx.params = &params;
-  ctx.spacing_m = db.params().model.point_spacing_m;
   Eigen::Vector3d centroid_W = Eigen::Vector3d::Zero();
   for (const auto& p : points_W) centroid_W += p.cast<double>();
   centroid_W /= static_cast<double>(points_W.size());
@@ -524,10 +521,10 @@ ObjectFit FitObjectToPoints(const std::vector<Eigen::Vector3f>& points_W, const 
   ctx.centroid_S = ctx.X_WS.inverse() * centroid_W;
   ctx.median_depth_m = (view.X_WC.inverse() * centroid_W).z();
 
-  for (size_t m = 0; m < db.size(); ++m) {
+  for (const PointModel& model : models) {
     if (cancel.cancelled()) return Cancelled();
     ModelContext mc;
-    mc.model = &db.models()[m];
+    mc.model = &model;
     mc.points_O = pcl::make_shared<NormalCloud>();
     mc.points_O->resize(mc.model->points_O.size());
     for (size_t i = 0; i < mc.model->points_O.size(); ++i) {
@@ -565,10 +562,11 @@ ObjectFit FitObjectToPoints(const std::vector<Eigen::Vector3f>& points_W, const 
   return fit;
 }
 
-ObjectFit FitObject(const sensor::Snapshot& snapshot, const Image<uint8_t>& mask,
-                    const ObjectDatabase& db, const ObjectFitParams& params,
+ObjectFit FitObject(const Snapshot& snapshot, const Image<uint8_t>& mask,
+                    const std::vector<PointModel>& models, const ObjectFitParams& params,
                     const CancelToken& cancel) {
   params.Validate();
+  for (const PointModel& m : models) m.Validate();
   const auto t0 = Clock::now();
   const auto& cloud_C = snapshot.cloud_C;
   if (mask.width() != cloud_C.width || mask.height() != cloud_C.height)
@@ -622,7 +620,7 @@ ObjectFit FitObject(const sensor::Snapshot& snapshot, const Image<uint8_t>& mask
   // 4. Matching.
   FitView view{snapshot.intrinsics, snapshot.X_WC,
                snapshot.depth_m.empty() ? nullptr : &snapshot.depth_m};
-  ObjectFit matched = FitObjectToPoints(points, view, *support, db, params, cancel);
+  ObjectFit matched = FitObjectToPoints(points, view, *support, models, params, cancel);
   matched.mask_points = fit.mask_points;
   matched.support_found = fit.support_found;
   matched.timing.points_ms = fit.timing.points_ms;

@@ -2,8 +2,9 @@
 /**
  * @file From a selection mask to an object (paper 000, sec. IV: "automatically finds
  * corresponding 3D points and matches those points to an object model"): the mask's points,
- * cleaned of outliers and of the support plane, matched against every model of an
- * ObjectDatabase by an upright initial alignment and ICP; the best model, its pose and score.
+ * cleaned of outliers and of the support plane, matched against every candidate PointModel
+ * by an upright initial alignment and ICP; the best model, its pose and score. The models
+ * are the caller's (grasp::ObjectDatabase::point_models() for the scene's objects).
  */
 
 #include <Eigen/Geometry>
@@ -14,8 +15,8 @@
 #include "common/camera.h"
 #include "common/cancel.h"
 #include "common/image.h"
-#include "perception/object_database.h"
-#include "sensor/snapshot.h"
+#include "common/snapshot.h"
+#include "perception/point_model.h"
 
 namespace tandem::perception {
 
@@ -90,7 +91,7 @@ struct ModelFitScore {
 struct ObjectFit {
   ObjectFitStatus status = ObjectFitStatus::kNoFit;
   std::string message;  ///< why, when not ok
-  /** Index into ObjectDatabase::models() of the best model; -1 when none was scored. */
+  /** Index into the fit's models of the best model; -1 when none was scored. */
   int model_index = -1;
   ModelFitScore best;                 ///< the best model's score (status ok or a weak no_fit)
   std::vector<ModelFitScore> scores;  ///< every model scored, best first
@@ -119,17 +120,18 @@ struct SupportPlane {
 };
 
 /**
- * Fits the models of `db` to the object under `mask` (255 = object; the snapshot's size) in
+ * Fits `models` to the object under `mask` (255 = object; the snapshot's size) in
  * `snapshot`: the mask's valid points of cloud_C, moved to W by X_WC; the support plane
  * around the mask (RANSAC on the band of pixels outside it, normal near +z_W) and points
  * within support_distance_m above it (or below) dropped; the largest Euclidean cluster kept;
  * statistical outliers removed; voxel thinning; then FitObjectToPoints. Without a plane the
  * support is horizontal at the lowest cleaned point. Polls `cancel` between stages and
- * models. Throws std::invalid_argument if the mask's size differs from the snapshot's.
- * Thread-safe (no shared state; db is read only).
+ * models. Throws std::invalid_argument if the mask's size differs from the snapshot's, or
+ * naming a model that fails PointModel::Validate. Thread-safe (no shared state; the models
+ * are read only).
  */
-ObjectFit FitObject(const sensor::Snapshot& snapshot, const Image<uint8_t>& mask,
-                    const ObjectDatabase& db, const ObjectFitParams& params = {},
+ObjectFit FitObject(const Snapshot& snapshot, const Image<uint8_t>& mask,
+                    const std::vector<PointModel>& models, const ObjectFitParams& params = {},
                     const CancelToken& cancel = {});
 
 /**
@@ -143,10 +145,11 @@ ObjectFit FitObject(const sensor::Snapshot& snapshot, const Image<uint8_t>& mask
  *     sample's normal) constrained to x, y and yaw on the support (PCL's WarpPointRigid3D),
  *     coarse then fine, from the icp_candidates best initial poses;
  *  3. scores (ModelFitScore; a model's near-tied poses by lower RMS); the best model wins;
- *     below min_fitness the status is no_fit.
+ *     below min_fitness the status is no_fit (also when `models` is empty).
+ * Throws std::invalid_argument naming a model that fails PointModel::Validate.
  */
 ObjectFit FitObjectToPoints(const std::vector<Eigen::Vector3f>& points_W, const FitView& view,
-                            const SupportPlane& support, const ObjectDatabase& db,
+                            const SupportPlane& support, const std::vector<PointModel>& models,
                             const ObjectFitParams& params = {}, const CancelToken& cancel = {});
 
 }  // namespace tandem::perception

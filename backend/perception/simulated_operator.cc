@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/stopwatch.h"
+
 namespace tandem::perception {
 namespace {
 
@@ -166,10 +168,6 @@ PixelRect JitteredRect(const PixelRect& box, int width, int height,
   if (x0 == 0 && y0 == 0 && x1 == width - 1 && y1 == height - 1 && width > 2 && height > 2)
     x0 = y0 = 1, x1 = width - 2, y1 = height - 2;
   return {x0, y0, x1 - x0 + 1, y1 - y0 + 1};
-}
-
-double MsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "common/stopwatch.h"
 #include "scene/kinematics.h"
 
 namespace tandem::planning {
@@ -14,10 +15,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kPi = std::numbers::pi;
-
-double Since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 void Demand(bool ok, const char* field, double value, const char* limit) {
   if (!ok) {
@@ -357,7 +354,7 @@ BasePlacement BasePlanner::FindPlacement(const std::vector<double>& q_start,
   bool timed_out = false;
   for (size_t i = 0; i < cands.size() && out.scored < params_.max_scored_candidates; ++i) {
     if (cancel.cancelled()) break;
-    if (Since(t0) > params_.timeout_s) {
+    if (SecondsSince(t0) > params_.timeout_s) {
       timed_out = true;
       break;
     }
@@ -389,7 +386,7 @@ BasePlacement BasePlanner::FindPlacement(const std::vector<double>& q_start,
     // Where it stands, any reachable grasp will do: no drive for a marginally better pose.
     if (n >= params_.enough_grasps || (here && n > 0)) break;
   }
-  out.time_s = Since(t0);
+  out.time_s = SecondsSince(t0);
   if (cancel.cancelled()) {
     out.status = BasePlacementStatus::kCancelled;
     out.reason = "cancelled during the base placement search";

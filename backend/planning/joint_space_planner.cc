@@ -23,6 +23,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/stopwatch.h"
+
 namespace tandem::planning {
 namespace {
 
@@ -39,10 +41,6 @@ const bool kOmplSeeded = [] {
   return true;
 }();
 using Clock = std::chrono::steady_clock;
-
-double Seconds(Clock::time_point since) {
-  return std::chrono::duration<double>(Clock::now() - since).count();
-}
 
 /** OMPL's uniform sampler with a per-instance seed instead of the process-wide one. */
 class SeededSampler : public ob::RealVectorStateSampler {
@@ -264,7 +262,7 @@ PlanResult PlanJointPath(const JointSpace& space, const std::vector<double>& sta
       ob::timedPlannerTerminationCondition(params.timeout_s),
       ob::PlannerTerminationCondition([&cancel] { return cancel.cancelled(); }));
   const ob::PlannerStatus status = planner->solve(ptc);
-  r.planning_time_s = Seconds(t0);
+  r.planning_time_s = SecondsSince(t0);
   r.validity_checks = checks;
   if (cancel.cancelled()) {
     r.status = PlanStatus::kCancelled;
@@ -296,7 +294,7 @@ PlanResult PlanJointPath(const JointSpace& space, const std::vector<double>& sta
     if (!sptc) simplifier.reduceVertices(path);
     if (!sptc) simplifier.collapseCloseVertices(path);
   }
-  r.simplify_time_s = Seconds(t1);
+  r.simplify_time_s = SecondsSince(t1);
   for (size_t i = 0; i < path.getStateCount(); ++i) {
     const auto* rv = path.getState(i)->as<ob::RealVectorStateSpace::StateType>();
     r.path.emplace_back(rv->values, rv->values + space.size());

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/stopwatch.h"
 #include "planning/path_check.h"
 #include "scene/kinematics.h"
 
@@ -12,10 +13,6 @@ namespace tandem::planning {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double Since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 void DemandPositive(double value, const char* field) {
   if (!(value > 0)) {
@@ -217,7 +214,7 @@ StagePlan PickPlacePlanner::PlanToJoints(PickStage stage, const std::vector<doub
   const auto t0 = Clock::now();
   const PlanResult r = PlanJointPath(space_, space_.Extract(q_start), space_.Extract(q_goal),
                                      space_valid, params_.plan, cancel);
-  plan.plan_time_s = Since(t0);
+  plan.plan_time_s = SecondsSince(t0);
   plan.reason = r.reason;
   if (r.status == PlanStatus::kCancelled) {
     plan.status = StagePlanStatus::kCancelled;
@@ -239,7 +236,7 @@ StagePlan PickPlacePlanner::PlanToPose(PickStage stage, const std::vector<double
   const auto t0 = Clock::now();
   const IkResult ik =
       Solve(X_WG, q_start, mode, params_.transit_padding_m, valid, params_.ik.seed, cancel);
-  const double ik_s = Since(t0);
+  const double ik_s = SecondsSince(t0);
   if (ik.status != IkStatus::kSolved) {
     StagePlan plan;
     plan.stage = stage;
@@ -264,7 +261,7 @@ StagePlan PickPlacePlanner::PlanLinear(PickStage stage, const std::vector<double
   plan.stage = stage;
   plan.mode = mode;
   auto path = CartesianPath(q_start, d_W, mode, valid, why, &plan.q_blocked);
-  plan.ik_time_s = Since(t0);
+  plan.ik_time_s = SecondsSince(t0);
   if (!path.empty()) {
     plan.method = "cartesian";
     plan.path = std::move(path);
@@ -283,7 +280,7 @@ StagePlan PickPlacePlanner::PlanLinear(PickStage stage, const std::vector<double
   }
   StagePlan free = PlanToJoints(stage, q_start, ik.q, mode, valid, cancel);
   free.q_blocked = plan.q_blocked;
-  free.ik_time_s = Since(t0) - free.plan_time_s;
+  free.ik_time_s = SecondsSince(t0) - free.plan_time_s;
   free.reason = why + "; " + free.reason;
   if (free.ok()) {
     free.trajectory = Trajectory::FromPath(space_, free.path, params_.linear_speed_scale);
@@ -343,14 +340,14 @@ GraspApproachPlan PickPlacePlanner::PlanGraspApproach(const std::vector<double>&
     out.approach.stage = PickStage::kApproach;
     out.approach.method = "cartesian";
     out.approach.path = std::move(path);
-    out.approach.ik_time_s = Since(t0);
+    out.approach.ik_time_s = SecondsSince(t0);
     Finish(out.approach, q_pre, params_.linear_speed_scale);
     out.pregrasp =
         PlanToJoints(PickStage::kPregrasp, q_start, q_pre, ContactMode::kFree, valid, cancel);
     out.pregrasp.ik_time_s = out.approach.ik_time_s;
     if (out.pregrasp.ok() || out.pregrasp.status == StagePlanStatus::kCancelled) break;
   }
-  if (!out.approach.ok()) out.approach.ik_time_s = Since(t0);
+  if (!out.approach.ok()) out.approach.ik_time_s = SecondsSince(t0);
   return out;
 }
 

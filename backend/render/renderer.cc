@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "common/stopwatch.h"
 #include "render/internal_egl_context.h"
 #include "render/internal_gl_check.h"
 #include "render/internal_gl_framebuffer.h"
@@ -17,10 +18,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using internal::GlMesh;
 using internal::GlProgram;
-
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 /** params.platform, or TANDEM_EGL_PLATFORM when set; the message names where it came from. */
 std::string ResolvePlatform(const RendererParams& params) {

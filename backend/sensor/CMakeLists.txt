@@ -11,7 +11,6 @@ add_library(tandem_sensor
   internal_json.cc
   recorded_source.cc
   simulated_camera.cc
-  snapshot.cc
   snapshot_io.cc
 )
 add_library(tandem::sensor ALIAS tandem_sensor)

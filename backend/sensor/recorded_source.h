@@ -13,7 +13,7 @@
 
 #include "common/camera.h"
 #include "common/point_cloud.h"
-#include "sensor/snapshot.h"
+#include "common/snapshot.h"
 
 namespace tandem::sensor {
 

@@ -3,14 +3,10 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "common/stopwatch.h"
+
 namespace tandem::sensor {
-namespace {
-
-double MsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
+namespace {}  // namespace
 
 RgbdCameraParams RgbdCameraParams::Kinect() { return RgbdCameraParams{}; }
 

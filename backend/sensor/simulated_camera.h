@@ -6,10 +6,10 @@
 #include <vector>
 
 #include "common/camera.h"
+#include "common/snapshot.h"
 #include "render/render_thread.h"
 #include "render/renderer.h"
 #include "sensor/depth_model.h"
-#include "sensor/snapshot.h"
 
 namespace tandem::sensor {
 

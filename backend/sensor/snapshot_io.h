@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "common/point_cloud.h"
-#include "sensor/snapshot.h"
+#include "common/snapshot.h"
 
 namespace tandem::sensor {
 

@@ -97,6 +97,7 @@ std::string Statement::Text(int col) const {
   return p != nullptr ? std::string(p, static_cast<size_t>(sqlite3_column_bytes(stmt_, col)))
                       : std::string();
 }
+int Statement::Type(int col) const { return sqlite3_column_type(stmt_, col); }
 std::optional<std::string> Statement::OptText(int col) const {
   if (sqlite3_column_type(stmt_, col) == SQLITE_NULL) {
     return std::nullopt;

@@ -59,6 +59,8 @@ class Statement {
   double Real(int col) const;
   std::string Text(int col) const;
   std::optional<std::string> OptText(int col) const;  // NULL -> nullopt
+  /** SQLITE_INTEGER, SQLITE_FLOAT, SQLITE_TEXT, SQLITE_BLOB or SQLITE_NULL. */
+  int Type(int col) const;
 
   const std::string& sql() const { return sql_; }
 

@@ -1,10 +1,12 @@
 #include "store/store.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <mutex>
 #include <stdexcept>
 
 #include "store/internal_sqlite.h"
+#include "store/table.h"
 
 namespace tandem::store {
 namespace fs = std::filesystem;
@@ -41,6 +43,24 @@ bool IsTextual(const std::string& content_type) {
   const std::string type = content_type.substr(0, content_type.find(';'));
   return type.starts_with("text/") || type == "application/json" || type.ends_with("+json") ||
          type == "application/x-www-form-urlencoded" || type.empty();
+}
+
+Columns<SnapshotRecord> SnapshotColumns() {
+  Columns<SnapshotRecord> c("snapshots");
+  c.Add("id", &SnapshotRecord::id).Add("session_id", &SnapshotRecord::session_id);
+  c.Add("time_unix_ms", &SnapshotRecord::time_unix_ms).Add("source", &SnapshotRecord::source);
+  c.Add("width", &SnapshotRecord::width).Add("height", &SnapshotRecord::height);
+  c.Add("intrinsics_json", &SnapshotRecord::intrinsics_json);
+  c.Add("X_WC_json", &SnapshotRecord::X_WC_json).Add("files_dir", &SnapshotRecord::files_dir);
+  return c;
+}
+
+Columns<ActivityRecord> ActivityColumns() {
+  Columns<ActivityRecord> c("activity");
+  c.Add("session_id", &ActivityRecord::session_id);
+  c.Add("time_unix_ms", &ActivityRecord::time_unix_ms);
+  c.Add("tone", &ActivityRecord::tone).Add("text", &ActivityRecord::text);
+  return c;
 }
 
 SnapshotRecord ReadSnapshot(const Statement& s) {
@@ -102,8 +122,6 @@ struct Store::Impl {
         insert_session(db,
                        "INSERT INTO sessions (id, started_unix_ms, client, user_agent) "
                        "VALUES (?1, ?2, ?3, ?4) ON CONFLICT (id) DO NOTHING"),
-        insert_snapshot(db, Sql("INSERT INTO snapshots (", kSnapshotColumns,
-                                ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)")),
         insert_request(db,
                        "INSERT INTO requests (session_id, time_unix_ms, method, path, query, "
                        "request_body, request_body_truncated, status, "
@@ -119,24 +137,19 @@ struct Store::Impl {
         list_snapshots(db, Sql("SELECT ", kSnapshotColumns,
                                " FROM snapshots WHERE (?1 = '' OR session_id = ?1) "
                                "ORDER BY time_unix_ms, id LIMIT ?2 OFFSET ?3")),
-        get_snapshot(db, Sql("SELECT ", kSnapshotColumns, " FROM snapshots WHERE id = ?1")),
         count_requests(db, "SELECT COUNT(*) FROM requests"),
-        list_migrations(db, "SELECT module, version FROM schema_migrations ORDER BY rowid"),
-        insert_activity(db,
-                        "INSERT INTO activity (session_id, time_unix_ms, tone, text) "
-                        "VALUES (?1, ?2, ?3, ?4)"),
-        list_activity(db,
-                      "SELECT id, session_id, time_unix_ms, tone, text FROM (SELECT * FROM "
-                      "activity ORDER BY id DESC LIMIT ?1) ORDER BY id") {}
+        list_migrations(db, "SELECT module, version FROM schema_migrations ORDER BY rowid") {}
 
   fs::path data_dir;
   StoreParams params;
   std::mutex mutex;  // guards the connection and every statement
   Connection db;
-  Statement insert_session, insert_snapshot, insert_request;
-  Statement list_sessions, list_requests, list_snapshots, get_snapshot, count_requests;
+  Statement insert_session, insert_request;
+  Statement list_sessions, list_requests, list_snapshots, count_requests;
   Statement list_migrations;
-  Statement insert_activity, list_activity;
+  // Built on the Store once it exists; declared last, so finalized before the connection.
+  std::unique_ptr<Table<SnapshotRecord>> snapshots;
+  std::unique_ptr<Table<ActivityRecord>> activity;
 };
 
 // The Impl's statements are prepared against tables the migrations create, so the
@@ -156,11 +169,17 @@ std::unique_ptr<Store> Store::Open(const fs::path& data_dir, const StoreParams& 
   }
   auto impl = std::make_unique<Impl>(data_dir, params);
   ConfigureConnection(impl->db, params);
-  return std::unique_ptr<Store>(new Store(std::move(impl)));
+  std::unique_ptr<Store> store(new Store(std::move(impl)));
+  store->impl_->snapshots = std::make_unique<Table<SnapshotRecord>>(*store, SnapshotColumns());
+  store->impl_->activity = std::make_unique<Table<ActivityRecord>>(*store, ActivityColumns());
+  return store;
 }
 
 Store::Store(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Store::~Store() = default;
+
+internal::Connection& Store::connection() { return impl_->db; }
+std::mutex& Store::mutex() { return impl_->mutex; }
 
 const fs::path& Store::data_dir() const { return impl_->data_dir; }
 
@@ -181,20 +200,7 @@ bool Store::RecordSession(const SessionRecord& r) {
   return sqlite3_changes(impl_->db.get()) > 0;
 }
 
-void Store::RecordSnapshot(const SnapshotRecord& r) {
-  std::lock_guard lock(impl_->mutex);
-  Statement& s = impl_->insert_snapshot;
-  s.Bind(1, r.id);
-  s.Bind(2, r.session_id);
-  s.Bind(3, r.time_unix_ms);
-  s.Bind(4, r.source);
-  s.Bind(5, int64_t{r.width});
-  s.Bind(6, int64_t{r.height});
-  s.Bind(7, r.intrinsics_json);
-  s.Bind(8, r.X_WC_json);
-  s.Bind(9, r.files_dir);
-  s.Run();
-}
+void Store::RecordSnapshot(const SnapshotRecord& r) { impl_->snapshots->Append(r); }
 
 int64_t Store::RecordRequest(const RequestRecord& in) {
   RequestRecord r = in;  // truncation works on a copy, outside the lock
@@ -228,32 +234,19 @@ int64_t Store::RecordRequest(const RequestRecord& in) {
 }
 
 void Store::RecordActivity(const std::vector<ActivityRecord>& lines) {
-  std::lock_guard lock(impl_->mutex);
-  impl_->db.Exec("BEGIN");
-  try {
-    for (const ActivityRecord& r : lines) {
-      Statement& s = impl_->insert_activity;
-      s.Bind(1, r.session_id);
-      s.Bind(2, r.time_unix_ms);
-      s.Bind(3, r.tone);
-      s.Bind(4, r.text);
-      s.Run();
-    }
-    impl_->db.Exec("COMMIT");
-  } catch (...) {
-    impl_->db.Exec("ROLLBACK");
-    throw;
-  }
+  impl_->activity->AppendAll(lines);
 }
 
 std::vector<ActivityRecord> Store::ListActivity(int limit) {
-  std::lock_guard lock(impl_->mutex);
-  Statement& s = impl_->list_activity;
-  s.Bind(1, int64_t{limit});
+  if (limit < 1) return {};  // the old statement's LIMIT 0 (and SQLite's negative LIMIT: all)
+  RowQuery q;
+  q.limit = limit;
   std::vector<ActivityRecord> out;
-  while (s.Step()) out.push_back({s.Int(0), s.OptText(1), s.Int(2), s.Text(3), s.Text(4)});
-  s.Reset();
-  return out;
+  for (auto& [id, line] : impl_->activity->List(q)) {
+    line.id = id;
+    out.push_back(std::move(line));
+  }
+  return {out.rbegin(), out.rend()};
 }
 
 std::vector<SessionRecord> Store::ListSessions(int limit, int offset) {
@@ -299,16 +292,34 @@ std::vector<SnapshotRecord> Store::ListSnapshots(const std::string& session_id, 
   return out;
 }
 
-std::optional<SnapshotRecord> Store::GetSnapshot(const std::string& id) {
-  std::lock_guard lock(impl_->mutex);
-  Statement& s = impl_->get_snapshot;
-  s.Bind(1, id);
-  std::optional<SnapshotRecord> out;
-  if (s.Step()) {
-    out = ReadSnapshot(s);
+std::optional<std::vector<SnapshotRecord>> Store::ListSnapshotPage(const SnapshotPageQuery& q) {
+  // A cursor names a snapshot; its row id bounds the page.
+  auto row_of = [this](const std::string& id) -> std::optional<int64_t> {
+    auto rows = impl_->snapshots->List(RowQuery().Where("id", id).Limit(1));
+    return rows.empty() ? std::nullopt : std::optional<int64_t>(rows[0].id);
+  };
+  RowQuery rq;
+  rq.limit = q.limit;
+  if (!q.session_id.empty()) rq.where.push_back({"session_id", q.session_id});
+  if (q.before) {
+    rq.before = row_of(*q.before);
+    if (!rq.before) return std::nullopt;
   }
-  s.Reset();
+  if (q.after) {
+    rq.after = row_of(*q.after);
+    if (!rq.after) return std::nullopt;
+  }
+  rq.oldest_first = q.after && !q.before;  // the page next to `after`, then newest first
+  std::vector<SnapshotRecord> out;
+  for (auto& stored : impl_->snapshots->List(rq)) out.push_back(std::move(stored.record));
+  if (rq.oldest_first) std::reverse(out.begin(), out.end());
   return out;
+}
+
+std::optional<SnapshotRecord> Store::GetSnapshot(const std::string& id) {
+  auto rows = impl_->snapshots->List(RowQuery().Where("id", id).Limit(1));
+  if (rows.empty()) return std::nullopt;
+  return std::move(rows[0].record);
 }
 
 int64_t Store::CountRequests() {

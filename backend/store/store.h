@@ -2,12 +2,15 @@
 /**
  * @file The persistent record of the workstation: a SQLite database (WAL) in a data folder,
  * holding sessions, snapshot metadata (images as files beside it) and every operator request
- * with its answer and timing, so that a session can be listed and replayed later.
+ * with its answer and timing, so that a session can be listed and replayed later. Other
+ * modules keep their records in it through typed tables (table.h) created by their own
+ * migrations (migrations.h); only this module includes sqlite3.h.
  */
 
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,6 +18,11 @@
 #include "store/migrations.h"
 
 namespace tandem::store {
+
+class RowTable;
+namespace internal {
+class Connection;
+}  // namespace internal
 
 /** How the store opens its database. */
 struct StoreParams {
@@ -86,6 +94,18 @@ struct ActivityRecord {
 };
 
 /**
+ * One page of ListSnapshotPage: the snapshots next to a cursor, in the order they were stored.
+ * With `before`, the newest `limit` stored before that snapshot (page back by passing the last
+ * id of a page); with `after`, the oldest `limit` stored after it; with neither, the newest.
+ */
+struct SnapshotPageQuery {
+  std::string session_id;             ///< only this session's snapshots; empty: every session
+  int limit = 50;                     ///< >= 1
+  std::optional<std::string> before;  ///< a snapshot id
+  std::optional<std::string> after;   ///< a snapshot id
+};
+
+/**
  * The database. Threading: every method may be called from any thread; one connection is
  * shared under a mutex (SQLite serialises writers anyway, and each call is a short
  * transaction). Every method throws std::runtime_error with SQLite's message and the
@@ -130,7 +150,7 @@ class Store {
 
   /** Inserts activity lines in one transaction; committed when it returns. */
   void RecordActivity(const std::vector<ActivityRecord>& lines);
-  /** The newest `limit` activity lines (all sessions), oldest first. */
+  /** The newest `limit` activity lines (all sessions), oldest first; none for limit < 1. */
   std::vector<ActivityRecord> ListActivity(int limit = 200);
 
   /** Sessions, newest first. */
@@ -138,9 +158,18 @@ class Store {
   /** Requests of a session (all requests if session_id is empty), oldest first. */
   std::vector<RequestRecord> ListRequests(const std::string& session_id, int limit = 100,
                                           int offset = 0);
-  /** Snapshots of a session (all if session_id is empty), oldest first. */
+  /**
+   * Snapshots of a session (all if session_id is empty), oldest first by time, from `offset`.
+   * A large offset still walks the rows before it: page with ListSnapshotPage instead.
+   */
   std::vector<SnapshotRecord> ListSnapshots(const std::string& session_id = "", int limit = 100,
                                             int offset = 0);
+  /**
+   * One page of snapshots (SnapshotPageQuery), newest first; reads only that page's rows.
+   * nullopt when `before` or `after` names no stored snapshot. Throws std::invalid_argument
+   * for limit < 1.
+   */
+  std::optional<std::vector<SnapshotRecord>> ListSnapshotPage(const SnapshotPageQuery& query);
   std::optional<SnapshotRecord> GetSnapshot(const std::string& snapshot_id);
   /** Number of requests recorded (all sessions). */
   int64_t CountRequests();
@@ -148,8 +177,11 @@ class Store {
   std::vector<std::pair<std::string, int>> AppliedMigrations();
 
  private:
+  friend class RowTable;  // prepares its statements on the connection, under the mutex
   struct Impl;
   explicit Store(std::unique_ptr<Impl> impl);
+  internal::Connection& connection();
+  std::mutex& mutex();
   std::unique_ptr<Impl> impl_;
 };
 

@@ -153,5 +153,34 @@ TEST(Api, HeadLooksAtAWorldPoint) {
                   "look_at_m");
 }
 
+// Issue 11: the snapshot list reads one page from the store; `before` pages back.
+TEST(Api, SnapshotListPagesBackWithBefore) {
+  Served s("api_snapshot_pages");
+  auto c = s.Client();
+  std::vector<std::string> taken;
+  for (int i = 0; i < 3; ++i) {
+    const auto r = c.Post("/api/v1/snapshots", "{}", "application/json");
+    ASSERT_TRUE(r && r->status == 201);
+    taken.push_back(json::parse(r->body)["id"].get<std::string>());
+  }
+  auto ids = [&](const std::string& query) {
+    const auto r = c.Get("/api/v1/snapshots" + query);
+    EXPECT_TRUE(r && r->status == 200) << (r ? r->body : "no answer");
+    std::vector<std::string> out;
+    if (!r) return out;
+    const json body = json::parse(r->body);
+    for (const json& snap : body["snapshots"]) {
+      out.push_back(snap["id"].get<std::string>());
+    }
+    return out;
+  };
+  EXPECT_EQ(ids(""), taken);  // oldest first, as before
+  EXPECT_EQ(ids("?limit=2"), (std::vector<std::string>{taken[1], taken[2]}));
+  EXPECT_EQ(ids("?limit=2&before=" + taken[1]), (std::vector<std::string>{taken[0]}));
+  EXPECT_TRUE(ids("?before=" + taken[0]).empty());
+  ExpectJsonError(c.Get("/api/v1/snapshots?before=snap-nope"), 400, "before");
+  ExpectJsonError(c.Get("/api/v1/snapshots?limit=0"), 400, "limit");
+}
+
 }  // namespace
 }  // namespace tandem::app

@@ -169,9 +169,13 @@ TEST_F(FacetApiTest, FacetsOfASnapshotNameTheirObjectsAndServeTheirImages) {
 // Issue 9, item 8 and item 5: the work area (perceived: the support facets' extent) hides the
 // floor, the bin and the wall; ids stay put across snapshots of a still scene; a grasp whose
 // finger would come down on a taller neighbour is not offered, and says which.
-TEST_F(FacetApiTest, TheWorkAreaHidesWhatIsOffTheTableIdsStayAndCrowdedGraspsAreNotOffered) {
-  auto c = served_->Client();
-  served_->executor().WaitIdle(120);
+// Its own workstation: snapshot k's depth noise is seeded by k, and which facets match across
+// two snapshots depends on their noise (a rare split renames one), so the test must not
+// depend on how many snapshots the suite's other tests took before it.
+TEST(FacetWorkArea, TheWorkAreaHidesWhatIsOffTheTableIdsStayAndCrowdedGraspsAreNotOffered) {
+  ServedWorkstation srv("facet_work_area", Rubble());
+  auto c = srv.Client();
+  srv.executor().WaitIdle(120);
   const std::string s1 = Post(c, "/api/v1/snapshots", json::object(), 201)["id"];
   const json a = Post(c, "/api/v1/snapshots/" + s1 + "/facets", json::object(), 201);
   const std::string s2 = Post(c, "/api/v1/snapshots", json::object(), 201)["id"];
@@ -272,14 +276,18 @@ TEST_F(FacetApiTest, BadRequestsNameTheirField) {
   ExpectError(c, "/api/v1/clearing", {{"max_actions", 0}}, 400, "max_actions");
 }
 
-TEST_F(FacetApiTest, AGraspOnAFacetAndAPushWhereTheOperatorPointsRunAsCompliantJobs) {
-  auto c = served_->Client();
+// Its own workstation: the grasp and the push move objects, which the suite's other tests
+// (stable facet ids of a still scene) must not see, whatever order they run in.
+TEST(FacetJobs, AGraspOnAFacetAndAPushWhereTheOperatorPointsRunAsCompliantJobs) {
+  ServedWorkstation srv("facet_jobs", Rubble());
+  srv.executor().WaitIdle(120);
+  auto c = srv.Client();
   const std::string sid = Post(c, "/api/v1/snapshots", json::object(), 201)["id"];
   const json fs = Post(c, "/api/v1/snapshots/" + sid + "/facets", json::object(), 201);
   const int k = FirstWith(fs, "grasp");
   ASSERT_GT(k, 0) << fs.dump();
   const json facet = fs["facets"][k - 1];
-  Workstation& ws = served_->workstation();
+  Workstation& ws = srv.workstation();
   const auto before = ws.object_poses();
   const json job =
       Post(c, "/api/v1/jobs",
@@ -380,17 +388,7 @@ void EStopAtPhase(const std::string& action, const std::string& phase) {
                          {"confirm_first", false}},
                         201);
   const std::string id = job["id"];
-  json j;
-  const auto deadline = Clock::now() + std::chrono::seconds(300);
-  while (Clock::now() < deadline) {
-    j = Get(c, "/api/v1/jobs/" + id);
-    const std::string state = j["state"];
-    if ((state == "running" && j["stage"] == phase) || state == "done" || state == "failed" ||
-        state == "cancelled") {
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  const json j = WaitRunningAt(c, id, phase);
   ASSERT_EQ(j["state"], "running") << action << " never reached " << phase << ": " << j.dump();
   ASSERT_EQ(j["stage"], phase) << j.dump();
   EXPECT_GT(JointMotion(c, 60), 1e-4) << "nothing moved during " << phase;

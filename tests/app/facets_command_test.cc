@@ -71,7 +71,7 @@ size_t FacetCount(const fs::path& out) {
 
 TEST(FacetsCommandTest, ReadsSnapshotFoldersAndColorDepthIntrinsicsFiles) {
   const fs::path frames = TempDir("frames");
-  const sensor::Snapshot snap =
+  const Snapshot snap =
       sensor::LoadOrganizedPcd(kData / "pcl-organized-rgbd" / "grabber_sequences" / "pcd" /
                                "frame_20121214T142255.814212.pcd");
   sensor::WriteSnapshotFiles(snap, frames);

@@ -324,17 +324,7 @@ void EStopAt(const std::string& object, const std::string& stage) {
   auto c = srv.Client();
   const json j = Post(c, "/api/v1/jobs", {{"object", object}, {"confirm_first", false}}, 201);
   const std::string id = j["id"];
-  json now;
-  const auto deadline = Clock::now() + std::chrono::seconds(300);
-  while (Clock::now() < deadline) {
-    now = Get(c, "/api/v1/jobs/" + id);
-    const std::string state = now["state"];
-    if ((state == "running" && now["stage"] == stage) || state == "done" || state == "failed" ||
-        state == "cancelled") {
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  const json now = WaitRunningAt(c, id, stage);
   ASSERT_EQ(now["state"], "running") << "the pick never reached " << stage << ": " << now.dump();
   ASSERT_EQ(now["stage"], stage) << now.dump();
   // Something moves at this stage (the arm, the fingers or the base), or the freeze would

@@ -36,7 +36,7 @@ fs::path TempDir(const std::string& name) {
 
 fs::path GraspCache() { return fs::temp_directory_path() / "tandem_select_test_grasps"; }
 
-Image<uint8_t> LabelMask(const sensor::Snapshot& snap, uint16_t label, int* area) {
+Image<uint8_t> LabelMask(const Snapshot& snap, uint16_t label, int* area) {
   Image<uint8_t> mask(snap.labels->width(), snap.labels->height(), 1, 0);
   *area = 0;
   for (int v = 0; v < mask.height(); ++v)
@@ -56,8 +56,8 @@ double AngleError(const Eigen::Isometry3d& truth, const Eigen::Isometry3d& fit,
 
 struct Fixture {
   std::unique_ptr<Workstation> ws;
-  std::shared_ptr<const sensor::Snapshot> clean, noisy;
-  std::shared_ptr<const perception::ObjectDatabase> db;
+  std::shared_ptr<const Snapshot> clean, noisy;
+  std::shared_ptr<const grasp::ObjectDatabase> db;
 };
 
 const Fixture& Scene() {
@@ -68,10 +68,10 @@ const Fixture& Scene() {
     f.ws = std::make_unique<Workstation>(p);
     f.clean = f.ws->TakeSnapshot(/*noise=*/false, std::nullopt);
     f.noisy = f.ws->TakeSnapshot(/*noise=*/true, std::nullopt);
-    perception::ObjectDatabaseParams dp;
+    grasp::ObjectDatabaseParams dp;
     dp.grasp_cache_dir = GraspCache();
-    f.db = std::make_shared<const perception::ObjectDatabase>(
-        perception::ObjectDatabase::FromScene(f.ws->scene(), dp));
+    f.db = std::make_shared<const grasp::ObjectDatabase>(
+        grasp::ObjectDatabase::FromScene(f.ws->scene(), dp));
     return f;
   }();
   return f;
@@ -90,12 +90,14 @@ TEST(Select, EachHouseholdObjectFitsWithin1cmAnd10Degrees) {
     int area = 0;
     const Image<uint8_t> mask = LabelMask(*f.clean, obj.label, &area);
     ASSERT_GT(area, 300) << obj.name << " is not in view of the head camera";
-    const perception::ObjectFit fit = perception::FitObject(*f.clean, mask, *f.db);
+    const perception::ObjectFit fit = perception::FitObject(*f.clean, mask, f.db->point_models());
     ASSERT_EQ(fit.status, perception::ObjectFitStatus::kOk) << obj.name << ": " << fit.message;
     EXPECT_EQ(fit.best.model, obj.name);
-    const perception::ObjectModel* model = f.db->Find(fit.best.model);
+    ASSERT_GE(fit.model_index, 0) << obj.name;
+    const grasp::ObjectModel* model = &f.db->models()[fit.model_index];
+    const ModelSymmetry symmetry = f.db->point_models()[fit.model_index].symmetry;
     const double dp = (fit.best.X_WO.translation() - obj.X_WO.translation()).norm();
-    const double da = AngleError(obj.X_WO, fit.best.X_WO, model->symmetry) * 180 / M_PI;
+    const double da = AngleError(obj.X_WO, fit.best.X_WO, symmetry) * 180 / M_PI;
     EXPECT_LT(dp, 0.01) << obj.name;
     EXPECT_LT(da, 10.0) << obj.name;
     const SelectionFit sel = ToSelectionFit(fit, *f.db);
@@ -108,7 +110,7 @@ TEST(Select, EachHouseholdObjectFitsWithin1cmAnd10Degrees) {
         "error %.1f mm %.2f deg (%s), %zu grasps, %.0f ms\n",
         obj.name.c_str(), area, fit.used_points, fit.mask_points, fit.best.fitness,
         fit.scores.size() > 1 ? fit.scores[1].fitness : 0.0, dp * 1000, da,
-        perception::SymmetryName(model->symmetry), sel.grasps.size(), fit.timing.total_ms);
+        perception::SymmetryName(symmetry), sel.grasps.size(), fit.timing.total_ms);
   }
 }
 
@@ -119,7 +121,7 @@ TEST(Select, NoisyDepthOpaqueObjectsFit) {
   for (const auto& obj : f.ws->scene().objects) {
     int area = 0;
     const Image<uint8_t> mask = LabelMask(*f.noisy, obj.label, &area);
-    const perception::ObjectFit fit = perception::FitObject(*f.noisy, mask, *f.db);
+    const perception::ObjectFit fit = perception::FitObject(*f.noisy, mask, f.db->point_models());
     const bool glass = obj.material == scene::Material::kTranslucent;
     const double dp = (fit.best.X_WO.translation() - obj.X_WO.translation()).norm();
     std::printf("[select noisy] %-15s %s %s fitness %.3f, error %.1f mm, %.0f ms\n",
@@ -213,7 +215,7 @@ TEST(Select, CliSnapshotThenSelect) {
   ASSERT_EQ(RunShell(bin + " snapshot --no-noise --out " + (dir / "snap").string() + " 2>/dev/null",
                      &out),
             0);
-  const sensor::Snapshot snap = sensor::ReadSnapshotFiles(dir / "snap");
+  const Snapshot snap = sensor::ReadSnapshotFiles(dir / "snap");
   const auto& names = snap.label_names;
   const uint16_t cup =
       static_cast<uint16_t>(std::find(names.begin(), names.end(), "coffee_cup") - names.begin());

@@ -134,6 +134,29 @@ inline std::vector<double> JointPositions(httplib::Client& c) {
   return q;
 }
 
+/**
+ * Polls GET /api/v1/jobs/{id} every 5 ms until the job runs at `stage` or ends (bounded at
+ * 300 s, not timed); the last answer.
+ */
+inline nlohmann::json WaitRunningAt(httplib::Client& c, const std::string& id,
+                                    const std::string& stage) {
+  nlohmann::json j;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (std::chrono::steady_clock::now() < deadline) {
+    const auto r = c.Get("/api/v1/jobs/" + id);
+    if (r && r->status == 200) {
+      j = nlohmann::json::parse(r->body);
+      const std::string state = j["state"];
+      if ((state == "running" && j["stage"] == stage) || state == "done" || state == "failed" ||
+          state == "cancelled") {
+        break;
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return j;
+}
+
 /** How far /state's joints move over `ms` milliseconds, rad (the largest of any joint). */
 inline double JointMotion(httplib::Client& c, int ms) {
   const std::vector<double> q0 = JointPositions(c);

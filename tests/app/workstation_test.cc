@@ -191,7 +191,7 @@ TEST(SnapshotCommand, WritesAllFilesAndFailsCleanlyOnBadInput) {
                         "cloud.pcd", "snapshot.json"}) {
     EXPECT_TRUE(fs::exists(out / "snap" / f)) << f;
   }
-  const sensor::Snapshot back = sensor::ReadSnapshotFiles(out / "snap");
+  const Snapshot back = sensor::ReadSnapshotFiles(out / "snap");
   EXPECT_EQ(back.intrinsics.width, 640);
   EXPECT_GT(back.cloud_C.CountValid(), 100000u);
   // Usage errors exit with 2, run-time errors with 1.

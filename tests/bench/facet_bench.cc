@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "common/stopwatch.h"
 #include "perception/facets.h"
 #include "perception/internal_facet_steps.h"
 #include "sensor/recorded_source.h"
@@ -33,10 +34,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 namespace fs = std::filesystem;
 namespace tp = tandem::perception;
-
-double Ms(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -146,7 +143,7 @@ void CoverageTable(const Options& o) {
   tp::FacetImages images;
   SceneScore all;
   for (const fs::path& file : OrganizedScenes(o.mosd)) {
-    tandem::sensor::Snapshot s;
+    tandem::Snapshot s;
     try {
       s = tandem::sensor::LoadOrganizedPcd(file);
     } catch (const std::exception& e) {
@@ -188,13 +185,13 @@ std::pair<double, double> Time(int runs, F&& step) {
     const double c0 = CpuMs();
     step();
     cpu.push_back(CpuMs() - c0);
-    wall.push_back(Ms(t0));
+    wall.push_back(tandem::MsSince(t0));
   }
   return {Median(wall), Median(cpu)};
 }
 
 // Each step of DetectFacets (the same internal calls, in the same order) timed on its own.
-std::vector<std::pair<double, double>> StepTimes(const tandem::sensor::Snapshot& s,
+std::vector<std::pair<double, double>> StepTimes(const tandem::Snapshot& s,
                                                  const tp::FacetParams& p, int runs) {
   namespace ti = tp::internal;
   tp::FacetImages im;
@@ -227,8 +224,8 @@ std::vector<std::pair<double, double>> StepTimes(const tandem::sensor::Snapshot&
 }
 
 // PCL's integral-image normals alone on a prepared cloud: the baseline.
-std::pair<double, double> PclNormalsAlone(const tandem::sensor::Snapshot& s,
-                                          const tp::FacetParams& p, int runs) {
+std::pair<double, double> PclNormalsAlone(const tandem::Snapshot& s, const tp::FacetParams& p,
+                                          int runs) {
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>(s.cloud_C.width, s.cloud_C.height);
   for (size_t i = 0; i < s.cloud_C.points.size(); ++i) {
     const auto& q = s.cloud_C.points[i];
@@ -248,7 +245,7 @@ std::pair<double, double> PclNormalsAlone(const tandem::sensor::Snapshot& s,
 
 void TimingTable(const Options& o) {
   const fs::path file = fs::path(o.mosd) / (o.scene + ".pcd");
-  const tandem::sensor::Snapshot s = tandem::sensor::LoadOrganizedPcd(file);
+  const tandem::Snapshot s = tandem::sensor::LoadOrganizedPcd(file);
   std::printf("\n## Time per step at %dx%d (%s, median of %d runs, one thread)\n\n",
               s.intrinsics.width, s.intrinsics.height, o.scene.c_str(), o.runs);
   tp::FacetParams pca = o.params, pcl = o.params;

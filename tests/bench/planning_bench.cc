@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/stopwatch.h"
 #include "planning/ik.h"
 #include "planning/joint_space_planner.h"
 #include "planning/trajectory.h"
@@ -32,10 +33,6 @@ namespace {
 
 using namespace tandem;
 using Clock = std::chrono::steady_clock;
-
-double Since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 double Percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0;
@@ -213,7 +210,7 @@ int main(int argc, char** argv) {
     const auto r =
         planning::SolveIk(chain, RandomGrasp(rng), q_home, ik, s.robot.X_WB,
                           [&](const std::vector<double>& q) { return valid(space.Extract(q)); });
-    ik_s.push_back(Since(t0));
+    ik_s.push_back(tandem::SecondsSince(t0));
     if (r.status == planning::IkStatus::kSolved) goals.push_back(space.Extract(r.q));
   }
   std::printf("IK: %zu reachable of %d sampled poses; %.2f ms median, %.2f ms p95 a query\n",
@@ -245,7 +242,7 @@ int main(int argc, char** argv) {
       params.seed = i;
       const auto t0 = Clock::now();
       const auto r = planning::PlanJointPath(space, start, goals[i], *run.valid, params);
-      run.total_s.push_back(Since(t0));
+      run.total_s.push_back(tandem::SecondsSince(t0));
       run.plan_s.push_back(r.planning_time_s);
       run.solved.push_back(r.status == planning::PlanStatus::kSolved);
       checks += r.validity_checks;
@@ -297,13 +294,13 @@ int main(int argc, char** argv) {
     int bullet_hits = 0, home_hits = 0, sphere_hits = 0;
     auto t0 = Clock::now();
     for (const auto& q : qs) bullet_hits += checker.InCollision(q, 0.01) ? 1 : 0;
-    const double random_us = 1e6 * Since(t0) / n;
+    const double random_us = 1e6 * tandem::SecondsSince(t0) / n;
     t0 = Clock::now();
     for (int i = 0; i < n; ++i) home_hits += checker.InCollision(q_home, 0.01) ? 1 : 0;
-    const double home_us = 1e6 * Since(t0) / n;
+    const double home_us = 1e6 * tandem::SecondsSince(t0) / n;
     t0 = Clock::now();
     for (const auto& q : qs) sphere_hits += spheres.InCollision(q, 0.01) ? 1 : 0;
-    const double sphere_us = 1e6 * Since(t0) / n;
+    const double sphere_us = 1e6 * tandem::SecondsSince(t0) / n;
     std::printf(
         "collision check: Bullet %.2f us at random configurations, %.2f us at home; "
         "spheres %.2f us (Bullet / spheres %.1fx); in collision of %d random: Bullet %d, "
@@ -318,7 +315,7 @@ int main(int argc, char** argv) {
     sim::SimWorld world(s, robot, q_home);
     auto t0 = Clock::now();
     const double settle = world.Settle(3.0);
-    std::printf("settle: %.2f s simulated in %.1f ms\n", settle, 1e3 * Since(t0));
+    std::printf("settle: %.2f s simulated in %.1f ms\n", settle, 1e3 * tandem::SecondsSince(t0));
     const planning::Trajectory traj = planning::Trajectory::FromPath(space, first_path);
     const double sim_s = 10.0, tick = 0.01;
     t0 = Clock::now();
@@ -331,7 +328,7 @@ int main(int argc, char** argv) {
       world.SetJointTargets(q);
       world.Step(tick);
     }
-    const double wall = Since(t0);
+    const double wall = tandem::SecondsSince(t0);
     std::printf(
         "physics: %.1f s simulated in %.3f s wall: real-time factor %.1fx "
         "(arm moving, %zu objects)\n",

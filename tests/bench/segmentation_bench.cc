@@ -83,6 +83,7 @@
 #include <string>
 #include <vector>
 
+#include "common/stopwatch.h"
 #include "perception/graph_cut_segmenter.h"
 #include "perception/internal_graph_level.h"
 #include "perception/simulated_operator.h"
@@ -92,10 +93,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 namespace fs = std::filesystem;
 namespace tp = tandem::perception;
-
-double Ms(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 struct Options {
   std::string data = TANDEM_SHARED_DATA_DIR "/grabcut-msrc";
@@ -271,7 +268,7 @@ MethodResult RunOurs(const Sample& s, const tp::SegmentationParams& params, cons
   tp::SegmentationRequest req;
   req.rect = {s.rect.x, s.rect.y, s.rect.width, s.rect.height};
   tp::SegmentationResult res = session.Segment(req);
-  r.first_ms = Ms(t0);
+  r.first_ms = tandem::MsSince(t0);
   const cv::Mat pred = ToMat(res.mask);
   Score(pred, s, &r.error_pct, &r.iou);
   if (!clicks) return r;
@@ -318,7 +315,7 @@ MethodResult RunGrabCut(const Sample& s, const GrabCutSettings& g, const Options
   cv::Mat mask, bgd, fgd;
   const auto t0 = Clock::now();
   GrabCutInit(s.bgr, s.rect, g.iterations, &mask, &bgd, &fgd);
-  r.first_ms = Ms(t0);
+  r.first_ms = tandem::MsSince(t0);
   const cv::Mat pred = GrabCutPred(mask);
   Score(pred, s, &r.error_pct, &r.iou);
   if (!clicks) return r;
@@ -441,7 +438,8 @@ tp::SegmentationParams TuneOurs(const std::vector<Sample>& samples, const std::v
     std::printf("\n");
     std::fflush(stdout);
   }
-  std::printf("best: %s -> %.2f %% (%.0f s)\n", Describe(best).c_str(), best_err, Ms(t0) / 1000);
+  std::printf("best: %s -> %.2f %% (%.0f s)\n", Describe(best).c_str(), best_err,
+              tandem::MsSince(t0) / 1000);
   if (!o.clicks) return best;
   std::printf("refine_model_iterations by NoC@85 / NoC@90 on A:");
   double best85 = 1e9, best90 = 1e9;
@@ -455,7 +453,8 @@ tp::SegmentationParams TuneOurs(const std::vector<Sample>& samples, const std::v
       best85 = m.noc85, best90 = m.noc90, chosen = p;
     }
   }
-  std::printf("\nours tuned on A: %s (%.0f s in all)\n", Describe(chosen).c_str(), Ms(t0) / 1000);
+  std::printf("\nours tuned on A: %s (%.0f s in all)\n", Describe(chosen).c_str(),
+              tandem::MsSince(t0) / 1000);
   std::fflush(stdout);
   return chosen;
 }
@@ -494,7 +493,8 @@ GrabCutSettings TuneGrabCut(const std::vector<Sample>& samples, const std::vecto
       best85 = m.noc85, best90 = m.noc90, chosen = g;
     }
   }
-  std::printf("\ncv::grabCut tuned on A: %s (%.0f s)\n", chosen.Describe().c_str(), Ms(t0) / 1000);
+  std::printf("\ncv::grabCut tuned on A: %s (%.0f s)\n", chosen.Describe().c_str(),
+              tandem::MsSince(t0) / 1000);
   std::fflush(stdout);
   return chosen;
 }
@@ -625,10 +625,10 @@ Timing TimeOurs(const Sample& s, const tp::SegmentationParams& p, const Click& c
     auto t0 = Clock::now();
     tp::SegmentationSession session(rgb, {}, p);
     const tp::SegmentationResult first = session.Segment(req);
-    t.first.push_back(Ms(t0));
+    t.first.push_back(tandem::MsSince(t0));
     t0 = Clock::now();
     const tp::SegmentationResult refined = session.Segment(with_stroke);
-    t.refine.push_back(Ms(t0));
+    t.refine.push_back(tandem::MsSince(t0));
     if (r > 0) continue;
     t.iou = IoU(ToMat(first.mask), s.gt);
     const tp::SegmentationStats& st = first.stats;
@@ -660,14 +660,14 @@ Timing TimeGrabCut(const Sample& s, const Click& click, double radius_px, int bl
     const cv::Mat img = block == 2 ? BlockMean2(s.bgr) : s.bgr;
     GrabCutInit(img, rect, 5, &mask, &bgd, &fgd);
     cv::Mat pred = block == 2 ? Upsample2(GrabCutPred(mask), s.bgr.size()) : GrabCutPred(mask);
-    t.first.push_back(Ms(t0));
+    t.first.push_back(tandem::MsSince(t0));
     if (r == 0) t.iou = IoU(pred, s.gt);
     t0 = Clock::now();
     cv::circle(mask, click.at / block, static_cast<int>(radius_px / block),
                click.foreground ? cv::GC_FGD : cv::GC_BGD, -1);
     cv::grabCut(img, mask, rect, bgd, fgd, 1, cv::GC_EVAL);
     pred = block == 2 ? Upsample2(GrabCutPred(mask), s.bgr.size()) : GrabCutPred(mask);
-    t.refine.push_back(Ms(t0));
+    t.refine.push_back(tandem::MsSince(t0));
   }
   if (block == 2) {
     t.note = "on 2x2 block means, " + std::to_string((s.bgr.cols + 1) / 2) + "x" +
@@ -854,10 +854,10 @@ void MaxFlowTable(const std::vector<Sample>& samples, const Options& o) {
     t0 = Clock::now();
     ti::BuildBoundaryTerms(o.params.smoothness, &level);
     for (size_t i = 0; i < level.size(); ++i) ti::SetTerminal(static_cast<int>(i), &level);
-    const double grid_set = Ms(t0);
+    const double grid_set = tandem::MsSince(t0);
     t0 = Clock::now();
     level.graph.Solve({});
-    const double grid_flow = Ms(t0);
+    const double grid_flow = tandem::MsSince(t0);
     const double grid_value = level.graph.flow();
     std::vector<uint8_t> grid_label(level.size());
     for (int y = 0; y < level.height; ++y)
@@ -882,10 +882,10 @@ void MaxFlowTable(const std::vector<Sample>& samples, const Options& o) {
         }
       }
     }
-    const double gc_build = Ms(t0);
+    const double gc_build = tandem::MsSince(t0);
     t0 = Clock::now();
     const double gc_value = gc.maxFlow();
-    const double gc_flow = Ms(t0);
+    const double gc_flow = tandem::MsSince(t0);
     size_t diff = 0;
     for (size_t i = 0; i < level.size(); ++i)
       diff += gc.inSourceSegment(static_cast<int>(i)) != (grid_label[i] != 0);
@@ -896,7 +896,7 @@ void MaxFlowTable(const std::vector<Sample>& samples, const Options& o) {
     for (size_t i = 0; i < level.size(); ++i) ti::SetTerminal(static_cast<int>(i), &level);
     t0 = Clock::now();
     level.graph.Solve({});
-    const double grid_dyn = Ms(t0);
+    const double grid_dyn = tandem::MsSince(t0);
     // direct terminal flow min(source, sink) is not in GCGraph's value; compare the augmentations.
     std::printf("%-10s %4dx%-4d | %9.1f %9.1f %9.1f | %9.1f %9.1f %9.1f | %12.1f %12.1f %6zu\n",
                 s.name.c_str(), level.width, level.height, grid_set, grid_flow, grid_dyn, gc_build,

@@ -225,8 +225,7 @@ std::vector<Case> RenderedCases() {
     names.resize(std::max<size_t>(names.size(), scene.table.label + 1));
     const std::vector<bool> translucent(names.size(), false);
     const auto items = tandem::render::BuildSceneDrawList(scene, nullptr, nullptr);
-    const tandem::sensor::Snapshot snap =
-        camera.Capture(items, X_WC, translucent, names, true, seed++);
+    const tandem::Snapshot snap = camera.Capture(items, X_WC, translucent, names, true, seed++);
     for (const auto& obj : scene.objects) {
       Case c{scene.name + "/" + obj.name, snap.color, snap.depth_m, {}};
       c.truth.resize(snap.labels->vector().size());

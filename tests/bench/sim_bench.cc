@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "common/stopwatch.h"
 #include "planning/ik.h"
 #include "scene/kinematics.h"
 #include "scene/scene_robot.h"
@@ -33,10 +34,6 @@ namespace {
 
 using namespace tandem;
 using Clock = std::chrono::steady_clock;
-
-double Since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 /** This thread's CPU time, s: on a shared machine it counts only what this run computed. */
 double CpuNow() {
@@ -87,10 +84,10 @@ Result Resting(const Setup& su, const sim::SimParams& p, double sim_s) {
   Result r;
   auto t0 = Clock::now();
   sim::SimWorld w(su.scene, *su.robot, su.q_home, p);
-  r.build_s = Since(t0);
+  r.build_s = tandem::SecondsSince(t0);
   t0 = Clock::now();
   r.settle_sim_s = w.Settle(3.0);
-  r.settle_wall_s = Since(t0);
+  r.settle_wall_s = tandem::SecondsSince(t0);
   t0 = Clock::now();
   const double c0 = CpuNow();
   const double t_end = w.time_s() + sim_s;
@@ -99,7 +96,7 @@ Result Resting(const Setup& su, const sim::SimParams& p, double sim_s) {
     w.Step(kTick_s);
     r.queries += Queries(w, p, -1);
   }
-  r.wall_s = Since(t0);
+  r.wall_s = tandem::SecondsSince(t0);
   r.cpu_s = CpuNow() - c0;
   r.sim_s = sim_s;
   r.max_drift_m = MaxDrift(w, su.scene, -1);
@@ -141,11 +138,11 @@ Result Pick(const Setup& su, const sim::SimParams& p) {
   // Each segment's IK is solved before its ticks run and left out of the timing.
   auto t0 = Clock::now();
   sim::SimWorld w(su.scene, *su.robot, q, p);
-  r.build_s = Since(t0);
+  r.build_s = tandem::SecondsSince(t0);
   w.SetGripperTarget(0.045);
   t0 = Clock::now();
   r.settle_sim_s = w.Settle(2.0);
-  r.settle_wall_s = Since(t0);
+  r.settle_wall_s = tandem::SecondsSince(t0);
   const double sim0 = w.time_s();
   double ik_s = 0, ik_cpu_s = 0;
   const auto move = [&](const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
@@ -159,7 +156,7 @@ Result Pick(const Setup& su, const sim::SimParams& p) {
       if (ik.status == planning::IkStatus::kSolved) q = ik.q;
       qs.push_back(q);
     }
-    ik_s += Since(t_ik);
+    ik_s += tandem::SecondsSince(t_ik);
     ik_cpu_s += CpuNow() - c_ik;
     for (auto& qk : qs) {
       qk[finger_q] = w.joint_positions()[finger_q];
@@ -177,7 +174,7 @@ Result Pick(const Setup& su, const sim::SimParams& p) {
   Hold(w, p, can, 1.2, &r.queries);
   move(X_grasp, X_up);
   Hold(w, p, can, 2.0, &r.queries);
-  r.wall_s = Since(t0) - ik_s;
+  r.wall_s = tandem::SecondsSince(t0) - ik_s;
   r.cpu_s = CpuNow() - c0 - ik_cpu_s;
   r.sim_s = w.time_s() - sim0;
   r.lifted = w.ObjectLifted(can);

@@ -13,15 +13,12 @@
 #include "app/live_camera_source.h"
 #include "app/workstation.h"
 #include "common/image_io.h"
+#include "common/stopwatch.h"
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
 using tandem::app::Workstation;
-
-double Ms(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 struct Stats {
   double median = 0, p95 = 0;
@@ -43,7 +40,7 @@ double BareRenderMs(Workstation& ws, int w, int h, int iterations) {
   for (int i = 0; i < iterations; ++i) {
     const auto t0 = Clock::now();
     rt.Submit([&](tandem::render::Renderer& r) { r.Render(items, rr, out); }).get();
-    times.push_back(Ms(t0));
+    times.push_back(tandem::MsSince(t0));
   }
   return Summarise(times).median;
 }
@@ -92,7 +89,7 @@ void ViewRow(int iterations) {
     readback.push_back(t.readback_ms);
     encode.push_back(t.encode_ms);
   }
-  const double fps = iterations / (Ms(t0) / 1000);
+  const double fps = iterations / (tandem::MsSince(t0) / 1000);
   const Stats s = Summarise(total);
   const double r = Summarise(render).median, rb = Summarise(readback).median,
                e = Summarise(encode).median;
@@ -112,18 +109,18 @@ void LiveRow(double seconds) {
   live.NextJpeg(jpeg, seq, std::chrono::milliseconds(5000));
   int frames = 0;
   const auto t0 = Clock::now();
-  while (Ms(t0) < seconds * 1000) {
+  while (tandem::MsSince(t0) < seconds * 1000) {
     if (live.NextJpeg(jpeg, seq, std::chrono::milliseconds(1000))) ++frames;
   }
-  const double fps = frames / (Ms(t0) / 1000);
+  const double fps = frames / (tandem::MsSince(t0) / 1000);
   // Baseline for the encoder choice: the same frame as PNG level 6 and as JPEG.
   const auto snap = ws.TakeSnapshot(false, std::nullopt);
   auto t1 = Clock::now();
   const auto j = tandem::EncodeJpeg(snap->color, 75);
-  const double jpeg_ms = Ms(t1);
+  const double jpeg_ms = tandem::MsSince(t1);
   t1 = Clock::now();
   const auto png = tandem::EncodePng(snap->color, 6);
-  const double png_ms = Ms(t1);
+  const double png_ms = tandem::MsSince(t1);
   std::printf(
       "live     640x480   %5.1f fps uncapped (served capped at 20) [target >= 15 fps: %s] | "
       "encode: jpeg %.2f ms (%zu KB) vs baseline png-6 %.1f ms (%zu KB): png/jpeg = %.0fx\n",

@@ -1,3 +1,7 @@
 tandem_add_test(common_test LABELS unit
-  SOURCES camera_test.cc image_io_test.cc check_test.cc
+  SOURCES camera_test.cc image_io_test.cc check_test.cc snapshot_test.cc
   LIBS tandem::common)
+# Issue 11, item 9: ARCHITECTURE.md's module rules checked on backend/'s includes and links
+# (reads the sources at run time, so it needs no library).
+tandem_add_test(dependency_rules_test LABELS unit
+  SOURCES dependency_rules_test.cc)

@@ -2,18 +2,20 @@ tandem_add_test(perception_test LABELS unit
   SOURCES grid_max_flow_test.cc color_model_test.cc range_model_test.cc energy_test.cc
           graph_cut_segmenter_test.cc
   LIBS tandem::perception)
+# The candidate models come from grasp's object database (the test links upward; perception
+# itself does not).
 tandem_add_test(object_fitter_test LABELS unit
   SOURCES object_fitter_test.cc
-  LIBS tandem::perception)
+  LIBS tandem::perception tandem::grasp)
 # Issue 5: facets (paper 001, section 4) on ray-cast boxes and the mOSD tabletop clouds.
 tandem_add_test(facets_test LABELS unit
   SOURCES facets_test.cc
-  LIBS tandem::perception nlohmann_json::nlohmann_json)
+  LIBS tandem::perception tandem::sensor nlohmann_json::nlohmann_json)
 # Issue 10: the README's facet figures on the mOSD clouds (strict coverage and purity), scored
 # as facet_bench scores them.
 tandem_add_test(facet_figures_test LABELS integration
   SOURCES facet_figures_test.cc
-  LIBS tandem::perception)
+  LIBS tandem::perception tandem::sensor)
 # Issue 10: the README's GrabCut figures (default parameters, 34 images, segmentation_bench's
 # protocol); OpenCV reads the images as the bench does (7 are BMP).
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)

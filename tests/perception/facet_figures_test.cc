@@ -69,7 +69,7 @@ TEST(FacetFiguresTest, MosdObjectsAreCoveredByOneFacetAndByAPureOne) {
   FacetImages images;
   for (const fs::path& file : files) {
     if (file.stem() == "test43") continue;  // stored unorganized (the data's README)
-    const sensor::Snapshot s = sensor::LoadOrganizedPcd(file);
+    const Snapshot s = sensor::LoadOrganizedPcd(file);
     ASSERT_TRUE(s.labels) << file;
     const FacetSet set = DetectFacets(s.depth_m, s.intrinsics, s.X_WC, {}, images);
     const auto scored = ScoreScene(file.stem(), set, images.labels, *s.labels);

@@ -520,7 +520,7 @@ TEST(FacetsTest, EveryMosdObjectIsCoveredByAPureFacet) {
   int scenes = 0, objects_total = 0;
   FacetImages images;
   for (const fs::path& file : files) {
-    sensor::Snapshot s;
+    Snapshot s;
     try {
       s = sensor::LoadOrganizedPcd(file);
     } catch (const std::runtime_error& e) {

@@ -1,5 +1,6 @@
 // Model fitting on synthetic points: a model's own surface samples under a known pose, a
-// partial (camera-facing) view, and the no_fit and cancel outcomes.
+// partial (camera-facing) view, and the no_fit and cancel outcomes. The candidate models come
+// from grasp::ObjectDatabase (a test may link upward; backend/perception never does).
 #include "perception/object_fitter.h"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "grasp/object_database.h"
 #include "grasp/surface_sampler.h"
 #include "scene/object_generator.h"
 
@@ -21,14 +23,17 @@ const std::vector<std::string> kHousehold = {"red_glass",  "coffee_cup",    "sau
                                              "wood_bowl",  "coffee_creamer"};
 
 // One database for every test: building it samples eight meshes and reads their grasps.
-const ObjectDatabase& Database() {
-  static const ObjectDatabase db = [] {
-    ObjectDatabaseParams p;
+const grasp::ObjectDatabase& Database() {
+  static const grasp::ObjectDatabase db = [] {
+    grasp::ObjectDatabaseParams p;
     p.grasp_cache_dir = fs::temp_directory_path() / "tandem_object_fitter_test_grasps";
-    return ObjectDatabase::FromEntries(kHousehold, p);
+    return grasp::ObjectDatabase::FromEntries(kHousehold, p);
   }();
   return db;
 }
+
+// The household models, as FitObject takes them.
+const std::vector<PointModel>& Models() { return Database().point_models(); }
 
 // A 640x480 camera 1 m from `target_W`, looking down at 40 degrees, as a head camera does.
 FitView ViewOf(const Eigen::Vector3d& target_W) {
@@ -69,29 +74,6 @@ double YawError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return std::abs(std::atan2(R(1, 0), R(0, 0)));
 }
 
-TEST(ObjectDatabase, SymmetryAndGrasps) {
-  const ObjectDatabase& db = Database();
-  ASSERT_EQ(db.size(), kHousehold.size());
-  for (const auto& m : db.models()) {
-    EXPECT_FALSE(m.points_O.empty()) << m.name;
-    EXPECT_EQ(m.points_O.size(), m.normals_O.size()) << m.name;
-    EXPECT_FALSE(m.grasps.empty()) << m.name;
-    EXPECT_NEAR(m.base_z_m, 0.0, 1e-6) << m.name;
-    // Only the cup (its handle) is not a surface of revolution.
-    EXPECT_EQ(m.symmetry,
-              m.name == "coffee_cup" ? ModelSymmetry::kNone : ModelSymmetry::kRotationalZ)
-        << m.name;
-  }
-  const ObjectDatabase boxes = ObjectDatabase::FromEntries({"builtin:cereal_box"});
-  EXPECT_EQ(boxes.models()[0].symmetry, ModelSymmetry::kNone);
-  EXPECT_EQ(boxes.models()[0].name, "cereal_box");
-  EXPECT_THROW(ObjectDatabase::FromEntries({"no_such_object"}), std::invalid_argument);
-  // A second entry of one mesh gets its own name.
-  EXPECT_NE(
-      ObjectDatabase::FromEntries({"soup_can", "soup_can"}, Database().params()).Find("soup_can_2"),
-      nullptr);
-}
-
 // The cup's own samples under a known pose (all around, and only its camera-facing side) fit
 // back within 3 mm and 3 degrees; the handle fixes the yaw.
 TEST(ObjectFitter, OwnSamplesFitBack) {
@@ -99,7 +81,7 @@ TEST(ObjectFitter, OwnSamplesFitBack) {
     for (const double yaw : {0.3, 2.0, -2.4}) {
       const FitView view = ViewOf({0.6, 0.1, 0.8});
       const Placed cup = Sample("coffee_cup", 0.6, 0.1, yaw, view, partial);
-      const ObjectFit fit = FitObjectToPoints(cup.points_W, view, Table(), Database());
+      const ObjectFit fit = FitObjectToPoints(cup.points_W, view, Table(), Models());
       ASSERT_EQ(fit.status, ObjectFitStatus::kOk) << fit.message;
       EXPECT_EQ(fit.best.model, "coffee_cup") << "partial " << partial << " yaw " << yaw;
       EXPECT_LT((fit.best.X_WO.translation() - cup.X_WO.translation()).norm(), 0.003);
@@ -116,7 +98,7 @@ TEST(ObjectFitter, PartialViewsPickTheRightModel) {
   for (const auto& name : kHousehold) {
     const FitView view = ViewOf({0.5, -0.2, 0.8});
     const Placed obj = Sample(name, 0.5, -0.2, 0.7, view, /*camera_facing=*/true);
-    const ObjectFit fit = FitObjectToPoints(obj.points_W, view, Table(), Database());
+    const ObjectFit fit = FitObjectToPoints(obj.points_W, view, Table(), Models());
     ASSERT_EQ(fit.status, ObjectFitStatus::kOk) << name << ": " << fit.message;
     EXPECT_EQ(fit.best.model, name);
     EXPECT_LT((fit.best.X_WO.translation() - obj.X_WO.translation()).norm(), 0.01) << name;
@@ -127,8 +109,8 @@ TEST(ObjectFitter, PartialViewsPickTheRightModel) {
 }
 
 // A snapshot-sized organized cloud: a 40x30 image of one plane 1 m ahead, NaN elsewhere.
-sensor::Snapshot FlatSnapshot() {
-  sensor::Snapshot s;
+Snapshot FlatSnapshot() {
+  Snapshot s;
   s.intrinsics = CameraIntrinsics::FromHorizontalFov(40, 30, 1.0);
   s.cloud_C.width = 40;
   s.cloud_C.height = 30;
@@ -142,23 +124,23 @@ sensor::Snapshot FlatSnapshot() {
 }
 
 TEST(ObjectFitter, EmptyOrTinyMaskIsNoFit) {
-  const sensor::Snapshot snap = FlatSnapshot();
+  const Snapshot snap = FlatSnapshot();
   Image<uint8_t> mask(40, 30, 1, 0);
-  ObjectFit fit = FitObject(snap, mask, Database());
+  ObjectFit fit = FitObject(snap, mask, Models());
   EXPECT_EQ(fit.status, ObjectFitStatus::kNoFit);
   EXPECT_EQ(fit.mask_points, 0);
   EXPECT_NE(fit.message.find("too few"), std::string::npos) << fit.message;
   for (int v = 12; v < 16; ++v)
     for (int u = 12; u < 16; ++u) mask.at(u, v) = 255;
-  fit = FitObject(snap, mask, Database());
+  fit = FitObject(snap, mask, Models());
   EXPECT_EQ(fit.status, ObjectFitStatus::kNoFit);
   EXPECT_EQ(fit.mask_points, 16);
   // Over pixels without depth the mask has no points at all.
   Image<uint8_t> no_depth(40, 30, 1, 0);
   for (int v = 0; v < 8; ++v)
     for (int u = 0; u < 40; ++u) no_depth.at(u, v) = 255;
-  EXPECT_EQ(FitObject(snap, no_depth, Database()).status, ObjectFitStatus::kNoFit);
-  EXPECT_THROW(FitObject(snap, Image<uint8_t>(41, 30, 1, 0), Database()), std::invalid_argument);
+  EXPECT_EQ(FitObject(snap, no_depth, Models()).status, ObjectFitStatus::kNoFit);
+  EXPECT_THROW(FitObject(snap, Image<uint8_t>(41, 30, 1, 0), Models()), std::invalid_argument);
 }
 
 // Points of something that is none of the models (a flat 20 cm plate) are no_fit, a status.
@@ -176,7 +158,7 @@ TEST(ObjectFitter, UnknownShapeIsNoFit) {
     const Eigen::Vector3d p = Eigen::Vector3d(0.5, 0, 0.75) + s.points[i].cast<double>();
     if (s.normals[i].cast<double>().dot(eye - p) > 0) points.push_back(p.cast<float>());
   }
-  const ObjectFit fit = FitObjectToPoints(points, view, Table(), Database());
+  const ObjectFit fit = FitObjectToPoints(points, view, Table(), Models());
   EXPECT_EQ(fit.status, ObjectFitStatus::kNoFit) << fit.best.model << " " << fit.best.fitness;
   EXPECT_LT(fit.best.fitness, ObjectFitParams{}.min_fitness);
 }
@@ -186,8 +168,25 @@ TEST(ObjectFitter, CancelledTokenStops) {
   const Placed cup = Sample("coffee_cup", 0.6, 0.1, 0.0, view, true);
   const CancelToken token = CancelToken::Make();
   token.Cancel();
-  EXPECT_EQ(FitObjectToPoints(cup.points_W, view, Table(), Database(), {}, token).status,
+  EXPECT_EQ(FitObjectToPoints(cup.points_W, view, Table(), Models(), {}, token).status,
             ObjectFitStatus::kCancelled);
+}
+
+// The models are the caller's plain values: none is a no_fit, a broken one throws naming it.
+TEST(ObjectFitter, NoModelsIsNoFitAndABadModelThrows) {
+  const FitView view = ViewOf({0.6, 0.1, 0.8});
+  const Placed cup = Sample("coffee_cup", 0.6, 0.1, 0.0, view, true);
+  const ObjectFit none = FitObjectToPoints(cup.points_W, view, Table(), {});
+  EXPECT_EQ(none.status, ObjectFitStatus::kNoFit);
+  EXPECT_EQ(none.model_index, -1);
+  std::vector<PointModel> models = Models();
+  models[1].normals_O.pop_back();
+  try {
+    FitObjectToPoints(cup.points_W, view, Table(), models);
+    FAIL() << "a model with fewer normals than points was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(models[1].name), std::string::npos) << e.what();
+  }
 }
 
 TEST(ObjectFitter, BadParamsNameTheField) {

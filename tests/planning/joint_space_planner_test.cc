@@ -49,14 +49,22 @@ Eigen::Isometry3d ForwardGrasp(const Eigen::Vector3d& p_W, double pitch_rad) {
   return X;
 }
 
-TEST(JointSpacePlannerTest, PlannedPathIsCollisionFreeWhenDenselyRechecked) {
+/**
+ * The arm of the default scene from home to a grasp above the gap between the cup and the can
+ * (x 0.63 m, y +-0.1, within reach), checked by Bullet with 1 cm of padding.
+ */
+struct ArmQuery {
   DefaultWorld w = DefaultWorld::Load();
-  sim::CollisionChecker checker(w.scene, *w.robot, {w.q_home});
-  const JointSpace space = MakeJointSpace(*w.robot, testing::ArmJoints());
-  const ValidityFn valid = BulletValidity(checker, space, w.q_home, 0.01);
-  const std::vector<double> start = space.Extract(w.q_home);
-  // Above the gap between the cup and the can (x 0.63 m, y +-0.1), within the arm's reach.
-  const auto goal = GoalFor(w, space, valid, ForwardGrasp({0.62, 0.0, 0.86}, 0.5));
+  sim::CollisionChecker checker{w.scene, *w.robot, {w.q_home}};
+  JointSpace space = MakeJointSpace(*w.robot, testing::ArmJoints());
+  ValidityFn valid = BulletValidity(checker, space, w.q_home, 0.01);
+  std::vector<double> start = space.Extract(w.q_home);
+  std::vector<double> goal = GoalFor(w, space, valid, ForwardGrasp({0.62, 0.0, 0.86}, 0.5));
+};
+
+TEST(JointSpacePlannerTest, PlannedPathIsCollisionFreeWhenDenselyRechecked) {
+  ArmQuery a;
+  auto& [w, checker, space, valid, start, goal] = a;
   // The recheck asks for no contact at all; planning kept 1 cm, the margin that covers
   // what a discrete motion check can miss between its states.
   const ValidityFn touching_free = BulletValidity(checker, space, w.q_home, 0.0);
@@ -81,12 +89,8 @@ TEST(JointSpacePlannerTest, PlannedPathIsCollisionFreeWhenDenselyRechecked) {
 // Issue 10, item 5: a plan depends on its query and seed, not on the plans before it (OMPL's
 // process-wide generator no longer feeds the planner's or the simplifier's RNG).
 TEST(JointSpacePlannerTest, ThePlansBeforeAQueryDoNotChangeItsPath) {
-  DefaultWorld w = DefaultWorld::Load();
-  sim::CollisionChecker checker(w.scene, *w.robot, {w.q_home});
-  const JointSpace space = MakeJointSpace(*w.robot, testing::ArmJoints());
-  const ValidityFn valid = BulletValidity(checker, space, w.q_home, 0.01);
-  const std::vector<double> start = space.Extract(w.q_home);
-  const auto goal = GoalFor(w, space, valid, ForwardGrasp({0.62, 0.0, 0.86}, 0.5));
+  ArmQuery a;
+  auto& [w, checker, space, valid, start, goal] = a;
   const auto other = GoalFor(w, space, valid, ForwardGrasp({0.60, 0.15, 0.90}, 0.3));
   for (const char* planner : {"RRTConnect", "RRT", "RRTstar"}) {
     SCOPED_TRACE(planner);

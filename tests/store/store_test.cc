@@ -136,6 +136,7 @@ TEST(Store, ActivityKeepsTheNewestLinesInOrder) {
   {
     auto store = Store::Open(dir.path());
     std::vector<ActivityRecord> lines;
+    lines.reserve(5);
     for (int i = 0; i < 5; ++i) {
       lines.push_back({0, i % 2 ? std::optional<std::string>("s1") : std::nullopt, 1000 + i,
                        i == 4 ? "bad" : "info", "line " + std::to_string(i)});
@@ -204,6 +205,46 @@ TEST(Store, RecordAndList) {
   EXPECT_EQ(store->ListRequests("s1", 1, 1)[0].query, "n=2");  // limit, offset
   EXPECT_EQ(store->ListRequests("").size(), 6u);
   EXPECT_FALSE(store->ListRequests("")[5].session_id.has_value());
+}
+
+// Issue 11: the snapshot list reads one page (newest first) next to a cursor, not every row.
+TEST(Store, SnapshotPagesNextToACursor) {
+  TempDir dir;
+  auto store = Store::Open(dir.path());
+  store->RecordSession({"s1", 1, "", ""});
+  for (int i = 0; i < 7; ++i) {
+    const std::string id = "snap-" + std::to_string(i);
+    store->RecordSnapshot({id, i % 2 ? std::optional<std::string>("s1") : std::nullopt, 100 + i,
+                           "sim", 64, 48, "{}", "{}", Store::SnapshotFilesDir(id)});
+  }
+  auto ids = [](const std::optional<std::vector<SnapshotRecord>>& page) {
+    std::vector<std::string> out;
+    for (const auto& r : page.value()) out.push_back(r.id);
+    return out;
+  };
+  using Ids = std::vector<std::string>;
+  using Cursor = std::optional<std::string>;
+  auto page = [&](int limit, Cursor before, Cursor after = std::nullopt,
+                  const std::string& session = "") {
+    SnapshotPageQuery q;
+    q.session_id = session;
+    q.limit = limit;
+    q.before = std::move(before);
+    q.after = std::move(after);
+    return store->ListSnapshotPage(q);
+  };
+  EXPECT_EQ(ids(page(3, {})), (Ids{"snap-6", "snap-5", "snap-4"}));
+  EXPECT_EQ(ids(page(3, "snap-4")), (Ids{"snap-3", "snap-2", "snap-1"}));
+  EXPECT_EQ(ids(page(3, "snap-1")), (Ids{"snap-0"}));
+  EXPECT_TRUE(page(3, "snap-0")->empty());
+  EXPECT_EQ(ids(page(2, {}, "snap-1")), (Ids{"snap-3", "snap-2"}));  // right after it
+  EXPECT_EQ(ids(page(9, "snap-5", "snap-2")), (Ids{"snap-4", "snap-3"}));
+  EXPECT_EQ(ids(page(2, "snap-5", {}, "s1")), (Ids{"snap-3", "snap-1"}));
+  EXPECT_FALSE(page(3, "snap-99").has_value());
+  EXPECT_FALSE(page(3, {}, "snap-99").has_value());
+  EXPECT_THROW(page(0, {}), std::invalid_argument);
+  EXPECT_EQ(page(50, {})->front().time_unix_ms, 106);
+  EXPECT_EQ(store->ListSnapshots("", 2, 0)[0].id, "snap-0");  // the old listing: oldest first
 }
 
 TEST(Store, BodiesTruncatedAndBinaryKeptAsSize) {

@@ -2,7 +2,9 @@
 /**
  * @file The object database of model fitting (paper 000, sec. IV: "matches those points to an
  * object model. The model includes pre-computed grasps"): one model per distinct mesh, each
- * with a point model sampled from its surface and its grasps, generated once per mesh.
+ * with a point model sampled from its surface (what perception::FitObject matches) and its
+ * grasps, generated once per mesh. grasp consumes perception's fits: a fit's model_index
+ * names models()[i] and point_models()[i].
  */
 
 #include <Eigen/Geometry>
@@ -13,19 +15,11 @@
 
 #include "grasp/grasp_cache.h"
 #include "grasp/grasp_types.h"
+#include "perception/point_model.h"
 #include "scene/mesh.h"
 #include "scene/world.h"
 
-namespace tandem::perception {
-
-/** Which rotations leave a model's surface unchanged (so pose errors ignore them). */
-enum class ModelSymmetry {
-  kNone,         ///< every rotation changes the surface (e.g. a cup with a handle)
-  kRotationalZ,  ///< any rotation about the model's z axis (a surface of revolution)
-};
-
-/** "none" or "rotational_z". */
-const char* SymmetryName(ModelSymmetry symmetry);
+namespace tandem::grasp {
 
 /** How each model is prepared. */
 struct ObjectModelParams {
@@ -45,26 +39,22 @@ struct ObjectModelParams {
 
 /**
  * One object model, in its own frame O. Models stand upright: z_O up, the support plane at
- * z_O = base_z_m (the mesh's lowest point; 0 for scene::MakeBuiltinObject meshes).
- * Immutable once built.
+ * z_O = the mesh's lowest point (0 for scene::MakeBuiltinObject meshes). Its surface samples
+ * and symmetry are the database's point_models() entry of the same index. Immutable once
+ * built.
  */
 struct ObjectModel {
   std::string name;      ///< unique in the database, e.g. "coffee_cup"
   std::string mesh_uri;  ///< where the mesh came from ("builtin:coffee_cup", a file path)
   scene::MeshPtr mesh;   ///< in O, meters
-  std::vector<Eigen::Vector3f> points_O;   ///< surface samples, ~point_spacing_m apart
-  std::vector<Eigen::Vector3f> normals_O;  ///< unit face normals of points_O
-  Eigen::AlignedBox3f bounds_O;            ///< of the mesh
-  double base_z_m = 0;                     ///< bounds_O.min().z()
-  ModelSymmetry symmetry = ModelSymmetry::kNone;
-  std::vector<grasp::GraspCandidate> grasps;  ///< X_OG in O, best first (GenerateGrasps)
+  std::vector<GraspCandidate> grasps;  ///< X_OG in O, best first (GenerateGrasps)
 };
 
 /** How an ObjectDatabase is built. */
 struct ObjectDatabaseParams {
   ObjectModelParams model;
-  grasp::GraspParams grasp;
-  /** Folder of the grasp files (grasp::GraspCache); empty = generate grasps every time. */
+  GraspParams grasp;
+  /** Folder of the grasp files (GraspCache); empty = generate grasps every time. */
   std::filesystem::path grasp_cache_dir;
 };
 
@@ -100,6 +90,11 @@ class ObjectDatabase {
                                     ObjectDatabaseParams params = {});
 
   const std::vector<ObjectModel>& models() const { return models_; }
+  /**
+   * The models' surface samples, normals and symmetries, what perception::FitObject chooses
+   * from: point_models()[i] is models()[i] (same name).
+   */
+  const std::vector<perception::PointModel>& point_models() const { return point_models_; }
   size_t size() const { return models_.size(); }
   /** The model named `name`, or nullptr. */
   const ObjectModel* Find(const std::string& name) const;
@@ -109,9 +104,10 @@ class ObjectDatabase {
 
  private:
   ObjectDatabaseParams params_;
-  grasp::GraspCache cache_;
+  GraspCache cache_;
   std::vector<ObjectModel> models_;
+  std::vector<perception::PointModel> point_models_;
   int cache_hits_ = 0;
 };
 
-}  // namespace tandem::perception
+}  // namespace tandem::grasp

@@ -1,4 +1,4 @@
-#include "perception/object_database.h"
+#include "grasp/object_database.h"
 
 #include <cmath>
 #include <set>
@@ -10,8 +10,10 @@
 #include "scene/mesh_loader.h"
 #include "scene/object_generator.h"
 
-namespace tandem::perception {
+namespace tandem::grasp {
 namespace {
+
+using perception::ModelSymmetry;
 
 namespace fs = std::filesystem;
 constexpr std::string_view kBuiltin = "builtin:";
@@ -91,10 +93,6 @@ std::string UniqueName(const std::string& base, const std::set<std::string>& tak
 
 }  // namespace
 
-const char* SymmetryName(ModelSymmetry symmetry) {
-  return symmetry == ModelSymmetry::kRotationalZ ? "rotational_z" : "none";
-}
-
 void ObjectModelParams::Validate() const {
   if (!(point_spacing_m >= 0.0005 && point_spacing_m <= 0.02))
     throw std::invalid_argument("point_spacing_m = " + std::to_string(point_spacing_m) +
@@ -118,24 +116,28 @@ const ObjectModel& ObjectDatabase::Add(const std::string& name, const std::strin
   if (mesh == nullptr || mesh->triangle_count() == 0)
     throw std::invalid_argument("object model '" + name + "': no mesh (" + mesh_uri + ")");
   mesh->Validate("object model '" + name + "'");
-  ObjectModel m;
-  m.name = name;
-  m.mesh_uri = mesh_uri;
-  m.bounds_O = mesh->Bounds();
-  m.base_z_m = m.bounds_O.min().z();
-  grasp::SurfaceSamples samples;
+  perception::PointModel pm;
+  pm.name = name;
+  pm.point_spacing_m = params_.model.point_spacing_m;
+  pm.bounds_O = mesh->Bounds();
+  pm.base_z_m = pm.bounds_O.min().z();
+  SurfaceSamples samples;
   try {
-    samples = grasp::SampleSurface(*mesh, params_.model.point_spacing_m, params_.model.seed);
+    samples = SampleSurface(*mesh, params_.model.point_spacing_m, params_.model.seed);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("object model '" + name + "': " + e.what());
   }
-  m.points_O = std::move(samples.points);
-  m.normals_O = std::move(samples.normals);
-  m.symmetry = DetectSymmetry(m.points_O, m.bounds_O, params_.model);
-  grasp::GraspCacheOutcome outcome = grasp::GraspCacheOutcome::kGenerated;
+  pm.points_O = std::move(samples.points);
+  pm.normals_O = std::move(samples.normals);
+  pm.symmetry = DetectSymmetry(pm.points_O, pm.bounds_O, params_.model);
+  ObjectModel m;
+  m.name = name;
+  m.mesh_uri = mesh_uri;
+  GraspCacheOutcome outcome = GraspCacheOutcome::kGenerated;
   m.grasps = cache_.Get(*mesh, name, &outcome);
-  cache_hits_ += outcome == grasp::GraspCacheOutcome::kHit ? 1 : 0;
+  cache_hits_ += outcome == GraspCacheOutcome::kHit ? 1 : 0;
   m.mesh = std::move(mesh);
+  point_models_.push_back(std::move(pm));
   models_.push_back(std::move(m));
   return models_.back();
 }
@@ -191,4 +193,4 @@ ObjectDatabase ObjectDatabase::FromEntries(const std::vector<std::string>& entri
   return db;
 }
 
-}  // namespace tandem::perception
+}  // namespace tandem::grasp

@@ -1,10 +1,10 @@
-#include "sensor/snapshot.h"
+#include "common/snapshot.h"
 
 #include <gtest/gtest.h>
 
 #include <stdexcept>
 
-namespace tandem::sensor {
+namespace tandem {
 namespace {
 
 CameraIntrinsics Small() {
@@ -67,4 +67,4 @@ TEST(BuildOrganizedCloud, SizeMismatchThrows) {
 }
 
 }  // namespace
-}  // namespace tandem::sensor
+}  // namespace tandem

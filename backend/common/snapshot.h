@@ -11,7 +11,7 @@
 #include "common/image.h"
 #include "common/point_cloud.h"
 
-namespace tandem::sensor {
+namespace tandem {
 
 /**
  * One RGB-D frame. color, depth_m and labels share the intrinsics' size. The cloud is
@@ -39,4 +39,4 @@ struct Snapshot {
 void BuildOrganizedCloud(const ImageRgb8& color, const DepthImage& depth_m,
                          const CameraIntrinsics& intrinsics, OrganizedCloud& cloud);
 
-}  // namespace tandem::sensor
+}  // namespace tandem

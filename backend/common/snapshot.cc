@@ -1,10 +1,10 @@
-#include "sensor/snapshot.h"
+#include "common/snapshot.h"
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-namespace tandem::sensor {
+namespace tandem {
 namespace {
 
 void CheckSize(const char* what, int width, int height, int channels, int want_channels,
@@ -56,4 +56,4 @@ void BuildOrganizedCloud(const ImageRgb8& color, const DepthImage& depth_m,
   }
 }
 
-}  // namespace tandem::sensor
+}  // namespace tandem

@@ -1,0 +1,159 @@
+// PickRunner::Impl's motion primitives: contact modes of the collision checker, control ticks,
+// following a trajectory, executing a stage plan and moving the gripper.
+#include <algorithm>
+#include <cmath>
+
+#include "app/internal_pick_runner.h"
+#include "common/check.h"
+
+namespace tandem::app {
+
+using internal::Clock;
+using internal::StatusOf;
+using planning::ContactMode;
+
+void PickRunner::Impl::ApplyMode(ContactMode m, const Eigen::Isometry3d& X_PO) {
+  if (target < 0) {  // a drive to an explicit pose: no object the hand may touch
+    mode = m;
+    return;
+  }
+  const bool touch = m != ContactMode::kFree;
+  for (const auto& link : p.gripper_links) checker->SetContactAllowed(target, link, touch);
+  if (m == ContactMode::kCarrying && !attached) {
+    checker->AttachObject(target, p.carry_link, X_PO);
+    attached = true;
+  } else if (m != ContactMode::kCarrying && attached) {
+    checker->DetachObject(target);
+    attached = false;
+  }
+  mode = m;
+}
+
+void PickRunner::Impl::SyncChecker() {
+  const auto poses = world->ObjectPoses();
+  for (size_t i = 0; i < poses.size(); ++i) checker->SetObjectPose(static_cast<int>(i), poses[i]);
+}
+
+planning::StageValidityFn PickRunner::Impl::Validity() {
+  return [this](const std::vector<double>& q, ContactMode m, double padding_m) {
+    // Carrying needs the object's pose in the hand, so it is set up before planning starts;
+    // the other modes are switched here.
+    if (m != mode && m != ContactMode::kCarrying) ApplyMode(m);
+    return !checker->InCollision(q, padding_m);
+  };
+}
+
+void PickRunner::Impl::RecordContacts() {
+  std::set<std::pair<std::string, std::string>> now;
+  const std::string* target_name = target >= 0 ? &scene.objects[target].name : nullptr;
+  for (const auto& c : world->RobotContacts()) {
+    if (target_name && c.body == *target_name) continue;
+    std::pair<std::string, std::string> key{c.link, c.body};
+    if (baseline_contacts.count(key)) continue;
+    if (!touching.count(key) && contacts) {
+      contacts->push_back({c.link, c.body, Label(), world->time_s()});
+    }
+    now.insert(std::move(key));
+  }
+  touching = std::move(now);
+}
+
+bool PickRunner::Impl::Tick(const std::vector<double>& q_cmd) {
+  if (cancel.cancelled()) {
+    // Freeze: the arm is commanded to stay where it is at this tick.
+    world->SetJointTargets(world->joint_positions());
+    return false;
+  }
+  world->SetJointTargets(q_cmd);
+  world->Step(p.tick_s);
+  RecordContacts();
+  return true;
+}
+
+bool PickRunner::Impl::Follow(const planning::JointSpace& space,
+                              const planning::Trajectory& trajectory) {
+  const double duration = trajectory.duration_s();
+  std::vector<double> q = Now();
+  for (double t = p.tick_s; t < duration + p.hold_s + 0.5 * p.tick_s; t += p.tick_s) {
+    space.Insert(trajectory.Sample(std::min(t, duration)).q, q);
+    if (!Tick(q)) return false;
+    if (progress) {
+      progress({stage, std::min(1.0, t / std::max(duration, 1e-9)), world->time_s(), Label(),
+                recovering});
+    }
+  }
+  return true;
+}
+
+bool PickRunner::Impl::Execute(const planning::StagePlan& plan) {
+  StageOutcome& so = Stage(plan.stage);
+  stage = plan.stage;
+  so.method = plan.method;
+  so.plan_s = plan.ik_time_s + plan.plan_time_s;
+  so.waypoints = static_cast<int>(plan.path.size());
+  const auto t0 = Clock::now();
+  const double sim0 = world->time_s();
+  if (!Follow(planner->space(), plan.trajectory)) {
+    so.status = "cancelled";
+    so.reason = "cancelled during the motion";
+    so.execute_s = world->time_s() - sim0;
+    so.wall_s = SecondsSince(t0);
+    return false;
+  }
+  so.status = "done";
+  so.execute_s = world->time_s() - sim0;
+  so.wall_s = SecondsSince(t0);
+  so.object_p_W = world->ObjectPoses()[target].translation();
+  return true;
+}
+
+bool PickRunner::Impl::MoveGripper(double finger_m) {
+  const auto t0 = Clock::now();
+  const double sim0 = world->time_s();
+  StageOutcome& so = Stage(stage);
+  if (so.method.empty()) so.method = "gripper";
+  world->SetGripperTarget(finger_m);
+  const std::vector<double> q = Now();
+  double last = world->joint_positions()[finger_q];
+  int still = 0;
+  // Done when the fingers reach the command or stop (the force limit) for a few ticks.
+  while (world->time_s() - sim0 < p.gripper_timeout_s && still < 6) {
+    if (!Tick(q)) {
+      so.status = "cancelled";
+      so.reason = "cancelled while the gripper moved";
+      return false;
+    }
+    const double f = world->joint_positions()[finger_q];
+    still = std::abs(f - last) < 1e-5 ? still + 1 : 0;
+    last = f;
+    if (progress)
+      progress({stage, (world->time_s() - sim0) / p.gripper_timeout_s, world->time_s(), Label(),
+                recovering});
+  }
+  so.status = "done";
+  so.execute_s += world->time_s() - sim0;  // adds to a motion's time when it waits after one
+  so.wall_s += SecondsSince(t0);
+  so.object_p_W = world->ObjectPoses()[target].translation();
+  return true;
+}
+
+bool PickRunner::Impl::PlanFailed(const planning::StagePlan& plan) {
+  if (plan.ok()) return false;
+  StageOutcome& so = Stage(plan.stage);
+  so.status = StatusOf(plan.status);
+  so.reason = plan.reason;
+  so.method = plan.method;
+  so.plan_s = plan.ik_time_s + plan.plan_time_s;
+  if (!plan.q_blocked.empty()) {
+    // Name what the straight motion ran into.
+    ApplyMode(plan.mode == ContactMode::kCarrying ? mode : plan.mode);
+    sim::CollisionReport report;
+    checker->InCollision(plan.q_blocked, p.plan.linear_padding_m, &report);
+    for (const auto& pair : report.pairs) so.reason += " [" + pair.a + " - " + pair.b + "]";
+  }
+  out->status = so.status;
+  out->reason = std::string(PickStageName(plan.stage)) + ": " + so.reason;
+  return true;
+}
+
+}  // namespace tandem::app

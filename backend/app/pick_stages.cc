@@ -1,0 +1,193 @@
+// PickRunner::Impl's pick stages: the grasp candidates and the approach, the lift and its
+// check, carry and place, release-retreat-home, and the judge of the outcome (physics).
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "app/internal_pick_runner.h"
+#include "grasp/grasp_cache.h"
+#include "scene/kinematics.h"
+
+namespace tandem::app {
+
+using internal::Candidate;
+using internal::Clock;
+using planning::ContactMode;
+using planning::PickStage;
+
+std::vector<Candidate> PickRunner::Impl::Candidates(const PickRequest& r,
+                                                    std::string& error) const {
+  if (r.X_WG) return {{*r.X_WG, r.opening_m, -1, "explicit"}};
+  auto& list = grasps[target];
+  if (!list) {
+    const grasp::GraspCache cache(p.grasp_cache_dir, p.grasp);
+    list = cache.Get(*scene.objects[target].mesh, scene.objects[target].name);
+  }
+  const int n = static_cast<int>(list->size());
+  if (r.grasp_index && (*r.grasp_index < 0 || *r.grasp_index >= n)) {
+    error = "grasp: index " + std::to_string(*r.grasp_index) + " is out of range: '" +
+            scene.objects[target].name + "' has " + std::to_string(n) + " grasps (0.." +
+            std::to_string(n - 1) + ")";
+    return {};
+  }
+  const Eigen::Isometry3d X_WO = r.X_WO_perceived.value_or(world->ObjectPoses()[target]);
+  std::vector<Candidate> out;
+  for (int i = 0; i < n; ++i) {
+    if (r.grasp_index && i != *r.grasp_index) continue;
+    const auto& g = (*list)[i];
+    out.push_back({X_WO * g.X_OG, g.pregrasp_opening_m, i, g.kind});
+  }
+  if (out.empty()) error = "grasp: '" + scene.objects[target].name + "' has no grasps";
+  return out;
+}
+
+bool PickRunner::Impl::SelectAndApproach(const PickRequest& r, int min_index,
+                                         planning::GraspApproachPlan& plan, Candidate& used) {
+  const auto t0 = Clock::now();
+  std::string error;
+  std::vector<Candidate> cands = Candidates(r, error);
+  std::erase_if(cands, [&](const Candidate& c) { return c.index >= 0 && c.index < min_index; });
+  if (cands.empty() && error.empty()) {
+    error = "grasp: no candidate of '" + scene.objects[target].name + "' left to try";
+  }
+  if (cands.empty()) {
+    out->status = "no_grasps";
+    out->reason = error;
+    out->select_s = SecondsSince(t0);
+    return false;
+  }
+  SyncChecker();
+  ApplyMode(ContactMode::kFree);
+  // Best first until one is reachable and plannable (paper 003: filters applied in rank order).
+  for (const Candidate& c : cands) {
+    ++out->grasps_tried;
+    std::vector<double> q = Now();
+    q[finger_q] = std::min(finger_upper, 0.5 * c.opening_m);
+    plan = planner->PlanGraspApproach(q, c.X_WG, Validity(), cancel);
+    used = c;
+    if (plan.ok() || cancel.cancelled()) break;
+  }
+  out->select_s += SecondsSince(t0);
+  out->grasp_index = used.index;
+  out->grasp_kind = used.kind;
+  if (PlanFailed(plan.approach) || PlanFailed(plan.pregrasp)) {
+    if (out->grasps_tried > 1) {
+      out->reason = "none of " + std::to_string(out->grasps_tried) +
+                    " grasps is reachable and plannable; the last: " + out->reason;
+    }
+    return false;
+  }
+  return true;
+}
+
+bool PickRunner::Impl::LiftAndCheck() {
+  stage = PickStage::kLift;
+  SyncChecker();
+  const auto lift = planner->PlanLinear(PickStage::kLift, Now(), {0, 0, p.plan.lift_m},
+                                        ContactMode::kTouchTarget, Validity(), cancel);
+  if (PlanFailed(lift) || !Execute(lift)) return false;
+  out->lifted = world->ObjectLifted(target, p.lift_success_m);
+  if (!out->lifted) {
+    const double dz =
+        world->ObjectPoses()[target].translation().z() - scene.table.X_WT.translation().z();
+    Stage(PickStage::kLift).status = "grasp_failed";
+    out->status = "grasp_failed";
+    out->reason = "lift: the object is " + std::to_string(dz * 100).substr(0, 5) +
+                  " cm above the table, fingers touching it: left " +
+                  (world->ObjectTouchesLink(target, p.sim.left_finger_link) ? "yes" : "no") +
+                  ", right " +
+                  (world->ObjectTouchesLink(target, p.sim.right_finger_link) ? "yes" : "no");
+    Stage(PickStage::kLift).reason = out->reason;
+  }
+  return out->lifted;
+}
+
+bool PickRunner::Impl::CarryAndPlace(const Eigen::Vector3d& p_W_target) {
+  // The object where physics holds it: its pose in the hand, carried with the palm.
+  const std::vector<double> q = Now();
+  const auto X_WL = scene::ForwardKinematics(*robot, q, scene.robot.X_WB);
+  const Eigen::Isometry3d X_WO = world->ObjectPoses()[target];
+  const Eigen::Isometry3d X_WG = planner->ToolPose(q);
+  SyncChecker();
+  ApplyMode(ContactMode::kCarrying, X_WL[carry_link].inverse() * X_WO);
+  const Eigen::Isometry3d X_place = planning::PlacePose(
+      Lowest(p_W_target, X_WO), X_WO, X_WG.inverse() * X_WO, p.plan.place_clearance_m);
+  Eigen::Isometry3d X_above = X_place;
+  X_above.translation().z() += p.plan.lift_m;
+  stage = PickStage::kCarry;
+  const auto carry = planner->PlanToPose(PickStage::kCarry, q, X_above, ContactMode::kCarrying,
+                                         Validity(), cancel);
+  if (PlanFailed(carry) || !Execute(carry)) return false;
+  stage = PickStage::kLower;
+  // Aim the lowering with the object where it now sits in the hand (it may have shifted).
+  const std::vector<double> q2 = Now();
+  const Eigen::Isometry3d X_WG2 = planner->ToolPose(q2);
+  const Eigen::Isometry3d X_WO2 = world->ObjectPoses()[target];
+  const Eigen::Isometry3d X_place2 = planning::PlacePose(
+      Lowest(p_W_target, X_WO2), X_WO2, X_WG2.inverse() * X_WO2, p.plan.place_clearance_m);
+  const Eigen::Vector3d d = X_place2.translation() - X_WG2.translation();
+  const auto lower =
+      planner->PlanLinear(PickStage::kLower, q2, d, ContactMode::kCarrying, Validity(), cancel);
+  return !PlanFailed(lower) && Execute(lower);
+}
+
+bool PickRunner::Impl::ReleaseRetreatHome(double open_finger_m) {
+  stage = PickStage::kRelease;
+  if (!MoveGripper(open_finger_m)) return false;
+  SyncChecker();
+  ApplyMode(ContactMode::kTouchTarget);
+  stage = PickStage::kRetreat;
+  const std::vector<double> q = Now();
+  const Eigen::Vector3d back = -p.plan.retreat_m * planner->ToolPose(q).linear().col(0);
+  const auto retreat = planner->PlanLinear(PickStage::kRetreat, q, back, ContactMode::kTouchTarget,
+                                           Validity(), cancel);
+  if (PlanFailed(retreat) || !Execute(retreat)) return false;
+  stage = PickStage::kHome;
+  SyncChecker();
+  ApplyMode(ContactMode::kFree);
+  std::vector<double> home = Now();
+  planner->space().Insert(planner->space().Extract(q_home), home);
+  // A released object that leans on a finger must not make the way home an invalid start.
+  const ContactMode home_mode = checker->InCollision(Now(), p.plan.linear_padding_m)
+                                    ? ContactMode::kTouchTarget
+                                    : ContactMode::kFree;
+  const auto go_home =
+      planner->PlanToJoints(PickStage::kHome, Now(), home, home_mode, Validity(), cancel);
+  return !PlanFailed(go_home) && Execute(go_home);
+}
+
+void PickRunner::Impl::Judge(const Eigen::Vector3d& p_W_target, bool placing,
+                             const std::vector<bool>& toppled0, const std::vector<bool>& fell0) {
+  const bool in_hand = world->ObjectTouchesLink(target, p.sim.left_finger_link) ||
+                       world->ObjectTouchesLink(target, p.sim.right_finger_link);
+  for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
+    if (i == target && in_hand) continue;
+    if ((world->ObjectToppled(i) && !toppled0[i]) || (world->ObjectFellOffTable(i) && !fell0[i])) {
+      out->major_collisions.push_back(scene.objects[i].name);
+    }
+  }
+  const Eigen::Vector3d p_WO = world->ObjectPoses()[target].translation();
+  out->upright = !world->ObjectToppled(target);
+  if (!placing) return;
+  out->place_error_m = (p_WO - p_W_target).head<2>().norm();
+  const bool on_table = std::abs(p_WO.z() - p_W_target.z()) < 0.02;
+  out->placed = out->place_error_m <= p.place_tolerance_m && on_table && !in_hand &&
+                (out->upright || !out->started_upright);
+  if (!out->placed && out->status == "success") {
+    out->status = "place_failed";
+    out->reason = "place: the object ended " + std::to_string(out->place_error_m * 100) +
+                  " cm from the target" + (on_table ? "" : ", not resting on the table") +
+                  (in_hand ? ", still in the hand" : "") +
+                  (out->upright || !out->started_upright ? "" : ", toppled");
+    // The job ends failed at the stage that went wrong (issue 10, item 2), not with every stage
+    // "done": the release when the object stayed in the hand, else the lowering.
+    const std::string at = PickStageName(in_hand ? PickStage::kRelease : PickStage::kLower);
+    for (auto& st : out->stages) {
+      if (st.name != at) continue;
+      st.status = "place_failed";
+      st.reason = out->reason;
+    }
+  }
+}
+
+}  // namespace tandem::app

@@ -1,0 +1,82 @@
+// JSON of pick and drive outcomes (snake_case with unit suffixes).
+#include <nlohmann/json.hpp>
+
+#include "app/pick_runner.h"
+
+namespace tandem::app {
+
+namespace {
+
+nlohmann::json BaseJson(const planning::BasePose& b) {
+  return {{"x_m", b.x_m}, {"y_m", b.y_m}, {"theta_rad", planning::WrapAngle(b.theta_rad)}};
+}
+
+nlohmann::json DriveJson(const DriveOutcome& d) {
+  nlohmann::json contacts = nlohmann::json::array();
+  for (const auto& c : d.contacts) {
+    contacts.push_back({{"link", c.link}, {"body", c.body}, {"time_s", c.time_s}});
+  }
+  return {{"status", d.status},
+          {"success", d.success()},
+          {"reason", d.reason},
+          {"method", d.method},
+          {"target", BaseJson(d.target)},
+          {"base", BaseJson(d.base)},
+          {"distance_m", d.distance_m},
+          {"turn_rad", d.turn_rad},
+          {"grasps_reachable", d.grasps_reachable},
+          {"contacts", contacts},
+          {"plan_ms", 1e3 * d.plan_s},
+          {"sim_time_s", d.sim_time_s},
+          {"wall_s", d.wall_s}};
+}
+
+}  // namespace
+
+std::string DriveOutcomeToJson(const DriveOutcome& d) { return DriveJson(d).dump(2); }
+
+std::string PickOutcomeToJson(const PickOutcome& o) {
+  nlohmann::json j;
+  j["object"] = o.object;
+  j["status"] = o.status;
+  j["reason"] = o.reason;
+  j["success"] = o.success();
+  j["lifted"] = o.lifted;
+  j["placed"] = o.placed;
+  j["upright"] = o.upright;
+  j["started_upright"] = o.started_upright;
+  j["place_target_xy_m"] = {o.place_target_xy_W.x(), o.place_target_xy_W.y()};
+  if (o.place_error_m >= 0) j["place_error_m"] = o.place_error_m;
+  j["grasp"] = {{"index", o.grasp_index}, {"kind", o.grasp_kind}, {"tried", o.grasps_tried}};
+  j["failed_attempts"] = o.failed_attempts;
+  nlohmann::json minor = nlohmann::json::array();
+  for (const auto& c : o.minor_collisions) {
+    minor.push_back({{"link", c.link}, {"body", c.body}, {"stage", c.stage}, {"time_s", c.time_s}});
+  }
+  j["collisions"] = {{"minor", o.minor_collisions.size()},
+                     {"major", o.major_collisions.size()},
+                     {"minor_contacts", minor},
+                     {"major_objects", o.major_collisions}};
+  nlohmann::json stages = nlohmann::json::array();
+  for (const auto& s : o.stages) {
+    stages.push_back({{"name", s.name},
+                      {"status", s.status},
+                      {"reason", s.reason},
+                      {"method", s.method},
+                      {"plan_ms", 1e3 * s.plan_s},
+                      {"execute_s", s.execute_s},
+                      {"wall_ms", 1e3 * s.wall_s},
+                      {"waypoints", s.waypoints},
+                      {"object_xyz_m", {s.object_p_W.x(), s.object_p_W.y(), s.object_p_W.z()}}});
+  }
+  j["stages"] = stages;
+  j["drove"] = o.drove;
+  j["base"] = BaseJson(o.base);
+  if (o.drive) j["drive"] = DriveJson(*o.drive);
+  j["select_ms"] = 1e3 * o.select_s;
+  j["sim_time_s"] = o.sim_time_s;
+  j["wall_s"] = o.wall_s;
+  return j.dump(2);
+}
+
+}  // namespace tandem::app
