@@ -24,7 +24,7 @@ add_library(tandem_app
 add_library(tandem::app ALIAS tandem_app)
 target_link_libraries(tandem_app
   PUBLIC tandem::common tandem::scene tandem::render tandem::sensor tandem::perception
-         tandem::store tandem::server
+         tandem::store tandem::server tandem::task
   PRIVATE nlohmann_json::nlohmann_json)
 tandem_target_warnings(tandem_app)
 
@@ -32,10 +32,10 @@ add_executable(tandem main.cc)
 target_link_libraries(tandem PRIVATE tandem_app)
 tandem_target_warnings(tandem)
 
-# Issue 4: pick and place run in physics, `tandem pick` and `tandem plan` (robot_commands.h).
-target_sources(tandem_app PRIVATE pick_runner.cc pick_execution.cc pick_stages.cc base_motion.cc pick_wire.cc
-  pick_command.cc plan_command.cc)
-target_sources(tandem_app PRIVATE robot_executor.cc robot_jobs.cc job_routes.cc job_record.cc)
+# Issue 4: `tandem pick` and `tandem plan` (robot_commands.h), the job routes and records; the
+# task module's outcomes as JSON.
+target_sources(tandem_app PRIVATE pick_command.cc plan_command.cc wire_outcomes.cc)
+target_sources(tandem_app PRIVATE job_routes.cc job_record.cc)
 target_link_libraries(tandem_app PUBLIC tandem::planning tandem::sim tandem::grasp)
 
 # Issue 4: paper 000's experiment protocol (`tandem experiment`).
@@ -43,6 +43,5 @@ target_sources(tandem_app PRIVATE experiment.cc experiment_command.cc)
 
 # Facets of natural objects (issue 5, paper 001): facet sets, compliant jobs, the clearing task.
 target_sources(tandem_app PRIVATE facet_service.cc facet_routes.cc clearing_task.cc clearing_command.cc)
-target_sources(tandem_app PRIVATE compliant_runner.cc compliant_motion.cc compliant_grasp.cc
-  compliant_push.cc compliant_wire.cc compliant_experiment.cc motion_runner.cc)
-target_sources(tandem_app PRIVATE facets_command.cc)
+target_sources(tandem_app PRIVATE compliant_experiment.cc)
+target_sources(tandem_app PRIVATE facets_command.cc wire_facets.cc)

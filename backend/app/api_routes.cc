@@ -8,6 +8,7 @@
 #include "app/job_routes.h"
 #include "app/selection_fitter.h"
 #include "app/selection_routes.h"
+#include "app/wire_outcomes.h"
 #include "common/image_io.h"
 #include "sensor/false_color.h"
 #include "sensor/snapshot_io.h"
@@ -304,7 +305,7 @@ ApiServices RegisterApiRoutes(server::HttpServer& srv, Workstation& ws, server::
             if (const auto snap = ws.FindSnapshot(s.snapshot_id))
               events.Publish("snapshot", SnapshotJson(*snap));
           }
-          events.Publish("clearing", json::parse(ClearingStateToJson(s)));
+          events.Publish("clearing", ClearingStateJson(s));
         });
     RegisterClearingRoutes(srv, services.clearing);
   }

@@ -9,8 +9,9 @@
 #include "app/commands.h"
 #include "app/facet_routes.h"
 #include "app/job_routes.h"
-#include "app/robot_executor.h"
 #include "app/selection_fitter.h"
+#include "app/task_names.h"
+#include "app/wire_outcomes.h"
 #include "app/workstation.h"
 #include "common/image_io.h"
 #include "store/store.h"
@@ -114,7 +115,7 @@ int RunClearCommand(const std::vector<std::string>& argv) {
               s.actions.empty() ? 0.0 : total / s.actions.size(), s.remaining_facets);
   if (out_dir) {
     std::ofstream f(std::filesystem::path(*out_dir) / "clearing.json");
-    f << ClearingStateToJson(s) << "\n";
+    f << ClearingStateJson(s).dump() << "\n";
   }
   return s.state == "done" ? kExitOk : kExitFailure;
 }

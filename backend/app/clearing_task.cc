@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <nlohmann/json.hpp>
 
 #include "common/log.h"
 #include "common/snapshot.h"
@@ -383,33 +382,6 @@ bool ClearingTask::Step(const ClearingParams& params, std::vector<Eigen::Vector3
     return false;
   }
   return true;
-}
-
-std::string ClearingStateToJson(const ClearingState& s) {
-  nlohmann::json actions = nlohmann::json::array();
-  for (const auto& a : s.actions) {
-    actions.push_back({{"n", a.n},
-                       {"facets_id", a.facets_id},
-                       {"facet", a.facet},
-                       {"facets_on_table", a.facets_on_table},
-                       {"action", a.action},
-                       {"job_id", a.job_id},
-                       {"object", a.object},
-                       {"status", a.status},
-                       {"reason", a.reason},
-                       {"time_s", a.time_s},
-                       {"perception_ms", a.perception_ms},
-                       {"sim_time_s", a.sim_time_s}});
-  }
-  return nlohmann::json{{"state", s.state},
-                        {"message", s.message},
-                        {"seq", s.seq},
-                        {"actions", actions},
-                        {"remaining_facets", s.remaining_facets},
-                        {"facets_id", s.facets_id},
-                        {"snapshot_id", s.snapshot_id},
-                        {"elapsed_s", s.elapsed_s}}
-      .dump();
 }
 
 }  // namespace tandem::app

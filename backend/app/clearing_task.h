@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "app/facet_service.h"
-#include "app/robot_executor.h"
+#include "app/task_names.h"
 #include "app/workstation.h"
 
 namespace tandem::app {
@@ -122,8 +122,5 @@ class ClearingTask {
   std::map<std::string, std::vector<Eigen::Vector3d>> failed_moves_;
   std::thread thread_;
 };
-
-/** The state as JSON (GET /api/v1/clearing, "clearing" events). */
-std::string ClearingStateToJson(const ClearingState& state);
 
 }  // namespace tandem::app

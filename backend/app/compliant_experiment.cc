@@ -10,7 +10,8 @@
 #include <stdexcept>
 
 #include "app/cli_args.h"
-#include "app/pick_runner.h"
+#include "app/task_names.h"
+#include "app/wire_outcomes.h"
 #include "scene/natural_objects.h"
 #include "scene/scene_robot.h"
 
@@ -161,7 +162,7 @@ std::string GraspTrialsToJson(const GraspTrialsResult& r) {
                       {"position_error_m", t.position_error_m},
                       {"axis_error_rad", t.axis_error_rad},
                       {"success", t.success},
-                      {"outcome", nlohmann::json::parse(CompliantOutcomeToJson(t.outcome))}});
+                      {"outcome", CompliantOutcomeJson(t.outcome)}});
   }
   j["trials"] = trials;
   return j.dump(2);

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "app/compliant_action.h"
+#include "app/task_names.h"
 #include "common/cancel.h"
 #include "scene/world.h"
 

@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "app/wire_outcomes.h"
 #include "app/workstation.h"
 #include "common/stopwatch.h"
 #include "grasp/object_database.h"
@@ -304,7 +305,7 @@ void Pick(const SceneContext& c, const grasp::ObjectModel& model, const Eigen::I
   const PickOutcome& o = picks.last_executed ? *picks.last_executed : *picks.last;
   t.lifted = o.lifted;
   t.placed = o.placed;
-  t.pick_json = PickOutcomeToJson(o);
+  t.pick = o;
   if (!picks.last_executed) {
     t.status = "unreachable";
     t.reason = "none of " + std::to_string(t.grasps_planned) +
@@ -787,7 +788,7 @@ std::string ExperimentToJson(const ExperimentResult& r) {
                           {"after_drive", a.after_drive},
                           {"wall_s", a.wall_s}});
     tj["attempts"] = attempts;
-    tj["pick"] = t.pick_json.empty() ? json(nullptr) : json::parse(t.pick_json);
+    tj["pick"] = t.pick ? PickOutcomeJson(*t.pick) : json(nullptr);
     trials.push_back(std::move(tj));
   }
   j["trials"] = trials;

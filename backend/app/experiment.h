@@ -12,10 +12,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "app/pick_runner.h"
+#include "app/task_names.h"
 #include "common/cancel.h"
 #include "perception/object_fitter.h"
 #include "perception/segmentation_types.h"
@@ -159,7 +160,7 @@ struct ExperimentTrial {
   int major_collisions = 0;
   std::string reason;
   std::vector<PickAttempt> attempts;
-  std::string pick_json;  ///< the last PickOutcome as JSON; empty when no pick ran
+  std::optional<task::PickOutcome> pick;  ///< the last pick's outcome; none when no pick ran
   double pick_wall_s = 0;
   double wall_s = 0;
 };

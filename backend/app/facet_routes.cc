@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "app/wire_facets.h"
+#include "app/wire_outcomes.h"
 #include "common/image_io.h"
 #include "server/http_types.h"
 #include "server/request_fields.h"
@@ -74,7 +76,7 @@ HttpError FacetHttpError(const FacetError& e) {
 
 json FacetRecordJson(const FacetRecord& rec) {
   // perception's document, plus what the page draws with: colors, image positions, objects.
-  json out = json::parse(perception::FacetSetToJson(rec.set));
+  json out = FacetSetJson(rec.set);
   const Eigen::Isometry3d X_CW = rec.X_WC.inverse();
   auto project = [&](const Eigen::Vector3d& p_W) {
     const Eigen::Vector3d p_C = X_CW * p_W;
@@ -150,7 +152,7 @@ void RegisterFacetRoutes(server::HttpServer& srv, std::shared_ptr<FacetService> 
 }
 
 void RegisterClearingRoutes(server::HttpServer& srv, std::shared_ptr<ClearingTask> clearing) {
-  auto doc = [](const ClearingState& s) { return json::parse(ClearingStateToJson(s)); };
+  auto doc = [](const ClearingState& s) { return ClearingStateJson(s); };
   srv.Handle(Method::kGet, "/api/v1/clearing",
              [clearing, doc](const Request&) { return Response::Json(doc(clearing->State())); });
   srv.Handle(Method::kPost, "/api/v1/clearing", [clearing, doc](const Request& req) {

@@ -10,7 +10,7 @@
 
 #include "app/clearing_task.h"
 #include "app/facet_service.h"
-#include "app/robot_executor.h"
+#include "app/task_names.h"
 #include "app/workstation.h"
 #include "server/event_hub.h"
 #include "server/http_server.h"

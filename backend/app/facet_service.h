@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "app/compliant_action.h"
+#include "app/task_names.h"
 #include "common/snapshot.h"
 #include "perception/facets.h"
 #include "scene/robot_model.h"

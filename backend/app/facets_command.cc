@@ -10,6 +10,7 @@
 #include "app/cli_args.h"
 #include "app/commands.h"
 #include "app/segment_inputs.h"
+#include "app/wire_facets.h"
 #include "common/image_io.h"
 #include "common/stopwatch.h"
 #include "perception/facets.h"
@@ -133,7 +134,7 @@ int RunFacetsCommand(const std::vector<std::string>& argv) {
   WriteFileBytes(out / "facets_color.png",
                  EncodePng(FacetsOverGray(frame.color, images, set, frame.intrinsics, frame.X_WC)));
   WriteFileBytes(out / "facets.png", EncodePng16(images.labels));
-  WriteFileText(out / "facets.json", perception::FacetSetToJson(set) + "\n");
+  WriteFileText(out / "facets.json", FacetSetJson(set).dump(2) + "\n");
 
   int support = 0, graspable = 0;
   for (const perception::Facet& f : set.facets) {

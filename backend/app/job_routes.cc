@@ -5,6 +5,7 @@
 #include <string>
 
 #include "app/facet_routes.h"
+#include "app/wire_outcomes.h"
 #include "common/log.h"
 #include "server/http_types.h"
 #include "server/request_fields.h"
@@ -361,7 +362,7 @@ json JobJson(const JobInfo& j) {
                        ? json(nullptr)
                        : json({{"facets_id", j.request.facets_id}, {"id", j.request.facet}});
     if (j.compliant_outcome) {
-      out["outcome"] = json::parse(CompliantOutcomeToJson(*j.compliant_outcome));
+      out["outcome"] = CompliantOutcomeJson(*j.compliant_outcome);
     }
     return out;
   }
@@ -370,7 +371,7 @@ json JobJson(const JobInfo& j) {
   out["fitted"] = p.X_WO_perceived.has_value();
   out["grasp"] = p.grasp_index ? json(*p.grasp_index) : json(nullptr);
   out["place_xy_m"] = p.place_xy_W ? json({p.place_xy_W->x(), p.place_xy_W->y()}) : json(nullptr);
-  if (j.outcome) out["outcome"] = json::parse(PickOutcomeToJson(*j.outcome));
+  if (j.outcome) out["outcome"] = PickOutcomeJson(*j.outcome);
   return out;
 }
 

@@ -10,8 +10,8 @@
 
 #include "app/facet_service.h"
 #include "app/job_record.h"
-#include "app/robot_executor.h"
 #include "app/selection_service.h"
+#include "app/task_names.h"
 #include "app/workstation.h"
 #include "server/event_hub.h"
 #include "server/http_server.h"

@@ -3,8 +3,9 @@
 #include <string>
 
 #include "app/cli_args.h"
-#include "app/pick_runner.h"
 #include "app/robot_commands.h"
+#include "app/task_names.h"
+#include "app/wire_outcomes.h"
 #include "scene/kinematics.h"
 #include "scene/robot_model.h"
 #include "scene/scene_robot.h"
@@ -84,7 +85,7 @@ int RunPick(const std::vector<std::string>& argv) {
   }
   if (const auto place = args.Get("place")) request.place_xy_W = ParsePlace(*place);
   const PickOutcome outcome = runner.Run(request);
-  std::printf("%s\n", PickOutcomeToJson(outcome).c_str());
+  std::printf("%s\n", PickOutcomeJson(outcome).dump(2).c_str());
   return outcome.success() ? 0 : 1;
 }
 

@@ -34,4 +34,3 @@ set_source_files_properties(object_fitter.cc PROPERTIES COMPILE_OPTIONS -Wno-arr
 # (internal_facet_steps.cc, OpenCV's mean shift), PCL's integral-image normals and RANSAC
 # plane in internal_facet_pcl.cc only.
 target_sources(tandem_perception PRIVATE facets.cc internal_facet_steps.cc internal_facet_pcl.cc)
-target_link_libraries(tandem_perception PRIVATE nlohmann_json::nlohmann_json)

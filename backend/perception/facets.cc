@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
@@ -18,7 +17,6 @@ namespace tandem::perception {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-using nlohmann::json;
 
 template <typename T>
 void RequireRange(const char* field, T value, T lo, T hi, const char* what) {
@@ -184,8 +182,6 @@ void AnalyzeOne(const Eigen::Isometry3d& X_WC, const SupportSurface& support,
   f.extent_m = hi - lo;
   f.grasp_width_m = across_hi - across_lo;
 }
-
-json Vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 }  // namespace
 
@@ -367,43 +363,6 @@ void AssessActions(std::vector<Facet>& facets, const FacetActionParams& params,
       f.actions.push_back(std::move(a));
     }
   }
-}
-
-std::string FacetSetToJson(const FacetSet& set) {
-  const FacetTimings& t = set.timings;
-  json facets = json::array();
-  for (const Facet& f : set.facets) {
-    json actions = json::array();
-    for (const FacetAction& a : f.actions)
-      actions.push_back({{"kind", a.kind}, {"feasible", a.feasible}, {"reason", a.reason}});
-    facets.push_back({{"id", f.id},
-                      {"pixel_count", f.pixel_count},
-                      {"point_count", f.points_W.size()},
-                      {"bbox_px", {f.u_min, f.v_min, f.u_max, f.v_max}},
-                      {"centroid_px", {f.centroid_px.x(), f.centroid_px.y()}},
-                      {"cog_m", Vec(f.cog_W)},
-                      {"axes", {Vec(f.axes_W.col(0)), Vec(f.axes_W.col(1)), Vec(f.axes_W.col(2))}},
-                      {"extent_m", Vec(f.extent_m)},
-                      {"normal", Vec(f.normal_W)},
-                      {"cog_height_m", f.cog_height_m},
-                      {"top_height_m", f.top_height_m},
-                      {"grasp_width_m", f.grasp_width_m},
-                      {"is_support", f.is_support},
-                      {"actions", actions}});
-  }
-  const json out = {
-      {"support",
-       {{"n", Vec(set.support.n_W)}, {"d", set.support.d}, {"source", set.support.source}}},
-      {"timings_ms",
-       {{"edges", t.edges_ms},
-        {"normals", t.normals_ms},
-        {"overlay", t.overlay_ms},
-        {"mean_shift", t.mean_shift_ms},
-        {"regions", t.regions_ms},
-        {"analysis", t.analysis_ms},
-        {"total", t.total_ms()}}},
-      {"facets", facets}};
-  return out.dump(2);
 }
 
 }  // namespace tandem::perception

@@ -275,13 +275,4 @@ using ReachCheck = std::function<std::string(const std::string& kind, const Face
 void AssessActions(std::vector<Facet>& facets, const FacetActionParams& params,
                    const ReachCheck& reach = {});
 
-/**
- * Facet set as JSON (world frame, m): {"support": {n, d, source}, "timings_ms": {...},
- * "facets": [{id, pixel_count, point_count, bbox_px, centroid_px, cog_m, axes (principal,
- * secondary, tertiary), extent_m, normal, cog_height_m, top_height_m, grasp_width_m,
- * is_support, actions: [{kind, feasible, reason}]}]} (no points). The served facet sets
- * (app/facet_routes) add display fields to the same document.
- */
-std::string FacetSetToJson(const FacetSet& set);
-
 }  // namespace tandem::perception

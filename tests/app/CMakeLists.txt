@@ -18,13 +18,6 @@ tandem_add_test(selection_api_test LABELS integration
   SOURCES selection_api_test.cc
   LIBS tandem::app PkgConfig::HTTPLIB)
 
-# Issue 4: pick and place in physics, and the pick/plan commands called as main calls them.
-tandem_add_test(pick_runner_test LABELS integration slow
-  SOURCES pick_runner_test.cc
-  LIBS tandem::app)
-tandem_add_test(robot_executor_test LABELS integration slow
-  SOURCES robot_executor_test.cc
-  LIBS tandem::app)
 tandem_add_test(job_api_test LABELS integration slow
   SOURCES job_api_test.cc
   LIBS tandem::app PkgConfig::HTTPLIB)
@@ -56,21 +49,9 @@ tandem_add_test(facets_command_test LABELS integration
   SOURCES facets_command_test.cc
   LIBS tandem::app nlohmann_json::nlohmann_json)
 
-# Issue 9: recovery motions (home, gripper, jog), job state after failures, compliant previews.
-tandem_add_test(recovery_test LABELS integration slow
-  SOURCES recovery_test.cc
-  LIBS tandem::app)
 
 # Issue 10, item 4: every route of the served workstation walked from its route table.
 tandem_add_test(route_walk_test LABELS integration
   SOURCES route_walk_test.cc
   LIBS tandem::app PkgConfig::HTTPLIB)
 
-# Issue 10, item 2: every default-scene object picked under three seeds and judged as a whole
-# (placed, released, nothing disturbed), run as one process in shuffled order.
-add_executable(pick_outcome_test pick_outcome_test.cc)
-target_link_libraries(pick_outcome_test PRIVATE tandem::app GTest::gtest GTest::gtest_main)
-tandem_target_warnings(pick_outcome_test)
-add_test(NAME pick_outcome_shuffled
-  COMMAND pick_outcome_test --gtest_shuffle --gtest_random_seed=7)
-set_tests_properties(pick_outcome_shuffled PROPERTIES LABELS "integration;slow" TIMEOUT 1500)

@@ -12,14 +12,14 @@
 #include <nlohmann/json.hpp>
 
 #include "../common/temp_dir.h"
+#include "../task/arm_world.h"
 #include "app/clearing_task.h"
 #include "app/compliant_experiment.h"
 #include "app/facet_routes.h"
-#include "app/pick_runner.h"
-#include "app/robot_executor.h"
 #include "app/selection_fitter.h"
+#include "app/task_names.h"
+#include "app/wire_outcomes.h"
 #include "app/workstation.h"
-#include "arm_world.h"
 #include "scene/natural_objects.h"
 #include "scene/scene_robot.h"
 #include "store/store.h"
@@ -256,7 +256,7 @@ TEST(CompliantRunnerTest, OutcomeJsonHasThePhasesAndUnits) {
   o.action = "grasp";
   o.status = "success";
   o.phases.push_back({"launch", "done", "", 1.5, 0});
-  const auto j = nlohmann::json::parse(CompliantOutcomeToJson(o));
+  const auto j = CompliantOutcomeJson(o);
   EXPECT_EQ(j["status"], "success");
   EXPECT_TRUE(j["success"].get<bool>());
   EXPECT_EQ(j["phases"][0]["name"], "launch");

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "../common/temp_dir.h"
+#include "app/wire_outcomes.h"
 #include "perception/simulated_operator.h"
 
 namespace tandem::app {
@@ -163,8 +164,8 @@ TEST(ExperimentTest, OneSceneTwoObjectsRunsTheWholeProtocol) {
     // A pick outcome judged by physics: the fitted grasps were tried in a physics world.
     EXPECT_GE(t.grasps_planned, 1);
     EXPECT_FALSE(t.status.empty());
-    EXPECT_FALSE(t.pick_json.empty());
-    const auto pick = nlohmann::json::parse(t.pick_json);
+    ASSERT_TRUE(t.pick.has_value());
+    const auto pick = PickOutcomeJson(*t.pick);
     EXPECT_EQ(pick["object"], t.object);
     EXPECT_EQ(pick["lifted"].get<bool>(), t.lifted);
     // Success is paper 000's: lifted. Both are: the fitted model's grasps lift them.

@@ -15,7 +15,7 @@
 #include "app/job_record.h"
 #include "app/job_routes.h"
 #include "app/live_camera_source.h"
-#include "app/robot_executor.h"
+#include "app/task_names.h"
 #include "app/workstation.h"
 #include "common/image_io.h"
 #include "served_workstation.h"

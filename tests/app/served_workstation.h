@@ -22,7 +22,7 @@
 #include "app/job_record.h"
 #include "app/job_routes.h"
 #include "app/live_camera_source.h"
-#include "app/robot_executor.h"
+#include "app/task_names.h"
 #include "app/workstation.h"
 #include "server/event_hub.h"
 #include "server/http_server.h"

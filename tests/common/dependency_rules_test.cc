@@ -74,7 +74,6 @@ const std::map<std::string, std::string>& JsonExceptions() {
       {"scene/internal_json_field.h", "scene files (issue 11)"},
       {"sensor/internal_json.h", "snapshot.json and intrinsics files (issue 11)"},
       {"grasp/grasp_cache.cc", "the grasp cache's files (issue 11)"},
-      {"perception/facets.cc", "FacetSetToJson returns JSON text for the app (issue 11)"},
       {"server/event_hub.h", "SSE event bodies (issue 11)"},
       {"server/http_types.h", "Request::JsonBody, Response::Json (issue 11)"},
       {"server/json_error.h", "the JSON error body (issue 11)"},

@@ -8,9 +8,10 @@ tandem_add_test(object_fitter_test LABELS unit
   SOURCES object_fitter_test.cc
   LIBS tandem::perception tandem::grasp)
 # Issue 5: facets (paper 001, section 4) on ray-cast boxes and the mOSD tabletop clouds.
+# (Links app for the facet set's JSON, which app owns: app/wire_facets.h.)
 tandem_add_test(facets_test LABELS unit
   SOURCES facets_test.cc
-  LIBS tandem::perception tandem::sensor nlohmann_json::nlohmann_json)
+  LIBS tandem::perception tandem::sensor tandem::app nlohmann_json::nlohmann_json)
 # Issue 10: the README's facet figures on the mOSD clouds (strict coverage and purity), scored
 # as facet_bench scores them.
 tandem_add_test(facet_figures_test LABELS integration

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "app/wire_facets.h"
 #include "perception/internal_facet_steps.h"
 #include "sensor/recorded_source.h"
 
@@ -348,7 +349,7 @@ TEST(FacetsTest, ActionsSayWhyAWideBoxIsNotGrasped) {
   EXPECT_FALSE(one[0].actions[1].feasible);
   EXPECT_NE(one[0].actions[1].reason.find("fingertips need 1.0 cm"), std::string::npos);
 
-  const nlohmann::json j = nlohmann::json::parse(FacetSetToJson(set));
+  const nlohmann::json j = app::FacetSetJson(set);
   ASSERT_EQ(j["facets"].size(), set.facets.size());
   EXPECT_EQ(j["facets"][wide - 1]["id"], wide);
   EXPECT_EQ(j["facets"][wide - 1]["actions"][0]["feasible"], false);

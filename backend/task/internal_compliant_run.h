@@ -3,7 +3,7 @@
  * @file One compliant action in progress on a PickRunner's world (paper 001, section 5): the
  * class shared by compliant_runner.cc (the action and its preview), compliant_motion.cc (the
  * servo, planned motions), compliant_grasp.cc (the grasp's phases) and compliant_push.cc
- * (push and pull). Private to tandem_app.
+ * (push and pull). Private to tandem_task.
  */
 
 #include <Eigen/Dense>
@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "app/internal_pick_runner.h"
-#include "app/pick_runner.h"
 #include "scene/kinematics.h"
+#include "task/internal_pick_runner.h"
+#include "task/pick_runner.h"
 
-namespace tandem::app::internal {
+namespace tandem::task::internal {
 
 /** One compliant action in progress on a PickRunner's world. */
 class CompliantRun {
@@ -207,4 +207,4 @@ class CompliantRun {
   std::vector<Eigen::Isometry3d> X_WO0_;  // object poses when the action started
 };
 
-}  // namespace tandem::app::internal
+}  // namespace tandem::task::internal

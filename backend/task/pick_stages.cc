@@ -4,11 +4,11 @@
 #include <cmath>
 #include <set>
 
-#include "app/internal_pick_runner.h"
 #include "grasp/grasp_cache.h"
 #include "scene/kinematics.h"
+#include "task/internal_pick_runner.h"
 
-namespace tandem::app {
+namespace tandem::task {
 
 using internal::Candidate;
 using internal::Clock;
@@ -190,4 +190,4 @@ void PickRunner::Impl::Judge(const Eigen::Vector3d& p_W_target, bool placing,
   }
 }
 
-}  // namespace tandem::app
+}  // namespace tandem::task

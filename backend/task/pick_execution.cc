@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "app/internal_pick_runner.h"
 #include "common/check.h"
+#include "task/internal_pick_runner.h"
 
-namespace tandem::app {
+namespace tandem::task {
 
 using internal::Clock;
 using internal::StatusOf;
@@ -156,4 +156,4 @@ bool PickRunner::Impl::PlanFailed(const planning::StagePlan& plan) {
   return true;
 }
 
-}  // namespace tandem::app
+}  // namespace tandem::task

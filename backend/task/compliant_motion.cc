@@ -5,10 +5,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "app/internal_compliant_run.h"
 #include "common/log.h"
+#include "task/internal_compliant_run.h"
 
-namespace tandem::app::internal {
+namespace tandem::task::internal {
 
 using planning::ContactMode;
 using planning::PickStage;
@@ -226,4 +226,4 @@ bool CompliantRun::Retreat() {
   return Finish("done");
 }
 
-}  // namespace tandem::app::internal
+}  // namespace tandem::task::internal

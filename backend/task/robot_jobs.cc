@@ -7,9 +7,9 @@
 #include <thread>
 #include <utility>
 
-#include "app/internal_robot_executor.h"
+#include "task/internal_robot_executor.h"
 
-namespace tandem::app {
+namespace tandem::task {
 
 using internal::Clock;
 using internal::CompliantPhases;
@@ -173,4 +173,4 @@ void RobotExecutor::Impl::Process(const std::shared_ptr<Job>& job) {
   End(job, std::move(outcome), &JobInfo::outcome);
 }
 
-}  // namespace tandem::app
+}  // namespace tandem::task

@@ -14,8 +14,6 @@
 #include <string>
 #include <vector>
 
-#include "app/compliant_action.h"
-#include "app/motion_request.h"
 #include "common/cancel.h"
 #include "grasp/grasp_types.h"
 #include "planning/base_placement.h"
@@ -23,8 +21,10 @@
 #include "scene/robot_model.h"
 #include "scene/world.h"
 #include "sim/sim_world.h"
+#include "task/compliant_action.h"
+#include "task/motion_request.h"
 
-namespace tandem::app {
+namespace tandem::task {
 namespace internal {
 class CompliantRun;
 class MotionRun;
@@ -277,11 +277,6 @@ struct PickPreview {
   bool ok() const { return status == "planned"; }
 };
 
-/** The outcome as JSON (snake_case with unit suffixes). */
-std::string PickOutcomeToJson(const PickOutcome& outcome);
-/** The drive outcome as JSON: status, reason, method, target and base {x_m, y_m, theta_rad}. */
-std::string DriveOutcomeToJson(const DriveOutcome& outcome);
-
 /**
  * Runs picks, base drives and head motions in a physics world built from a scene. The world
  * persists across calls (a second pick sees where the first left things and where the base
@@ -384,4 +379,4 @@ class PickRunner {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace tandem::app
+}  // namespace tandem::task

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "app/internal_pick_runner.h"
 #include "scene/kinematics.h"
+#include "task/internal_pick_runner.h"
 
-namespace tandem::app {
+namespace tandem::task {
 
 using internal::Candidate;
 using internal::Clock;
@@ -212,4 +212,4 @@ planning::BasePose PickRunner::base_pose() const {
   return impl_->base ? Wrapped(impl_->base->Pose(impl_->Now())) : planning::BasePose{};
 }
 
-}  // namespace tandem::app
+}  // namespace tandem::task

@@ -8,7 +8,7 @@
 
 #include <string>
 
-namespace tandem::app {
+namespace tandem::task {
 
 /** One recovery motion. */
 struct MotionRequest {
@@ -60,4 +60,4 @@ struct MotionOutcome {
   bool success() const { return status == "success"; }
 };
 
-}  // namespace tandem::app
+}  // namespace tandem::task

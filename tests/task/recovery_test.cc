@@ -11,11 +11,11 @@
 #include <cstdio>
 #include <mutex>
 
-#include "app/pick_runner.h"
-#include "app/robot_executor.h"
 #include "arm_world.h"
+#include "task/pick_runner.h"
+#include "task/robot_executor.h"
 
-namespace tandem::app {
+namespace tandem::task {
 
 void PrintTo(JobState s, std::ostream* os) { *os << JobStateName(s); }
 
@@ -294,4 +294,4 @@ TEST(RecoveryTest, MotionJobsAreRefusedWhileTheEStopIsEngagedAndRunAfterRelease)
 }
 
 }  // namespace
-}  // namespace tandem::app
+}  // namespace tandem::task

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <cstdio>
 
-#include "app/internal_pick_runner.h"
-#include "app/pick_runner.h"
+#include "task/internal_pick_runner.h"
+#include "task/pick_runner.h"
 
-namespace tandem::app {
+namespace tandem::task {
 namespace {
 
 using internal::Clock;
@@ -262,4 +262,4 @@ MotionOutcome PickRunner::RunMotion(const MotionRequest& request, const CancelTo
 
 std::vector<std::string> PickRunner::JogJoints() const { return impl_->planner->space().names; }
 
-}  // namespace tandem::app
+}  // namespace tandem::task

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace tandem::app {
+namespace tandem::task {
 
 /** What a compliant action does; facet or operator pixel, it is the same request. */
 struct CompliantRequest {
@@ -174,7 +174,4 @@ struct CompliantOutcome {
   bool success() const { return status == "success"; }
 };
 
-/** The outcome as JSON (snake_case with unit suffixes). */
-std::string CompliantOutcomeToJson(const CompliantOutcome& outcome);
-
-}  // namespace tandem::app
+}  // namespace tandem::task

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <cstdio>
 
-#include "app/internal_compliant_run.h"
 #include "common/log.h"
+#include "task/internal_compliant_run.h"
 
-namespace tandem::app::internal {
+namespace tandem::task::internal {
 
 using planning::ContactMode;
 using planning::PickStage;
@@ -247,4 +247,4 @@ bool CompliantRun::Grasp() {
   return ok;
 }
 
-}  // namespace tandem::app::internal
+}  // namespace tandem::task::internal

@@ -3,7 +3,7 @@
 // a place ends within 3 cm, stage statuses and timings are filled, bad requests are statuses
 // naming the field, cancel stops the arm (and the base) within one control tick, a drive into
 // the table stops where it is blocked, and the head looks at what it is told to.
-#include "app/pick_runner.h"
+#include "task/pick_runner.h"
 
 #include <gtest/gtest.h>
 
@@ -12,11 +12,12 @@
 #include <cstdio>
 
 #include "../sim/default_world.h"
+#include "app/wire_outcomes.h"
 #include "scene/kinematics.h"
 #include "scene/scene_robot.h"
 #include "sim/collision_checker.h"
 
-namespace tandem::app {
+namespace tandem::task {
 namespace {
 
 using Loaded = tandem::testing::DefaultWorld;
@@ -159,7 +160,7 @@ TEST(PickRunnerTest, DriveIntoTheTableIsBlockedAndLeavesTheRobotWhereItStopped) 
   EXPECT_EQ(back.status, "done") << back.reason;
   EXPECT_NEAR(back.distance_m, d.base.x_m, 1e-9);
   EXPECT_DOUBLE_EQ(Joint(w, runner.world().joint_positions(), "base_x_joint"), 0.0);
-  const std::string json = DriveOutcomeToJson(back);
+  const std::string json = app::DriveOutcomeJson(back).dump(2);
   EXPECT_NE(json.find("\"theta_rad\""), std::string::npos) << json;
 }
 
@@ -277,7 +278,7 @@ TEST(PickRunnerTest, PlaceEndsWithinThreeCentimetresOfTheTarget) {
       runner.world().ObjectPoses()[runner.FindObject("soup_can")].translation();
   EXPECT_LE((p.head<2>() - *request.place_xy_W).norm(), 0.03);
   // The outcome JSON carries what the CLI prints.
-  const std::string json = PickOutcomeToJson(o);
+  const std::string json = app::PickOutcomeJson(o).dump(2);
   for (const char* key : {"\"lifted\"", "\"placed\"", "\"collisions\"", "\"stages\"", "\"plan_ms\"",
                           "\"execute_s\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
@@ -325,4 +326,4 @@ TEST(PickRunnerTest, CancelStopsTheArmWithinOneTick) {
 }
 
 }  // namespace
-}  // namespace tandem::app
+}  // namespace tandem::task

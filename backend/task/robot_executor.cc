@@ -1,4 +1,4 @@
-#include "app/robot_executor.h"
+#include "task/robot_executor.h"
 
 #include <algorithm>
 #include <chrono>
@@ -7,10 +7,10 @@
 #include <thread>
 #include <utility>
 
-#include "app/internal_robot_executor.h"
 #include "common/log.h"
+#include "task/internal_robot_executor.h"
 
-namespace tandem::app {
+namespace tandem::task {
 
 using internal::Job;
 using internal::NowUnixMs;
@@ -337,4 +337,4 @@ bool RobotExecutor::WaitIdle(double timeout_s) const {
                                  [&] { return !impl_->Busy(); });
 }
 
-}  // namespace tandem::app
+}  // namespace tandem::task

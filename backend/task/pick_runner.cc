@@ -1,4 +1,4 @@
-#include "app/pick_runner.h"
+#include "task/pick_runner.h"
 
 #include <algorithm>
 #include <chrono>
@@ -7,13 +7,13 @@
 #include <stdexcept>
 #include <utility>
 
-#include "app/internal_pick_runner.h"
 #include "common/check.h"
 #include "grasp/grasp_cache.h"
 #include "scene/kinematics.h"
 #include "sim/collision_checker.h"
+#include "task/internal_pick_runner.h"
 
-namespace tandem::app {
+namespace tandem::task {
 namespace {
 
 using internal::Candidate;
@@ -320,4 +320,4 @@ PickOutcome PickRunner::Run(const PickRequest& request, const CancelToken& cance
   return out;
 }
 
-}  // namespace tandem::app
+}  // namespace tandem::task

@@ -2,7 +2,7 @@
 /**
  * @file The state of a RobotExecutor (its pimpl), shared by robot_executor.cc (the queue, the
  * worker thread, submit / confirm / cancel / e-stop) and robot_jobs.cc (running one job: its
- * preview and confirmation, progress and pacing, its end). Private to tandem_app.
+ * preview and confirmation, progress and pacing, its end). Private to tandem_task.
  */
 
 #include <chrono>
@@ -18,9 +18,9 @@
 #include <utility>
 #include <vector>
 
-#include "app/robot_executor.h"
+#include "task/robot_executor.h"
 
-namespace tandem::app {
+namespace tandem::task {
 namespace internal {
 
 using Clock = std::chrono::steady_clock;
@@ -163,4 +163,4 @@ struct RobotExecutor::Impl {
   std::shared_ptr<internal::Job> FindLocked(const std::string& id) const;
 };
 
-}  // namespace tandem::app
+}  // namespace tandem::task

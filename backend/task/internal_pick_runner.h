@@ -4,7 +4,7 @@
  * preview, the pick's attempts), pick_execution.cc (ticks, trajectories, the gripper),
  * pick_stages.cc (grasp choice, lift, carry, place, the judge), base_motion.cc (drives, head
  * motions), compliant_runner.cc (paper 001's compliant grasp, push and pull) and
- * motion_runner.cc (recovery motions). Private to tandem_app.
+ * motion_runner.cc (recovery motions). Private to tandem_task.
  */
 
 #include <chrono>
@@ -17,11 +17,11 @@
 #include <utility>
 #include <vector>
 
-#include "app/pick_runner.h"
 #include "common/stopwatch.h"
 #include "sim/collision_checker.h"
+#include "task/pick_runner.h"
 
-namespace tandem::app {
+namespace tandem::task {
 namespace internal {
 
 using Clock = std::chrono::steady_clock;
@@ -159,4 +159,4 @@ struct PickRunner::Impl {
   }
 };
 
-}  // namespace tandem::app
+}  // namespace tandem::task

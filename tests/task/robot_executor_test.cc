@@ -2,7 +2,7 @@
 // progress reported, confirm-first jobs plan a preview and run the previewed grasp, the
 // e-stop stops motion within one control tick and refuses jobs until released, a cancelled
 // job leaves the robot where a next job can start from.
-#include "app/robot_executor.h"
+#include "task/robot_executor.h"
 
 #include <gtest/gtest.h>
 
@@ -14,7 +14,7 @@
 #include "../sim/default_world.h"
 #include "scene/scene_robot.h"
 
-namespace tandem::app {
+namespace tandem::task {
 
 void PrintTo(JobState s, std::ostream* os) { *os << JobStateName(s); }
 
@@ -238,4 +238,4 @@ TEST(RobotExecutorTest, BadRequestsAreRefusedNamingTheField) {
 }
 
 }  // namespace
-}  // namespace tandem::app
+}  // namespace tandem::task

@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "../sim/default_world.h"
-#include "app/pick_runner.h"
+#include "task/pick_runner.h"
 
-namespace tandem::app {
+namespace tandem::task {
 namespace {
 
 using Loaded = tandem::testing::DefaultWorld;
@@ -152,4 +152,4 @@ TEST(PickOutcomeOrder, APickIsTheSameAfterOtherPicks) {
 }
 
 }  // namespace
-}  // namespace tandem::app
+}  // namespace tandem::task

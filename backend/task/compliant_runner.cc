@@ -8,13 +8,13 @@
 #include <cmath>
 #include <cstdio>
 
-#include "app/internal_compliant_run.h"
-#include "app/internal_pick_runner.h"
-#include "app/pick_runner.h"
 #include "common/log.h"
 #include "scene/kinematics.h"
+#include "task/internal_compliant_run.h"
+#include "task/internal_pick_runner.h"
+#include "task/pick_runner.h"
 
-namespace tandem::app {
+namespace tandem::task {
 namespace {
 
 using internal::Clock;
@@ -190,4 +190,4 @@ PickPreview PickRunner::PreviewCompliant(const CompliantRequest& request,
   return pv;
 }
 
-}  // namespace tandem::app
+}  // namespace tandem::task

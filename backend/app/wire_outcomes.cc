@@ -1,7 +1,6 @@
-// JSON of pick and drive outcomes (snake_case with unit suffixes).
-#include <nlohmann/json.hpp>
-
-#include "app/pick_runner.h"
+// JSON of the task module's outcomes (snake_case with unit suffixes): picks, drives and
+// compliant actions, for the job routes, the CLI and the experiments' reports.
+#include "app/wire_outcomes.h"
 
 namespace tandem::app {
 
@@ -11,7 +10,7 @@ nlohmann::json BaseJson(const planning::BasePose& b) {
   return {{"x_m", b.x_m}, {"y_m", b.y_m}, {"theta_rad", planning::WrapAngle(b.theta_rad)}};
 }
 
-nlohmann::json DriveJson(const DriveOutcome& d) {
+nlohmann::json DriveJson(const task::DriveOutcome& d) {
   nlohmann::json contacts = nlohmann::json::array();
   for (const auto& c : d.contacts) {
     contacts.push_back({{"link", c.link}, {"body", c.body}, {"time_s", c.time_s}});
@@ -33,9 +32,9 @@ nlohmann::json DriveJson(const DriveOutcome& d) {
 
 }  // namespace
 
-std::string DriveOutcomeToJson(const DriveOutcome& d) { return DriveJson(d).dump(2); }
+nlohmann::json DriveOutcomeJson(const task::DriveOutcome& d) { return DriveJson(d); }
 
-std::string PickOutcomeToJson(const PickOutcome& o) {
+nlohmann::json PickOutcomeJson(const task::PickOutcome& o) {
   nlohmann::json j;
   j["object"] = o.object;
   j["status"] = o.status;
@@ -76,7 +75,62 @@ std::string PickOutcomeToJson(const PickOutcome& o) {
   j["select_ms"] = 1e3 * o.select_s;
   j["sim_time_s"] = o.sim_time_s;
   j["wall_s"] = o.wall_s;
-  return j.dump(2);
+  return j;
+}
+
+nlohmann::json CompliantOutcomeJson(const task::CompliantOutcome& o) {
+  nlohmann::json j;
+  j["action"] = o.action;
+  j["status"] = o.status;
+  j["success"] = o.success();
+  j["reason"] = o.reason;
+  j["object"] = o.object;
+  j["lifted"] = o.lifted;
+  j["in_bin"] = o.in_bin;
+  j["object_moved_m"] = o.object_moved_m;
+  j["contact_force_N"] = o.contact_force_N;
+  j["contact_height_m"] = o.contact_height_m;
+  j["peak_support_force_N"] = o.peak_support_force_N;
+  nlohmann::json phases = nlohmann::json::array();
+  for (const auto& p : o.phases) {
+    phases.push_back({{"name", p.name},
+                      {"status", p.status},
+                      {"reason", p.reason},
+                      {"sim_time_s", p.sim_time_s},
+                      {"peak_force_N", p.peak_force_N},
+                      {"recovery", p.recovery}});
+  }
+  j["phases"] = phases;
+  j["plan_ms"] = 1e3 * o.plan_s;
+  j["sim_time_s"] = o.sim_time_s;
+  j["wall_s"] = o.wall_s;
+  return j;
+}
+
+nlohmann::json ClearingStateJson(const ClearingState& s) {
+  nlohmann::json actions = nlohmann::json::array();
+  for (const auto& a : s.actions) {
+    actions.push_back({{"n", a.n},
+                       {"facets_id", a.facets_id},
+                       {"facet", a.facet},
+                       {"facets_on_table", a.facets_on_table},
+                       {"action", a.action},
+                       {"job_id", a.job_id},
+                       {"object", a.object},
+                       {"status", a.status},
+                       {"reason", a.reason},
+                       {"time_s", a.time_s},
+                       {"perception_ms", a.perception_ms},
+                       {"sim_time_s", a.sim_time_s}});
+  }
+  return nlohmann::json{{"state", s.state},
+                        {"message", s.message},
+                        {"seq", s.seq},
+                        {"actions", actions},
+                        {"remaining_facets", s.remaining_facets},
+                        {"facets_id", s.facets_id},
+                        {"snapshot_id", s.snapshot_id},
+                        {"elapsed_s", s.elapsed_s}};
 }
 
 }  // namespace tandem::app

@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "app/internal_compliant_run.h"
+#include "task/internal_compliant_run.h"
 
-namespace tandem::app::internal {
+namespace tandem::task::internal {
 
 Eigen::Isometry3d CompliantRun::PushLaunch(bool push, Eigen::Vector3d& u) const {
   u = push ? away_ : Eigen::Vector3d(-away_);
@@ -88,4 +88,4 @@ bool CompliantRun::PushAlong(const Eigen::Vector3d& u) {
   return Finish("done");
 }
 
-}  // namespace tandem::app::internal
+}  // namespace tandem::task::internal

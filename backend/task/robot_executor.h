@@ -16,10 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "app/compliant_action.h"
-#include "app/pick_runner.h"
+#include "task/compliant_action.h"
+#include "task/pick_runner.h"
 
-namespace tandem::app {
+namespace tandem::task {
 
 /** Where a job is. Terminal: kDone, kFailed, kCancelled. */
 enum class JobState {
@@ -192,4 +192,4 @@ class RobotExecutor {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace tandem::app
+}  // namespace tandem::task
