@@ -4,11 +4,11 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "../test_utilities/served_workstation.h"
 #include "app/api_routes.h"
 #include "app/live_camera_source.h"
 #include "app/workstation.h"
 #include "common/image_io.h"
-#include "served_workstation.h"
 #include "server/event_hub.h"
 #include "server/http_server.h"
 #include "store/store.h"

@@ -11,8 +11,8 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "../common/temp_dir.h"
-#include "../task/arm_world.h"
+#include "../test_utilities/arm_world.h"
+#include "../test_utilities/temp_dir.h"
 #include "app/clearing_task.h"
 #include "app/compliant_experiment.h"
 #include "app/facet_routes.h"

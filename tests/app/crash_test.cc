@@ -14,7 +14,7 @@
 #include <string>
 #include <thread>
 
-#include "../common/temp_dir.h"
+#include "../test_utilities/temp_dir.h"
 #include "store/store.h"
 
 namespace tandem {

@@ -10,7 +10,7 @@
 #include <random>
 #include <set>
 
-#include "../common/temp_dir.h"
+#include "../test_utilities/temp_dir.h"
 #include "app/wire_outcomes.h"
 #include "perception/simulated_operator.h"
 

@@ -13,8 +13,8 @@
 #include <string>
 #include <thread>
 
+#include "../test_utilities/served_workstation.h"
 #include "common/image_io.h"
-#include "served_workstation.h"
 
 namespace tandem::app {
 namespace {

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "../common/temp_dir.h"
+#include "../test_utilities/temp_dir.h"
 #include "app/cli_args.h"
 #include "app/commands.h"
 #include "common/image_io.h"
@@ -20,13 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 const fs::path kData = TANDEM_SHARED_DATA_DIR;
 
-fs::path TempDir(const std::string& name) {
-  fs::path dir = tandem::testing::UniqueTempDir("facets_command_test_" + name);
-  return dir;
-}
-
 TEST(FacetsCommandTest, WritesImagesLabelsAndJsonForAnOrganizedCloud) {
-  const fs::path out = TempDir("mug");
+  const fs::path out = tandem::testing::UniqueTempDir("facets_command_test_mug");
   const fs::path cloud = kData / "pcl-organized-rgbd" / "table_scene_mug_stereo_textured.pcd";
   ASSERT_EQ(RunFacetsCommand({"--cloud", cloud.string(), "--out", out.string()}), kExitOk);
   for (const char* name :
@@ -70,7 +65,7 @@ size_t FacetCount(const fs::path& out) {
 }
 
 TEST(FacetsCommandTest, ReadsSnapshotFoldersAndColorDepthIntrinsicsFiles) {
-  const fs::path frames = TempDir("frames");
+  const fs::path frames = tandem::testing::UniqueTempDir("facets_command_test_frames");
   const Snapshot snap =
       sensor::LoadOrganizedPcd(kData / "pcl-organized-rgbd" / "grabber_sequences" / "pcd" /
                                "frame_20121214T142255.814212.pcd");
@@ -83,7 +78,8 @@ TEST(FacetsCommandTest, ReadsSnapshotFoldersAndColorDepthIntrinsicsFiles) {
                                                             {"cx_px", k.cx_px},
                                                             {"cy_px", k.cy_px}})
                                                 .dump());
-  const fs::path a = TempDir("snapshot"), b = TempDir("files");
+  const fs::path a = tandem::testing::UniqueTempDir("facets_command_test_snapshot"),
+                 b = tandem::testing::UniqueTempDir("facets_command_test_files");
   ASSERT_EQ(RunFacetsCommand({"--snapshot", frames.string(), "--out", a.string()}), kExitOk);
   EXPECT_GT(FacetCount(a), 1u);
   ASSERT_EQ(RunFacetsCommand({"--color", (frames / "color.png").string(), "--depth",
@@ -95,7 +91,7 @@ TEST(FacetsCommandTest, ReadsSnapshotFoldersAndColorDepthIntrinsicsFiles) {
 }
 
 TEST(FacetsCommandTest, UnorganizedCloudIsAClearError) {
-  const fs::path out = TempDir("test43");
+  const fs::path out = tandem::testing::UniqueTempDir("facets_command_test_test43");
   try {
     RunFacetsCommand(
         {"--cloud", (kData / "mosd-tabletop" / "test43.pcd").string(), "--out", out.string()});

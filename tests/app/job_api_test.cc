@@ -11,6 +11,7 @@
 #include <string>
 #include <thread>
 
+#include "../test_utilities/served_workstation.h"
 #include "app/api_routes.h"
 #include "app/job_record.h"
 #include "app/job_routes.h"
@@ -18,7 +19,6 @@
 #include "app/task_names.h"
 #include "app/workstation.h"
 #include "common/image_io.h"
-#include "served_workstation.h"
 #include "server/event_hub.h"
 #include "server/http_server.h"
 #include "store/store.h"

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "served_workstation.h"
+#include "../test_utilities/served_workstation.h"
 
 namespace tandem::app {
 namespace {

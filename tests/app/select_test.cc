@@ -16,7 +16,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "../common/temp_dir.h"
+#include "../test_utilities/temp_dir.h"
 #include "app/selection_fitter.h"
 #include "app/workstation.h"
 #include "common/image_io.h"
@@ -28,11 +28,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using perception::ModelSymmetry;
-
-fs::path TempDir(const std::string& name) {
-  const fs::path dir = tandem::testing::UniqueTempDir("select_" + name);
-  return dir;
-}
 
 fs::path GraspCache() { return fs::temp_directory_path() / "tandem_select_test_grasps"; }
 
@@ -209,7 +204,7 @@ int RunShell(const std::string& cmd, std::string* out) {
 
 // `tandem snapshot` then `tandem select` on its folder with the cup's bounding rectangle.
 TEST(Select, CliSnapshotThenSelect) {
-  const fs::path dir = TempDir("cli");
+  const fs::path dir = tandem::testing::UniqueTempDir("select_cli");
   const std::string bin = TANDEM_BIN;
   std::string out;
   ASSERT_EQ(RunShell(bin + " snapshot --no-noise --out " + (dir / "snap").string() + " 2>/dev/null",

@@ -10,12 +10,12 @@
 #include <string>
 #include <thread>
 
+#include "../test_utilities/served_workstation.h"
 #include "app/api_routes.h"
 #include "app/live_camera_source.h"
 #include "app/selection_record.h"
 #include "app/workstation.h"
 #include "common/image_io.h"
-#include "served_workstation.h"
 #include "server/event_hub.h"
 #include "server/http_server.h"
 #include "store/store.h"

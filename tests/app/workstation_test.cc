@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "../common/temp_dir.h"
+#include "../test_utilities/temp_dir.h"
 #include "common/image_io.h"
 #include "scene/object_generator.h"
 #include "sensor/depth_model.h"
@@ -19,11 +19,6 @@ namespace tandem::app {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path TempDir(const std::string& name) {
-  const fs::path dir = tandem::testing::UniqueTempDir("ws_" + name);
-  return dir;
-}
 
 // URDF roll-pitch-yaw of a rotation: R = Rz(yaw) Ry(pitch) Rx(roll).
 Eigen::Vector3d Rpy(const Eigen::Matrix3d& R) {
@@ -61,7 +56,7 @@ fs::path WriteBoxScene(const fs::path& dir, double distance_m) {
 }
 
 TEST(Workstation, NoiseFreeBoxDepthWithin2mm) {
-  const fs::path dir = TempDir("box");
+  const fs::path dir = tandem::testing::UniqueTempDir("ws_box");
   for (const double d : {0.8, 1.5}) {
     WorkstationParams p;
     p.scene_path = WriteBoxScene(dir, d);
@@ -84,7 +79,7 @@ TEST(Workstation, NoiseFreeBoxDepthWithin2mm) {
 }
 
 TEST(Workstation, NoisyDepthErrorsMatchTheSensorModel) {
-  const fs::path dir = TempDir("noise");
+  const fs::path dir = tandem::testing::UniqueTempDir("ws_noise");
   const double d = 1.5;
   WorkstationParams p;
   p.scene_path = WriteBoxScene(dir, d);
@@ -182,7 +177,7 @@ TEST(Workstation, ViewRendersAJpeg) {
 }
 
 TEST(SnapshotCommand, WritesAllFilesAndFailsCleanlyOnBadInput) {
-  const fs::path out = TempDir("cli");
+  const fs::path out = tandem::testing::UniqueTempDir("ws_cli");
   const std::string bin = TANDEM_BIN;
   const std::string cmd = bin + " snapshot --out " + (out / "snap").string() + " > " +
                           (out / "stdout.txt").string() + " 2>&1";
@@ -213,7 +208,7 @@ namespace {
 // joints, and renders a picture with the robot in it (not a blank background).
 TEST(RobotCommand, RealRobotsLoadAndRender) {
   const fs::path data = fs::path(TANDEM_SHARED_DATA_DIR) / "robots-example-robot-data";
-  const fs::path out = TempDir("robots");
+  const fs::path out = tandem::testing::UniqueTempDir("ws_robots");
   const std::vector<std::pair<std::string, std::string>> robots = {
       {"panda", "robots/panda_description/urdf/panda.urdf"},
       {"ur5", "robots/ur_description/urdf/ur5_robot.urdf"},

@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "temp_dir.h"
+#include "../test_utilities/temp_dir.h"
 
 namespace tandem {
 namespace {

@@ -9,9 +9,9 @@
 
 #include <cmath>
 
+#include "../test_utilities/default_world.h"
 #include "scene/kinematics.h"
 #include "sim/collision_checker.h"
-#include "sim/default_world.h"
 
 namespace tandem::planning {
 namespace {

@@ -9,8 +9,8 @@
 #include <cstdio>
 #include <random>
 
+#include "../test_utilities/default_world.h"
 #include "scene/kinematics.h"
-#include "sim/default_world.h"
 
 namespace tandem::planning {
 namespace {

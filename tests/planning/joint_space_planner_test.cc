@@ -4,10 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include "../test_utilities/default_world.h"
 #include "planning/ik.h"
 #include "planning/path_check.h"
 #include "sim/collision_checker.h"
-#include "sim/default_world.h"
 
 namespace tandem::planning {
 namespace {

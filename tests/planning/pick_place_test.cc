@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../test_utilities/default_world.h"
 #include "sim/collision_checker.h"
-#include "sim/default_world.h"
 
 namespace tandem::planning {
 namespace {

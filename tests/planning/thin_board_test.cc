@@ -6,10 +6,10 @@
 
 #include <cmath>
 
+#include "../test_utilities/default_world.h"
 #include "planning/joint_space_planner.h"
 #include "planning/path_check.h"
 #include "sim/collision_checker.h"
-#include "sim/default_world.h"
 
 namespace tandem::planning {
 namespace {

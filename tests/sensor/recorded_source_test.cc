@@ -9,6 +9,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "../test_utilities/errors.h"
 #include "common/image_io.h"
 #include "sensor/snapshot_io.h"
 
@@ -35,15 +36,7 @@ class TempDir {
   fs::path path_;
 };
 
-template <typename F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using tandem::testing::ErrorOf;
 
 // Distinct colours in the image: a blank or constant image has one.
 size_t DistinctColors(const ImageRgb8& c) {

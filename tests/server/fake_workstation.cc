@@ -1,7 +1,9 @@
 // A stand-in for `tandem serve`: the page's API (web/protocol/wire.js) over tandem_server,
-// with images ray-cast from a few boxes and cylinders instead of the real renderer. For
-// developing the page and for the browser tests until the real executable exists; it is
-// also an end-to-end integration test of the server library.
+// with images ray-cast from a few boxes and cylinders instead of the real renderer. Why it
+// still exists beside the real executable (which the other browser tests drive): it is the
+// server library's end-to-end test without EGL, physics or the app (browser_page_fake, a few
+// seconds), and it shows that the page works against any server that speaks the wire, the
+// contract a ROS bridge will serve too.
 //
 //   fake_workstation serve [--port N] [--data-dir DIR] [--web-root DIR] [--token T]
 //

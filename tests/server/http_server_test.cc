@@ -13,7 +13,7 @@
 #include <future>
 #include <nlohmann/json.hpp>
 
-#include "../common/temp_dir.h"
+#include "../test_utilities/temp_dir.h"
 #include "server/json_error.h"
 #include "server/request_fields.h"
 

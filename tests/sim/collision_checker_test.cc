@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <chrono>
 
-#include "sim/default_world.h"
+#include "../test_utilities/default_world.h"
 
 namespace tandem::sim {
 namespace {

@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../test_utilities/default_world.h"
 #include "planning/ik.h"
-#include "sim/default_world.h"
 
 namespace tandem::sim {
 namespace {

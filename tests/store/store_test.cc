@@ -14,6 +14,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "../test_utilities/errors.h"
+
 namespace tandem::store {
 namespace {
 namespace fs = std::filesystem;
@@ -33,15 +35,7 @@ class TempDir {
   fs::path path_;
 };
 
-template <typename F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using tandem::testing::ErrorOf;
 
 // Reads one PRAGMA of the database file through a separate, raw connection.
 std::string Pragma(const fs::path& db_path, const std::string& name) {

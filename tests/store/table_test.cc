@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "../test_utilities/errors.h"
 #include "store/store.h"
 
 namespace tandem::store {
@@ -34,15 +35,7 @@ class TempDir {
   fs::path path_;
 };
 
-template <typename F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using tandem::testing::ErrorOf;
 
 // A module's record, with every member type the table maps.
 struct Pick {

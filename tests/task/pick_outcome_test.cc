@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "../sim/default_world.h"
+#include "../test_utilities/default_world.h"
 #include "task/pick_runner.h"
 
 namespace tandem::task {

@@ -11,7 +11,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "../sim/default_world.h"
+#include "../test_utilities/default_world.h"
 #include "app/wire_outcomes.h"
 #include "scene/kinematics.h"
 #include "scene/scene_robot.h"

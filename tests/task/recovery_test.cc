@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <mutex>
 
-#include "arm_world.h"
+#include "../test_utilities/arm_world.h"
 #include "task/pick_runner.h"
 #include "task/robot_executor.h"
 

@@ -11,7 +11,7 @@
 #include <mutex>
 #include <set>
 
-#include "../sim/default_world.h"
+#include "../test_utilities/default_world.h"
 #include "scene/scene_robot.h"
 
 namespace tandem::task {
