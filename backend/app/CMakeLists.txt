@@ -39,7 +39,7 @@ target_sources(tandem_app PRIVATE job_routes.cc job_record.cc)
 target_link_libraries(tandem_app PUBLIC tandem::planning tandem::sim tandem::grasp)
 
 # Issue 4: paper 000's experiment protocol (`tandem experiment`).
-target_sources(tandem_app PRIVATE experiment.cc experiment_command.cc)
+target_sources(tandem_app PRIVATE experiment.cc experiment_report.cc experiment_command.cc)
 
 # Facets of natural objects (issue 5, paper 001): facet sets, compliant jobs, the clearing task.
 target_sources(tandem_app PRIVATE facet_service.cc facet_routes.cc clearing_task.cc clearing_command.cc)
