@@ -33,18 +33,17 @@ nlohmann::json FacetSetJson(const perception::FacetSet& set) {
                       {"is_support", f.is_support},
                       {"actions", actions}});
   }
-  json out = {
-      {"support",
-       {{"n", Vec(set.support.n_W)}, {"d", set.support.d}, {"source", set.support.source}}},
-      {"timings_ms",
-       {{"edges", t.edges_ms},
-        {"normals", t.normals_ms},
-        {"overlay", t.overlay_ms},
-        {"mean_shift", t.mean_shift_ms},
-        {"regions", t.regions_ms},
-        {"analysis", t.analysis_ms},
-        {"total", t.total_ms()}}},
-      {"facets", facets}};
+  json out = {{"support",
+               {{"n", Vec(set.support.n_W)}, {"d", set.support.d}, {"source", set.support.source}}},
+              {"timings_ms",
+               {{"edges", t.edges_ms},
+                {"normals", t.normals_ms},
+                {"overlay", t.overlay_ms},
+                {"mean_shift", t.mean_shift_ms},
+                {"regions", t.regions_ms},
+                {"analysis", t.analysis_ms},
+                {"total", t.total_ms()}}},
+              {"facets", facets}};
   return out;
 }
 
