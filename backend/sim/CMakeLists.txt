@@ -4,6 +4,7 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
 
 add_library(tandem_sim
   internal_bullet_shapes.cc
+  sim_world_build.cc
   collision_checker.cc
   sim_world.cc
 )
