@@ -4,6 +4,8 @@ add_library(tandem_scene
   robot_model.cc
   kinematics.cc
   world.cc
+  world_json.cc
+  resources.cc
   scene_robot.cc
   object_generator.cc
   natural_objects.cc
