@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "../test_utilities/errors.h"
+#include "../test_utilities/temp_dir.h"
 #include "common/image_io.h"
 #include "sensor/snapshot_io.h"
 
@@ -20,21 +21,7 @@ namespace fs = std::filesystem;
 const fs::path kData = TANDEM_SHARED_DATA_DIR;
 
 // A fresh folder per test, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("tandem_recorded_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using TempDir = tandem::testing::ScopedTempDir;
 
 using tandem::testing::ErrorOf;
 

@@ -9,26 +9,14 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "../test_utilities/temp_dir.h"
 #include "common/image_io.h"
 
 namespace tandem::sensor {
 namespace {
 namespace fs = std::filesystem;
 
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("tandem_snapio_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using TempDir = tandem::testing::ScopedTempDir;
 
 // A 40x30 snapshot with varied color, depth (with holes), labels and a non-trivial pose.
 Snapshot MakeSnapshot() {

@@ -14,26 +14,14 @@
 #include <thread>
 
 #include "../test_utilities/errors.h"
+#include "../test_utilities/temp_dir.h"
 #include "store/store.h"
 
 namespace tandem::store {
 namespace {
 namespace fs = std::filesystem;
 
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("tandem_table_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using TempDir = tandem::testing::ScopedTempDir;
 
 using tandem::testing::ErrorOf;
 

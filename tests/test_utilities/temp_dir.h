@@ -37,4 +37,20 @@ inline std::filesystem::path UniqueTempDir(const std::string& name) {
   return templ;
 }
 
+/** A UniqueTempDir for one test's scope: made on construction, removed on destruction. */
+class ScopedTempDir {
+ public:
+  explicit ScopedTempDir(const std::string& name = "test") : path_(UniqueTempDir(name)) {}
+  ~ScopedTempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  ScopedTempDir(const ScopedTempDir&) = delete;
+  ScopedTempDir& operator=(const ScopedTempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
 }  // namespace tandem::testing
