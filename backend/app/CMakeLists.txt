@@ -16,6 +16,7 @@ add_library(tandem_app
   selection_routes.cc
   selection_service.cc
   selection_wire.cc
+  service_http.cc
   selection_worker.cc
   serve_command.cc
   snapshot_command.cc

@@ -8,6 +8,7 @@
 #include "app/job_routes.h"
 #include "app/selection_fitter.h"
 #include "app/selection_routes.h"
+#include "app/service_http.h"
 #include "app/wire_outcomes.h"
 #include "common/image_io.h"
 #include "sensor/false_color.h"
@@ -227,6 +228,7 @@ json StateJson(const Workstation& ws, const RobotExecutor* ex) {
 
 ApiServices RegisterApiRoutes(server::HttpServer& srv, Workstation& ws, server::EventHub& events,
                               LiveCameraSource& live, RobotExecutor* executor) {
+  srv.SetErrorMapper(ServiceHttpError);
   ApiServices services;
   services.facets = MakeFacetService(ws);
   std::shared_ptr<FacetService> facets = services.facets;

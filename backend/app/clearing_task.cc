@@ -145,7 +145,8 @@ ClearingState ClearingTask::Start(const ClearingParams& params) {
   {
     std::lock_guard<std::mutex> lock(mu_);
     if (ActiveLocked())
-      throw JobRefused("bad_state", "a clearing run is in progress: stop it first");
+      throw ServiceError(ErrorKind::kConflict, "", "a clearing run is in progress: stop it first",
+                         "bad_state");
   }
   if (thread_.joinable()) thread_.join();
   {
@@ -173,7 +174,7 @@ ClearingState ClearingTask::Stop() {
   if (!job.empty()) {
     try {
       ex_.Cancel(job);
-    } catch (const JobRefused&) {
+    } catch (const ServiceError&) {
       // Already over: the run notices the stop before its next step.
     }
   }

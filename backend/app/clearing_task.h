@@ -84,7 +84,8 @@ class ClearingTask {
   ClearingTask(const ClearingTask&) = delete;
   ClearingTask& operator=(const ClearingTask&) = delete;
 
-  /** Starts a run. Throws JobRefused "bad_state" while one runs; std::invalid_argument for params.
+  /** Starts a run. Throws ServiceError kConflict "bad_state" while one runs; std::invalid_argument
+   * for params.
    */
   ClearingState Start(const ClearingParams& params);
   /**

@@ -66,14 +66,6 @@ FacetDetectOptions ParseOptions(const json& body) {
 
 }  // namespace
 
-HttpError FacetHttpError(const FacetError& e) {
-  if (e.kind() == FacetError::Kind::kNotFound)
-    return HttpError(404, "not_found", e.what(), e.field());
-  if (e.kind() == FacetError::Kind::kInfeasible)
-    return HttpError(409, "action_infeasible", e.what(), e.field());
-  return HttpError(400, "invalid_field", e.what(), e.field());
-}
-
 json FacetRecordJson(const FacetRecord& rec) {
   // perception's document, plus what the page draws with: colors, image positions, objects.
   json out = FacetSetJson(rec.set);
@@ -123,11 +115,7 @@ void RegisterFacetRoutes(server::HttpServer& srv, std::shared_ptr<FacetService> 
   srv.Handle(Method::kPost, "/api/v1/snapshots/{id}/facets", [svc](const Request& req) {
     const json body = req.body.empty() ? json(nullptr) : req.JsonBody();
     const FacetDetectOptions options = ParseOptions(body);
-    try {
-      return Response::Json(FacetRecordJson(*svc->Detect(req.path_params.at("id"), options)), 201);
-    } catch (const FacetError& e) {
-      throw FacetHttpError(e);
-    }
+    return Response::Json(FacetRecordJson(*svc->Detect(req.path_params.at("id"), options)), 201);
   });
   srv.Handle(Method::kGet, "/api/v1/facets/{id}", [svc](const Request& req) {
     return Response::Json(FacetRecordJson(*RecordOr404(*svc, req)));
@@ -169,11 +157,7 @@ void RegisterClearingRoutes(server::HttpServer& srv, std::shared_ptr<ClearingTas
                       "menu)",
                       "mode");
     }
-    try {
-      return Response::Json(doc(clearing->Start(p)), 201);
-    } catch (const JobRefused& e) {
-      throw HttpError(409, e.code(), e.what());
-    }
+    return Response::Json(doc(clearing->Start(p)), 201);
   });
   srv.Handle(Method::kPost, "/api/v1/clearing/stop",
              [clearing, doc](const Request&) { return Response::Json(doc(clearing->Stop())); });

@@ -36,9 +36,6 @@ void RegisterFacetRoutes(server::HttpServer& server, std::shared_ptr<FacetServic
  */
 void RegisterClearingRoutes(server::HttpServer& server, std::shared_ptr<ClearingTask> clearing);
 
-/** A FacetError as the HTTP error the routes answer: 404, 409 action_infeasible, else 400. */
-server::HttpError FacetHttpError(const FacetError& e);
-
 /** A facet set as the routes show it (the wire format of web/protocol). */
 nlohmann::json FacetRecordJson(const FacetRecord& record);
 

@@ -14,8 +14,6 @@ namespace {
 
 using perception::Facet;
 using perception::SupportSurface;
-using Kind = FacetError::Kind;
-
 // The scene object under most of each facet's pixels (labels of simulated frames).
 std::vector<std::string> FacetObjects(const Snapshot& snap, const FacetRecord& rec) {
   std::vector<std::string> out(rec.set.facets.size());
@@ -125,9 +123,8 @@ const char* const kActions[] = {"grasp", "push", "pull"};
 
 void CheckAction(const std::string& action) {
   if (std::find(std::begin(kActions), std::end(kActions), action) == std::end(kActions)) {
-    throw FacetError(Kind::kBadInput,
-                     "action must be \"grasp\", \"push\" or \"pull\", not \"" + action + "\"",
-                     "action");
+    throw ServiceError(ErrorKind::kBadInput, "action",
+                       "action must be \"grasp\", \"push\" or \"pull\", not \"" + action + "\"");
   }
 }
 
@@ -142,10 +139,11 @@ FacetService::FacetService(SnapshotLookup snapshots, FacetServiceParams params,
 std::shared_ptr<const FacetRecord> FacetService::Detect(const std::string& snapshot_id,
                                                         const FacetDetectOptions& options) {
   const auto snap = snapshots_(snapshot_id);
-  if (!snap) throw FacetError(Kind::kNotFound, "no snapshot '" + snapshot_id + "'", "snapshot_id");
+  if (!snap)
+    throw ServiceError(ErrorKind::kNotFound, "snapshot_id", "no snapshot '" + snapshot_id + "'");
   if (snap->depth_m.empty()) {
-    throw FacetError(Kind::kBadInput, "snapshot " + snapshot_id + " has no depth: facets need it",
-                     "snapshot_id");
+    throw ServiceError(ErrorKind::kBadInput, "snapshot_id",
+                       "snapshot " + snapshot_id + " has no depth: facets need it");
   }
   perception::FacetParams fp = params_.detection;
   if (options.depth_jump_m) fp.depth_jump_m = *options.depth_jump_m;
@@ -153,8 +151,8 @@ std::shared_ptr<const FacetRecord> FacetService::Detect(const std::string& snaps
   try {
     fp.Validate();
   } catch (const std::invalid_argument& e) {
-    throw FacetError(Kind::kBadInput, e.what(),
-                     options.depth_jump_m ? "depth_jump_m" : "min_facet_px");
+    throw ServiceError(ErrorKind::kBadInput, options.depth_jump_m ? "depth_jump_m" : "min_facet_px",
+                       e.what());
   }
   std::optional<SupportSurface> support = params_.default_support;
   if (options.support_points_px) {
@@ -163,11 +161,10 @@ std::shared_ptr<const FacetRecord> FacetService::Detect(const std::string& snaps
       const Eigen::Vector2i& px = (*options.support_points_px)[i];
       const auto q = PointAt(*snap, px.x(), px.y());
       if (!q) {
-        throw FacetError(Kind::kBadInput,
-                         "support_points_px[" + std::to_string(i) + "] (" + std::to_string(px.x()) +
-                             ", " + std::to_string(px.y()) +
-                             ") has no depth: mark the support where the sensor sees it",
-                         "support_points_px");
+        throw ServiceError(ErrorKind::kBadInput, "support_points_px",
+                           "support_points_px[" + std::to_string(i) + "] (" +
+                               std::to_string(px.x()) + ", " + std::to_string(px.y()) +
+                               ") has no depth: mark the support where the sensor sees it");
       }
       p[i] = *q;
     }
@@ -175,7 +172,7 @@ std::shared_ptr<const FacetRecord> FacetService::Detect(const std::string& snaps
       support = perception::SupportFromPoints(p[0], p[1], p[2], snap->X_WC.translation());
       support->source = "operator";
     } catch (const std::invalid_argument& e) {
-      throw FacetError(Kind::kBadInput, e.what(), "support_points_px");
+      throw ServiceError(ErrorKind::kBadInput, "support_points_px", e.what());
     }
   }
   auto rec = std::make_shared<FacetRecord>();
@@ -272,10 +269,9 @@ CompliantRequest RequestForFacet(const FacetRecord& record, int facet_id, const 
                                  const std::optional<Eigen::Vector3d>& drop_W) {
   CheckAction(action);
   if (facet_id < 1 || facet_id > static_cast<int>(record.set.facets.size())) {
-    throw FacetError(Kind::kNotFound,
-                     "facet.id " + std::to_string(facet_id) + " is not in " + record.id + " (1.." +
-                         std::to_string(record.set.facets.size()) + ")",
-                     "facet.id");
+    throw ServiceError(ErrorKind::kNotFound, "facet.id",
+                       "facet.id " + std::to_string(facet_id) + " is not in " + record.id +
+                           " (1.." + std::to_string(record.set.facets.size()) + ")");
   }
   const Facet& f = record.set.facets[facet_id - 1];
   const auto it = std::find_if(f.actions.begin(), f.actions.end(),
@@ -284,9 +280,9 @@ CompliantRequest RequestForFacet(const FacetRecord& record, int facet_id, const 
     const std::string why = it == f.actions.end()
                                 ? (f.is_support ? "it is the support surface" : "none assessed")
                                 : it->reason;
-    throw FacetError(Kind::kInfeasible,
-                     "facet " + std::to_string(facet_id) + " offers no " + action + ": " + why,
-                     "action");
+    throw ServiceError(ErrorKind::kConflict, "action",
+                       "facet " + std::to_string(facet_id) + " offers no " + action + ": " + why,
+                       "action_infeasible");
   }
   CompliantRequest r;
   r.action = action;
@@ -307,24 +303,22 @@ CompliantRequest RequestForPixel(const Snapshot& snapshot, int u, int v, const s
   CheckAction(action);
   const std::string where = "(" + std::to_string(u) + ", " + std::to_string(v) + ")";
   if (!snapshot.depth_m.Contains(u, v)) {
-    throw FacetError(Kind::kBadInput,
-                     "pixel " + where + " is outside the " +
-                         std::to_string(snapshot.depth_m.width()) + "x" +
-                         std::to_string(snapshot.depth_m.height()) + " snapshot",
-                     "pixel");
+    throw ServiceError(ErrorKind::kBadInput, "pixel",
+                       "pixel " + where + " is outside the " +
+                           std::to_string(snapshot.depth_m.width()) + "x" +
+                           std::to_string(snapshot.depth_m.height()) + " snapshot");
   }
   const auto p = PointAt(snapshot, u, v);
   if (!p) {
-    throw FacetError(Kind::kBadInput,
-                     "pixel " + where + " has no depth: choose a point the sensor sees", "pixel");
+    throw ServiceError(ErrorKind::kBadInput, "pixel",
+                       "pixel " + where + " has no depth: choose a point the sensor sees");
   }
   const double h = support.Height(*p);
   if (h < 0.005) {
-    throw FacetError(Kind::kBadInput,
-                     "pixel " + where + " is on the support surface (" +
-                         std::to_string(static_cast<int>(std::round(h * 1000))) +
-                         " mm above it): choose a point on an object",
-                     "pixel");
+    throw ServiceError(ErrorKind::kBadInput, "pixel",
+                       "pixel " + where + " is on the support surface (" +
+                           std::to_string(static_cast<int>(std::round(h * 1000))) +
+                           " mm above it): choose a point on an object");
   }
   CompliantRequest r;
   r.action = action;

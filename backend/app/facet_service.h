@@ -18,26 +18,13 @@
 #include <vector>
 
 #include "app/task_names.h"
+#include "common/service_error.h"
 #include "common/snapshot.h"
 #include "perception/facets.h"
 #include "scene/robot_model.h"
 #include "scene/world.h"
 
 namespace tandem::app {
-
-/** A bad facet request; `field` names the JSON field (HTTP 400, or 404 for kNotFound). */
-class FacetError : public std::runtime_error {
- public:
-  enum class Kind { kBadInput, kNotFound, kInfeasible };
-  FacetError(Kind kind, const std::string& message, std::string field)
-      : std::runtime_error(message), kind_(kind), field_(std::move(field)) {}
-  Kind kind() const { return kind_; }
-  const std::string& field() const { return field_; }
-
- private:
-  Kind kind_;
-  std::string field_;
-};
 
 /** The support's top as a rectangle: where objects to act on can lie (world). */
 struct WorkArea {
@@ -138,7 +125,7 @@ class FacetService {
                perception::ReachCheck reach = {});
 
   /**
-   * Detects facets in snapshot `snapshot_id`. Throws FacetError kNotFound ("snapshot_id"),
+   * Detects facets in snapshot `snapshot_id`. Throws ServiceError kNotFound ("snapshot_id"),
    * kBadInput (a snapshot without depth; support points without depth or collinear, field
    * "support_points_px"; parameters out of range, their field).
    */
@@ -195,8 +182,9 @@ std::optional<WorkArea> PerceivedWorkArea(const perception::FacetSet& set, doubl
 /**
  * The compliant request for `action` ("grasp", "push", "pull") on facet `facet_id` of
  * `record`: its COG, principal axis, top height and the record's support; `drop_W` for
- * grasps. Throws FacetError kNotFound (field "facet.id"), kBadInput ("action"), kInfeasible
- * ("action", the facet action's reason) when the facet does not offer the action.
+ * grasps. Throws ServiceError kNotFound (field "facet.id"), kBadInput ("action"), kConflict
+ * "action_infeasible" ("action", the facet action's reason) when the facet does not offer the
+ * action.
  */
 CompliantRequest RequestForFacet(const FacetRecord& record, int facet_id, const std::string& action,
                                  const std::optional<Eigen::Vector3d>& drop_W);
@@ -205,7 +193,7 @@ CompliantRequest RequestForFacet(const FacetRecord& record, int facet_id, const 
  * The compliant request for an operator's pixel (u, v) of `snapshot` where no facet need be
  * (paper 001, section 8): the point under the pixel (median depth of a 5x5 window), the
  * support's normal, no axis (the controller chooses), top height = the point's height above
- * the support. Throws FacetError kBadInput ("pixel": outside the image, or no depth there,
+ * the support. Throws ServiceError kBadInput ("pixel": outside the image, or no depth there,
  * or the point not above the support) or ("action").
  */
 CompliantRequest RequestForPixel(const Snapshot& snapshot, int u, int v, const std::string& action,

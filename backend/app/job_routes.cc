@@ -21,22 +21,9 @@ using server::Response;
 
 json Xyz(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
 
-HttpError ToHttp(const JobRefused& e) {
-  const std::optional<std::string> field =
-      e.field().empty() ? std::nullopt : std::optional<std::string>(e.field());
-  if (e.code() == "not_found") return HttpError(404, "not_found", e.what(), field);
-  if (e.code() == "invalid_field") return HttpError(400, "invalid_field", e.what(), field);
-  if (e.code() == "queue_full") return HttpError(429, "queue_full", e.what(), field);
-  return HttpError(409, e.code(), e.what(), field);  // estop_engaged, bad_state
-}
-
 template <typename F>
 Response Answer(F&& call, int status = 200) {
-  try {
-    return Response::Json(JobJson(call()), status);
-  } catch (const JobRefused& e) {
-    throw ToHttp(e);
-  }
+  return Response::Json(JobJson(call()), status);
 }
 
 /** The scene object a fit stands for: the model's name at the fit's pose, else the nearest. */
@@ -58,23 +45,6 @@ int MatchObject(const Workstation& ws, const SelectionFit& fit) {
 }
 
 /**
- * The job a POST /api/v1/jobs body asks for: {"object"} or {"selection_id"} (its fit's model
- * and pose), optional "grasp" (index into the object's grasps, best first), "place_xy_m"
- * [x, y] on the table, "confirm_first" (default true), "origin".
- */
-int RequireInt(const json& obj, const char* name, const std::string& path, int lo, int hi) {
-  const auto it = obj.find(name);
-  if (it == obj.end() || !it->is_number() || it->get<double>() != std::floor(it->get<double>()) ||
-      it->get<double>() < lo || it->get<double>() > hi) {
-    throw HttpError(
-        400, "invalid_field",
-        path + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]",
-        path);
-  }
-  return it->get<int>();
-}
-
-/**
  * A compliant job (paper 001): {"facet": {"facets_id", "id"}, "action"} on a detected facet,
  * or {"pixel": {"snapshot_id", "u", "v"}, "action"} where the operator points ("act here").
  */
@@ -87,35 +57,31 @@ JobRequest ParseCompliantJob(const json& body, const Workstation& ws, FacetServi
   }
   const std::string action = server::RequireString(body, "action");
   JobRequest r;
-  try {
-    if (has_facet) {
-      const json& f = body["facet"];
-      if (!f.is_object()) {
-        throw HttpError(400, "invalid_field", "facet must be {\"facets_id\", \"id\"}", "facet");
-      }
-      const std::string id = server::RequireString(f, "facets_id");
-      const auto rec = facets->Find(id);
-      if (!rec) throw HttpError(404, "not_found", "no facet set '" + id + "'", "facet.facets_id");
-      const int k = RequireInt(f, "id", "facet.id", 1, 65535);
-      r.compliant = RequestForFacet(*rec, k, action, BinDropPoint(ws.scene()));
-      r.facets_id = id;
-      r.facet = k;
-    } else {
-      const json& px = body["pixel"];
-      if (!px.is_object()) {
-        throw HttpError(400, "invalid_field", "pixel must be {\"snapshot_id\", \"u\", \"v\"}",
-                        "pixel");
-      }
-      const std::string id = server::RequireString(px, "snapshot_id");
-      const auto snap = facets->FindSnapshot(id);
-      if (!snap) throw HttpError(404, "not_found", "no snapshot '" + id + "'", "pixel.snapshot_id");
-      const int u = RequireInt(px, "u", "pixel.u", 0, snap->depth_m.width() - 1);
-      const int v = RequireInt(px, "v", "pixel.v", 0, snap->depth_m.height() - 1);
-      const auto support = facets->params().default_support.value_or(TableSupport(ws.scene()));
-      r.compliant = RequestForPixel(*snap, u, v, action, support, BinDropPoint(ws.scene()));
+  if (has_facet) {
+    const json& f = body["facet"];
+    if (!f.is_object()) {
+      throw HttpError(400, "invalid_field", "facet must be {\"facets_id\", \"id\"}", "facet");
     }
-  } catch (const FacetError& e) {
-    throw FacetHttpError(e);
+    const std::string id = server::RequireString(f, "facets_id");
+    const auto rec = facets->Find(id);
+    if (!rec) throw HttpError(404, "not_found", "no facet set '" + id + "'", "facet.facets_id");
+    const int k = server::RequireInt(f, "id", "facet.id", 1, 65535);
+    r.compliant = RequestForFacet(*rec, k, action, BinDropPoint(ws.scene()));
+    r.facets_id = id;
+    r.facet = k;
+  } else {
+    const json& px = body["pixel"];
+    if (!px.is_object()) {
+      throw HttpError(400, "invalid_field", "pixel must be {\"snapshot_id\", \"u\", \"v\"}",
+                      "pixel");
+    }
+    const std::string id = server::RequireString(px, "snapshot_id");
+    const auto snap = facets->FindSnapshot(id);
+    if (!snap) throw HttpError(404, "not_found", "no snapshot '" + id + "'", "pixel.snapshot_id");
+    const int u = server::RequireInt(px, "u", "pixel.u", 0, snap->depth_m.width() - 1);
+    const int v = server::RequireInt(px, "v", "pixel.v", 0, snap->depth_m.height() - 1);
+    const auto support = facets->params().default_support.value_or(TableSupport(ws.scene()));
+    r.compliant = RequestForPixel(*snap, u, v, action, support, BinDropPoint(ws.scene()));
   }
   r.origin = r.compliant->origin;
   // The page asks for the preview (issue 9, item 5); API callers that leave it out get the
@@ -185,6 +151,11 @@ JobRequest ParseMotionJob(const json& body, const RobotExecutor& ex) {
   }
 }
 
+/**
+ * The job a POST /api/v1/jobs body asks for: {"object"} or {"selection_id"} (its fit's model
+ * and pose), optional "grasp" (index into the object's grasps, best first), "place_xy_m"
+ * [x, y] on the table, "confirm_first" (default true), "origin".
+ */
 JobRequest ParseJob(const json& body, const Workstation& ws, SelectionService* selections,
                     FacetService* facets, const RobotExecutor& ex) {
   if (!body.is_object()) throw HttpError(400, "invalid_json", "the body must be a JSON object");
@@ -209,7 +180,7 @@ JobRequest ParseJob(const json& body, const Workstation& ws, SelectionService* s
     std::optional<SelectionResult> sel;
     try {
       sel = selections->Get(id);
-    } catch (const SelectionError&) {
+    } catch (const ServiceError&) {
       throw HttpError(404, "not_found", "no selection '" + id + "'", "selection_id");
     }
     if (!sel->fit || sel->fit->status == "pending") {

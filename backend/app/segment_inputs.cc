@@ -53,7 +53,7 @@ perception::PixelRect ParseRectArg(const std::string& text, int width, int heigh
     throw UsageError("--rect: '" + text + "' is not x,y,width,height in pixels");
   try {
     ValidateRect(r, width, height);
-  } catch (const SelectionError& e) {
+  } catch (const ServiceError& e) {
     throw UsageError(std::string("--") + e.what());
   }
   return r;
@@ -72,7 +72,7 @@ std::vector<perception::Stroke> LoadStrokes(const std::string& path, int width, 
     for (size_t i = 0; i < strokes.size(); ++i)
       ValidateStroke(strokes[i], "strokes[" + std::to_string(i) + "].", width, height);
     return strokes;
-  } catch (const SelectionError& e) {
+  } catch (const ServiceError& e) {
     throw std::runtime_error(path + ": " + e.what());
   }
 }
@@ -105,7 +105,7 @@ SegmentInputs LoadSegmentInputs(const CliArgs& args, bool rect_required) {
   if (auto mode = args.Get("mode")) {
     try {
       request.mode = ParseMode(json(*mode), "--mode");
-    } catch (const SelectionError& e) {
+    } catch (const ServiceError& e) {
       throw UsageError(e.what());
     }
     if (request.mode != SegmentationMode::kColor && in.frame.depth_m.empty())

@@ -16,30 +16,6 @@ using server::HttpError;
 using server::Method;
 using server::Request;
 using server::Response;
-using Kind = SelectionError::Kind;
-
-HttpError ToHttp(const SelectionError& e) {
-  const std::optional<std::string> field =
-      e.field().empty() ? std::nullopt : std::optional<std::string>(e.field());
-  switch (e.kind()) {
-    case Kind::kBadInput:
-      return HttpError(400, "invalid_field", e.what(), field);
-    case Kind::kTooLarge:
-      return HttpError(413, "too_large", e.what(), field);
-    case Kind::kUnknownSnapshot:
-    case Kind::kUnknownSelection:
-      return HttpError(404, "not_found", e.what(), field);
-    case Kind::kSuperseded:
-      return HttpError(409, "superseded", e.what(), field);
-    case Kind::kNothingToUndo:
-      return HttpError(409, "nothing_to_undo", e.what(), field);
-    case Kind::kNothingToRedo:
-      return HttpError(409, "nothing_to_redo", e.what(), field);
-    case Kind::kNoBackground:
-      return HttpError(422, "no_background", e.what(), field);
-  }
-  return HttpError(400, "invalid_field", e.what(), field);
-}
 
 json BboxJson(const std::optional<perception::PixelRect>& bbox) {
   return bbox ? RectJson(*bbox) : json(nullptr);
@@ -71,14 +47,10 @@ json SelectionJson(const SelectionResult& r, bool with_strokes) {
   return out;
 }
 
-// Runs a service call, turning SelectionErrors into HTTP errors with their field.
+// Runs a service call and answers its selection (a ServiceError maps to HTTP in the server).
 template <typename F>
 Response Answer(F&& call, int status = 200, bool with_strokes = false) {
-  try {
-    return Response::Json(SelectionJson(call(), with_strokes), status);
-  } catch (const SelectionError& e) {
-    throw ToHttp(e);
-  }
+  return Response::Json(SelectionJson(call(), with_strokes), status);
 }
 
 const std::string& Id(const Request& req) { return req.path_params.at("id"); }
@@ -115,12 +87,7 @@ void RegisterReadRoutes(server::HttpServer& srv, const std::shared_ptr<Selection
     return Answer([&] { return svc->Get(Id(req)); }, 200, true);
   });
   srv.Handle(Method::kGet, "/api/v1/selections/{id}/mask.png", [svc](const Request& req) {
-    std::vector<uint8_t> png;
-    try {
-      png = EncodePng(*svc->Get(Id(req)).mask);
-    } catch (const SelectionError& e) {
-      throw ToHttp(e);
-    }
+    const std::vector<uint8_t> png = EncodePng(*svc->Get(Id(req)).mask);
     Response r = Response::Bytes("image/png", std::string(png.begin(), png.end()));
     r.headers["Cache-Control"] = "no-store";
     return r;

@@ -13,7 +13,6 @@ namespace tandem::app {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-using Kind = SelectionError::Kind;
 using perception::SegmentationMode;
 using perception::SegmentationStatus;
 using perception::Stroke;
@@ -33,9 +32,9 @@ bool HasValidDepth(const DepthImage& depth) {
 
 void RequireDepthFor(SegmentationMode mode, bool has_depth, const std::string& snapshot_id) {
   if (mode == SegmentationMode::kColor || has_depth) return;
-  throw SelectionError(Kind::kBadInput, "mode",
-                       std::string("mode: \"") + ModeName(mode) + "\" needs depth, and snapshot '" +
-                           snapshot_id + "' has no valid depth; use \"color\"");
+  throw ServiceError(ErrorKind::kBadInput, "mode",
+                     std::string("mode: \"") + ModeName(mode) + "\" needs depth, and snapshot '" +
+                         snapshot_id + "' has no valid depth; use \"color\"");
 }
 
 // Area and bounding box of the nonzero pixels.
@@ -152,9 +151,9 @@ std::shared_ptr<SelectionService::Selection> SelectionService::Find(const std::s
   std::lock_guard<std::mutex> lock(mu_);
   const auto it = selections_.find(id);
   if (it == selections_.end()) {
-    throw SelectionError(Kind::kUnknownSelection, "id",
-                         "id: no selection '" + id + "' (unknown, or forgotten after " +
-                             std::to_string(params_.max_selections) + " newer ones)");
+    throw ServiceError(ErrorKind::kNotFound, "id",
+                       "id: no selection '" + id + "' (unknown, or forgotten after " +
+                           std::to_string(params_.max_selections) + " newer ones)");
   }
   it->second->last_used = ++clock_;
   return it->second;
@@ -184,15 +183,15 @@ SelectionResult SelectionService::Start(const std::string& snapshot_id,
   const auto t0 = Clock::now();
   auto snap = lookup_(snapshot_id);
   if (!snap) {
-    throw SelectionError(Kind::kUnknownSnapshot, "id", "id: no snapshot '" + snapshot_id + "'");
+    throw ServiceError(ErrorKind::kNotFound, "id", "id: no snapshot '" + snapshot_id + "'");
   }
   const int w = snap->color.width(), h = snap->color.height();
   ValidateRect(rect, w, h);
   if (strokes.size() > static_cast<size_t>(params_.limits.max_strokes)) {
-    throw SelectionError(Kind::kTooLarge, "strokes",
-                         "strokes: " + std::to_string(strokes.size()) +
-                             " strokes exceed the limit of " +
-                             std::to_string(params_.limits.max_strokes));
+    throw ServiceError(ErrorKind::kTooLarge, "strokes",
+                       "strokes: " + std::to_string(strokes.size()) +
+                           " strokes exceed the limit of " +
+                           std::to_string(params_.limits.max_strokes));
   }
   for (size_t i = 0; i < strokes.size(); ++i) {
     ValidateStroke(strokes[i], "strokes[" + std::to_string(i) + "].", w, h);
@@ -215,10 +214,11 @@ SelectionResult SelectionService::Start(const std::string& snapshot_id,
     s.history.push_back(std::make_shared<Entry>(Entry{mode, std::move(strokes)}));
   });
   if (result.status == SegmentationStatus::kNoBackground) {
-    throw SelectionError(Kind::kNoBackground, "rect",
-                         "rect: covers the whole " + std::to_string(w) + "x" + std::to_string(h) +
-                             " image and no stroke marks background, so nothing is known to be "
-                             "background; leave a margin or add a \"bg\" stroke");
+    throw ServiceError(ErrorKind::kInfeasible, "rect",
+                       "rect: covers the whole " + std::to_string(w) + "x" + std::to_string(h) +
+                           " image and no stroke marks background, so nothing is known to be "
+                           "background; leave a margin or add a \"bg\" stroke",
+                       "no_background");
   }
   Keep(sel);
   return result;
@@ -254,9 +254,10 @@ SelectionResult SelectionService::Run(const std::shared_ptr<Selection>& sel, con
   {
     std::lock_guard<std::mutex> lock(sel->mu);
     if (sel->revision != revision) {
-      throw SelectionError(Kind::kSuperseded, "",
-                           "selection " + sel->id + ": revision " + std::to_string(revision) +
-                               " was superseded by revision " + std::to_string(sel->revision));
+      throw ServiceError(ErrorKind::kConflict, "",
+                         "selection " + sel->id + ": revision " + std::to_string(revision) +
+                             " was superseded by revision " + std::to_string(sel->revision),
+                         "superseded");
     }
     result = Answer(*sel, *computed, operation);
     result.revision = revision;
@@ -286,9 +287,10 @@ std::shared_ptr<const SelectionService::Computed> SelectionService::Compute(
   auto future = promise->get_future();
   const auto posted = Clock::now();
   const auto superseded = [sel, revision] {
-    return SelectionError(Kind::kSuperseded, "",
-                          "selection " + sel->id + ": revision " + std::to_string(revision) +
-                              " was superseded by a newer request");
+    return ServiceError(ErrorKind::kConflict, "",
+                        "selection " + sel->id + ": revision " + std::to_string(revision) +
+                            " was superseded by a newer request",
+                        "superseded");
   };
   worker_.Post([sel, entry, revision, cancel, promise, posted, queue_ms, superseded] {
     try {
@@ -453,18 +455,18 @@ SelectionResult SelectionService::AddStroke(const std::string& id, Stroke stroke
   return Apply(id, "stroke", [&](Selection& s) {
     ValidateStroke(stroke, "", s.width(), s.height());
     if (stroke.points_px.size() > static_cast<size_t>(params_.limits.max_points_per_stroke)) {
-      throw SelectionError(Kind::kTooLarge, "points",
-                           "points: " + std::to_string(stroke.points_px.size()) +
-                               " points exceed the limit of " +
-                               std::to_string(params_.limits.max_points_per_stroke));
+      throw ServiceError(ErrorKind::kTooLarge, "points",
+                         "points: " + std::to_string(stroke.points_px.size()) +
+                             " points exceed the limit of " +
+                             std::to_string(params_.limits.max_points_per_stroke));
     }
     Entry next{s.current().mode, s.current().strokes};
     if (next.strokes.size() >= static_cast<size_t>(params_.limits.max_strokes)) {
-      throw SelectionError(Kind::kTooLarge, "strokes",
-                           "strokes: the selection has " + std::to_string(next.strokes.size()) +
-                               " strokes, the limit is " +
-                               std::to_string(params_.limits.max_strokes) +
-                               "; clear or undo some first");
+      throw ServiceError(ErrorKind::kTooLarge, "strokes",
+                         "strokes: the selection has " + std::to_string(next.strokes.size()) +
+                             " strokes, the limit is " +
+                             std::to_string(params_.limits.max_strokes) +
+                             "; clear or undo some first");
     }
     next.strokes.push_back(std::move(stroke));
     Push(&s.history, &s.cursor, std::move(next), params_.max_history);
@@ -474,7 +476,8 @@ SelectionResult SelectionService::AddStroke(const std::string& id, Stroke stroke
 SelectionResult SelectionService::Undo(const std::string& id) {
   return Apply(id, "undo", [&](Selection& s) {
     if (s.cursor == 0) {
-      throw SelectionError(Kind::kNothingToUndo, "", "selection " + s.id + ": nothing to undo");
+      throw ServiceError(ErrorKind::kConflict, "", "selection " + s.id + ": nothing to undo",
+                         "nothing_to_undo");
     }
     --s.cursor;
   });
@@ -483,7 +486,8 @@ SelectionResult SelectionService::Undo(const std::string& id) {
 SelectionResult SelectionService::Redo(const std::string& id) {
   return Apply(id, "redo", [&](Selection& s) {
     if (s.cursor + 1 >= s.history.size()) {
-      throw SelectionError(Kind::kNothingToRedo, "", "selection " + s.id + ": nothing to redo");
+      throw ServiceError(ErrorKind::kConflict, "", "selection " + s.id + ": nothing to redo",
+                         "nothing_to_redo");
     }
     ++s.cursor;
   });

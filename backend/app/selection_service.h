@@ -92,7 +92,7 @@ using SnapshotLookup =
  * Selection sessions over snapshots. Each operation changes the selection's document (mode +
  * strokes) at once, in call order, then segments it on the worker. Supersede rule: a newer
  * operation on the same selection cancels the segmentation of an older one still running
- * (CancelToken); the older call then throws SelectionError kSuperseded (HTTP 409
+ * (CancelToken); the older call then throws ServiceError kConflict "superseded" (HTTP 409
  * "superseded") while its change stays in the document, so the newer answer includes it.
  * Undo and redo step through the history of documents; each entry keeps its computed answer,
  * so undo restores the previous mask exactly and without segmenting. A refinement reuses the
@@ -105,8 +105,10 @@ using SnapshotLookup =
  * entry whose fit was cancelled they answer "pending" and fit again), shows in Get(), and is
  * passed to the FitListener.
  *
- * Errors: SelectionError with the field (see its kinds); std::runtime_error for a broken
- * environment. Threading: every method may be called from any thread.
+ * Errors: ServiceError with the field (kBadInput, kTooLarge, kNotFound, kConflict
+ * "superseded" / "nothing_to_undo" / "nothing_to_redo", kInfeasible "no_background");
+ * std::runtime_error for a broken environment. Threading: every method may be called from any
+ * thread.
  */
 class SelectionService {
  public:

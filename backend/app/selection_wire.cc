@@ -7,7 +7,6 @@ namespace tandem::app {
 namespace {
 
 using nlohmann::json;
-using Kind = SelectionError::Kind;
 using perception::PixelRect;
 using perception::SegmentationMode;
 using perception::SegmentationStatus;
@@ -15,7 +14,7 @@ using perception::Stroke;
 using perception::StrokeLabel;
 
 [[noreturn]] void Bad(const std::string& field, const std::string& message) {
-  throw SelectionError(Kind::kBadInput, field, field + ": " + message);
+  throw ServiceError(ErrorKind::kBadInput, field, field + ": " + message);
 }
 
 int RequireInt(const json& object, const std::string& key, const std::string& field) {
@@ -86,10 +85,10 @@ Stroke ParseStroke(const json& value, const std::string& prefix, const Selection
     Bad(prefix + "points", "needs a non-empty list of [x, y]");
   }
   if (points->size() > static_cast<size_t>(limits.max_points_per_stroke)) {
-    throw SelectionError(Kind::kTooLarge, prefix + "points",
-                         prefix + "points: " + std::to_string(points->size()) +
-                             " points exceed the limit of " +
-                             std::to_string(limits.max_points_per_stroke) + " per stroke");
+    throw ServiceError(ErrorKind::kTooLarge, prefix + "points",
+                       prefix + "points: " + std::to_string(points->size()) +
+                           " points exceed the limit of " +
+                           std::to_string(limits.max_points_per_stroke) + " per stroke");
   }
   s.points_px.reserve(points->size());
   for (size_t k = 0; k < points->size(); ++k) {
@@ -103,9 +102,9 @@ std::vector<Stroke> ParseStrokes(const json& value, const std::string& field,
   if (value.is_null()) return {};
   if (!value.is_array()) Bad(field, "needs a list of strokes");
   if (value.size() > static_cast<size_t>(limits.max_strokes)) {
-    throw SelectionError(Kind::kTooLarge, field,
-                         field + ": " + std::to_string(value.size()) +
-                             " strokes exceed the limit of " + std::to_string(limits.max_strokes));
+    throw ServiceError(ErrorKind::kTooLarge, field,
+                       field + ": " + std::to_string(value.size()) +
+                           " strokes exceed the limit of " + std::to_string(limits.max_strokes));
   }
   std::vector<Stroke> out;
   for (size_t i = 0; i < value.size(); ++i) {

@@ -13,33 +13,10 @@
 
 #include "app/selection_fit.h"
 #include "app/selection_outline.h"
+#include "common/service_error.h"
 #include "perception/segmentation_types.h"
 
 namespace tandem::app {
-
-/** A caller's mistake, or an expected refusal, with the request field it concerns. */
-class SelectionError : public std::runtime_error {
- public:
-  enum class Kind {
-    kBadInput,          ///< malformed or out-of-range field (HTTP 400)
-    kTooLarge,          ///< over a SelectionLimits count (HTTP 413)
-    kUnknownSnapshot,   ///< (HTTP 404, field "id")
-    kUnknownSelection,  ///< unknown or expired selection id (HTTP 404, field "id")
-    kSuperseded,        ///< a newer request on the same selection replaced this one (409)
-    kNothingToUndo,     ///< (409)
-    kNothingToRedo,     ///< (409)
-    kNoBackground,      ///< the rectangle leaves no background and no bg stroke (422, "rect")
-  };
-  SelectionError(Kind kind, std::string field, const std::string& message)
-      : std::runtime_error(message), kind_(kind), field_(std::move(field)) {}
-  Kind kind() const { return kind_; }
-  /** The request field, e.g. "rect", "strokes[2].points"; empty when none applies. */
-  const std::string& field() const { return field_; }
-
- private:
-  Kind kind_;
-  std::string field_;
-};
 
 /** Sizes a selection accepts. */
 struct SelectionLimits {
@@ -65,7 +42,7 @@ nlohmann::json TimingJson(const SelectionTiming& timing,
                           const perception::SegmentationStats& stats);
 
 /**
- * {"x", "y", "width", "height"} integers. Throws SelectionError kBadInput naming `field`
+ * {"x", "y", "width", "height"} integers. Throws ServiceError kBadInput naming `field`
  * (or "<field>.x" ...) when missing or not an integer; bounds are checked by ValidateRect.
  */
 perception::PixelRect ParseRect(const nlohmann::json& value, const std::string& field);

@@ -21,7 +21,6 @@ using task::HeadOutcome;
 using task::IsTerminal;
 using task::JobInfo;
 using task::JobKindName;
-using task::JobRefused;
 using task::JobRequest;
 using task::JobState;
 using task::JobStateName;

@@ -100,6 +100,7 @@ class HttpServer::Impl {
   const std::string token;
   internal::Router router;
   CompletionHook hook;
+  ErrorMapper map_error;
   internal::StaticFiles static_files;
   httplib::Server svr;
   std::thread thread;
@@ -210,9 +211,15 @@ Response HttpServer::Impl::CallHandler(const Handler& handler, const Request& re
     return response;
   } catch (const HttpError& e) {
     return ErrorResponse(e.status(), e.code(), e.what(), e.field());
-  } catch (const std::invalid_argument& e) {
-    return ErrorResponse(400, "invalid_argument", e.what());
   } catch (const std::exception& e) {
+    if (map_error) {
+      if (const std::optional<HttpError> mapped = map_error(e)) {
+        return ErrorResponse(mapped->status(), mapped->code(), mapped->what(), mapped->field());
+      }
+    }
+    if (dynamic_cast<const std::invalid_argument*>(&e) != nullptr) {
+      return ErrorResponse(400, "invalid_argument", e.what());
+    }
     return ErrorResponse(500, "internal", std::string("internal error: ") + e.what());
   } catch (...) {
     return ErrorResponse(500, "internal", "internal error (unknown exception)");
@@ -414,6 +421,11 @@ std::vector<std::pair<Method, std::string>> HttpServer::Routes() const {
 void HttpServer::Handle(Method method, std::string pattern, Handler handler) {
   if (impl_->started) throw std::logic_error("HttpServer::Handle(" + pattern + ") after Start()");
   impl_->router.Add(method, pattern, std::move(handler));
+}
+
+void HttpServer::SetErrorMapper(ErrorMapper mapper) {
+  if (impl_->started) throw std::logic_error("HttpServer::SetErrorMapper after Start()");
+  impl_->map_error = std::move(mapper);
 }
 
 void HttpServer::SetCompletionHook(CompletionHook hook) {

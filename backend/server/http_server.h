@@ -86,6 +86,8 @@ class HttpServer {
   std::vector<std::pair<Method, std::string>> Routes() const;
   /** Sets the hook called for every /api/ request (see RequestLog). Before Start(). */
   void SetCompletionHook(CompletionHook hook);
+  /** Sets how exceptions that escape handlers become HTTP errors (ErrorMapper). Before Start(). */
+  void SetErrorMapper(ErrorMapper mapper);
 
   /**
    * Binds and starts serving on a background thread; returns the bound port. Throws

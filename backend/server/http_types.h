@@ -137,4 +137,11 @@ struct RequestLog {
  */
 using CompletionHook = std::function<void(const RequestLog&)>;
 
+/**
+ * Turns an exception a handler let escape into the HTTP error to answer with, or nullopt to
+ * leave it to the server (std::invalid_argument 400, anything else 500). The app maps its
+ * services' one error type here (app/service_http.h); the server knows no domain type.
+ */
+using ErrorMapper = std::function<std::optional<HttpError>(const std::exception&)>;
+
 }  // namespace tandem::server

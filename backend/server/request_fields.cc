@@ -45,6 +45,19 @@ double RequireNumber(const nlohmann::json& body, std::string_view field, double 
   return *value;
 }
 
+int RequireInt(const nlohmann::json& object, std::string_view key, std::string_view field_path,
+               int min, int max) {
+  const auto it = object.find(key);
+  const bool ok = it != object.end() && it->is_number() &&
+                  it->get<double>() == std::floor(it->get<double>()) && it->get<double>() >= min &&
+                  it->get<double>() <= max;
+  if (!ok) {
+    throw Invalid(field_path, "must be an integer in [" + std::to_string(min) + ", " +
+                                  std::to_string(max) + "]");
+  }
+  return it->get<int>();
+}
+
 std::optional<bool> OptionalBool(const nlohmann::json& body, std::string_view field) {
   auto it = body.find(field);
   if (it == body.end() || it->is_null()) return std::nullopt;

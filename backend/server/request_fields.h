@@ -19,6 +19,12 @@ double RequireNumber(const nlohmann::json& body, std::string_view field, double 
 /** As RequireNumber, but nullopt when the field is absent or null. */
 std::optional<double> OptionalNumber(const nlohmann::json& body, std::string_view field, double min,
                                      double max);
+/**
+ * object[key] as an integer in [min, max]; 400 invalid_field naming `field_path` (the key's
+ * place in the body, e.g. "facet.id") when missing, not an integer or out of range.
+ */
+int RequireInt(const nlohmann::json& object, std::string_view key, std::string_view field_path,
+               int min, int max);
 /** body[field] as a bool; nullopt when absent or null; 400 when another type. */
 std::optional<bool> OptionalBool(const nlohmann::json& body, std::string_view field);
 /** body[field] as a non-empty string; 400 when missing or another type. */

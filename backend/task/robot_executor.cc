@@ -193,23 +193,25 @@ JobInfo RobotExecutor::Submit(const JobRequest& request) {
           m.object_names.end()) {
     std::string names;
     for (const auto& n : m.object_names) names += (names.empty() ? "" : ", ") + n;
-    throw JobRefused("invalid_field",
-                     "object: no object '" + request.pick.object + "' (objects: " + names + ")",
-                     "object");
+    throw ServiceError(ErrorKind::kBadInput, "object",
+                       "object: no object '" + request.pick.object + "' (objects: " + names + ")");
   }
   auto job = std::make_shared<Job>();
   JobInfo queued;
   {
     std::lock_guard<std::mutex> lock(m.mu);
     if (m.estop) {
-      throw JobRefused("estop_engaged",
-                       "the e-stop is engaged: release it (POST /api/v1/estop/release) first");
+      throw ServiceError(ErrorKind::kConflict, "",
+                         "the e-stop is engaged: release it (POST /api/v1/estop/release) first",
+                         "estop_engaged");
     }
     int waiting = 0;
     for (const auto& j : m.jobs) waiting += j->info.state == JobState::kQueued ? 1 : 0;
     if (waiting >= m.params.max_queued) {
-      throw JobRefused("queue_full", "the queue holds " + std::to_string(waiting) +
-                                         " jobs, the most it takes (max_queued)");
+      throw ServiceError(
+          ErrorKind::kBusy, "",
+          "the queue holds " + std::to_string(waiting) + " jobs, the most it takes (max_queued)",
+          "queue_full");
     }
     char id[24];
     std::snprintf(id, sizeof id, "job-%04d", ++m.counter);
@@ -233,10 +235,12 @@ JobInfo RobotExecutor::Confirm(const std::string& id) {
   {
     std::lock_guard<std::mutex> lock(m.mu);
     job = m.FindLocked(id);
-    if (!job) throw JobRefused("not_found", "no job '" + id + "'", "id");
+    if (!job) throw ServiceError(ErrorKind::kNotFound, "id", "no job '" + id + "'");
     if (job->info.state != JobState::kAwaitingConfirmation) {
-      throw JobRefused("bad_state", "job " + id + " is " + JobStateName(job->info.state) +
-                                        ", only an awaiting_confirmation job can be confirmed");
+      throw ServiceError(ErrorKind::kConflict, "",
+                         "job " + id + " is " + JobStateName(job->info.state) +
+                             ", only an awaiting_confirmation job can be confirmed",
+                         "bad_state");
     }
     job->confirmed = true;
     m.SetState(*job, JobState::kRunning);  // at once: waiters see it busy from here
@@ -253,10 +257,11 @@ JobInfo RobotExecutor::Cancel(const std::string& id) {
   {
     std::lock_guard<std::mutex> lock(m.mu);
     job = m.FindLocked(id);
-    if (!job) throw JobRefused("not_found", "no job '" + id + "'", "id");
+    if (!job) throw ServiceError(ErrorKind::kNotFound, "id", "no job '" + id + "'");
     if (IsTerminal(job->info.state)) {
-      throw JobRefused("bad_state",
-                       "job " + id + " is already " + std::string(JobStateName(job->info.state)));
+      throw ServiceError(ErrorKind::kConflict, "",
+                         "job " + id + " is already " + std::string(JobStateName(job->info.state)),
+                         "bad_state");
     }
     job->info.message = "cancelled by the operator";
     job->cancel.Cancel();

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "common/service_error.h"
 #include "task/compliant_action.h"
 #include "task/pick_runner.h"
 
@@ -91,19 +92,6 @@ struct JobInfo {
   int64_t created_unix_ms = 0, started_unix_ms = 0, finished_unix_ms = 0;
 };
 
-/** Why a call was refused; `code` is the HTTP error code the routes answer with. */
-class JobRefused : public std::runtime_error {
- public:
-  JobRefused(std::string code, const std::string& message, std::string field = "")
-      : std::runtime_error(message), code_(std::move(code)), field_(std::move(field)) {}
-  /** "estop_engaged", "queue_full", "not_found", "bad_state". */
-  const std::string& code() const { return code_; }
-  const std::string& field() const { return field_; }
-
- private:
-  std::string code_, field_;
-};
-
 /** The physics state the executor publishes while the robot moves. */
 struct WorldState {
   std::vector<double> q;                ///< full positions, model order
@@ -147,19 +135,19 @@ class RobotExecutor {
   RobotExecutor& operator=(const RobotExecutor&) = delete;
 
   /**
-   * Queues a job and returns it (state queued). Throws JobRefused "estop_engaged" while the
-   * e-stop is engaged, "queue_full" past max_queued, "invalid_field" (field "object") for an
-   * object the scene does not have.
+   * Queues a job and returns it (state queued). Throws ServiceError kConflict "estop_engaged"
+   * while the e-stop is engaged, kBusy "queue_full" past max_queued, kBadInput (field
+   * "object") for an object the scene does not have.
    */
   JobInfo Submit(const JobRequest& request);
   /**
    * Lets an awaiting_confirmation job run (it is running when this returns). Throws
-   * JobRefused "not_found" / "bad_state".
+   * ServiceError kNotFound (field "id") / kConflict "bad_state".
    */
   JobInfo Confirm(const std::string& id);
   /**
    * Cancels a job: a queued or awaiting one ends at once, a running one stops within one
-   * control tick (the arm holds where it is). Terminal jobs: JobRefused "bad_state".
+   * control tick (the arm holds where it is). Terminal jobs: ServiceError kConflict "bad_state".
    */
   JobInfo Cancel(const std::string& id);
   /**

@@ -8,6 +8,10 @@ tandem_add_test(api_test LABELS integration
   SOURCES api_test.cc
   LIBS tandem::app PkgConfig::HTTPLIB)
 
+tandem_add_test(service_http_test LABELS unit
+  SOURCES service_http_test.cc
+  LIBS tandem::app)
+
 tandem_add_test(crash_test LABELS integration
   SOURCES crash_test.cc
   LIBS tandem::store PkgConfig::HTTPLIB)

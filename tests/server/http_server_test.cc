@@ -246,6 +246,42 @@ TEST_F(ServerTest, HandlerExceptionsMapTo400And500) {
   EXPECT_EQ(e["code"], "internal");
 }
 
+// A domain error type the server does not know, as the app's ServiceError is to it.
+struct Refusal : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+TEST(HttpServerErrors, TheErrorMapperTurnsUnknownExceptionsIntoTheirHttpErrors) {
+  HttpServer server(TestParams());
+  server.Handle(Method::kGet, "/api/v1/refuse",
+                [](const Request&) -> Response { throw Refusal("the e-stop is engaged"); });
+  server.Handle(Method::kGet, "/api/v1/crash",
+                [](const Request&) -> Response { throw std::runtime_error("disk on fire"); });
+  server.Handle(Method::kGet, "/api/v1/invalid",
+                [](const Request&) -> Response { throw std::invalid_argument("bad azimuth"); });
+  server.SetErrorMapper([](const std::exception& e) -> std::optional<HttpError> {
+    if (dynamic_cast<const Refusal*>(&e) == nullptr) return std::nullopt;
+    return HttpError(409, "estop_engaged", e.what(), "estop");
+  });
+  httplib::Client cli("127.0.0.1", server.Start());
+  const httplib::Headers auth = {{"X-Tandem-Token", kToken}};
+  auto res = cli.Get("/api/v1/refuse", auth);
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 409);
+  const json e = json::parse(res->body)["error"];
+  EXPECT_EQ(e["code"], "estop_engaged");
+  EXPECT_EQ(e["message"], "the e-stop is engaged");
+  EXPECT_EQ(e["field"], "estop");
+  // What the mapper leaves keeps the server's own mapping.
+  res = cli.Get("/api/v1/crash", auth);
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 500);
+  res = cli.Get("/api/v1/invalid", auth);
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 400);
+  EXPECT_THROW(server.SetErrorMapper(nullptr), std::logic_error);  // after Start()
+}
+
 TEST_F(ServerTest, HookRecordsEachApiRequestWithRedactedToken) {
   auto cli = Client();
   ASSERT_TRUE(cli.Get(std::string("/api/v1/echo/7/item?token=") + kToken + "&x=1",

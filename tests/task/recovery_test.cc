@@ -280,7 +280,7 @@ TEST(RecoveryTest, MotionJobsAreRefusedWhileTheEStopIsEngagedAndRunAfterRelease)
   try {
     ex.Submit(r);
     ADD_FAILURE() << "a motion job was accepted while the e-stop is engaged";
-  } catch (const JobRefused& e) {
+  } catch (const ServiceError& e) {
     EXPECT_EQ(e.code(), "estop_engaged");
   }
   ex.ReleaseEStop();

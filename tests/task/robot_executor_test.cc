@@ -136,7 +136,7 @@ TEST(RobotExecutorTest, ConfirmFirstPreviewsThenRunsThePreviewedGraspAndCancelLe
     nearest = std::min(nearest, (p - pa->preview->X_WG.translation()).norm());
   }
   EXPECT_LT(nearest, 0.02);
-  EXPECT_THROW(ex.Confirm("job-9999"), JobRefused);
+  EXPECT_THROW(ex.Confirm("job-9999"), ServiceError);
   ex.Cancel(a.id);
   ASSERT_TRUE(ex.WaitIdle(60));
   EXPECT_EQ(ex.Find(a.id)->state, JobState::kCancelled);
@@ -150,7 +150,7 @@ TEST(RobotExecutorTest, ConfirmFirstPreviewsThenRunsThePreviewedGraspAndCancelLe
   try {
     ex.Confirm(b.id);
     ADD_FAILURE() << "a running job was confirmed twice";
-  } catch (const JobRefused& e) {
+  } catch (const ServiceError& e) {
     EXPECT_EQ(e.code(), "bad_state");
   }
   ASSERT_TRUE(ex.WaitIdle(300));
@@ -158,7 +158,7 @@ TEST(RobotExecutorTest, ConfirmFirstPreviewsThenRunsThePreviewedGraspAndCancelLe
   ASSERT_EQ(done->state, JobState::kDone) << done->message;
   EXPECT_EQ(done->outcome->grasp_index, previewed);
   EXPECT_TRUE(done->outcome->lifted);
-  EXPECT_THROW(ex.Cancel(b.id), JobRefused);  // terminal
+  EXPECT_THROW(ex.Cancel(b.id), ServiceError);  // terminal
 }
 
 TEST(RobotExecutorTest, EStopStopsWithinOneTickRefusesJobsAndCancelledRobotCanPickAgain) {
@@ -186,7 +186,7 @@ TEST(RobotExecutorTest, EStopStopsWithinOneTickRefusesJobsAndCancelledRobotCanPi
   try {
     ex.Submit(r);
     ADD_FAILURE() << "a job was accepted under the e-stop";
-  } catch (const JobRefused& e) {
+  } catch (const ServiceError& e) {
     EXPECT_EQ(e.code(), "estop_engaged");
   }
   // Stopped means still: the arm holds where it stopped.
@@ -214,7 +214,7 @@ TEST(RobotExecutorTest, BadRequestsAreRefusedNamingTheField) {
   try {
     ex.Submit(r);
     ADD_FAILURE() << "unknown object accepted";
-  } catch (const JobRefused& e) {
+  } catch (const ServiceError& e) {
     EXPECT_EQ(e.code(), "invalid_field");
     EXPECT_EQ(e.field(), "object");
     EXPECT_NE(std::string(e.what()).find("soup_can"), std::string::npos) << e.what();
@@ -229,7 +229,7 @@ TEST(RobotExecutorTest, BadRequestsAreRefusedNamingTheField) {
   try {
     ex.Submit(r);
     ADD_FAILURE() << "queue over max_queued accepted";
-  } catch (const JobRefused& e) {
+  } catch (const ServiceError& e) {
     EXPECT_EQ(e.code(), "queue_full");
   }
   RobotExecutorParams bad;
