@@ -39,10 +39,11 @@ target_sources(tandem_app PRIVATE pick_command.cc plan_command.cc wire_outcomes.
 target_sources(tandem_app PRIVATE job_routes.cc job_record.cc)
 target_link_libraries(tandem_app PUBLIC tandem::planning tandem::sim tandem::grasp)
 
-# Issue 4: paper 000's experiment protocol (`tandem experiment`).
-target_sources(tandem_app PRIVATE experiment.cc experiment_report.cc experiment_command.cc)
+# The experiments' commands and JSON documents (`tandem experiment`, `tandem grasp-trials`);
+# the protocols are the experiment module's.
+target_sources(tandem_app PRIVATE experiment_command.cc grasp_trials_command.cc wire_experiment.cc)
+target_link_libraries(tandem_app PUBLIC tandem::experiment)
 
 # Facets of natural objects (issue 5, paper 001): facet sets, compliant jobs, the clearing task.
 target_sources(tandem_app PRIVATE facet_service.cc facet_routes.cc clearing_task.cc clearing_command.cc)
-target_sources(tandem_app PRIVATE compliant_experiment.cc)
 target_sources(tandem_app PRIVATE facets_command.cc wire_facets.cc)

@@ -23,10 +23,17 @@ int RunRobot(const std::vector<std::string>& args);
 int RunSegment(const std::vector<std::string>& args);
 int RunSelect(const std::vector<std::string>& args);
 
-/** `tandem experiment` (experiment.h): paper 000's experiment protocol in simulation. */
+/** `tandem experiment` (experiment/pick_experiment.h): paper 000's protocol in simulation. */
 int RunExperimentCommand(const std::vector<std::string>& args);
 /** Usage of `tandem experiment`. */
 extern const char* const kExperimentUsage;
+
+/**
+ * `tandem grasp-trials` (experiment/grasp_trials.h): paper 001's grasp repeatability
+ * experiment. Prints a table and the JSON. Throws UsageError for bad options.
+ */
+int RunGraspTrialsCommand(const std::vector<std::string>& args);
+extern const char* const kGraspTrialsUsage;
 
 /** `tandem clear` (clearing_command.cc): paper 001's clearing task in simulation. */
 int RunClearCommand(const std::vector<std::string>& args);

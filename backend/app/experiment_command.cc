@@ -6,9 +6,16 @@
 
 #include "app/cli_args.h"
 #include "app/commands.h"
-#include "app/experiment.h"
+#include "app/wire_experiment.h"
+#include "experiment/pick_experiment.h"
 
 namespace tandem::app {
+
+using experiment::ExperimentParams;
+using experiment::ExperimentResult;
+using experiment::ExperimentTables;
+using experiment::ExperimentTrial;
+using experiment::RunExperiment;
 
 const char* const kExperimentUsage =
     "tandem experiment [--scenes N (3)] [--seed S (1)] [--objects NAME,NAME...] [--json FILE]\n"

@@ -10,7 +10,6 @@
 
 #include "app/cli_args.h"
 #include "app/commands.h"
-#include "app/compliant_experiment.h"
 #include "app/facets_command.h"
 #include "app/robot_commands.h"
 

@@ -82,31 +82,14 @@ Workstation::Workstation(const WorkstationParams& params) : params_(params) {
   };
   head_pan_q_ = q_index("head_pan_joint");
   head_tilt_q_ = q_index("head_tilt_joint");
-  const auto cam = robot_->FindLink(scene_.robot.camera_frame);
-  if (!cam) {
-    throw std::invalid_argument(scene_path.string() + ": robot.camera_frame '" +
-                                scene_.robot.camera_frame + "' is not a link of " + robot_->name());
-  }
-  camera_link_ = *cam;
-
-  // Label k names object k; the table comes after the objects.
-  label_names_.assign(1, "");
-  translucent_by_label_.assign(1, false);
-  for (const auto& obj : scene_.objects) {
-    label_names_.resize(std::max<size_t>(label_names_.size(), obj.label + 1));
-    translucent_by_label_.resize(label_names_.size(), false);
-    label_names_[obj.label] = obj.name;
-    translucent_by_label_[obj.label] = obj.material == scene::Material::kTranslucent;
-  }
-  label_names_.resize(std::max<size_t>(label_names_.size(), scene_.table.label + 1));
-  translucent_by_label_.resize(label_names_.size(), false);
-  label_names_[scene_.table.label] = "table";
-
-  geometry_ = render::BuildSceneGeometry(scene_);
   render::RendererParams render_params;
   render_params.platform = params_.egl_platform;
   render_ = std::make_unique<render::RenderThread>(render_params);
-  camera_ = std::make_unique<sensor::SimulatedRgbdCamera>(*render_, params_.camera);
+  try {
+    camera_ = std::make_unique<sensor::HeadCamera>(scene_, *robot_, *render_, params_.camera);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(scene_path.string() + ": " + e.what());
+  }
   if (params_.replay_path) {
     recorded_ = std::make_unique<sensor::RecordedSource>(*params_.replay_path);
     for (const auto& s : recorded_->skipped()) TANDEM_LOG(kWarning, "replay: skipped " << s);
@@ -175,7 +158,7 @@ Workstation::LookAtResult Workstation::LookAt(const Eigen::Vector3d& p_W) {
 
 Eigen::Isometry3d Workstation::CameraPose() const {
   const std::vector<double> q = joint_positions();
-  return scene::ForwardKinematics(*robot_, q, scene_.robot.X_WB)[camera_link_];
+  return camera_->Pose(q);
 }
 
 void Workstation::SetWorldState(const std::vector<double>& q,
@@ -232,17 +215,15 @@ std::vector<FacetAxesOverlay> Workstation::RobotFrames() const {
 std::vector<render::DrawItem> Workstation::CurrentDrawList(
     bool with_overlay, const std::vector<FacetAxesOverlay>& all_axes) const {
   std::vector<double> q;
+  std::vector<Eigen::Isometry3d> X_WO;
   std::optional<PlanOverlay> overlay;
-  scene::Scene now = scene_;  // small: meshes are shared
   {
     std::lock_guard<std::mutex> lock(mu_);
     q = q_;
-    for (size_t i = 0; i < now.objects.size(); ++i) now.objects[i].X_WO = X_WO_[i];
+    X_WO = X_WO_;
     if (with_overlay) overlay = overlay_;
   }
-  const auto X_WL = scene::ForwardKinematics(*robot_, q, scene_.robot.X_WB);
-  std::vector<render::DrawItem> items =
-      render::BuildSceneDrawList(now, robot_.get(), &X_WL, {}, &geometry_);
+  std::vector<render::DrawItem> items = camera_->DrawList(q, X_WO);
   if (overlay) {
     // Blended items after the opaque ones: the ghost arm where it grasps, the path in amber.
     if (!overlay->q_ghost.empty()) {
@@ -314,8 +295,8 @@ std::shared_ptr<const Snapshot> Workstation::TakeSnapshot(
       std::lock_guard<std::mutex> lock(mu_);
       seed = params_.seed + snapshot_counter_;
     }
-    snap = camera_->Capture(CurrentDrawList(), CameraPose(), translucent_by_label_, label_names_,
-                            noise, seed, timing != nullptr ? &timing->capture : nullptr);
+    snap = camera_->Capture(CurrentDrawList(), CameraPose(), noise, seed,
+                            timing != nullptr ? &timing->capture : nullptr);
   }
   snap.id = id;
   auto shared = std::make_shared<const Snapshot>(std::move(snap));

@@ -21,6 +21,7 @@
 #include "render/render_thread.h"
 #include "scene/robot_model.h"
 #include "scene/world.h"
+#include "sensor/head_camera.h"
 #include "sensor/recorded_source.h"
 #include "sensor/simulated_camera.h"
 #include "store/store.h"
@@ -197,14 +198,10 @@ class Workstation {
   scene::MeshCache mesh_cache_;
   scene::Scene scene_;
   std::unique_ptr<scene::RobotModel> robot_;
-  render::SceneGeometry geometry_;
-  std::vector<bool> translucent_by_label_;
-  std::vector<std::string> label_names_;
   std::optional<int> head_pan_q_, head_tilt_q_;
-  int camera_link_ = -1;
 
   std::unique_ptr<render::RenderThread> render_;
-  std::unique_ptr<sensor::SimulatedRgbdCamera> camera_;
+  std::unique_ptr<sensor::HeadCamera> camera_;
   std::unique_ptr<sensor::RecordedSource> recorded_;
   std::mutex recorded_mu_;  // RecordedSource::Next is not reentrant with Load
 

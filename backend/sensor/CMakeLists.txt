@@ -8,6 +8,7 @@ tandem_target_warnings(tandem_sensor_pcl)
 add_library(tandem_sensor
   depth_model.cc
   false_color.cc
+  head_camera.cc
   internal_json.cc
   recorded_source.cc
   simulated_camera.cc

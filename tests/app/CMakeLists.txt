@@ -35,10 +35,6 @@ tandem_add_test(select_test LABELS integration
 target_compile_definitions(select_test PRIVATE TANDEM_BIN="$<TARGET_FILE:tandem>")
 add_dependencies(select_test tandem)
 
-# Issue 4: paper 000's experiment protocol on one scene and two objects (tandem experiment).
-tandem_add_test(experiment_test LABELS integration slow
-  SOURCES experiment_test.cc
-  LIBS tandem::app nlohmann_json::nlohmann_json)
 tandem_add_test(facet_api_test LABELS integration slow
   SOURCES facet_api_test.cc
   LIBS tandem::app PkgConfig::HTTPLIB)

@@ -14,12 +14,13 @@
 #include "../test_utilities/arm_world.h"
 #include "../test_utilities/temp_dir.h"
 #include "app/clearing_task.h"
-#include "app/compliant_experiment.h"
 #include "app/facet_routes.h"
 #include "app/selection_fitter.h"
 #include "app/task_names.h"
+#include "app/wire_experiment.h"
 #include "app/wire_outcomes.h"
 #include "app/workstation.h"
+#include "experiment/grasp_trials.h"
 #include "scene/natural_objects.h"
 #include "scene/scene_robot.h"
 #include "store/store.h"
@@ -28,6 +29,12 @@ namespace tandem::app {
 namespace {
 
 namespace fs = std::filesystem;
+using experiment::CompliantArmDropPoint;
+using experiment::CompliantArmScene;
+using experiment::GraspTrialsParams;
+using experiment::GraspTrialsResult;
+using experiment::GroundTruthGrasp;
+using experiment::RunGraspTrials;
 
 /** The hand presses the table at most this hard in any action, N (the contact threshold is 3). */
 constexpr double kMaxSupportForce_N = 20.0;

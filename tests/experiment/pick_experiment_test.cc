@@ -1,6 +1,6 @@
-// Paper 000's experiment protocol (app/experiment.h) on a small run: one scene, two objects;
-// the simulated operator's click simulator against brute force; the generated layouts.
-#include "app/experiment.h"
+// Paper 000's experiment protocol (experiment/pick_experiment.h) on a small run: one scene, two
+// objects; the simulated operator's click simulator against brute force; the generated layouts.
+#include "experiment/pick_experiment.h"
 
 #include <gtest/gtest.h>
 
@@ -11,10 +11,11 @@
 #include <set>
 
 #include "../test_utilities/temp_dir.h"
+#include "app/wire_experiment.h"
 #include "app/wire_outcomes.h"
 #include "perception/simulated_operator.h"
 
-namespace tandem::app {
+namespace tandem::experiment {
 namespace {
 
 namespace tp = perception;
@@ -165,7 +166,7 @@ TEST(ExperimentTest, OneSceneTwoObjectsRunsTheWholeProtocol) {
     EXPECT_GE(t.grasps_planned, 1);
     EXPECT_FALSE(t.status.empty());
     ASSERT_TRUE(t.pick.has_value());
-    const auto pick = PickOutcomeJson(*t.pick);
+    const auto pick = app::PickOutcomeJson(*t.pick);
     EXPECT_EQ(pick["object"], t.object);
     EXPECT_EQ(pick["lifted"].get<bool>(), t.lifted);
     // Success is paper 000's: lifted. Both are: the fitted model's grasps lift them.
@@ -178,7 +179,7 @@ TEST(ExperimentTest, OneSceneTwoObjectsRunsTheWholeProtocol) {
   std::printf("%s", tables.c_str());
   EXPECT_NE(tables.find("coffee_cup"), std::string::npos);
   EXPECT_NE(tables.find("s1-default"), std::string::npos);
-  const auto j = nlohmann::json::parse(ExperimentToJson(r));
+  const auto j = nlohmann::json::parse(app::ExperimentToJson(r));
   EXPECT_EQ(j["trials"].size(), 2u);
   EXPECT_EQ(j["per_object"].size(), 2u);
   EXPECT_EQ(j["all"]["trials"], 2);
@@ -195,4 +196,4 @@ TEST(ExperimentTest, OneSceneTwoObjectsRunsTheWholeProtocol) {
 }
 
 }  // namespace
-}  // namespace tandem::app
+}  // namespace tandem::experiment

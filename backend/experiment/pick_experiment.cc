@@ -1,4 +1,4 @@
-#include "app/experiment.h"
+#include "experiment/pick_experiment.h"
 
 #include <unistd.h>
 
@@ -16,15 +16,23 @@
 #include <stdexcept>
 #include <thread>
 
-#include "app/workstation.h"
 #include "common/stopwatch.h"
 #include "grasp/object_database.h"
 #include "perception/graph_cut_segmenter.h"
+#include "render/render_thread.h"
 #include "scene/scene_robot.h"
+#include "sensor/head_camera.h"
 #include "sim/sim_world.h"
 
-namespace tandem::app {
+namespace tandem::experiment {
 namespace {
+
+using task::DriveOutcome;
+using task::DriveRequest;
+using task::PickOutcome;
+using task::PickRequest;
+using task::PickRunner;
+using task::PickRunnerParams;
 
 using Clock = std::chrono::steady_clock;
 
@@ -185,7 +193,8 @@ bool LayoutRandom(const std::vector<Footprint>& fp, const ExperimentLayoutParams
 struct SceneContext {
   int index = 0;
   std::string name;
-  const Workstation* ws = nullptr;
+  const scene::Scene* scene = nullptr;  ///< the settled scene, as its file reads back
+  const scene::RobotModel* robot = nullptr;
   std::vector<double> q_home;
   const grasp::ObjectDatabase* db = nullptr;
   const ExperimentParams* params = nullptr;
@@ -221,8 +230,7 @@ const char* SegStatusName(perception::SegmentationStatus s) {
 void Select(const SceneContext& c, const Snapshot& snap, int object, uint64_t seed,
             ExperimentTrial& t, Image<uint8_t>& mask) {
   const ExperimentParams& p = *c.params;
-  const Image<uint8_t> truth =
-      TruthOf(snap, c.ws->scene().objects[object].label, &t.selection.truth_px);
+  const Image<uint8_t> truth = TruthOf(snap, c.scene->objects[object].label, &t.selection.truth_px);
   t.visible = t.selection.truth_px > 0;
   if (!t.visible) return;
   const bool depth = !snap.depth_m.empty() && p.mode != perception::SegmentationMode::kColor;
@@ -280,7 +288,7 @@ void Pick(const SceneContext& c, const grasp::ObjectModel& model, const Eigen::I
   const auto t0 = Clock::now();
   PickRunnerParams rp = p.pick;
   rp.grasp_cache_dir = p.grasp_cache_dir.string();
-  PickRunner runner(c.ws->scene(), c.ws->robot(), c.q_home, rp);
+  PickRunner runner(*c.scene, *c.robot, c.q_home, rp);
   Picks picks;
   TryGrasps(runner, model, X_WO, p.max_executed_grasps, false, t, picks);
   std::string drive_reason;
@@ -318,7 +326,7 @@ void Pick(const SceneContext& c, const grasp::ObjectModel& model, const Eigen::I
 
 ExperimentTrial RunTrial(const SceneContext& c, const Snapshot& snap, int object, uint64_t seed) {
   const auto t0 = Clock::now();
-  const scene::SceneObject& obj = c.ws->scene().objects[object];
+  const scene::SceneObject& obj = c.scene->objects[object];
   ExperimentTrial t;
   t.scene_index = c.index;
   t.scene = c.name;
@@ -407,6 +415,12 @@ void ValidateParams(const ExperimentParams& p) {
 }
 
 /** Objects that moved more than 1 cm or tilted more than ~8 degrees while settling. */
+std::vector<Eigen::Isometry3d> ObjectPoses(const scene::Scene& s) {
+  std::vector<Eigen::Isometry3d> X_WO;
+  for (const auto& o : s.objects) X_WO.push_back(o.X_WO);
+  return X_WO;
+}
+
 std::vector<std::string> Unsettled(const scene::Scene& before, const scene::Scene& after) {
   std::vector<std::string> out;
   for (size_t i = 0; i < before.objects.size(); ++i) {
@@ -517,6 +531,9 @@ ExperimentResult RunExperiment(const ExperimentParams& params_in,
       GenerateExperimentScenes(base, p.scenes, p.seed, p.layout);
   const std::filesystem::path dir = SceneDir(p);
   std::filesystem::create_directories(dir);
+  render::RendererParams render_params;
+  render_params.platform = p.egl_platform;
+  render::RenderThread render(render_params);
 
   for (size_t k = 0; k < scenes.size() && !cancel.cancelled(); ++k) {
     // Settle in physics; the sensor then shows, and the pick starts from, the settled state.
@@ -536,17 +553,20 @@ ExperimentResult RunExperiment(const ExperimentParams& params_in,
     rec.unsettled = Unsettled(generated, settled);
     std::ofstream(rec.file) << scene::SceneToJson(settled) << "\n";
 
-    WorkstationParams wp;
-    wp.scene_path = rec.file;
-    wp.camera = p.camera;
-    wp.seed = p.seed * 1000 + 100 * k;
-    wp.egl_platform = p.egl_platform;
-    Workstation ws(wp);
-    SceneContext c{static_cast<int>(k), rec.name, &ws, q_home, &db, &p};
+    // The scene as its file reads back (what `tandem snapshot --scene` would show), seen by
+    // the robot's head camera from home; snapshot n's depth noise is seeded base + n.
+    const scene::Scene shown = scene::LoadSceneFile(rec.file);
+    const scene::RobotModel shown_robot = scene::LoadPlacedRobot(shown.robot);
+    const sensor::HeadCamera camera(shown, shown_robot, render, p.camera);
+    const std::vector<Eigen::Isometry3d> X_WO = ObjectPoses(shown);
+    const uint64_t noise_seed = p.seed * 1000 + 100 * k;
+    SceneContext c{static_cast<int>(k), rec.name, &shown, &shown_robot, q_home, &db, &p};
     std::vector<std::shared_ptr<const Snapshot>> snaps;
     std::vector<uint64_t> seeds;
     for (int i : objects) {
-      snaps.push_back(ws.TakeSnapshot(p.depth_noise, std::nullopt));
+      const uint64_t n = snaps.size() + 1;
+      snaps.push_back(std::make_shared<const Snapshot>(
+          camera.Capture(q_home, X_WO, p.depth_noise, noise_seed + n)));
       seeds.push_back(p.seed * 1000003 + 1009 * k + static_cast<uint64_t>(i));
     }
     std::vector<ExperimentTrial> trials =
@@ -558,7 +578,4 @@ ExperimentResult RunExperiment(const ExperimentParams& params_in,
   return result;
 }
 
-// ---------------------------------------------------------------------------------------------
-// Report.
-
-}  // namespace tandem::app
+}  // namespace tandem::experiment

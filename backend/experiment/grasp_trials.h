@@ -3,7 +3,7 @@
  * @file Paper 001's grasp repeatability experiment (section 5.3) in physics: natural objects
  * grasped again and again from one fixed pose with the compliant grasp, the target taken
  * from the known pose (ground truth) and then with an injected perception error; success =
- * lifted and dropped in the bin. `tandem grasp-trials` runs it.
+ * lifted and dropped in the bin. `tandem grasp-trials` (app/grasp_trials_command.cc) runs it.
  */
 
 #include <Eigen/Core>
@@ -11,11 +11,14 @@
 #include <string>
 #include <vector>
 
-#include "app/task_names.h"
 #include "common/cancel.h"
 #include "scene/world.h"
+#include "task/compliant_action.h"
 
-namespace tandem::app {
+namespace tandem::experiment {
+
+using task::CompliantOutcome;
+using task::CompliantRequest;
 
 /** What the experiment runs. */
 struct GraspTrialsParams {
@@ -81,12 +84,4 @@ CompliantRequest GroundTruthGrasp(const scene::Scene& scene, int i, const Eigen:
  * std::runtime_error when the scene cannot be loaded.
  */
 GraspTrialsResult RunGraspTrials(const GraspTrialsParams& params, const CancelToken& cancel = {});
-/** The result as JSON: counts per condition and each trial's outcome. */
-std::string GraspTrialsToJson(const GraspTrialsResult& result);
-
-/** `tandem grasp-trials`: prints a table and the JSON. Throws UsageError for bad options. */
-int RunGraspTrialsCommand(const std::vector<std::string>& args);
-/** Usage of `tandem grasp-trials`. */
-extern const char* const kGraspTrialsUsage;
-
-}  // namespace tandem::app
+}  // namespace tandem::experiment

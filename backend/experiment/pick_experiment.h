@@ -16,15 +16,17 @@
 #include <string>
 #include <vector>
 
-#include "app/task_names.h"
 #include "common/cancel.h"
 #include "perception/object_fitter.h"
 #include "perception/segmentation_types.h"
 #include "perception/simulated_operator.h"
 #include "scene/world.h"
 #include "sensor/simulated_camera.h"
+#include "task/pick_runner.h"
 
-namespace tandem::app {
+namespace tandem::experiment {
+
+using task::PickRunnerParams;
 
 /** How a generated scene arranges the objects (GenerateExperimentScenes). */
 enum class LayoutKind {
@@ -184,8 +186,9 @@ struct ExperimentResult {
 
 /**
  * Runs the experiment (see the file comment). Per scene: the generated scene settles in a
- * SimWorld, is written as a scene file and opened by a Workstation (the sensor `tandem
- * snapshot` uses, so the snapshot shows the physics state); per object: a snapshot (depth
+ * SimWorld and is written as a scene file; the file read back is what the robot's head
+ * camera (sensor::HeadCamera, the sensor `tandem snapshot` uses) sees from home, so the
+ * snapshot shows the physics state; per object: a snapshot (depth
  * noise seeded by seed, scene and object), the truth mask = the object's label, the simulated
  * selection (perception::SimulateSelection), perception::FitObject over the base scene's
  * grasp::ObjectDatabase, then the fitted model's grasps X_WO X_OG best first as explicit grasps to
@@ -202,7 +205,17 @@ ExperimentResult RunExperiment(const ExperimentParams& params,
 /** Paper 000's Fig. 6 as text: success per object, per scene, and the selection effort. */
 std::string ExperimentTables(const ExperimentResult& result);
 
-/** Everything as JSON (params, scenes, trials with their pick outcomes, summaries). */
-std::string ExperimentToJson(const ExperimentResult& result);
+/** A run's counts over a set of trials (per object, per scene, all), as the tables show them. */
+struct ExperimentTally {
+  int n = 0, lifted = 0, placed = 0, unreachable = 0, no_fit = 0, hidden = 0, wrong_model = 0;
+  int drove = 0;
+  int strokes = 0, reached = 0;
+  /** Sums over trials (divide by n): IoU after the rectangle, final IoU, times. */
+  double iou_rect = 0, iou = 0, segment_ms = 0, fit_ms = 0, pick_s = 0;
+  void Add(const ExperimentTrial& trial);
+};
 
-}  // namespace tandem::app
+/** Object names in the order of the run's trials (first appearance). */
+std::vector<std::string> ObjectOrder(const ExperimentResult& result);
+
+}  // namespace tandem::experiment
