@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "../test_utilities/shared_data.h"
 #include "common/stopwatch.h"
 #include "perception/facets.h"
 #include "perception/internal_facet_steps.h"
@@ -75,11 +76,7 @@ void SetParam(tp::FacetParams& p, const std::string& kv) {
 }
 
 std::vector<fs::path> OrganizedScenes(const std::string& dir) {
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().extension() == ".pcd") files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  return files;
+  return tandem::testing::FilesWithExtension(dir, ".pcd");
 }
 
 // What one scene's facets do for its labelled objects (mOSD labels: 1-9 table, 10 k ..

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "../test_utilities/shared_data.h"
 #include "common/camera.h"
 #include "perception/graph_cut_segmenter.h"
 #include "render/draw_list.h"
@@ -243,11 +244,8 @@ std::vector<Case> RenderedCases() {
 
 // mOSD: labels 1-9 table, 10k..10k+9 parts of object k (k >= 2); organized clouds only.
 std::vector<Case> MosdCases(const Options& o) {
-  std::vector<std::filesystem::path> files;
-  for (const auto& e : std::filesystem::directory_iterator(o.mosd)) {
-    if (e.path().extension() == ".pcd") files.push_back(e.path());
-  }
-  std::sort(files.begin(), files.end());
+  const std::vector<std::filesystem::path> files =
+      tandem::testing::FilesWithExtension(o.mosd, ".pcd");
   std::vector<Case> cases;
   for (const auto& f : files) {
     const auto header = tandem::sensor::internal::ReadPcdHeader(f);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "../test_utilities/shared_data.h"
 #include "perception/facets.h"
 #include "sensor/recorded_source.h"
 
@@ -60,10 +61,7 @@ std::vector<ObjectScore> ScoreScene(const std::string& scene, const FacetSet& se
 TEST(FacetFiguresTest, MosdObjectsAreCoveredByOneFacetAndByAPureOne) {
   const fs::path dir = fs::path(TANDEM_SHARED_DATA_DIR) / "mosd-tabletop";
   ASSERT_TRUE(fs::exists(dir)) << dir;
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().extension() == ".pcd") files.push_back(e.path());
-  std::sort(files.begin(), files.end());
+  const std::vector<fs::path> files = testing::FilesWithExtension(dir, ".pcd");
   int scenes = 0;
   std::vector<ObjectScore> objects;
   FacetImages images;

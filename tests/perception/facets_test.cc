@@ -507,59 +507,8 @@ TEST(FacetsTest, ReusedImagesGiveTheSameFacetsAndCancelGivesNone) {
   EXPECT_TRUE(c.facets.empty());
 }
 
-// ---------------------------------------------------------------------------------------
-// Real clouds: every labelled mOSD object is covered by a facet of >= 200 px lying for 80 %
-// or more on it (labels 1-9 table, 10 k .. 10 k + 9 parts of object k).
-
-TEST(FacetsTest, EveryMosdObjectIsCoveredByAPureFacet) {
-  const fs::path dir = fs::path(TANDEM_SHARED_DATA_DIR) / "mosd-tabletop";
-  ASSERT_TRUE(fs::exists(dir)) << dir;
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().extension() == ".pcd") files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  int scenes = 0, objects_total = 0;
-  FacetImages images;
-  for (const fs::path& file : files) {
-    Snapshot s;
-    try {
-      s = sensor::LoadOrganizedPcd(file);
-    } catch (const std::runtime_error& e) {
-      // test43 is stored unorganized (README); every other scene must load.
-      EXPECT_EQ(file.stem(), "test43") << e.what();
-      continue;
-    }
-    ASSERT_TRUE(s.labels) << file;
-    const FacetSet set = DetectFacets(s.depth_m, s.intrinsics, s.X_WC, {}, images);
-    ++scenes;
-    std::map<int, int> object_px;  // object -> labelled pixels
-    for (uint16_t l : s.labels->vector())
-      if (l >= 10) ++object_px[l / 10];
-    // Per facet: pixels per object.
-    std::vector<std::map<int, int>> on(set.facets.size() + 1);
-    for (size_t i = 0; i < images.labels.size(); ++i) {
-      const int id = images.labels.data()[i];
-      if (id) ++on[id][s.labels->data()[i] / 10];
-    }
-    for (const auto& [object, px] : object_px) {
-      ++objects_total;
-      bool covered = false;
-      double best_purity = 0;
-      for (const Facet& f : set.facets) {
-        if (f.pixel_count < 200) continue;
-        const auto it = on[f.id].find(object);
-        if (it == on[f.id].end()) continue;
-        const double purity = static_cast<double>(it->second) / f.pixel_count;
-        best_purity = std::max(best_purity, purity);
-        covered = covered || purity >= 0.8;
-      }
-      EXPECT_TRUE(covered) << file.stem() << " object " << object << " (" << px
-                           << " px): best facet purity " << best_purity;
-    }
-  }
-  EXPECT_EQ(scenes, 12);
-  EXPECT_GE(objects_total, 50);
-}
+// Real clouds (every labelled mOSD object covered by a pure facet, and the README's coverage
+// figures): tests/perception/facet_figures_test.cc.
 
 }  // namespace
 }  // namespace tandem::perception
