@@ -226,14 +226,10 @@ json StateJson(const Workstation& ws, const RobotExecutor* ex) {
           {"renderer", ws.renderer_description()}};
 }
 
-ApiServices RegisterApiRoutes(server::HttpServer& srv, Workstation& ws, server::EventHub& events,
-                              LiveCameraSource& live, RobotExecutor* executor) {
-  srv.SetErrorMapper(ServiceHttpError);
-  ApiServices services;
-  services.facets = MakeFacetService(ws);
-  std::shared_ptr<FacetService> facets = services.facets;
-  srv.Handle(Method::kGet, "/api/v1/state",
-             [&ws, executor](const Request&) { return Response::Json(StateJson(ws, executor)); });
+namespace {
+
+// POST /api/v1/head: aims the head at look_at_m or sets pan_rad and tilt_rad; publishes "state".
+void RegisterHeadRoute(server::HttpServer& srv, Workstation& ws, server::EventHub& events) {
   srv.Handle(Method::kPost, "/api/v1/head", [&ws, &events](const Request& req) {
     const json body = req.JsonBody();
     const HeadState now = ws.head();
@@ -265,6 +261,11 @@ ApiServices RegisterApiRoutes(server::HttpServer& srv, Workstation& ws, server::
     events.Publish("state", {{"robot", {{"head", head}}}});
     return Response::Json(head);
   });
+}
+
+// GET /api/v1/view.jpg: the orbit view, with a facet's axes when facets_id and facet are given.
+void RegisterViewRoute(server::HttpServer& srv, Workstation& ws,
+                       const std::shared_ptr<FacetService>& facets) {
   srv.Handle(Method::kGet, "/api/v1/view.jpg", [&ws, facets](const Request& req) {
     OrbitViewRequest v;
     v.azimuth_deg = server::QueryNumber(req, "azimuth_deg", v.azimuth_deg, -3600, 3600);
@@ -293,24 +294,27 @@ ApiServices RegisterApiRoutes(server::HttpServer& srv, Workstation& ws, server::
     r.headers["Cache-Control"] = "no-store";
     return r;
   });
-  RegisterSnapshotRoutes(srv, ws, events);
-  auto selections = RegisterSelectionRoutes(srv, ws, events, MakeSceneFitHook(ws));
-  RegisterFacetRoutes(srv, services.facets);
-  if (executor != nullptr) {
-    RegisterJobRoutes(srv, ws, events, *executor, selections, services.facets);
-    // The task's snapshots reach the page like the operator's, before the state naming them.
-    auto last_snapshot = std::make_shared<std::string>();
-    services.clearing = std::make_shared<ClearingTask>(
-        ws, *executor, *services.facets, [&events, &ws, last_snapshot](const ClearingState& s) {
-          if (!s.snapshot_id.empty() && s.snapshot_id != *last_snapshot) {
-            *last_snapshot = s.snapshot_id;
-            if (const auto snap = ws.FindSnapshot(s.snapshot_id))
-              events.Publish("snapshot", SnapshotJson(*snap));
-          }
-          events.Publish("clearing", ClearingStateJson(s));
-        });
-    RegisterClearingRoutes(srv, services.clearing);
-  }
+}
+
+// The clearing task over `executor`, publishing each state (after its new snapshot) as events.
+std::shared_ptr<ClearingTask> MakeClearingTask(Workstation& ws, server::EventHub& events,
+                                               RobotExecutor& executor, FacetService& facets) {
+  // The task's snapshots reach the page like the operator's, before the state naming them.
+  auto last_snapshot = std::make_shared<std::string>();
+  return std::make_shared<ClearingTask>(
+      ws, executor, facets, [&events, &ws, last_snapshot](const ClearingState& s) {
+        if (!s.snapshot_id.empty() && s.snapshot_id != *last_snapshot) {
+          *last_snapshot = s.snapshot_id;
+          if (const auto snap = ws.FindSnapshot(s.snapshot_id))
+            events.Publish("snapshot", SnapshotJson(*snap));
+        }
+        events.Publish("clearing", ClearingStateJson(s));
+      });
+}
+
+// GET /api/v1/events (SSE, "hello" with the state first) and GET /api/v1/live.mjpg.
+void RegisterStreamRoutes(server::HttpServer& srv, Workstation& ws, server::EventHub& events,
+                          LiveCameraSource& live, RobotExecutor* executor) {
   srv.Handle(Method::kGet, "/api/v1/events",
              server::EventStreamHandler(events, {}, [&ws, executor](const Request& req) {
                json hello = {{"server", "tandem 0.1"}, {"state", StateJson(ws, executor)}};
@@ -318,6 +322,28 @@ ApiServices RegisterApiRoutes(server::HttpServer& srv, Workstation& ws, server::
                return std::make_optional(std::make_pair(std::string("hello"), hello));
              }));
   srv.Handle(Method::kGet, "/api/v1/live.mjpg", server::MjpegHandler(live, {.max_fps = 20.0}));
+}
+
+}  // namespace
+
+ApiServices RegisterApiRoutes(server::HttpServer& srv, Workstation& ws, server::EventHub& events,
+                              LiveCameraSource& live, RobotExecutor* executor) {
+  srv.SetErrorMapper(ServiceHttpError);
+  ApiServices services;
+  services.facets = MakeFacetService(ws);
+  srv.Handle(Method::kGet, "/api/v1/state",
+             [&ws, executor](const Request&) { return Response::Json(StateJson(ws, executor)); });
+  RegisterHeadRoute(srv, ws, events);
+  RegisterViewRoute(srv, ws, services.facets);
+  RegisterSnapshotRoutes(srv, ws, events);
+  auto selections = RegisterSelectionRoutes(srv, ws, events, MakeSceneFitHook(ws));
+  RegisterFacetRoutes(srv, services.facets);
+  if (executor != nullptr) {
+    RegisterJobRoutes(srv, ws, events, *executor, selections, services.facets);
+    services.clearing = MakeClearingTask(ws, events, *executor, *services.facets);
+    RegisterClearingRoutes(srv, services.clearing);
+  }
+  RegisterStreamRoutes(srv, ws, events, live, executor);
   return services;
 }
 

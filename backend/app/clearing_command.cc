@@ -30,6 +30,59 @@ const char* const kClearUsage =
     "Exit 0 when the table was cleared, 1 when the run stopped with objects left, 2 for bad\n"
     "options.";
 
+namespace {
+
+// The store's record of a finished job (its compliant outcome, when it has one).
+JobRecord RecordOfJob(const JobInfo& j) {
+  JobRecord r;
+  r.job_id = j.id;
+  r.created_unix_ms = j.created_unix_ms;
+  r.finished_unix_ms = j.finished_unix_ms;
+  r.origin = j.request.origin;
+  r.state = JobStateName(j.state);
+  if (j.compliant_outcome) {
+    r.object = j.compliant_outcome->object;
+    r.status = j.compliant_outcome->status;
+    r.lifted = j.compliant_outcome->lifted;
+    r.placed = j.compliant_outcome->in_bin;
+  }
+  r.job_json = JobJson(j).dump();
+  return r;
+}
+
+// Prints one action's line; with `out_dir`, writes its snapshot's color and facets images.
+void ReportAction(const ClearingAction& a, const FacetService& facets, const Workstation& ws,
+                  const std::optional<std::string>& out_dir) {
+  std::printf("%2d  %-10s facet %2d of %2d  %-5s %-14s %-13s %6.1f s  (%s)\n", a.n,
+              a.facets_id.c_str(), a.facet, a.facets_on_table, a.action.c_str(),
+              a.object.empty() ? "-" : a.object.c_str(), a.status.c_str(), a.time_s,
+              a.reason.c_str());
+  std::fflush(stdout);
+  if (out_dir) {
+    const auto rec = facets.Find(a.facets_id);
+    const auto snap = rec ? ws.FindSnapshot(rec->snapshot_id) : nullptr;
+    const std::filesystem::path base =
+        std::filesystem::path(*out_dir) / ("step" + std::to_string(a.n));
+    if (snap) WriteFileBytes(base.string() + "_color.png", EncodePng(snap->color));
+    if (rec) WriteFileBytes(base.string() + "_facets.png", EncodePng(rec->colored));
+  }
+}
+
+// Prints the run's end: state, message, actions, successes, mean time and facets left.
+void PrintSummary(const ClearingState& s) {
+  int ok = 0;
+  double total = 0;
+  for (const auto& a : s.actions) {
+    ok += a.status == "success" ? 1 : 0;
+    total += a.time_s;
+  }
+  std::printf("%s: %s; %d actions, %d succeeded, %.1f s per action, %d facets left\n",
+              s.state.c_str(), s.message.c_str(), static_cast<int>(s.actions.size()), ok,
+              s.actions.empty() ? 0.0 : total / s.actions.size(), s.remaining_facets);
+}
+
+}  // namespace
+
 int RunClearCommand(const std::vector<std::string>& argv) {
   CliArgs args;
   args.Option("scene").Option("max-actions").Option("seed").Option("sim-speed").Option("out");
@@ -61,58 +114,21 @@ int RunClearCommand(const std::vector<std::string>& argv) {
   RobotExecutor ex(
       ws.scene(), ws.robot(), ws.joint_positions(), ep,
       [recorder](const JobInfo& j) {
-        if (IsTerminal(j.state)) {
-          JobRecord r;
-          r.job_id = j.id;
-          r.created_unix_ms = j.created_unix_ms;
-          r.finished_unix_ms = j.finished_unix_ms;
-          r.origin = j.request.origin;
-          r.state = JobStateName(j.state);
-          if (j.compliant_outcome) {
-            r.object = j.compliant_outcome->object;
-            r.status = j.compliant_outcome->status;
-            r.lifted = j.compliant_outcome->lifted;
-            r.placed = j.compliant_outcome->in_bin;
-          }
-          r.job_json = JobJson(j).dump();
-          recorder->Record(r);
-        }
+        if (IsTerminal(j.state)) recorder->Record(RecordOfJob(j));
       },
       [&ws](const WorldState& w) { ws.SetWorldState(w.q, w.X_WO); });
   auto facets = MakeFacetService(ws);
   size_t printed = 0;
   ClearingTask task(ws, ex, *facets, [&](const ClearingState& s) {
-    for (; printed < s.actions.size(); ++printed) {
-      const ClearingAction& a = s.actions[printed];
-      std::printf("%2d  %-10s facet %2d of %2d  %-5s %-14s %-13s %6.1f s  (%s)\n", a.n,
-                  a.facets_id.c_str(), a.facet, a.facets_on_table, a.action.c_str(),
-                  a.object.empty() ? "-" : a.object.c_str(), a.status.c_str(), a.time_s,
-                  a.reason.c_str());
-      std::fflush(stdout);
-      if (out_dir) {
-        const auto rec = facets->Find(a.facets_id);
-        const auto snap = rec ? ws.FindSnapshot(rec->snapshot_id) : nullptr;
-        const std::filesystem::path base =
-            std::filesystem::path(*out_dir) / ("step" + std::to_string(a.n));
-        if (snap) WriteFileBytes(base.string() + "_color.png", EncodePng(snap->color));
-        if (rec) WriteFileBytes(base.string() + "_facets.png", EncodePng(rec->colored));
-      }
-    }
+    for (; printed < s.actions.size(); ++printed)
+      ReportAction(s.actions[printed], *facets, ws, out_dir);
   });
   ex.WaitIdle(60);  // the executor settles the pile before the first snapshot
   task.Start(cp);
   task.Wait(24 * 3600.0);
   const ClearingState s = task.State();
   task.Shutdown();
-  int ok = 0;
-  double total = 0;
-  for (const auto& a : s.actions) {
-    ok += a.status == "success" ? 1 : 0;
-    total += a.time_s;
-  }
-  std::printf("%s: %s; %d actions, %d succeeded, %.1f s per action, %d facets left\n",
-              s.state.c_str(), s.message.c_str(), static_cast<int>(s.actions.size()), ok,
-              s.actions.empty() ? 0.0 : total / s.actions.size(), s.remaining_facets);
+  PrintSummary(s);
   if (out_dir) {
     std::ofstream f(std::filesystem::path(*out_dir) / "clearing.json");
     f << ClearingStateJson(s).dump() << "\n";

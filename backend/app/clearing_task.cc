@@ -118,6 +118,108 @@ std::optional<CompliantRequest> UncoveredObject(const Snapshot& snap, const Face
   return r;
 }
 
+// When no facet is left: an object perception missed is acted on where its points are, as the
+// operator would point at it; a grasp that failed there becomes a pull, then nothing. A grasp
+// drops at `drop`. None when no such object is left.
+std::optional<CompliantRequest> UncoveredTarget(
+    const Snapshot& snap, const FacetRecord& rec, const scene::Scene& sc,
+    const std::vector<Eigen::Vector3d>& failed_grasps,
+    std::map<std::string, std::vector<Eigen::Vector3d>>& failed_moves, double retry_radius_m,
+    const std::optional<Eigen::Vector3d>& drop) {
+  std::vector<Eigen::Vector3d> avoid = failed_moves["pull"];
+  std::optional<CompliantRequest> uncovered =
+      UncoveredObject(snap, rec, {}, sc, avoid, retry_radius_m);
+  if (!uncovered) return std::nullopt;
+  for (const auto& p : failed_grasps)
+    if ((p - uncovered->target_W).head<2>().norm() < retry_radius_m) uncovered->action = "pull";
+  if (uncovered->action == "grasp") uncovered->drop_W = drop;
+  return uncovered;
+}
+
+/** A facet to act on and the action; facet null when none offers one. */
+struct Choice {
+  const Facet* facet = nullptr;
+  std::string action;
+};
+
+// The operator's choice of paper 001, made by rule. A grasp where the fingers find free
+// space beside the facet (fewest points of other facets where they go down; then the
+// highest facet, the top of the pile, then the largest); never again where a grasp
+// failed: that object is pulled out of the pile toward the robot (else pushed), and
+// no action is repeated where it failed before.
+Choice ChooseFacet(const FacetRecord& rec, const std::vector<const Facet*>& on_table,
+                   const std::vector<Eigen::Vector3d>& failed_grasps,
+                   std::map<std::string, std::vector<Eigen::Vector3d>>& failed_moves,
+                   double retry_radius_m) {
+  const auto near = [&](const std::vector<Eigen::Vector3d>& ps, const Facet& f) {
+    for (const auto& p : ps)
+      if ((p - f.cog_W).norm() < retry_radius_m) return true;
+    return false;
+  };
+  const Facet* pick = nullptr;
+  std::string action;
+  int best_conflicts = 0;
+  for (const Facet* f : on_table) {
+    if (!Offers(*f, "grasp") || near(failed_grasps, *f)) continue;
+    const int c = rec.finger_conflicts[f->id - 1];
+    const bool better =
+        pick == nullptr || c < best_conflicts ||
+        (c == best_conflicts && f->top_height_m > pick->top_height_m + 0.01) ||
+        (c == best_conflicts && std::abs(f->top_height_m - pick->top_height_m) <= 0.01 &&
+         f->pixel_count > pick->pixel_count);
+    if (better) pick = f, action = "grasp", best_conflicts = c;
+  }
+  // A facet with too many conflicts is better pulled out first, when one failed before.
+  for (size_t i = 0; pick == nullptr && i < on_table.size(); ++i) {
+    const Facet* f = on_table[i];
+    if (!near(failed_grasps, *f)) continue;
+    for (const char* kind : {"pull", "push"}) {
+      if (pick == nullptr && Offers(*f, kind) && !near(failed_moves[kind], *f))
+        pick = f, action = kind;
+    }
+  }
+  for (size_t i = 0; pick == nullptr && i < on_table.size(); ++i) {
+    for (const char* kind : {"push", "pull"}) {
+      if (pick == nullptr && Offers(*on_table[i], kind) && !near(failed_moves[kind], *on_table[i]))
+        pick = on_table[i], action = kind;
+    }
+  }
+  return {pick, action};
+}
+
+// The job acting on the uncovered object when there is one, else on the chosen facet.
+JobRequest ActionJob(const FacetRecord& rec, const Choice& choice,
+                     const std::optional<CompliantRequest>& uncovered,
+                     const std::optional<Eigen::Vector3d>& drop) {
+  JobRequest job;
+  if (uncovered) {
+    job.compliant = *uncovered;
+  } else {
+    job.compliant = RequestForFacet(rec, choice.facet->id, choice.action, drop);
+    if (choice.action == "grasp") job.compliant->grasp_width_m = choice.facet->grasp_width_m;
+  }
+  job.facets_id = rec.id;
+  job.facet = uncovered ? 0 : choice.facet->id;
+  job.origin = "clearing";
+  return job;
+}
+
+// An action's object, status and reason from its job (the job's state when it has no compliant
+// outcome, "lost" when it is gone).
+ClearingAction ActionOutcome(const std::optional<JobInfo>& done) {
+  ClearingAction a;
+  if (done && done->compliant_outcome) {
+    a.object = done->compliant_outcome->object;
+    a.status = done->compliant_outcome->status;
+    a.reason = done->compliant_outcome->reason;
+    a.sim_time_s = done->compliant_outcome->sim_time_s;
+  } else {
+    a.status = done ? JobStateName(done->state) : "lost";
+    a.reason = done ? done->message : "the job is gone";
+  }
+  return a;
+}
+
 }  // namespace
 
 void ClearingParams::Validate() const {
@@ -232,8 +334,7 @@ void ClearingTask::Run(ClearingParams params) {
   state_.elapsed_s = SecondsSince(t0);
 }
 
-bool ClearingTask::Step(const ClearingParams& params, std::vector<Eigen::Vector3d>& failed_grasps,
-                        int& failures_in_row) {
+bool ClearingTask::ReadyForStep(const ClearingParams& params) {
   std::string why;
   {
     std::lock_guard<std::mutex> lock(mu_);
@@ -253,6 +354,50 @@ bool ClearingTask::Step(const ClearingParams& params, std::vector<Eigen::Vector3
     Finish("stopped", "the robot stayed busy with other jobs");
     return false;
   }
+  return true;
+}
+
+std::optional<JobInfo> ClearingTask::SubmitAndWait(const JobRequest& job, double timeout_s,
+                                                   std::string& job_id) {
+  const JobInfo submitted = ex_.Submit(job);
+  job_id = submitted.id;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    job_id_ = submitted.id;
+  }
+  ex_.WaitIdle(timeout_s);
+  return ex_.Find(submitted.id);
+}
+
+bool ClearingTask::Record(const ClearingParams& params, ClearingAction a,
+                          const Eigen::Vector3d& acted_at,
+                          std::vector<Eigen::Vector3d>& failed_grasps, int& failures_in_row) {
+  if (a.status == "success") {
+    failures_in_row = 0;
+  } else {
+    ++failures_in_row;
+    if (a.action == "grasp")
+      failed_grasps.push_back(acted_at);
+    else
+      failed_moves_[a.action].push_back(acted_at);
+  }
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    job_id_.clear();
+    a.n = static_cast<int>(state_.actions.size()) + 1;
+    state_.actions.push_back(a);
+  }
+  Publish();
+  if (failures_in_row >= params.max_failures_in_row) {
+    Finish("stopped", std::to_string(failures_in_row) + " actions failed in a row");
+    return false;
+  }
+  return true;
+}
+
+bool ClearingTask::Step(const ClearingParams& params, std::vector<Eigen::Vector3d>& failed_grasps,
+                        int& failures_in_row) {
+  if (!ReadyForStep(params)) return false;
   const auto t0 = Clock::now();
   const auto snap = ws_.TakeSnapshot(params.noise, std::nullopt);
   const auto rec = facets_.Detect(snap->id);
@@ -268,121 +413,35 @@ bool ClearingTask::Step(const ClearingParams& params, std::vector<Eigen::Vector3
   const std::optional<Eigen::Vector3d> drop = BinDropPoint(ws_.scene());
   std::optional<CompliantRequest> uncovered;
   if (on_table.empty()) {
-    // No facet left: an object perception missed is acted on where its points are, as the
-    // operator would point at it; a grasp that failed there becomes a pull, then nothing.
-    std::vector<Eigen::Vector3d> avoid = failed_moves_["pull"];
-    uncovered = UncoveredObject(*snap, *rec, on_table, ws_.scene(), avoid, params.retry_radius_m);
-    if (uncovered) {
-      for (const auto& p : failed_grasps)
-        if ((p - uncovered->target_W).head<2>().norm() < params.retry_radius_m)
-          uncovered->action = "pull";
-    }
+    uncovered = UncoveredTarget(*snap, *rec, ws_.scene(), failed_grasps, failed_moves_,
+                                params.retry_radius_m, drop);
     if (!uncovered) {
       Finish("done", "no facets remain on the table");
       return false;
     }
-    if (uncovered->action == "grasp") uncovered->drop_W = drop;
   }
-  // The operator's choice of paper 001, made by rule. A grasp where the fingers find free
-  // space beside the facet (fewest points of other facets where they go down; then the
-  // highest facet, the top of the pile, then the largest); never again where a grasp
-  // failed: that object is pulled out of the pile toward the robot (else pushed), and
-  // no action is repeated where it failed before.
-  const auto near = [&](const std::vector<Eigen::Vector3d>& ps, const Facet& f) {
-    for (const auto& p : ps)
-      if ((p - f.cog_W).norm() < params.retry_radius_m) return true;
-    return false;
-  };
-  const Facet* pick = nullptr;
-  std::string action;
-  int best_conflicts = 0;
-  for (const Facet* f : on_table) {
-    if (!Offers(*f, "grasp") || near(failed_grasps, *f)) continue;
-    const int c = rec->finger_conflicts[f->id - 1];
-    const bool better =
-        pick == nullptr || c < best_conflicts ||
-        (c == best_conflicts && f->top_height_m > pick->top_height_m + 0.01) ||
-        (c == best_conflicts && std::abs(f->top_height_m - pick->top_height_m) <= 0.01 &&
-         f->pixel_count > pick->pixel_count);
-    if (better) pick = f, action = "grasp", best_conflicts = c;
-  }
-  // A facet with too many conflicts is better pulled out first, when one failed before.
-  for (size_t i = 0; pick == nullptr && i < on_table.size(); ++i) {
-    const Facet* f = on_table[i];
-    if (!near(failed_grasps, *f)) continue;
-    for (const char* kind : {"pull", "push"}) {
-      if (pick == nullptr && Offers(*f, kind) && !near(failed_moves_[kind], *f))
-        pick = f, action = kind;
-    }
-  }
-  for (size_t i = 0; pick == nullptr && i < on_table.size(); ++i) {
-    for (const char* kind : {"push", "pull"}) {
-      if (pick == nullptr && Offers(*on_table[i], kind) && !near(failed_moves_[kind], *on_table[i]))
-        pick = on_table[i], action = kind;
-    }
-  }
-  if (pick == nullptr && !uncovered) {
+  const Choice choice =
+      ChooseFacet(*rec, on_table, failed_grasps, failed_moves_, params.retry_radius_m);
+  if (choice.facet == nullptr && !uncovered) {
     Finish("stopped", std::to_string(on_table.size()) +
                           " facets remain and none offers an action (see their reasons)");
     return false;
   }
-  JobRequest job;
-  if (uncovered) {
-    job.compliant = *uncovered;
-    action = uncovered->action;
-  } else {
-    job.compliant = RequestForFacet(*rec, pick->id, action, drop);
-    if (action == "grasp") job.compliant->grasp_width_m = pick->grasp_width_m;
-  }
-  const Eigen::Vector3d acted_at = uncovered ? uncovered->target_W : pick->cog_W;
-  job.facets_id = rec->id;
-  job.facet = uncovered ? 0 : pick->id;
-  job.origin = "clearing";
-  const JobInfo submitted = ex_.Submit(job);
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    job_id_ = submitted.id;
-  }
-  ex_.WaitIdle(params.job_timeout_s);
-  const std::optional<JobInfo> done = ex_.Find(submitted.id);
-  ClearingAction a;
+  const std::string action = uncovered ? uncovered->action : choice.action;
+  const JobRequest job = ActionJob(*rec, choice, uncovered, drop);
+  const Eigen::Vector3d acted_at = uncovered ? uncovered->target_W : choice.facet->cog_W;
+  std::string job_id;
+  const std::optional<JobInfo> done = SubmitAndWait(job, params.job_timeout_s, job_id);
+  const double time_s = SecondsSince(t0);
+  ClearingAction a = ActionOutcome(done);
   a.facets_id = rec->id;
   a.facet = job.facet;
   a.facets_on_table = static_cast<int>(on_table.size());
   a.action = action;
-  a.job_id = submitted.id;
-  a.time_s = SecondsSince(t0);
+  a.job_id = job_id;
+  a.time_s = time_s;
   a.perception_ms = perception_ms;
-  if (done && done->compliant_outcome) {
-    a.object = done->compliant_outcome->object;
-    a.status = done->compliant_outcome->status;
-    a.reason = done->compliant_outcome->reason;
-    a.sim_time_s = done->compliant_outcome->sim_time_s;
-  } else {
-    a.status = done ? JobStateName(done->state) : "lost";
-    a.reason = done ? done->message : "the job is gone";
-  }
-  if (a.status == "success") {
-    failures_in_row = 0;
-  } else {
-    ++failures_in_row;
-    if (action == "grasp")
-      failed_grasps.push_back(acted_at);
-    else
-      failed_moves_[action].push_back(acted_at);
-  }
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    job_id_.clear();
-    a.n = static_cast<int>(state_.actions.size()) + 1;
-    state_.actions.push_back(a);
-  }
-  Publish();
-  if (failures_in_row >= params.max_failures_in_row) {
-    Finish("stopped", std::to_string(failures_in_row) + " actions failed in a row");
-    return false;
-  }
-  return true;
+  return Record(params, a, acted_at, failed_grasps, failures_in_row);
 }
 
 }  // namespace tandem::app

@@ -104,6 +104,17 @@ class ClearingTask {
   /** One snapshot, detection and action; false when the run ends. */
   bool Step(const ClearingParams& params, std::vector<Eigen::Vector3d>& failed_grasps,
             int& failures_in_row);
+  /** Whether a step may start (not stopped, under max_actions, the robot idle); else ends the
+   * run (Finish) and returns false. */
+  bool ReadyForStep(const ClearingParams& params);
+  /** Submits `job` as the running action (job_id_), waits for the executor and returns the
+   * job's end (none when it is gone); `job_id` is the submitted job's id. */
+  std::optional<JobInfo> SubmitAndWait(const JobRequest& job, double timeout_s,
+                                       std::string& job_id);
+  /** Counts the action's failure (where it failed), appends it to the state and publishes;
+   * false (after Finish) when max_failures_in_row is reached. */
+  bool Record(const ClearingParams& params, ClearingAction a, const Eigen::Vector3d& acted_at,
+              std::vector<Eigen::Vector3d>& failed_grasps, int& failures_in_row);
   void Finish(const std::string& state, const std::string& message);
   /** Numbers the state (seq) and calls on_change with it. */
   void Publish();

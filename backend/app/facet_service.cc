@@ -128,6 +128,96 @@ void CheckAction(const std::string& action) {
   }
 }
 
+// The detection parameters with the request's overrides; kBadInput naming the overridden field
+// when they are out of range.
+perception::FacetParams DetectionParams(const perception::FacetParams& base,
+                                        const FacetDetectOptions& options) {
+  perception::FacetParams fp = base;
+  if (options.depth_jump_m) fp.depth_jump_m = *options.depth_jump_m;
+  if (options.min_facet_px) fp.min_facet_px = *options.min_facet_px;
+  try {
+    fp.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw ServiceError(ErrorKind::kBadInput, options.depth_jump_m ? "depth_jump_m" : "min_facet_px",
+                       e.what());
+  }
+  return fp;
+}
+
+// The support through the three pixels the operator marked; kBadInput "support_points_px" when
+// one has no depth or they do not make a plane.
+SupportSurface OperatorSupport(const Snapshot& snap, const std::array<Eigen::Vector2i, 3>& px3) {
+  std::array<Eigen::Vector3d, 3> p;
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector2i& px = px3[i];
+    const auto q = PointAt(snap, px.x(), px.y());
+    if (!q) {
+      throw ServiceError(ErrorKind::kBadInput, "support_points_px",
+                         "support_points_px[" + std::to_string(i) + "] (" + std::to_string(px.x()) +
+                             ", " + std::to_string(px.y()) +
+                             ") has no depth: mark the support where the sensor sees it");
+    }
+    p[i] = *q;
+  }
+  try {
+    SupportSurface support =
+        perception::SupportFromPoints(p[0], p[1], p[2], snap.X_WC.translation());
+    support.source = "operator";
+    return support;
+  } catch (const std::invalid_argument& e) {
+    throw ServiceError(ErrorKind::kBadInput, "support_points_px", e.what());
+  }
+}
+
+// Whether two camera poses are the same view (within 1 mm and 1e-3 rad).
+bool SameView(const Eigen::Isometry3d& X_WC_a, const Eigen::Isometry3d& X_WC_b) {
+  return (X_WC_a.translation() - X_WC_b.translation()).norm() < 1e-3 &&
+         Eigen::AngleAxisd(X_WC_a.linear().transpose() * X_WC_b.linear()).angle() < 1e-3;
+}
+
+// rec.work_area_reasons: why each facet is off the work area, or out of the arm's reach when
+// every action is refused for reach ("" when it is in).
+void JudgeWorkArea(FacetRecord& rec) {
+  for (const Facet& f : rec.set.facets) {
+    std::string why = OffWorkArea(f, rec.work_area);
+    if (why.empty() && !f.actions.empty() &&
+        std::none_of(f.actions.begin(), f.actions.end(),
+                     [](const auto& a) { return a.feasible; }) &&
+        std::all_of(f.actions.begin(), f.actions.end(),
+                    [](const auto& a) { return a.reason.find("reach") != std::string::npos; })) {
+      why = "out of the arm's reach";
+    }
+    rec.work_area_reasons.push_back(why);
+  }
+}
+
+// Room for the fingers, among the facets of the work area (what the clearing task ranks by):
+// rec.finger_conflicts and rec.crowded_by, and a crowded facet's grasp refused.
+void JudgeFingerRoom(FacetRecord& rec, const FacetServiceParams& params) {
+  std::vector<const Facet*> in_area;
+  for (size_t i = 0; i < rec.set.facets.size(); ++i)
+    if (rec.work_area_reasons[i].empty()) in_area.push_back(&rec.set.facets[i]);
+  for (Facet& f : rec.set.facets) {
+    const FingerRoom room =
+        rec.work_area_reasons[f.id - 1].empty()
+            ? FingerConflicts(f, in_area, rec.set.support, params.finger_margin_m,
+                              params.finger_clearance_m, params.grip_depth_m)
+            : FingerRoom{};
+    rec.finger_conflicts.push_back(room.points);
+    rec.crowded_by.push_back(room.facet);
+    // A finger would come down on the neighbour: the grasp closes on it, not on f (issue 9,
+    // item 5: the operator's grasps that failed where the clearing task's, top down, did not).
+    if (params.crowded_points > 0 && room.points >= params.crowded_points) {
+      for (auto& a : f.actions) {
+        if (a.kind != "grasp" || !a.feasible) continue;
+        a.feasible = false;
+        a.reason = "facet " + std::to_string(room.facet) +
+                   " stands where a finger must go down: grasp it first, or pull this one out";
+      }
+    }
+  }
+}
+
 }  // namespace
 
 FacetService::FacetService(SnapshotLookup snapshots, FacetServiceParams params,
@@ -145,36 +235,9 @@ std::shared_ptr<const FacetRecord> FacetService::Detect(const std::string& snaps
     throw ServiceError(ErrorKind::kBadInput, "snapshot_id",
                        "snapshot " + snapshot_id + " has no depth: facets need it");
   }
-  perception::FacetParams fp = params_.detection;
-  if (options.depth_jump_m) fp.depth_jump_m = *options.depth_jump_m;
-  if (options.min_facet_px) fp.min_facet_px = *options.min_facet_px;
-  try {
-    fp.Validate();
-  } catch (const std::invalid_argument& e) {
-    throw ServiceError(ErrorKind::kBadInput, options.depth_jump_m ? "depth_jump_m" : "min_facet_px",
-                       e.what());
-  }
+  const perception::FacetParams fp = DetectionParams(params_.detection, options);
   std::optional<SupportSurface> support = params_.default_support;
-  if (options.support_points_px) {
-    std::array<Eigen::Vector3d, 3> p;
-    for (int i = 0; i < 3; ++i) {
-      const Eigen::Vector2i& px = (*options.support_points_px)[i];
-      const auto q = PointAt(*snap, px.x(), px.y());
-      if (!q) {
-        throw ServiceError(ErrorKind::kBadInput, "support_points_px",
-                           "support_points_px[" + std::to_string(i) + "] (" +
-                               std::to_string(px.x()) + ", " + std::to_string(px.y()) +
-                               ") has no depth: mark the support where the sensor sees it");
-      }
-      p[i] = *q;
-    }
-    try {
-      support = perception::SupportFromPoints(p[0], p[1], p[2], snap->X_WC.translation());
-      support->source = "operator";
-    } catch (const std::invalid_argument& e) {
-      throw ServiceError(ErrorKind::kBadInput, "support_points_px", e.what());
-    }
-  }
+  if (options.support_points_px) support = OperatorSupport(*snap, *options.support_points_px);
   auto rec = std::make_shared<FacetRecord>();
   rec->snapshot_id = snapshot_id;
   rec->width = snap->depth_m.width();
@@ -189,49 +252,14 @@ std::shared_ptr<const FacetRecord> FacetService::Detect(const std::string& snaps
     previous = last_;
   }
   // The same view (the head has not moved): facets keep their ids.
-  if (previous && params_.same_facet_m > 0 &&
-      (previous->X_WC.translation() - rec->X_WC.translation()).norm() < 1e-3 &&
-      Eigen::AngleAxisd(previous->X_WC.linear().transpose() * rec->X_WC.linear()).angle() < 1e-3) {
+  if (previous && params_.same_facet_m > 0 && SameView(previous->X_WC, rec->X_WC))
     KeepIds(rec->set, rec->images.labels, previous->set, params_.same_facet_m);
-  }
   perception::AssessActions(rec->set.facets, params_.actions, reach_);
   rec->objects = FacetObjects(*snap, *rec);
   rec->work_area = params_.work_area;
   if (!rec->work_area && params_.perceive_work_area) rec->work_area = PerceivedWorkArea(rec->set);
-  for (const Facet& f : rec->set.facets) {
-    std::string why = OffWorkArea(f, rec->work_area);
-    if (why.empty() && !f.actions.empty() &&
-        std::none_of(f.actions.begin(), f.actions.end(),
-                     [](const auto& a) { return a.feasible; }) &&
-        std::all_of(f.actions.begin(), f.actions.end(),
-                    [](const auto& a) { return a.reason.find("reach") != std::string::npos; })) {
-      why = "out of the arm's reach";
-    }
-    rec->work_area_reasons.push_back(why);
-  }
-  // Room for the fingers, among the facets of the work area (what the clearing task ranks by).
-  std::vector<const Facet*> in_area;
-  for (size_t i = 0; i < rec->set.facets.size(); ++i)
-    if (rec->work_area_reasons[i].empty()) in_area.push_back(&rec->set.facets[i]);
-  for (Facet& f : rec->set.facets) {
-    const FingerRoom room =
-        rec->work_area_reasons[f.id - 1].empty()
-            ? FingerConflicts(f, in_area, rec->set.support, params_.finger_margin_m,
-                              params_.finger_clearance_m, params_.grip_depth_m)
-            : FingerRoom{};
-    rec->finger_conflicts.push_back(room.points);
-    rec->crowded_by.push_back(room.facet);
-    // A finger would come down on the neighbour: the grasp closes on it, not on f (issue 9,
-    // item 5: the operator's grasps that failed where the clearing task's, top down, did not).
-    if (params_.crowded_points > 0 && room.points >= params_.crowded_points) {
-      for (auto& a : f.actions) {
-        if (a.kind != "grasp" || !a.feasible) continue;
-        a.feasible = false;
-        a.reason = "facet " + std::to_string(room.facet) +
-                   " stands where a finger must go down: grasp it first, or pull this one out";
-      }
-    }
-  }
+  JudgeWorkArea(*rec);
+  JudgeFingerRoom(*rec, params_);
   Colorize(*rec);
   std::lock_guard<std::mutex> lock(mu_);
   last_ = rec;

@@ -151,6 +151,67 @@ JobRequest ParseMotionJob(const json& body, const RobotExecutor& ex) {
   }
 }
 
+// The pick of body's "selection_id": the scene object its fit stands for, at the fitted pose,
+// origin the selection's id. Returns the largest grasp index the fit offers.
+int PickFromSelection(const json& body, const Workstation& ws, SelectionService* selections,
+                      JobRequest& r) {
+  if (selections == nullptr) {
+    throw HttpError(400, "invalid_field", "selections are not served here", "selection_id");
+  }
+  const std::string id = server::RequireString(body, "selection_id");
+  std::optional<SelectionResult> sel;
+  try {
+    sel = selections->Get(id);
+  } catch (const ServiceError&) {
+    throw HttpError(404, "not_found", "no selection '" + id + "'", "selection_id");
+  }
+  if (!sel->fit || sel->fit->status == "pending") {
+    throw HttpError(409, "fit_pending",
+                    "selection " + id +
+                        " has no fitted model yet: wait for its selection_fit "
+                        "event",
+                    "selection_id");
+  }
+  if (sel->fit->status != "ok") {
+    throw HttpError(
+        409, "no_fit",
+        "selection " + id + " fits no model (" + sel->fit->status + ": " + sel->fit->message + ")",
+        "selection_id");
+  }
+  const int k = MatchObject(ws, *sel->fit);
+  if (k < 0) {
+    throw HttpError(409, "no_object",
+                    "the fitted " + sel->fit->model +
+                        " is more than 10 cm from every object "
+                        "the robot knows",
+                    "selection_id");
+  }
+  r.pick.object = ws.scene().objects[k].name;
+  r.pick.X_WO_perceived = sel->fit->X_WO;
+  r.origin = id;
+  return static_cast<int>(sel->fit->grasps.size()) - 1;
+}
+
+// place_xy_m, [x, y] on the table's top (m, world); 400 "invalid_field" otherwise.
+Eigen::Vector2d PlaceOnTable(const json& p, const Workstation& ws) {
+  const auto& t = ws.scene().table;
+  const Eigen::Vector3d c = t.X_WT.translation();
+  const double hx = 0.5 * t.size_m.x(), hy = 0.5 * t.size_m.y();
+  if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) {
+    throw HttpError(400, "invalid_field", "place_xy_m must be [x, y] in meters", "place_xy_m");
+  }
+  const double x = p[0].get<double>(), y = p[1].get<double>();
+  // The table's top in the world (axis-aligned tables; the scene file's convention).
+  if (!(std::abs(x - c.x()) <= hx && std::abs(y - c.y()) <= hy)) {
+    throw HttpError(400, "invalid_field",
+                    "place_xy_m must lie on the table: x in [" + std::to_string(c.x() - hx) + ", " +
+                        std::to_string(c.x() + hx) + "], y in [" + std::to_string(c.y() - hy) +
+                        ", " + std::to_string(c.y() + hy) + "]",
+                    "place_xy_m");
+  }
+  return Eigen::Vector2d(x, y);
+}
+
 /**
  * The job a POST /api/v1/jobs body asks for: {"object"} or {"selection_id"} (its fit's model
  * and pose), optional "grasp" (index into the object's grasps, best first), "place_xy_m"
@@ -173,41 +234,7 @@ JobRequest ParseJob(const json& body, const Workstation& ws, SelectionService* s
   if (has_object) {
     r.pick.object = server::RequireString(body, "object");
   } else {
-    if (selections == nullptr) {
-      throw HttpError(400, "invalid_field", "selections are not served here", "selection_id");
-    }
-    const std::string id = server::RequireString(body, "selection_id");
-    std::optional<SelectionResult> sel;
-    try {
-      sel = selections->Get(id);
-    } catch (const ServiceError&) {
-      throw HttpError(404, "not_found", "no selection '" + id + "'", "selection_id");
-    }
-    if (!sel->fit || sel->fit->status == "pending") {
-      throw HttpError(409, "fit_pending",
-                      "selection " + id +
-                          " has no fitted model yet: wait for its selection_fit "
-                          "event",
-                      "selection_id");
-    }
-    if (sel->fit->status != "ok") {
-      throw HttpError(409, "no_fit",
-                      "selection " + id + " fits no model (" + sel->fit->status + ": " +
-                          sel->fit->message + ")",
-                      "selection_id");
-    }
-    const int k = MatchObject(ws, *sel->fit);
-    if (k < 0) {
-      throw HttpError(409, "no_object",
-                      "the fitted " + sel->fit->model +
-                          " is more than 10 cm from every object "
-                          "the robot knows",
-                      "selection_id");
-    }
-    r.pick.object = ws.scene().objects[k].name;
-    r.pick.X_WO_perceived = sel->fit->X_WO;
-    r.origin = id;
-    max_grasp = static_cast<int>(sel->fit->grasps.size()) - 1;
+    max_grasp = PickFromSelection(body, ws, selections, r);
   }
   if (const auto g = server::OptionalNumber(body, "grasp", 0, max_grasp.value_or(100000))) {
     if (*g != std::floor(*g))
@@ -215,23 +242,7 @@ JobRequest ParseJob(const json& body, const Workstation& ws, SelectionService* s
     r.pick.grasp_index = static_cast<int>(*g);
   }
   if (body.contains("place_xy_m") && !body["place_xy_m"].is_null()) {
-    const json& p = body["place_xy_m"];
-    const auto& t = ws.scene().table;
-    const Eigen::Vector3d c = t.X_WT.translation();
-    const double hx = 0.5 * t.size_m.x(), hy = 0.5 * t.size_m.y();
-    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) {
-      throw HttpError(400, "invalid_field", "place_xy_m must be [x, y] in meters", "place_xy_m");
-    }
-    const double x = p[0].get<double>(), y = p[1].get<double>();
-    // The table's top in the world (axis-aligned tables; the scene file's convention).
-    if (!(std::abs(x - c.x()) <= hx && std::abs(y - c.y()) <= hy)) {
-      throw HttpError(400, "invalid_field",
-                      "place_xy_m must lie on the table: x in [" + std::to_string(c.x() - hx) +
-                          ", " + std::to_string(c.x() + hx) + "], y in [" +
-                          std::to_string(c.y() - hy) + ", " + std::to_string(c.y() + hy) + "]",
-                      "place_xy_m");
-    }
-    r.pick.place_xy_W = Eigen::Vector2d(x, y);
+    r.pick.place_xy_W = PlaceOnTable(body["place_xy_m"], ws);
   }
   r.confirm_first = server::OptionalBool(body, "confirm_first").value_or(true);
   // Out of the arm's reach from where the base stands (the back row): drive there first.

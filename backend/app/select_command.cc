@@ -91,6 +91,59 @@ Image<uint8_t> MaskOf(const CliArgs& args, const SegmentInputs& in, json* segmen
   return r.mask;
 }
 
+// The selection's grasps in W (at most max_grasps), with the model's grasp kinds.
+json GraspsJson(const SelectionFit& sel, const grasp::ObjectModel* model, int max_grasps) {
+  json grasps = json::array();
+  for (size_t i = 0; i < sel.grasps.size() && static_cast<int>(i) < max_grasps; ++i) {
+    const SelectionGrasp& g = sel.grasps[i];
+    json j = {{"pose", PoseJson(g.X_WG)},
+              {"approach", {g.approach_W.x(), g.approach_W.y(), g.approach_W.z()}},
+              {"width_m", g.width_m},
+              {"score", g.score}};
+    if (model != nullptr) j["kind"] = model->grasps[i].kind;
+    grasps.push_back(j);
+  }
+  return grasps;
+}
+
+// Every model's score, best first.
+json CandidatesJson(const perception::ObjectFit& fit) {
+  json candidates = json::array();
+  for (const auto& s : fit.scores)
+    candidates.push_back({{"model", s.model},
+                          {"fitness", s.fitness},
+                          {"inlier_fraction", s.inlier_fraction},
+                          {"coverage", s.coverage}});
+  return candidates;
+}
+
+// The command's output without its timing: the fit, the segmentation, candidates and grasps.
+json SelectionJson(const perception::ObjectFit& fit, const SelectionFit& sel,
+                   const grasp::ObjectDatabase& db, const json& segmentation, int max_grasps) {
+  const grasp::ObjectModel* model = fit.model_index >= 0 ? &db.models()[fit.model_index] : nullptr;
+  json out = {{"status", sel.status},
+              {"model", sel.model},
+              {"fitness", fit.best.fitness},
+              {"inlier_fraction", fit.best.inlier_fraction},
+              {"coverage", fit.best.coverage},
+              {"rms_m", fit.best.rms_m},
+              {"mask_points", fit.mask_points},
+              {"used_points", fit.used_points},
+              {"support_found", fit.support_found},
+              {"segmentation", segmentation},
+              {"candidates", CandidatesJson(fit)},
+              {"grasps", GraspsJson(sel, model, max_grasps)},
+              {"grasp_count", sel.grasps.size()}};
+  if (!sel.message.empty()) out["message"] = sel.message;
+  if (sel.status == "ok") {
+    out["pose"] = PoseJson(sel.X_WO);
+    out["symmetry"] = perception::SymmetryName(db.point_models()[fit.model_index].symmetry);
+  } else {
+    out["pose"] = nullptr;
+  }
+  return out;
+}
+
 }  // namespace
 
 int RunSelect(const std::vector<std::string>& argv) {
@@ -125,43 +178,7 @@ int RunSelect(const std::vector<std::string>& argv) {
   const perception::ObjectFit fit = perception::FitObject(in.frame, mask, db.point_models());
   const SelectionFit sel = ToSelectionFit(fit, db);
 
-  json grasps = json::array();
-  const grasp::ObjectModel* model = fit.model_index >= 0 ? &db.models()[fit.model_index] : nullptr;
-  for (size_t i = 0; i < sel.grasps.size() && static_cast<int>(i) < max_grasps; ++i) {
-    const SelectionGrasp& g = sel.grasps[i];
-    json j = {{"pose", PoseJson(g.X_WG)},
-              {"approach", {g.approach_W.x(), g.approach_W.y(), g.approach_W.z()}},
-              {"width_m", g.width_m},
-              {"score", g.score}};
-    if (model != nullptr) j["kind"] = model->grasps[i].kind;
-    grasps.push_back(j);
-  }
-  json candidates = json::array();
-  for (const auto& s : fit.scores)
-    candidates.push_back({{"model", s.model},
-                          {"fitness", s.fitness},
-                          {"inlier_fraction", s.inlier_fraction},
-                          {"coverage", s.coverage}});
-  json out = {{"status", sel.status},
-              {"model", sel.model},
-              {"fitness", fit.best.fitness},
-              {"inlier_fraction", fit.best.inlier_fraction},
-              {"coverage", fit.best.coverage},
-              {"rms_m", fit.best.rms_m},
-              {"mask_points", fit.mask_points},
-              {"used_points", fit.used_points},
-              {"support_found", fit.support_found},
-              {"segmentation", segmentation},
-              {"candidates", candidates},
-              {"grasps", grasps},
-              {"grasp_count", sel.grasps.size()}};
-  if (!sel.message.empty()) out["message"] = sel.message;
-  if (sel.status == "ok") {
-    out["pose"] = PoseJson(sel.X_WO);
-    out["symmetry"] = perception::SymmetryName(db.point_models()[fit.model_index].symmetry);
-  } else {
-    out["pose"] = nullptr;
-  }
+  json out = SelectionJson(fit, sel, db, segmentation, max_grasps);
   out["timing_ms"] = {{"load", load_ms},
                       {"database", db_ms},
                       {"segment", segment_ms},

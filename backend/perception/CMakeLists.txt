@@ -11,6 +11,7 @@ add_library(tandem_perception
   internal_energy.cc
   internal_model_fit.cc
   internal_validate.cc
+  internal_fit_points.cc
   object_fitter.cc
   point_model.cc
   simulated_operator.cc
@@ -25,7 +26,7 @@ target_include_directories(tandem_perception SYSTEM PRIVATE ${OpenCV_INCLUDE_DIR
 tandem_target_warnings(tandem_perception)
 # Model fitting (issue 3, item 2) against the caller's point models (the object database and
 # its grasps live in grasp, which consumes the fits); PCL (ICP, RANSAC, clustering) is
-# included by object_fitter.cc and internal_facet_pcl.cc only.
+# included by object_fitter.cc, internal_fit_points.cc and internal_facet_pcl.cc only.
 target_link_libraries(tandem_perception PRIVATE tandem_pcl)
 # GCC 12 reports a false -Warray-bounds inside Eigen's umeyama (instantiated by PCL's ICP,
 # Eigen 3.4's SSE load of a 3-float vector); only this file instantiates it.

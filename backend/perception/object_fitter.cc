@@ -1,18 +1,12 @@
 #include "perception/object_fitter.h"
 
 #include <pcl/common/transforms.h>
-#include <pcl/filters/statistical_outlier_removal.h>
-#include <pcl/filters/voxel_grid.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/registration/icp.h>
 #include <pcl/registration/transformation_estimation_point_to_plane.h>
 #include <pcl/registration/warp_point_rigid_3d.h>
-#include <pcl/sample_consensus/method_types.h>
-#include <pcl/sample_consensus/model_types.h>
 #include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
-#include <pcl/segmentation/sac_segmentation.h>
 
 #include <algorithm>
 #include <chrono>
@@ -24,24 +18,18 @@
 #include <unordered_map>
 
 #include "common/stopwatch.h"
+#include "perception/internal_fit_points.h"
 
 namespace tandem::perception {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 using NormalCloud = pcl::PointCloud<pcl::PointNormal>;
 
 void Require(bool ok, const char* field, double value, const char* limit) {
   if (!ok)
     throw std::invalid_argument(std::string("object fit: ") + field + " = " +
                                 std::to_string(value) + " must be " + limit);
-}
-
-std::vector<Eigen::Vector3f> FromCloud(const Cloud& cloud) {
-  std::vector<Eigen::Vector3f> points(cloud.size());
-  for (size_t i = 0; i < cloud.size(); ++i) points[i] = cloud[i].getVector3fMap();
-  return points;
 }
 
 // Points bucketed in cubes of the query radius: "the nearest point within r" looks at 27
@@ -346,94 +334,53 @@ ModelFitScore FitModel(const FitContext& ctx, const ModelContext& mc, const Canc
   return best;
 }
 
-// RANSAC for a near-horizontal plane in a band of pixels around the mask's bounding box.
-std::optional<SupportPlane> FindSupport(const Snapshot& snap, const Image<uint8_t>& mask,
-                                        const Eigen::AlignedBox2i& box, const ObjectFitParams& p) {
-  const int band = p.support_band_px;
-  const int u0 = std::max(0, box.min().x() - band), v0 = std::max(0, box.min().y() - band);
-  const int u1 = std::min(mask.width() - 1, box.max().x() + band);
-  const int v1 = std::min(mask.height() - 1, box.max().y() + band);
-  const int area = (u1 - u0 + 1) * (v1 - v0 + 1);
-  const int stride = std::max(1, static_cast<int>(std::sqrt(area / 20000.0)));
-  auto cloud = pcl::make_shared<Cloud>();
-  const Eigen::Isometry3f X_WC = snap.X_WC.cast<float>();
-  for (int v = v0; v <= v1; v += stride) {
-    for (int u = u0; u <= u1; u += stride) {
-      const PointXyzRgb& q = snap.cloud_C.at(u, v);
-      if (mask.at(u, v) != 0 || !q.valid()) continue;
-      pcl::PointXYZ w;
-      w.getVector3fMap() = X_WC * Eigen::Vector3f(q.x, q.y, q.z);
-      cloud->push_back(w);
-    }
+// Fills `ctx` for the points: the support frame S over their centroid, the points in S and
+// their grid, the thinned ICP source, the centroid and its depth. In place: the grid refers to
+// ctx.points_S.
+void InitFitContext(FitContext& ctx, const std::vector<Eigen::Vector3f>& points_W,
+                    const FitView& view, const SupportPlane& support,
+                    const ObjectFitParams& params) {
+  ctx.view = &view;
+  ctx.params = &params;
+  Eigen::Vector3d centroid_W = Eigen::Vector3d::Zero();
+  for (const auto& p : points_W) centroid_W += p.cast<double>();
+  centroid_W /= static_cast<double>(points_W.size());
+  ctx.X_WS = SupportFrame(support, centroid_W);
+  ctx.X_CS = view.X_WC.inverse() * ctx.X_WS;
+  const Eigen::Isometry3f X_SW = ctx.X_WS.inverse().cast<float>();
+  std::vector<Eigen::Vector3f> points_S(points_W.size());
+  for (size_t i = 0; i < points_W.size(); ++i) points_S[i] = X_SW * points_W[i];
+  ctx.points_S = std::move(points_S);
+  const float inlier = static_cast<float>(params.inlier_distance_m);
+  ctx.points_grid = std::make_unique<RadiusGrid>(ctx.points_S, inlier);
+  ctx.icp_source_S = pcl::make_shared<NormalCloud>();
+  const size_t stride = (ctx.points_S.size() + kIcpPoints - 1) / kIcpPoints;
+  for (size_t i = 0; i < ctx.points_S.size(); i += stride) {
+    pcl::PointNormal q;
+    q.getVector3fMap() = ctx.points_S[i];
+    q.getNormalVector3fMap() = Eigen::Vector3f::Zero();
+    ctx.icp_source_S->push_back(q);
   }
-  if (cloud->size() < 100) return std::nullopt;
-  pcl::SACSegmentation<pcl::PointXYZ> seg;
-  seg.setOptimizeCoefficients(true);
-  seg.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
-  seg.setMethodType(pcl::SAC_RANSAC);
-  seg.setAxis(Eigen::Vector3f::UnitZ());
-  seg.setEpsAngle(p.support_max_tilt_deg * M_PI / 180);
-  seg.setDistanceThreshold(p.support_distance_m);
-  seg.setMaxIterations(300);
-  seg.setInputCloud(cloud);
-  pcl::PointIndices inliers;
-  pcl::ModelCoefficients coef;
-  seg.segment(inliers, coef);
-  if (inliers.indices.size() < 100 || coef.values.size() != 4) return std::nullopt;
-  Eigen::Vector4d c(coef.values[0], coef.values[1], coef.values[2], coef.values[3]);
-  c /= c.head<3>().norm();
-  if (c.z() < 0) c = -c;
-  if (std::acos(std::min(1.0, c.z())) > p.support_max_tilt_deg * M_PI / 180 + 1e-6)
-    return std::nullopt;
-  return SupportPlane{c.head<3>(), -c.w()};
+  ctx.centroid_S = ctx.X_WS.inverse() * centroid_W;
+  ctx.median_depth_m = (view.X_WC.inverse() * centroid_W).z();
 }
 
-// Voxel thinning, support removal, the largest cluster, statistical outliers.
-std::vector<Eigen::Vector3f> CleanPoints(const Cloud::Ptr& raw, const SupportPlane* support,
-                                         const ObjectFitParams& p) {
-  Cloud::Ptr cloud = raw;
-  if (p.voxel_m > 0) {
-    auto thin = pcl::make_shared<Cloud>();
-    pcl::VoxelGrid<pcl::PointXYZ> grid;
-    grid.setLeafSize(p.voxel_m, p.voxel_m, p.voxel_m);
-    grid.setInputCloud(cloud);
-    grid.filter(*thin);
-    cloud = thin;
+// One model's samples with their normals (ICP's target) and its scoring grid.
+ModelContext MakeModelContext(const PointModel& model, const ObjectFitParams& params) {
+  ModelContext mc;
+  mc.model = &model;
+  mc.points_O = pcl::make_shared<NormalCloud>();
+  mc.points_O->resize(mc.model->points_O.size());
+  for (size_t i = 0; i < mc.model->points_O.size(); ++i) {
+    (*mc.points_O)[i].getVector3fMap() = mc.model->points_O[i];
+    (*mc.points_O)[i].getNormalVector3fMap() = mc.model->normals_O[i];
   }
-  if (support != nullptr) {
-    auto above = pcl::make_shared<Cloud>();
-    const Eigen::Vector3f n = support->normal_W.cast<float>();
-    for (const auto& q : *cloud)
-      if (n.dot(q.getVector3fMap()) - support->offset_m > p.support_distance_m) above->push_back(q);
-    cloud = above;
-  }
-  if (cloud->size() < 3) return FromCloud(*cloud);
-  {
-    auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
-    tree->setInputCloud(cloud);
-    pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-    ec.setClusterTolerance(p.cluster_tolerance_m);
-    ec.setMinClusterSize(1);
-    ec.setMaxClusterSize(std::numeric_limits<int>::max());
-    ec.setSearchMethod(tree);
-    ec.setInputCloud(cloud);
-    std::vector<pcl::PointIndices> clusters;
-    ec.extract(clusters);  // sorted by size, largest first
-    if (!clusters.empty()) {
-      auto largest = pcl::make_shared<Cloud>(*cloud, clusters[0].indices);
-      cloud = largest;
-    }
-  }
-  if (static_cast<int>(cloud->size()) > p.outlier_neighbors + 1) {
-    auto kept = pcl::make_shared<Cloud>();
-    pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
-    sor.setMeanK(p.outlier_neighbors);
-    sor.setStddevMulThresh(p.outlier_stddev);
-    sor.setInputCloud(cloud);
-    sor.filter(*kept);
-    cloud = kept;
-  }
-  return FromCloud(*cloud);
+  // Cells of half the coarse ICP distance (at least the inlier distance): scoring looks one
+  // cell around, the coarse ICP stage two.
+  mc.grid = std::make_unique<RadiusGrid>(
+      mc.model->points_O, std::max(static_cast<float>(params.inlier_distance_m),
+                                   static_cast<float>(params.icp_max_correspondence_m / 2)));
+  return mc;
 }
 
 ObjectFit Cancelled() {
@@ -497,45 +444,11 @@ ObjectFit FitObjectToPoints(const std::vector<Eigen::Vector3f>& points_W, const 
   if (models.empty()) return NoFit(fit, "there are no models to fit");
 
   FitContext ctx;
-  ctx.view = &view;
-  ctx.params = &params;
-  Eigen::Vector3d centroid_W = Eigen::Vector3d::Zero();
-  for (const auto& p : points_W) centroid_W += p.cast<double>();
-  centroid_W /= static_cast<double>(points_W.size());
-  ctx.X_WS = SupportFrame(support, centroid_W);
-  ctx.X_CS = view.X_WC.inverse() * ctx.X_WS;
-  const Eigen::Isometry3f X_SW = ctx.X_WS.inverse().cast<float>();
-  std::vector<Eigen::Vector3f> points_S(points_W.size());
-  for (size_t i = 0; i < points_W.size(); ++i) points_S[i] = X_SW * points_W[i];
-  ctx.points_S = std::move(points_S);
-  const float inlier = static_cast<float>(params.inlier_distance_m);
-  ctx.points_grid = std::make_unique<RadiusGrid>(ctx.points_S, inlier);
-  ctx.icp_source_S = pcl::make_shared<NormalCloud>();
-  const size_t stride = (ctx.points_S.size() + kIcpPoints - 1) / kIcpPoints;
-  for (size_t i = 0; i < ctx.points_S.size(); i += stride) {
-    pcl::PointNormal q;
-    q.getVector3fMap() = ctx.points_S[i];
-    q.getNormalVector3fMap() = Eigen::Vector3f::Zero();
-    ctx.icp_source_S->push_back(q);
-  }
-  ctx.centroid_S = ctx.X_WS.inverse() * centroid_W;
-  ctx.median_depth_m = (view.X_WC.inverse() * centroid_W).z();
+  InitFitContext(ctx, points_W, view, support, params);
 
   for (const PointModel& model : models) {
     if (cancel.cancelled()) return Cancelled();
-    ModelContext mc;
-    mc.model = &model;
-    mc.points_O = pcl::make_shared<NormalCloud>();
-    mc.points_O->resize(mc.model->points_O.size());
-    for (size_t i = 0; i < mc.model->points_O.size(); ++i) {
-      (*mc.points_O)[i].getVector3fMap() = mc.model->points_O[i];
-      (*mc.points_O)[i].getNormalVector3fMap() = mc.model->normals_O[i];
-    }
-    // Cells of half the coarse ICP distance (at least the inlier distance): scoring looks one
-    // cell around, the coarse ICP stage two.
-    mc.grid = std::make_unique<RadiusGrid>(
-        mc.model->points_O,
-        std::max(inlier, static_cast<float>(params.icp_max_correspondence_m / 2)));
+    const ModelContext mc = MakeModelContext(model, params);
     fit.scores.push_back(FitModel(ctx, mc, cancel));
   }
   if (cancel.cancelled()) return Cancelled();
@@ -576,20 +489,8 @@ ObjectFit FitObject(const Snapshot& snapshot, const Image<uint8_t>& mask,
                                 std::to_string(cloud_C.height));
   ObjectFit fit;
   // 1. The mask's 3D points, in W.
-  auto raw = pcl::make_shared<Cloud>();
   Eigen::AlignedBox2i box;
-  const Eigen::Isometry3f X_WC = snapshot.X_WC.cast<float>();
-  for (int v = 0; v < mask.height(); ++v) {
-    for (int u = 0; u < mask.width(); ++u) {
-      if (mask.at(u, v) == 0) continue;
-      box.extend(Eigen::Vector2i(u, v));
-      const PointXyzRgb& q = cloud_C.at(u, v);
-      if (!q.valid()) continue;
-      pcl::PointXYZ w;
-      w.getVector3fMap() = X_WC * Eigen::Vector3f(q.x, q.y, q.z);
-      raw->push_back(w);
-    }
-  }
+  const internal::Cloud::Ptr raw = internal::MaskPoints(snapshot, mask, box);
   fit.mask_points = static_cast<int>(raw->size());
   fit.timing.points_ms = MsSince(t0);
   if (fit.mask_points < params.min_points) {
@@ -601,13 +502,14 @@ ObjectFit FitObject(const Snapshot& snapshot, const Image<uint8_t>& mask,
 
   // 2. The support under the object.
   auto t1 = Clock::now();
-  std::optional<SupportPlane> support = FindSupport(snapshot, mask, box, params);
+  std::optional<SupportPlane> support = internal::FindSupport(snapshot, mask, box, params);
   fit.timing.support_ms = MsSince(t1);
   if (cancel.cancelled()) return Cancelled();
 
   // 3. Cleaning; without a plane the support is horizontal at the lowest point.
   t1 = Clock::now();
-  std::vector<Eigen::Vector3f> points = CleanPoints(raw, support ? &*support : nullptr, params);
+  std::vector<Eigen::Vector3f> points =
+      internal::CleanPoints(raw, support ? &*support : nullptr, params);
   fit.timing.clean_ms = MsSince(t1);
   fit.support_found = support.has_value();
   if (!support) {

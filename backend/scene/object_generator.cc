@@ -145,108 +145,120 @@ TriMesh MilkCarton() {
   return m;
 }
 
+/** A red tumbler: a tapered glass with a thick base. */
+TriMesh RedGlass() {
+  return MakeLathe({{0, 0},
+                    {0.034f, 0},
+                    {0.036f, 0.002f},
+                    {0.040f, 0.120f},
+                    {0.037f, 0.120f},
+                    {0.033f, 0.008f},
+                    {0, 0.008f}},
+                   kSegments);
+}
+
+/** A saucer: a foot ring, then a shallow rim rising outward. */
+TriMesh Saucer() {
+  return MakeLathe({{0, 0},
+                    {0.045f, 0},
+                    {0.047f, 0.004f},
+                    {0.075f, 0.016f},
+                    {0.075f, 0.018f},
+                    {0.072f, 0.018f},
+                    {0.045f, 0.008f},
+                    {0, 0.008f}},
+                   kSegments);
+}
+
+/** A wine glass: foot, thin stem, then the bowl's outer and inner walls. */
+TriMesh WineGlass() {
+  return MakeLathe({{0, 0},
+                    {0.037f, 0},
+                    {0.037f, 0.003f},
+                    {0.010f, 0.006f},
+                    {0.0045f, 0.012f},
+                    {0.0045f, 0.090f},
+                    {0.012f, 0.098f},
+                    {0.025f, 0.105f},
+                    {0.035f, 0.115f},
+                    {0.041f, 0.130f},
+                    {0.042f, 0.150f},
+                    {0.040f, 0.170f},
+                    {0.037f, 0.190f},
+                    {0.034f, 0.205f},
+                    {0.0325f, 0.205f},
+                    {0.0355f, 0.190f},
+                    {0.0385f, 0.170f},
+                    {0.0405f, 0.150f},
+                    {0.0395f, 0.130f},
+                    {0.0335f, 0.116f},
+                    {0.023f, 0.107f},
+                    {0.010f, 0.101f},
+                    {0, 0.100f}},
+                   kSegments);
+}
+
+/** A coffee creamer bottle: a cylinder with a shoulder and a cap. */
+TriMesh CoffeeCreamer() {
+  return MakeLathe({{0, 0},
+                    {0.034f, 0},
+                    {0.035f, 0.002f},
+                    {0.035f, 0.085f},
+                    {0.030f, 0.095f},
+                    {0.025f, 0.100f},
+                    {0.027f, 0.100f},
+                    {0.027f, 0.120f},
+                    {0, 0.120f}},
+                   kSegments);
+}
+
+/** A water bottle: a cylinder, shoulder, neck and cap. */
+TriMesh WaterBottle() {
+  return MakeLathe({{0, 0},
+                    {0.031f, 0},
+                    {0.0325f, 0.003f},
+                    {0.0325f, 0.150f},
+                    {0.028f, 0.170f},
+                    {0.016f, 0.185f},
+                    {0.014f, 0.190f},
+                    {0.015f, 0.190f},
+                    {0.015f, 0.210f},
+                    {0, 0.210f}},
+                   kSegments);
+}
+
+/** A wine bottle: a cylinder, shoulder, long neck and lip. */
+TriMesh WineBottle() {
+  return MakeLathe({{0, 0},
+                    {0.036f, 0},
+                    {0.037f, 0.003f},
+                    {0.037f, 0.200f},
+                    {0.030f, 0.225f},
+                    {0.016f, 0.245f},
+                    {0.0145f, 0.250f},
+                    {0.0145f, 0.290f},
+                    {0.0155f, 0.292f},
+                    {0.0155f, 0.300f},
+                    {0, 0.300f}},
+                   kSegments);
+}
+
 using Maker = std::function<TriMesh()>;
 
 const std::map<std::string, Maker>& Makers() {
   static const std::map<std::string, Maker> makers = {
-      {"red_glass",
-       [] {
-         return MakeLathe({{0, 0},
-                           {0.034f, 0},
-                           {0.036f, 0.002f},
-                           {0.040f, 0.120f},
-                           {0.037f, 0.120f},
-                           {0.033f, 0.008f},
-                           {0, 0.008f}},
-                          kSegments);
-       }},
+      {"red_glass", RedGlass},
       {"coffee_cup", CoffeeCup},
-      {"saucer",
-       [] {
-         return MakeLathe({{0, 0},
-                           {0.045f, 0},
-                           {0.047f, 0.004f},
-                           {0.075f, 0.016f},
-                           {0.075f, 0.018f},
-                           {0.072f, 0.018f},
-                           {0.045f, 0.008f},
-                           {0, 0.008f}},
-                          kSegments);
-       }},
+      {"saucer", Saucer},
       {"white_bowl", [] { return Bowl(0.035f, 0.075f, 0.065f, 0.004f, 0.010f); }},
-      {"wine_glass",
-       [] {
-         return MakeLathe({{0, 0},
-                           {0.037f, 0},
-                           {0.037f, 0.003f},
-                           {0.010f, 0.006f},
-                           {0.0045f, 0.012f},
-                           {0.0045f, 0.090f},
-                           {0.012f, 0.098f},
-                           {0.025f, 0.105f},
-                           {0.035f, 0.115f},
-                           {0.041f, 0.130f},
-                           {0.042f, 0.150f},
-                           {0.040f, 0.170f},
-                           {0.037f, 0.190f},
-                           {0.034f, 0.205f},
-                           {0.0325f, 0.205f},
-                           {0.0355f, 0.190f},
-                           {0.0385f, 0.170f},
-                           {0.0405f, 0.150f},
-                           {0.0395f, 0.130f},
-                           {0.0335f, 0.116f},
-                           {0.023f, 0.107f},
-                           {0.010f, 0.101f},
-                           {0, 0.100f}},
-                          kSegments);
-       }},
+      {"wine_glass", WineGlass},
       {"soup_can", SoupCan},
       {"wood_bowl", [] { return Bowl(0.050f, 0.100f, 0.080f, 0.007f, 0.012f); }},
-      {"coffee_creamer",
-       [] {
-         return MakeLathe({{0, 0},
-                           {0.034f, 0},
-                           {0.035f, 0.002f},
-                           {0.035f, 0.085f},
-                           {0.030f, 0.095f},
-                           {0.025f, 0.100f},
-                           {0.027f, 0.100f},
-                           {0.027f, 0.120f},
-                           {0, 0.120f}},
-                          kSegments);
-       }},
+      {"coffee_creamer", CoffeeCreamer},
       {"cereal_box", [] { return StandingBox(0.07f, 0.19f, 0.28f); }},
       {"juice_box", [] { return StandingBox(0.04f, 0.063f, 0.105f); }},
-      {"water_bottle",
-       [] {
-         return MakeLathe({{0, 0},
-                           {0.031f, 0},
-                           {0.0325f, 0.003f},
-                           {0.0325f, 0.150f},
-                           {0.028f, 0.170f},
-                           {0.016f, 0.185f},
-                           {0.014f, 0.190f},
-                           {0.015f, 0.190f},
-                           {0.015f, 0.210f},
-                           {0, 0.210f}},
-                          kSegments);
-       }},
-      {"wine_bottle",
-       [] {
-         return MakeLathe({{0, 0},
-                           {0.036f, 0},
-                           {0.037f, 0.003f},
-                           {0.037f, 0.200f},
-                           {0.030f, 0.225f},
-                           {0.016f, 0.245f},
-                           {0.0145f, 0.250f},
-                           {0.0145f, 0.290f},
-                           {0.0155f, 0.292f},
-                           {0.0155f, 0.300f},
-                           {0, 0.300f}},
-                          kSegments);
-       }},
+      {"water_bottle", WaterBottle},
+      {"wine_bottle", WineBottle},
       {"milk_carton", MilkCarton},
   };
   return makers;

@@ -13,6 +13,73 @@ using internal::Clock;
 using internal::Wrapped;
 using planning::ContactMode;
 
+int PickRunner::Impl::ReachableGrasps(const std::vector<Candidate>& cands,
+                                      const std::vector<double>& q_at) {
+  // The pick's own planning from the candidate pose: IK at the grasp, approach, lift, and the
+  // free path there.
+  int n = 0;
+  const int most = std::min<int>(cands.size(), 48);
+  for (int i = 0; i < most && n < p.base.enough_grasps; ++i) {
+    if (cancel.cancelled()) break;
+    std::vector<double> qs = q_at;
+    qs[finger_q] = std::min(finger_upper, 0.5 * cands[i].opening_m);
+    n += planner->PlanGraspApproach(qs, cands[i].X_WG, Validity(), cancel).ok() ? 1 : 0;
+  }
+  return n;
+}
+
+planning::BasePath PickRunner::Impl::PlanReachDrive(const DriveRequest& r, DriveOutcome& d) {
+  // The grasps where physics holds the object, the fingers pre-shaped as for the first.
+  PickRequest pick;
+  pick.object = scene.objects[target].name;
+  pick.X_WO_perceived = r.X_WO_perceived;
+  std::string error;
+  const std::vector<Candidate> cands = Candidates(pick, error);
+  std::vector<Eigen::Isometry3d> X_WG;
+  X_WG.reserve(cands.size());
+  for (const Candidate& c : cands) X_WG.push_back(c.X_WG);
+  std::vector<double> q = Now();
+  if (!cands.empty()) q[finger_q] = std::min(finger_upper, 0.5 * cands.front().opening_m);
+  const planning::BasePlacement placement =
+      cands.empty()
+          ? planning::BasePlacement{}
+          : base->FindPlacement(
+                q, scene.table,
+                r.X_WO_perceived.value_or(world->ObjectPoses()[target]).translation(), X_WG,
+                Validity(), cancel,
+                [&](const std::vector<double>& q_at) { return ReachableGrasps(cands, q_at); });
+  d.grasps_reachable = placement.grasps_reachable;
+  if (!placement.ok()) {
+    d.status = cancel.cancelled() ? "cancelled" : "unreachable";
+    d.reason = cands.empty() ? error : placement.reason;
+    return {};
+  }
+  d.target = placement.pose;
+  // Checked again from the robot as it stands (the search pre-shaped the fingers).
+  ApplyMode(ContactMode::kFree);
+  return base->PlanPath(Now(), placement.pose, Validity(), cancel);
+}
+
+void PickRunner::Impl::FollowDrive(const planning::BasePath& path, DriveOutcome& d) {
+  const double sim0 = world->time_s();
+  const bool ran = path.status != planning::BasePathStatus::kCancelled &&
+                   (path.trajectory.duration_s() == 0 || Follow(base->space(), path.trajectory));
+  d.sim_time_s = world->time_s() - sim0;
+  if (!ran || cancel.cancelled()) {
+    d.status = "cancelled";
+    d.reason = "cancelled while the base drove";
+  } else if (!path.ok()) {
+    d.status = "blocked";
+    d.reason = path.reason;
+    sim::CollisionReport report;
+    checker->InCollision(path.q_blocked, p.base.drive_padding_m, &report);
+    for (const auto& pair : report.pairs) d.reason += " [" + pair.a + " - " + pair.b + "]";
+    d.reason += "; stopped at its last free state";
+  } else {
+    d.status = "done";
+  }
+}
+
 DriveOutcome PickRunner::Impl::DriveTo(const DriveRequest& r) {
   const auto t0 = Clock::now();
   DriveOutcome d;
@@ -28,70 +95,11 @@ DriveOutcome PickRunner::Impl::DriveTo(const DriveRequest& r) {
     d.target = *r.base;
     path = base->PlanPath(Now(), *r.base, Validity(), cancel);
   } else {
-    // The grasps where physics holds the object, the fingers pre-shaped as for the first.
-    PickRequest pick;
-    pick.object = scene.objects[target].name;
-    pick.X_WO_perceived = r.X_WO_perceived;
-    std::string error;
-    const std::vector<Candidate> cands = Candidates(pick, error);
-    std::vector<Eigen::Isometry3d> X_WG;
-    X_WG.reserve(cands.size());
-    for (const Candidate& c : cands) X_WG.push_back(c.X_WG);
-    std::vector<double> q = Now();
-    if (!cands.empty()) q[finger_q] = std::min(finger_upper, 0.5 * cands.front().opening_m);
-    const planning::BasePlacement placement =
-        cands.empty()
-            ? planning::BasePlacement{}
-            : base->FindPlacement(
-                  q, scene.table,
-                  r.X_WO_perceived.value_or(world->ObjectPoses()[target]).translation(), X_WG,
-                  Validity(), cancel, [&](const std::vector<double>& q_at) {
-                    // The pick's own planning from the candidate pose: IK
-                    // at the grasp, approach, lift, and the free path there.
-                    int n = 0;
-                    const int most = std::min<int>(cands.size(), 48);
-                    for (int i = 0; i < most && n < p.base.enough_grasps; ++i) {
-                      if (cancel.cancelled()) break;
-                      std::vector<double> qs = q_at;
-                      qs[finger_q] = std::min(finger_upper, 0.5 * cands[i].opening_m);
-                      n += planner->PlanGraspApproach(qs, cands[i].X_WG, Validity(), cancel).ok()
-                               ? 1
-                               : 0;
-                    }
-                    return n;
-                  });
-    d.grasps_reachable = placement.grasps_reachable;
-    if (!placement.ok()) {
-      d.status = cancel.cancelled() ? "cancelled" : "unreachable";
-      d.reason = cands.empty() ? error : placement.reason;
-    } else {
-      d.target = placement.pose;
-      // Checked again from the robot as it stands (the search pre-shaped the fingers).
-      ApplyMode(ContactMode::kFree);
-      path = base->PlanPath(Now(), placement.pose, Validity(), cancel);
-    }
+    path = PlanReachDrive(r, d);
   }
   d.plan_s = SecondsSince(t0);
   d.method = path.method;
-  if (d.status.empty()) {
-    const double sim0 = world->time_s();
-    const bool ran = path.status != planning::BasePathStatus::kCancelled &&
-                     (path.trajectory.duration_s() == 0 || Follow(base->space(), path.trajectory));
-    d.sim_time_s = world->time_s() - sim0;
-    if (!ran || cancel.cancelled()) {
-      d.status = "cancelled";
-      d.reason = "cancelled while the base drove";
-    } else if (!path.ok()) {
-      d.status = "blocked";
-      d.reason = path.reason;
-      sim::CollisionReport report;
-      checker->InCollision(path.q_blocked, p.base.drive_padding_m, &report);
-      for (const auto& pair : report.pairs) d.reason += " [" + pair.a + " - " + pair.b + "]";
-      d.reason += "; stopped at its last free state";
-    } else {
-      d.status = "done";
-    }
-  }
+  if (d.status.empty()) FollowDrive(path, d);
   const planning::BasePose end = base->Pose(Now());
   d.base = Wrapped(end);
   d.distance_m = std::hypot(end.x_m - start.x_m, end.y_m - start.y_m);

@@ -106,6 +106,15 @@ struct PickRunner::Impl {
   bool Follow(const planning::JointSpace& space, const planning::Trajectory& trajectory);
   /** Drive() without the per-call set-up: from Run (drive_if_needed) and Drive. */
   DriveOutcome DriveTo(const DriveRequest& r);
+  /** DriveTo's plan to where `r`'s object can be grasped (BasePlanner::FindPlacement), or a
+   * default path with d's status and reason set when no placement is found. */
+  planning::BasePath PlanReachDrive(const DriveRequest& r, DriveOutcome& d);
+  /** How many of the first 48 candidates (up to p.base.enough_grasps) plan a grasp approach
+   * from q_at: FindPlacement's score of a base pose. */
+  int ReachableGrasps(const std::vector<internal::Candidate>& cands,
+                      const std::vector<double>& q_at);
+  /** Drives `path` (when planned) and sets d's sim time, status and reason. */
+  void FollowDrive(const planning::BasePath& path, DriveOutcome& d);
   /** The drive of a pick that needs one; false (and the pick's status) when it fails. */
   bool DriveForPick(PickOutcome& o, const std::optional<Eigen::Isometry3d>& X_WO_perceived);
   void ApplyMode(planning::ContactMode m,

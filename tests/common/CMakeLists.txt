@@ -5,3 +5,7 @@ tandem_add_test(common_test LABELS unit
 # (reads the sources at run time, so it needs no library).
 tandem_add_test(dependency_rules_test LABELS unit
   SOURCES dependency_rules_test.cc)
+# Issue 11: no backend .cc file over 600 lines, no function body over 90 (reads the sources at
+# run time, so it needs no library).
+tandem_add_test(code_size_test LABELS unit
+  SOURCES code_size_test.cc)
