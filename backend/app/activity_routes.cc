@@ -2,23 +2,15 @@
 
 #include <cmath>
 #include <mutex>
-#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "server/http_types.h"
-#include "server/request_fields.h"
+#include "app/route_names.h"
 
 namespace tandem::app {
 namespace {
-
-using nlohmann::json;
-using server::HttpError;
-using server::Method;
-using server::Request;
-using server::Response;
 
 store::ActivityRecord ParseEntry(const json& e, size_t i, const Request& req) {
   const std::string at = "entries[" + std::to_string(i) + "]";

@@ -6,6 +6,7 @@
 
 #include "app/facet_routes.h"
 #include "app/job_routes.h"
+#include "app/route_names.h"
 #include "app/selection_fitter.h"
 #include "app/selection_routes.h"
 #include "app/service_http.h"
@@ -14,16 +15,9 @@
 #include "sensor/false_color.h"
 #include "sensor/snapshot_io.h"
 #include "server/json_error.h"
-#include "server/request_fields.h"
 
 namespace tandem::app {
 namespace {
-
-using nlohmann::json;
-using server::HttpError;
-using server::Method;
-using server::Request;
-using server::Response;
 
 const char* MaterialName(scene::Material m) {
   switch (m) {

@@ -3,20 +3,13 @@
 #include <cmath>
 #include <string>
 
+#include "app/route_names.h"
 #include "app/wire_facets.h"
 #include "app/wire_outcomes.h"
 #include "common/image_io.h"
-#include "server/http_types.h"
-#include "server/request_fields.h"
 
 namespace tandem::app {
 namespace {
-
-using nlohmann::json;
-using server::HttpError;
-using server::Method;
-using server::Request;
-using server::Response;
 
 json Px(const Eigen::Vector2d& p) {
   return {std::round(p.x() * 10) / 10, std::round(p.y() * 10) / 10};

@@ -5,19 +5,12 @@
 #include <string>
 
 #include "app/facet_routes.h"
+#include "app/route_names.h"
 #include "app/wire_outcomes.h"
 #include "common/log.h"
-#include "server/http_types.h"
-#include "server/request_fields.h"
 
 namespace tandem::app {
 namespace {
-
-using nlohmann::json;
-using server::HttpError;
-using server::Method;
-using server::Request;
-using server::Response;
 
 json Xyz(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
 

@@ -3,19 +3,13 @@
 #include <memory>
 #include <string>
 
+#include "app/route_names.h"
 #include "app/selection_service.h"
 #include "app/selection_wire.h"
 #include "common/image_io.h"
-#include "server/http_types.h"
 
 namespace tandem::app {
 namespace {
-
-using nlohmann::json;
-using server::HttpError;
-using server::Method;
-using server::Request;
-using server::Response;
 
 json BboxJson(const std::optional<perception::PixelRect>& bbox) {
   return bbox ? RectJson(*bbox) : json(nullptr);

@@ -415,6 +415,29 @@ void ValidateParams(const ExperimentParams& p) {
 }
 
 /** Objects that moved more than 1 cm or tilted more than ~8 degrees while settling. */
+/** The indices in `base` of the objects p names (all when none), sorted; throws for a name. */
+std::vector<int> ObjectIndices(const scene::Scene& base, const ExperimentParams& p) {
+  std::vector<int> objects;
+  for (const auto& name : p.objects) {
+    int found = -1;
+    for (size_t i = 0; i < base.objects.size(); ++i)
+      if (base.objects[i].name == name) found = static_cast<int>(i);
+    if (found < 0) {
+      std::string names;
+      for (const auto& o : base.objects) names += (names.empty() ? "" : ", ") + o.name;
+      std::string message = "objects: no object '" + name + "' in " + p.base_scene.string();
+      message += " (objects: " + names + ")";
+      throw std::invalid_argument(message);
+    }
+    objects.push_back(found);
+  }
+  if (objects.empty())
+    for (size_t i = 0; i < base.objects.size(); ++i) objects.push_back(static_cast<int>(i));
+  std::sort(objects.begin(), objects.end());
+  objects.erase(std::unique(objects.begin(), objects.end()), objects.end());
+  return objects;
+}
+
 std::vector<Eigen::Isometry3d> ObjectPoses(const scene::Scene& s) {
   std::vector<Eigen::Isometry3d> X_WO;
   for (const auto& o : s.objects) X_WO.push_back(o.X_WO);
@@ -505,24 +528,7 @@ ExperimentResult RunExperiment(const ExperimentParams& params_in,
   if (p.grasp_cache_dir.empty())
     p.grasp_cache_dir = std::filesystem::temp_directory_path() / "tandem-grasps";
   const scene::Scene base = scene::LoadSceneFile(p.base_scene);
-  std::vector<int> objects;
-  for (const auto& name : p.objects) {
-    int found = -1;
-    for (size_t i = 0; i < base.objects.size(); ++i)
-      if (base.objects[i].name == name) found = static_cast<int>(i);
-    if (found < 0) {
-      std::string names;
-      for (const auto& o : base.objects) names += (names.empty() ? "" : ", ") + o.name;
-      std::string message = "objects: no object '" + name + "' in " + p.base_scene.string();
-      message += " (objects: " + names + ")";
-      throw std::invalid_argument(message);
-    }
-    objects.push_back(found);
-  }
-  if (objects.empty())
-    for (size_t i = 0; i < base.objects.size(); ++i) objects.push_back(static_cast<int>(i));
-  std::sort(objects.begin(), objects.end());
-  objects.erase(std::unique(objects.begin(), objects.end()), objects.end());
+  const std::vector<int> objects = ObjectIndices(base, p);
 
   grasp::ObjectDatabaseParams dbp;
   dbp.grasp_cache_dir = p.grasp_cache_dir;
