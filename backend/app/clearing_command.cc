@@ -42,7 +42,7 @@ JobRecord RecordOfJob(const JobInfo& j) {
   r.state = JobStateName(j.state);
   if (j.compliant_outcome) {
     r.object = j.compliant_outcome->object;
-    r.status = j.compliant_outcome->status;
+    r.status = StatusName(j.compliant_outcome->status);
     r.lifted = j.compliant_outcome->lifted;
     r.placed = j.compliant_outcome->in_bin;
   }

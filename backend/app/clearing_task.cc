@@ -210,7 +210,7 @@ ClearingAction ActionOutcome(const std::optional<JobInfo>& done) {
   ClearingAction a;
   if (done && done->compliant_outcome) {
     a.object = done->compliant_outcome->object;
-    a.status = done->compliant_outcome->status;
+    a.status = StatusName(done->compliant_outcome->status);
     a.reason = done->compliant_outcome->reason;
     a.sim_time_s = done->compliant_outcome->sim_time_s;
   } else {

@@ -77,7 +77,7 @@ int RunGraspTrialsCommand(const std::vector<std::string>& argv) {
   for (const auto& t : r.trials) {
     std::printf("%-10s %-5d %-6s %-9.2f %-8.1f %-14s %-7s %s\n", t.object.c_str(), t.trial,
                 t.with_error ? "yes" : "no", 100 * t.position_error_m,
-                t.axis_error_rad * 180 / M_PI, t.outcome.status.c_str(),
+                t.axis_error_rad * 180 / M_PI, task::StatusName(t.outcome.status),
                 t.outcome.in_bin ? "yes" : "no", t.outcome.reason.c_str());
   }
   std::printf(

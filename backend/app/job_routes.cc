@@ -271,7 +271,7 @@ std::string EStopReason(const std::string& body) {
 json PreviewJson(const PickPreview& pv) {
   json path = json::array();
   for (const auto& q : pv.tool_path_W) path.push_back(Xyz(q));
-  return {{"status", pv.status},
+  return {{"status", StatusName(pv.status)},
           {"reason", pv.reason},
           {"grasp_index", pv.grasp_index},
           {"grasp_kind", pv.grasp_kind},
@@ -293,10 +293,14 @@ json MotionJson(const MotionRequest& m) {
 }
 
 json MotionOutcomeJson(const MotionOutcome& o) {
-  return {{"status", o.status},         {"success", o.success()},
-          {"reason", o.reason},         {"kind", o.kind},
-          {"moved", o.moved},           {"plan_ms", 1e3 * o.plan_s},
-          {"sim_time_s", o.sim_time_s}, {"wall_s", o.wall_s}};
+  return {{"status", StatusName(o.status)},
+          {"success", o.success()},
+          {"reason", o.reason},
+          {"kind", o.kind},
+          {"moved", o.moved},
+          {"plan_ms", 1e3 * o.plan_s},
+          {"sim_time_s", o.sim_time_s},
+          {"wall_s", o.wall_s}};
 }
 
 }  // namespace
@@ -374,15 +378,15 @@ RobotExecutor::JobCallback MakeJobPublisher(server::EventHub& events, Workstatio
       r.origin = j.request.origin;
       r.state = JobStateName(j.state);
       if (j.outcome) {
-        r.status = j.outcome->status;
+        r.status = StatusName(j.outcome->status);
         r.lifted = j.outcome->lifted;
         r.placed = j.outcome->placed;
         r.minor_collisions = static_cast<int>(j.outcome->minor_collisions.size());
         r.major_collisions = static_cast<int>(j.outcome->major_collisions.size());
       }
-      if (j.motion_outcome) r.status = j.motion_outcome->status;
+      if (j.motion_outcome) r.status = StatusName(j.motion_outcome->status);
       if (j.compliant_outcome) {
-        r.status = j.compliant_outcome->status;
+        r.status = StatusName(j.compliant_outcome->status);
         r.lifted = j.compliant_outcome->lifted;
         r.placed = j.compliant_outcome->in_bin;
       }

@@ -39,6 +39,7 @@ using task::PickRunnerParamsFor;
 using task::RobotExecutor;
 using task::RobotExecutorParams;
 using task::StageOutcome;
+using task::StatusName;
 using task::WorldState;
 
 }  // namespace tandem::app

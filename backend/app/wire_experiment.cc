@@ -86,9 +86,9 @@ json TrialJson(const ExperimentTrial& t) {
              {"lifted", t.lifted},
              {"placed", t.placed},
              {"grasps_planned", t.grasps_planned},
-             {"drive", t.drive_status.empty()
-                           ? json(nullptr)
-                           : json{{"status", t.drive_status}, {"distance_m", t.drive_distance_m}}},
+             {"drive", !t.drive_status ? json(nullptr)
+                                       : json{{"status", task::StatusName(*t.drive_status)},
+                                              {"distance_m", t.drive_distance_m}}},
              {"grasps_executed", t.grasps_executed},
              {"collisions", {{"minor", t.minor_collisions}, {"major", t.major_collisions}}},
              {"reason", t.reason},
@@ -98,7 +98,7 @@ json TrialJson(const ExperimentTrial& t) {
   for (const auto& a : t.attempts)
     attempts.push_back({{"grasp", a.grasp},
                         {"kind", a.kind},
-                        {"status", a.status},
+                        {"status", task::StatusName(a.status)},
                         {"executed", a.executed},
                         {"after_drive", a.after_drive},
                         {"wall_s", a.wall_s}});

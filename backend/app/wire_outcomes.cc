@@ -15,7 +15,7 @@ nlohmann::json DriveJson(const task::DriveOutcome& d) {
   for (const auto& c : d.contacts) {
     contacts.push_back({{"link", c.link}, {"body", c.body}, {"time_s", c.time_s}});
   }
-  return {{"status", d.status},
+  return {{"status", task::StatusName(d.status)},
           {"success", d.success()},
           {"reason", d.reason},
           {"method", d.method},
@@ -37,7 +37,7 @@ nlohmann::json DriveOutcomeJson(const task::DriveOutcome& d) { return DriveJson(
 nlohmann::json PickOutcomeJson(const task::PickOutcome& o) {
   nlohmann::json j;
   j["object"] = o.object;
-  j["status"] = o.status;
+  j["status"] = task::StatusName(o.status);
   j["reason"] = o.reason;
   j["success"] = o.success();
   j["lifted"] = o.lifted;
@@ -59,7 +59,7 @@ nlohmann::json PickOutcomeJson(const task::PickOutcome& o) {
   nlohmann::json stages = nlohmann::json::array();
   for (const auto& s : o.stages) {
     stages.push_back({{"name", s.name},
-                      {"status", s.status},
+                      {"status", task::StatusName(s.status)},
                       {"reason", s.reason},
                       {"method", s.method},
                       {"plan_ms", 1e3 * s.plan_s},
@@ -81,7 +81,7 @@ nlohmann::json PickOutcomeJson(const task::PickOutcome& o) {
 nlohmann::json CompliantOutcomeJson(const task::CompliantOutcome& o) {
   nlohmann::json j;
   j["action"] = o.action;
-  j["status"] = o.status;
+  j["status"] = task::StatusName(o.status);
   j["success"] = o.success();
   j["reason"] = o.reason;
   j["object"] = o.object;
@@ -94,7 +94,7 @@ nlohmann::json CompliantOutcomeJson(const task::CompliantOutcome& o) {
   nlohmann::json phases = nlohmann::json::array();
   for (const auto& p : o.phases) {
     phases.push_back({{"name", p.name},
-                      {"status", p.status},
+                      {"status", task::StatusName(p.status)},
                       {"reason", p.reason},
                       {"sim_time_s", p.sim_time_s},
                       {"peak_force_N", p.peak_force_N},

@@ -33,6 +33,8 @@ using task::PickOutcome;
 using task::PickRequest;
 using task::PickRunner;
 using task::PickRunnerParams;
+using task::PickStatus;
+using task::StageStatus;
 
 using Clock = std::chrono::steady_clock;
 
@@ -266,14 +268,14 @@ void TryGrasps(PickRunner& runner, const grasp::ObjectModel& model, const Eigen:
     PickOutcome o = runner.Run(request);
     ++t.grasps_planned;
     // Both stages are planned before anything moves: a pre-grasp that ran means the arm moved.
-    const bool executed = !o.stages.empty() && o.stages.front().status == "done";
+    const bool executed = !o.stages.empty() && o.stages.front().status == StageStatus::kDone;
     if (executed) ++t.grasps_executed;
     t.attempts.push_back({static_cast<int>(i), g.kind, o.status, executed, after_drive, o.wall_s});
     t.minor_collisions += static_cast<int>(o.minor_collisions.size());
     t.major_collisions += static_cast<int>(o.major_collisions.size());
     picks.last = o;
     if (executed) picks.last_executed = o;
-    if (o.lifted || o.status == "cancelled") break;
+    if (o.lifted || o.status == PickStatus::kCancelled) break;
     if (executed && t.grasps_executed >= max_executed) break;
   }
 }
@@ -315,12 +317,15 @@ void Pick(const SceneContext& c, const grasp::ObjectModel& model, const Eigen::I
     t.status = "unreachable";
     t.reason = "none of " + std::to_string(t.grasps_planned) +
                " fitted grasps could be planned; the last: " + o.reason;
-    if (!t.drive_status.empty()) t.reason += "; drive: " + t.drive_status + " " + drive_reason;
+    if (t.drive_status) {
+      t.reason += std::string("; drive: ") + task::StatusName(*t.drive_status) + " " + drive_reason;
+    }
     return;
   }
   // A later stage that could not be planned is a planning failure of this pick, not an
   // object out of reach.
-  t.status = o.status == "unreachable" ? "planning_failed" : o.status;
+  t.status = task::StatusName(o.status == PickStatus::kUnreachable ? PickStatus::kPlanningFailed
+                                                                   : o.status);
   t.reason = o.reason;
 }
 

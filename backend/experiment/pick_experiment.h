@@ -124,9 +124,9 @@ struct SelectionEffort {
 
 /** One PickRunner::Run of a trial: a fitted grasp tried. */
 struct PickAttempt {
-  int grasp = -1;         ///< index into the fitted model's grasps (best first)
-  std::string kind;       ///< the grasp's kind ("rim", "side", ...)
-  std::string status;     ///< PickOutcome::status
+  int grasp = -1;    ///< index into the fitted model's grasps (best first)
+  std::string kind;  ///< the grasp's kind ("rim", "side", ...)
+  task::PickStatus status = task::PickStatus::kInvalidRequest;
   bool executed = false;  ///< the arm moved (the pre-grasp ran)
   bool after_drive = false;
   double wall_s = 0;
@@ -155,8 +155,8 @@ struct ExperimentTrial {
   bool placed = false;
   int grasps_planned = 0;   ///< fitted grasps tried (Run calls)
   int grasps_executed = 0;  ///< of those, executed in physics
-  /** PickRunner::Drive's status when the base had to drive ("done", ...); empty = no drive. */
-  std::string drive_status;
+  /** PickRunner::Drive's status when the base had to drive; nullopt = no drive. */
+  std::optional<task::DriveStatus> drive_status;
   double drive_distance_m = 0;
   int minor_collisions = 0;
   int major_collisions = 0;

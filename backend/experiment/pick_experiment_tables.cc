@@ -35,7 +35,7 @@ void ExperimentTally::Add(const ExperimentTrial& t) {
   lifted += t.lifted;
   placed += t.placed;
   unreachable += t.status == "unreachable";
-  drove += t.drive_status == "done";
+  drove += t.drive_status == task::DriveStatus::kDone;
   no_fit += t.status == "no_fit";
   hidden += t.status == "not_visible";
   wrong_model += t.fit_status == "ok" && !t.model_correct;

@@ -14,6 +14,7 @@ add_library(tandem_task
   motion_runner.cc
   robot_executor.cc
   robot_jobs.cc
+  statuses.cc
 )
 add_library(tandem::task ALIAS tandem_task)
 target_link_libraries(tandem_task

@@ -28,7 +28,8 @@ int PickRunner::Impl::ReachableGrasps(const std::vector<Candidate>& cands,
   return n;
 }
 
-planning::BasePath PickRunner::Impl::PlanReachDrive(const DriveRequest& r, DriveOutcome& d) {
+std::optional<planning::BasePath> PickRunner::Impl::PlanReachDrive(const DriveRequest& r,
+                                                                   DriveOutcome& d) {
   // The grasps where physics holds the object, the fingers pre-shaped as for the first.
   PickRequest pick;
   pick.object = scene.objects[target].name;
@@ -50,9 +51,9 @@ planning::BasePath PickRunner::Impl::PlanReachDrive(const DriveRequest& r, Drive
                 [&](const std::vector<double>& q_at) { return ReachableGrasps(cands, q_at); });
   d.grasps_reachable = placement.grasps_reachable;
   if (!placement.ok()) {
-    d.status = cancel.cancelled() ? "cancelled" : "unreachable";
+    d.status = cancel.cancelled() ? DriveStatus::kCancelled : DriveStatus::kUnreachable;
     d.reason = cands.empty() ? error : placement.reason;
-    return {};
+    return std::nullopt;
   }
   d.target = placement.pose;
   // Checked again from the robot as it stands (the search pre-shaped the fingers).
@@ -66,17 +67,17 @@ void PickRunner::Impl::FollowDrive(const planning::BasePath& path, DriveOutcome&
                    (path.trajectory.duration_s() == 0 || Follow(base->space(), path.trajectory));
   d.sim_time_s = world->time_s() - sim0;
   if (!ran || cancel.cancelled()) {
-    d.status = "cancelled";
+    d.status = DriveStatus::kCancelled;
     d.reason = "cancelled while the base drove";
   } else if (!path.ok()) {
-    d.status = "blocked";
+    d.status = DriveStatus::kBlocked;
     d.reason = path.reason;
     sim::CollisionReport report;
     checker->InCollision(path.q_blocked, p.base.drive_padding_m, &report);
     for (const auto& pair : report.pairs) d.reason += " [" + pair.a + " - " + pair.b + "]";
     d.reason += "; stopped at its last free state";
   } else {
-    d.status = "done";
+    d.status = DriveStatus::kDone;
   }
 }
 
@@ -90,7 +91,7 @@ DriveOutcome PickRunner::Impl::DriveTo(const DriveRequest& r) {
   d.base = Wrapped(start);
   SyncChecker();
   ApplyMode(ContactMode::kFree);
-  planning::BasePath path;
+  std::optional<planning::BasePath> path;
   if (r.base) {
     d.target = *r.base;
     path = base->PlanPath(Now(), *r.base, Validity(), cancel);
@@ -98,8 +99,10 @@ DriveOutcome PickRunner::Impl::DriveTo(const DriveRequest& r) {
     path = PlanReachDrive(r, d);
   }
   d.plan_s = SecondsSince(t0);
-  d.method = path.method;
-  if (d.status.empty()) FollowDrive(path, d);
+  if (path) {
+    d.method = path->method;
+    FollowDrive(*path, d);
+  }
   const planning::BasePose end = base->Pose(Now());
   d.base = Wrapped(end);
   d.distance_m = std::hypot(end.x_m - start.x_m, end.y_m - start.y_m);
@@ -120,7 +123,8 @@ bool PickRunner::Impl::DriveForPick(PickOutcome& o,
   o.drove = d.distance_m > 0 || d.turn_rad > 0;
   o.drive = d;
   if (d.success()) return true;
-  o.status = d.status == "cancelled" ? "cancelled" : "unreachable";
+  o.status =
+      d.status == DriveStatus::kCancelled ? PickStatus::kCancelled : PickStatus::kUnreachable;
   o.reason = "drive: " + d.reason;
   return false;
 }
@@ -131,25 +135,25 @@ DriveOutcome PickRunner::Drive(const DriveRequest& request, const CancelToken& c
   DriveOutcome d;
   d.target = request.base.value_or(planning::BasePose{});
   if (!m.base) {
-    d.status = "invalid_request";
+    d.status = DriveStatus::kInvalidRequest;
     d.reason = "drive: the robot has no base joints (PickRunnerParams.base.base_joints)";
     return d;
   }
   d.base = Wrapped(m.base->Pose(m.Now()));
   if (request.base.has_value() == !request.reach_object.empty()) {
-    d.status = "invalid_request";
+    d.status = DriveStatus::kInvalidRequest;
     d.reason = "drive: give exactly one of base (x, y, theta) and reach_object";
     return d;
   }
   if (request.base && !(std::isfinite(request.base->x_m) && std::isfinite(request.base->y_m) &&
                         std::isfinite(request.base->theta_rad))) {
-    d.status = "invalid_request";
+    d.status = DriveStatus::kInvalidRequest;
     d.reason = "base: x_m, y_m and theta_rad must be finite numbers";
     return d;
   }
   m.target = request.base ? -1 : FindObject(request.reach_object);
   if (!request.base && m.target < 0) {
-    d.status = "unknown_object";
+    d.status = DriveStatus::kUnknownObject;
     d.reason =
         "reach_object: no object '" + request.reach_object + "' in scene '" + m.scene.name + "'";
     return d;
@@ -168,13 +172,13 @@ HeadOutcome PickRunner::PointHead(const Eigen::Vector3d& p_W, const CancelToken&
   const auto t0 = Clock::now();
   HeadOutcome h;
   if (m.head_space.size() == 0) {
-    h.status = "invalid_request";
+    h.status = HeadStatus::kInvalidRequest;
     h.reason = "head: the robot has no " + m.p.head.pan_joint + " and " + m.p.head.tilt_joint +
                " or no camera link " + m.scene.robot.camera_frame;
     return h;
   }
   if (!p_W.allFinite()) {
-    h.status = "invalid_request";
+    h.status = HeadStatus::kInvalidRequest;
     h.reason = "p_W: the point must have finite coordinates";
     return h;
   }
@@ -193,17 +197,17 @@ HeadOutcome PickRunner::PointHead(const Eigen::Vector3d& p_W, const CancelToken&
   h.reason = aim.reason;
   const double sim0 = m.world->time_s();
   if (aim.status == planning::HeadAimStatus::kUnreachable) {
-    h.status = "unreachable";
+    h.status = HeadStatus::kUnreachable;
   } else {
     const std::vector<std::vector<double>> path = {m.head_space.Extract(m.Now()),
                                                    {aim.pan_rad, aim.tilt_rad}};
     const auto trajectory =
         planning::Trajectory::FromPath(m.head_space, path, m.p.head_speed_scale);
     if (!m.Follow(m.head_space, trajectory)) {
-      h.status = "cancelled";
+      h.status = HeadStatus::kCancelled;
       h.reason = "cancelled while the head turned";
     } else {
-      h.status = aim.ok() ? "done" : "out_of_limits";
+      h.status = aim.ok() ? HeadStatus::kDone : HeadStatus::kOutOfLimits;
     }
   }
   const std::vector<double> q = m.head_space.Extract(m.Now());

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "task/statuses.h"
+
 namespace tandem::task {
 
 /** What a compliant action does; facet or operator pixel, it is the same request. */
@@ -131,8 +133,7 @@ struct CompliantParams {
 struct CompliantPhase {
   /** "launch", "guarded_move", "close", "lift", "transport", "drop", "push", "retreat", "home". */
   std::string name;
-  /** "done", "failed", "cancelled", "skipped". */
-  std::string status = "skipped";
+  PhaseStatus status = PhaseStatus::kSkipped;
   std::string reason;
   double sim_time_s = 0;
   /** Largest wrist force magnitude seen during the phase, N. */
@@ -144,13 +145,13 @@ struct CompliantPhase {
 /** The outcome of a compliant action, judged by physics. */
 struct CompliantOutcome {
   /**
-   * "success": grasp — an object left the table in the hand (and, with drop_W, landed in the
-   * bin); push/pull — an object moved at least 3 cm. Else the first failure: "unreachable"
-   * (no IK / no path to the launch pose), "no_contact" (the guarded move reached its limit
-   * without force), "grasp_failed" (nothing in the hand after closing and lifting),
-   * "nothing_moved", "cancelled", "invalid_request" (the field in the reason).
+   * kSuccess: grasp — an object left the table in the hand (and, with drop_W, landed in the
+   * bin); push/pull — an object moved at least 3 cm. Else the first failure: kUnreachable
+   * (no IK / no path to the launch pose), kNoContact (the guarded move reached its limit
+   * without force), kGraspFailed (nothing in the hand after closing and lifting),
+   * kNothingMoved, kCancelled, kInvalidRequest (the field in the reason).
    */
-  std::string status;
+  CompliantStatus status = CompliantStatus::kInvalidRequest;
   std::string reason;
   std::string action;
   /** The scene object the action acted on (held, or moved most), empty if none. */
@@ -171,7 +172,7 @@ struct CompliantOutcome {
   double plan_s = 0;
   double sim_time_s = 0;
   double wall_s = 0;
-  bool success() const { return status == "success"; }
+  bool success() const { return status == CompliantStatus::kSuccess; }
 };
 
 }  // namespace tandem::task

@@ -21,22 +21,23 @@ bool CompliantRun::GuardedMove() {
   const double travel = h0 + cp_.depth_limit_m;
   double force = 0;
   while (true) {
-    if (!ServoTick(-cp_.approach_speed_mps * n_)) return Fail("cancelled", "cancelled");
+    if (!ServoTick(-cp_.approach_speed_mps * n_))
+      return Fail(CompliantStatus::kCancelled, "cancelled");
     force = NormalForce();
     const double h = TipHeight(Tool());
     Progress((h0 - h) / std::max(travel, 1e-9));
     if (force >= cp_.contact_force_N) break;
     if (h < -cp_.depth_limit_m) {
-      return Fail("no_contact", "no contact force above " + Num(cp_.contact_force_N) +
-                                    " N down to " + Num(100 * cp_.depth_limit_m) +
-                                    " cm below the support");
+      return Fail(CompliantStatus::kNoContact,
+                  "no contact force above " + Num(cp_.contact_force_N) + " N down to " +
+                      Num(100 * cp_.depth_limit_m) + " cm below the support");
     }
   }
   // Stop where contact was made: the desired pose goes back to where the tool is.
   X_d_.translation() = Tool().translation();
   out_.contact_force_N = force;
   out_.contact_height_m = TipHeight(Tool());
-  return Finish("done", "stopped on " + Touching());
+  return Finish(PhaseStatus::kDone, "stopped on " + Touching());
 }
 
 bool CompliantRun::Close() {
@@ -49,23 +50,24 @@ bool CompliantRun::Close() {
   while (m_.world->time_s() - t0 < cp_.gripper_timeout_s && still < 8) {
     double v = Comply(NormalForce(), cp_.force_setpoint_N);
     if (TipHeight(X_d_) <= h_floor) v = std::max(v, 0.0);
-    if (!ServoTick(v * n_)) return Fail("cancelled", "cancelled");
+    if (!ServoTick(v * n_)) return Fail(CompliantStatus::kCancelled, "cancelled");
     const double f = m_.Now()[m_.finger_q];
     still = std::abs(f - last) < 1e-5 ? still + 1 : 0;
     last = f;
     Progress(1 - f / std::max(m_.finger_upper, 1e-9));
   }
-  return Finish("done");
+  return Finish(PhaseStatus::kDone);
 }
 
 bool CompliantRun::Lift() {
   Begin("lift");
   std::string error;
   if (!MoveTo(Tool().translation() + cp_.lift_m * n_, cp_.lift_speed_mps, &error)) {
-    return m_.cancel.cancelled() ? Fail("cancelled", "cancelled") : Fail("grasp_failed", error);
+    return m_.cancel.cancelled() ? Fail(CompliantStatus::kCancelled, "cancelled")
+                                 : Fail(CompliantStatus::kGraspFailed, error);
   }
   for (int k = 0; k < 10; ++k) {
-    if (!Hold()) return Fail("cancelled", "cancelled");
+    if (!Hold()) return Fail(CompliantStatus::kCancelled, "cancelled");
   }
   for (int i = 0; i < static_cast<int>(m_.scene.objects.size()); ++i) {
     if (m_.world->ObjectLifted(i, m_.p.lift_success_m)) {
@@ -75,10 +77,11 @@ bool CompliantRun::Lift() {
   }
   out_.lifted = held_ >= 0;
   if (!out_.lifted) {
-    return Fail("grasp_failed", "no object in both fingers " + Num(100 * m_.p.lift_success_m) +
-                                    " cm above the table after the lift");
+    return Fail(CompliantStatus::kGraspFailed, "no object in both fingers " +
+                                                   Num(100 * m_.p.lift_success_m) +
+                                                   " cm above the table after the lift");
   }
-  return Finish("done");
+  return Finish(PhaseStatus::kDone);
 }
 
 bool CompliantRun::Transport() {
@@ -90,15 +93,16 @@ bool CompliantRun::Transport() {
   for (const Eigen::Vector3d& via :
        {Eigen::Vector3d(p.x(), p.y(), z), Eigen::Vector3d(goal.x(), goal.y(), z), goal}) {
     if (MoveTo(via, cp_.transport_speed_mps, &error)) continue;
-    if (m_.cancel.cancelled()) return Fail("cancelled", "cancelled");
-    if (!PlannedTo(goal, error)) return Fail("unreachable", error);
+    if (m_.cancel.cancelled()) return Fail(CompliantStatus::kCancelled, "cancelled");
+    if (!PlannedTo(goal, error)) return Fail(CompliantStatus::kUnreachable, error);
     how = "planned: " + error;
     break;
   }
   if (!m_.world->ObjectLifted(held_, m_.p.lift_success_m)) {
-    return Fail("grasp_failed", "the object slipped out of the hand during the transport");
+    return Fail(CompliantStatus::kGraspFailed,
+                "the object slipped out of the hand during the transport");
   }
-  return Finish("done", how);
+  return Finish(PhaseStatus::kDone, how);
 }
 
 bool CompliantRun::PlannedTo(const Eigen::Vector3d& p_goal, std::string& error) {
@@ -130,18 +134,19 @@ bool CompliantRun::PlannedTo(const Eigen::Vector3d& p_goal, std::string& error) 
 
 bool CompliantRun::Drop() {
   Begin("drop");
-  if (!MoveFingers(m_.finger_upper)) return Fail("cancelled", "cancelled");
+  if (!MoveFingers(m_.finger_upper)) return Fail(CompliantStatus::kCancelled, "cancelled");
   for (double t = 0; t < cp_.drop_wait_s; t += m_.p.tick_s) {
-    if (!Hold()) return Fail("cancelled", "cancelled");
+    if (!Hold()) return Fail(CompliantStatus::kCancelled, "cancelled");
   }
   const Eigen::Vector3d p_WO = m_.world->ObjectPoses()[held_].translation();
-  if (!m_.scene.bin) return Finish("done", "no bin in the scene: dropped at drop_W");
+  if (!m_.scene.bin) return Finish(PhaseStatus::kDone, "no bin in the scene: dropped at drop_W");
   out_.in_bin = m_.scene.bin->Contains(p_WO);
   if (!out_.in_bin) {
-    return Fail("grasp_failed", "the object landed outside the bin, at (" + Num(p_WO.x()) + ", " +
-                                    Num(p_WO.y()) + ", " + Num(p_WO.z()) + ") m");
+    return Fail(CompliantStatus::kGraspFailed, "the object landed outside the bin, at (" +
+                                                   Num(p_WO.x()) + ", " + Num(p_WO.y()) + ", " +
+                                                   Num(p_WO.z()) + ") m");
   }
-  return Finish("done");
+  return Finish(PhaseStatus::kDone);
 }
 
 bool CompliantRun::Straddle(const Eigen::Vector3d& close_dir, double& opening) {
@@ -182,11 +187,12 @@ bool CompliantRun::Straddle(const Eigen::Vector3d& close_dir, double& opening) {
     const Eigen::Vector3d up =
         Tool().translation() + (cp_.launch_clearance_m * 0.5 + 0.01) * n_ + shift;
     if (!MoveTo(up, cp_.approach_speed_mps * 2, &error)) {
-      return m_.cancel.cancelled() ? Fail("cancelled", "cancelled") : Fail("unreachable", error);
+      return m_.cancel.cancelled() ? Fail(CompliantStatus::kCancelled, "cancelled")
+                                   : Fail(CompliantStatus::kUnreachable, error);
     }
     opening = next;
-    if (!MoveFingers(0.5 * opening)) return Fail("cancelled", "cancelled");
-    Finish("done", why);
+    if (!MoveFingers(0.5 * opening)) return Fail(CompliantStatus::kCancelled, "cancelled");
+    Finish(PhaseStatus::kDone, why);
   }
 }
 
@@ -235,7 +241,7 @@ bool CompliantRun::Grasp() {
     m_.recovering = true;
     Begin("release");
     if (!MoveFingers(m_.finger_upper)) return false;
-    Finish("done");
+    Finish(PhaseStatus::kDone);
   }
   // Up and home; a retreat cut short (the arm at the edge of its reach over the bin) leaves
   // the action's outcome as it is: home plans from wherever the arm stopped.

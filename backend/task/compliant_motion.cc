@@ -162,23 +162,24 @@ bool CompliantRun::Launch(const Eigen::Isometry3d& X_launch, double finger_m) {
   std::vector<double> home = q;
   m_.planner->space().Insert(m_.planner->space().Extract(m_.q_home), home);
   const std::string recovered = m_.TowardHome(m_.Validity(), ContactMode::kFree, home);
-  if (m_.cancel.cancelled()) return Fail("cancelled", "cancelled");
+  if (m_.cancel.cancelled()) return Fail(CompliantStatus::kCancelled, "cancelled");
   q = m_.Now();
   q[m_.finger_q] = std::min(m_.finger_upper, finger_m);
   const auto plan = m_.planner->PlanToPose(PickStage::kPregrasp, q, X_launch, ContactMode::kFree,
                                            m_.Validity(), m_.cancel);
   out_.plan_s += SecondsSince(t0);
-  if (m_.cancel.cancelled()) return Fail("cancelled", "cancelled while planning");
+  if (m_.cancel.cancelled()) return Fail(CompliantStatus::kCancelled, "cancelled while planning");
   if (!plan.ok()) {
-    return Fail("unreachable",
+    return Fail(CompliantStatus::kUnreachable,
                 std::string(planning::StagePlanStatusName(plan.status)) + ": " + plan.reason);
   }
-  if (!m_.Follow(m_.planner->space(), plan.trajectory)) return Fail("cancelled", "cancelled");
+  if (!m_.Follow(m_.planner->space(), plan.trajectory))
+    return Fail(CompliantStatus::kCancelled, "cancelled");
   R_d_ = X_launch.linear();
   X_d_ = X_launch;
   // The fingers finish opening (or closing to the paddle) before the primitive starts.
-  if (!MoveFingers(q[m_.finger_q])) return Fail("cancelled", "cancelled");
-  return Finish("done", recovered);
+  if (!MoveFingers(q[m_.finger_q])) return Fail(CompliantStatus::kCancelled, "cancelled");
+  return Finish(PhaseStatus::kDone, recovered);
 }
 
 bool CompliantRun::Home() {
@@ -194,12 +195,12 @@ bool CompliantRun::Home() {
     mode = ContactMode::kTouchTarget;
   }
   const std::string recovered = m_.TowardHome(Validity(), mode, home);
-  if (m_.cancel.cancelled()) return Fail("cancelled", "cancelled");
+  if (m_.cancel.cancelled()) return Fail(CompliantStatus::kCancelled, "cancelled");
   const auto plan =
       m_.planner->PlanToJoints(PickStage::kHome, m_.Now(), home, mode, Validity(), m_.cancel);
   out_.plan_s += SecondsSince(t0);
   m_.target = -1;
-  if (m_.cancel.cancelled()) return Fail("cancelled", "cancelled while planning");
+  if (m_.cancel.cancelled()) return Fail(CompliantStatus::kCancelled, "cancelled while planning");
   if (!plan.ok()) {
     // The action's outcome stands; the arm stays where it is.
     std::string why = std::string(planning::StagePlanStatusName(plan.status)) + ": " + plan.reason;
@@ -209,10 +210,11 @@ bool CompliantRun::Home() {
       for (const auto& pair : report.pairs) why += " [" + pair.a + " - " + pair.b + "]";
     }
     m_.target = -1;
-    return Finish("failed", why);
+    return Finish(PhaseStatus::kFailed, why);
   }
-  if (!m_.Follow(m_.planner->space(), plan.trajectory)) return Fail("cancelled", "cancelled");
-  return Finish("done", recovered);
+  if (!m_.Follow(m_.planner->space(), plan.trajectory))
+    return Fail(CompliantStatus::kCancelled, "cancelled");
+  return Finish(PhaseStatus::kDone, recovered);
 }
 
 bool CompliantRun::Retreat() {
@@ -220,10 +222,10 @@ bool CompliantRun::Retreat() {
   std::string error;
   const Eigen::Vector3d goal = Tool().translation() + cp_.retreat_m * n_;
   if (!MoveTo(goal, cp_.lift_speed_mps, &error)) {
-    if (m_.cancel.cancelled()) return Fail("cancelled", "cancelled");
-    return Finish("failed", error);
+    if (m_.cancel.cancelled()) return Fail(CompliantStatus::kCancelled, "cancelled");
+    return Finish(PhaseStatus::kFailed, error);
   }
-  return Finish("done");
+  return Finish(PhaseStatus::kDone);
 }
 
 }  // namespace tandem::task::internal

@@ -33,10 +33,11 @@ bool CompliantRun::Push(bool push) {
     std::string error;
     const Eigen::Vector3d back = Tool().translation() + 0.03 * n_ - 0.025 * u;
     if (!MoveTo(back, cp_.approach_speed_mps, &error)) {
-      Fail(m_.cancel.cancelled() ? "cancelled" : "unreachable", error);
+      Fail(m_.cancel.cancelled() ? CompliantStatus::kCancelled : CompliantStatus::kUnreachable,
+           error);
       break;
     }
-    Finish("done", "the fingertips landed on the object; moved back 2.5 cm");
+    Finish(PhaseStatus::kDone, "the fingertips landed on the object; moved back 2.5 cm");
   }
   if (m_.cancel.cancelled()) return false;
   if (ok) ok = PushAlong(u);
@@ -52,7 +53,8 @@ bool CompliantRun::Push(bool push) {
     most = std::max(most, (X_WO[i].translation() - X_WO0_[i].translation()).norm());
   }
   if (most < cp_.moved_success_m) {
-    out_.status = "nothing_moved";
+    out_.status = CompliantStatus::kNothingMoved;
+    ended_ = true;
     out_.reason = "push: no object moved " + Num(100 * cp_.moved_success_m) +
                   " cm or more (most: " + Num(100 * most) + " cm)";
     return false;
@@ -64,7 +66,8 @@ bool CompliantRun::PushAlong(const Eigen::Vector3d& u) {
   Begin("push");
   std::string error;
   if (!MoveTo(Tool().translation() + cp_.push_backoff_m * n_, cp_.approach_speed_mps, &error)) {
-    return m_.cancel.cancelled() ? Fail("cancelled", "cancelled") : Fail("unreachable", error);
+    return m_.cancel.cancelled() ? Fail(CompliantStatus::kCancelled, "cancelled")
+                                 : Fail(CompliantStatus::kUnreachable, error);
   }
   X_d_ = Tool();
   X_d_.linear() = R_d_;
@@ -82,10 +85,11 @@ bool CompliantRun::PushAlong(const Eigen::Vector3d& u) {
     const double f = NormalForce();
     double vn = f > 0.5 ? Comply(f, 0.5) : -0.5 * (TipHeight(X_d_) - h_nominal) / 0.2;
     vn = std::clamp(vn, -cp_.max_servo_speed_mps, cp_.max_servo_speed_mps);
-    if (!ServoTick(u * (ds / m_.p.tick_s) + vn * n_)) return Fail("cancelled", "cancelled");
+    if (!ServoTick(u * (ds / m_.p.tick_s) + vn * n_))
+      return Fail(CompliantStatus::kCancelled, "cancelled");
     Progress(s / length);
   }
-  return Finish("done");
+  return Finish(PhaseStatus::kDone);
 }
 
 }  // namespace tandem::task::internal

@@ -57,9 +57,10 @@ void CompliantRun::Run() {
   const auto& X_WO0 = X_WO0_;
   bool ok = r_.action == "grasp" ? Grasp() : Push(r_.action == "push");
   if (m_.cancel.cancelled()) {
-    out_.status = "cancelled";
+    out_.status = CompliantStatus::kCancelled;
+    ended_ = true;
     out_.reason = "cancelled during " + (phase_ ? out_.phases[*phase_].name : std::string("?"));
-    if (phase_) Finish("cancelled", "cancelled");
+    if (phase_) Finish(PhaseStatus::kCancelled, "cancelled");
     ok = false;
   }
   // The object acted on: the held one, else the one that moved most.
@@ -75,7 +76,16 @@ void CompliantRun::Run() {
     out_.object = m_.scene.objects[held_].name;
     out_.object_moved_m = (X_WO1[held_].translation() - X_WO0[held_].translation()).norm();
   }
-  if (ok && out_.status.empty()) out_.status = "success";
+  if (!ended_) {
+    ended_ = true;
+    out_.status = ok ? CompliantStatus::kSuccess : CompliantStatus::kFailed;
+    // A failure without a cause is a defect: the operator still learns how far it got.
+    if (!ok) {
+      out_.reason =
+          "the action ended without a status after its " +
+          (out_.phases.empty() ? std::string("start") : out_.phases.back().name + " phase");
+    }
+  }
 }
 
 void CompliantRun::Preview(PickPreview& pv) {
@@ -112,11 +122,11 @@ void CompliantRun::Preview(PickPreview& pv) {
   pv.X_WG = X_launch;
   pv.q_pregrasp = q;
   if (m_.cancel.cancelled()) {
-    pv.status = "cancelled";
+    pv.status = PickStatus::kCancelled;
     return;
   }
   if (!plan.ok()) {
-    pv.status = "unreachable";
+    pv.status = PickStatus::kUnreachable;
     pv.reason =
         "launch: " + std::string(planning::StagePlanStatusName(plan.status)) + ": " + plan.reason;
     return;
@@ -139,7 +149,7 @@ void CompliantRun::Preview(PickPreview& pv) {
     const int n = std::max(1, static_cast<int>(std::ceil(len / 0.02)));
     for (int k = 1; k <= n; ++k) add(stroke[i - 1] + (stroke[i] - stroke[i - 1]) * k / n);
   }
-  pv.status = "planned";
+  pv.status = PickStatus::kPlanned;
 }
 
 }  // namespace internal
@@ -152,7 +162,7 @@ CompliantOutcome PickRunner::RunCompliant(
   CompliantOutcome out;
   out.action = request.action;
   if (const std::string why = Invalid(request); !why.empty()) {
-    out.status = "invalid_request";
+    out.status = CompliantStatus::kInvalidRequest;
     out.reason = why;
     return out;
   }
@@ -177,7 +187,7 @@ PickPreview PickRunner::PreviewCompliant(const CompliantRequest& request,
   PickPreview pv;
   pv.grasp_kind = request.action;
   if (const std::string why = Invalid(request); !why.empty()) {
-    pv.status = "invalid_request";
+    pv.status = PickStatus::kInvalidRequest;
     pv.reason = why;
     return pv;
   }

@@ -60,16 +60,19 @@ class CompliantRun {
 
   // ---- phases ----
   void Begin(const std::string& name);
-  bool Finish(const std::string& status, const std::string& reason = "") {
+  bool Finish(PhaseStatus status, const std::string& reason = "") {
     CompliantPhase& ph = out_.phases[*phase_];
     ph.status = status;
     ph.reason = reason;
     ph.sim_time_s = m_.world->time_s() - phase_t0_;
-    return status == "done";
+    return status == PhaseStatus::kDone;
   }
-  bool Fail(const std::string& status, const std::string& reason) {
-    Finish(status == "cancelled" ? "cancelled" : "failed", reason);
-    if (out_.status.empty()) {
+  /** Ends the phase failed; the first failure is the action's status. */
+  bool Fail(CompliantStatus status, const std::string& reason) {
+    Finish(status == CompliantStatus::kCancelled ? PhaseStatus::kCancelled : PhaseStatus::kFailed,
+           reason);
+    if (!ended_) {
+      ended_ = true;
       out_.status = status;
       out_.reason = out_.phases[*phase_].name + ": " + reason;
     }
@@ -195,6 +198,7 @@ class CompliantRun {
   const CompliantRequest& r_;
   const CompliantParams& cp_;
   CompliantOutcome& out_;
+  bool ended_ = false;  // out_.status is decided (the first failure, or success)
   Eigen::Vector3d n_;
   Eigen::Vector3d p_s_;   // the target projected onto the support
   Eigen::Vector3d away_;  // unit, in the plane: from the robot base toward the target

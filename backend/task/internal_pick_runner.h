@@ -26,9 +26,34 @@ namespace internal {
 
 using Clock = std::chrono::steady_clock;
 
-/** A stage plan's status as a stage outcome's ("done" when planned). */
-inline std::string StatusOf(planning::StagePlanStatus s) {
-  return s == planning::StagePlanStatus::kPlanned ? "done" : planning::StagePlanStatusName(s);
+/** A stage plan's status as a stage outcome's (kDone when planned). */
+inline StageStatus StageStatusOf(planning::StagePlanStatus s) {
+  switch (s) {
+    case planning::StagePlanStatus::kPlanned:
+      return StageStatus::kDone;
+    case planning::StagePlanStatus::kUnreachable:
+      return StageStatus::kUnreachable;
+    case planning::StagePlanStatus::kPlanningFailed:
+      return StageStatus::kPlanningFailed;
+    case planning::StagePlanStatus::kCancelled:
+      return StageStatus::kCancelled;
+  }
+  return StageStatus::kPlanningFailed;
+}
+
+/** The pick's end when a stage plan failed with `s` (kPlanned for a plan that did not). */
+inline PickStatus PickStatusOf(planning::StagePlanStatus s) {
+  switch (s) {
+    case planning::StagePlanStatus::kPlanned:
+      return PickStatus::kPlanned;
+    case planning::StagePlanStatus::kUnreachable:
+      return PickStatus::kUnreachable;
+    case planning::StagePlanStatus::kPlanningFailed:
+      return PickStatus::kPlanningFailed;
+    case planning::StagePlanStatus::kCancelled:
+      return PickStatus::kCancelled;
+  }
+  return PickStatus::kPlanningFailed;
 }
 
 /** A base pose with theta wrapped to [-pi, pi). */
@@ -106,9 +131,9 @@ struct PickRunner::Impl {
   bool Follow(const planning::JointSpace& space, const planning::Trajectory& trajectory);
   /** Drive() without the per-call set-up: from Run (drive_if_needed) and Drive. */
   DriveOutcome DriveTo(const DriveRequest& r);
-  /** DriveTo's plan to where `r`'s object can be grasped (BasePlanner::FindPlacement), or a
-   * default path with d's status and reason set when no placement is found. */
-  planning::BasePath PlanReachDrive(const DriveRequest& r, DriveOutcome& d);
+  /** DriveTo's plan to where `r`'s object can be grasped (BasePlanner::FindPlacement), or
+   * nullopt with d's status and reason set when no placement is found. */
+  std::optional<planning::BasePath> PlanReachDrive(const DriveRequest& r, DriveOutcome& d);
   /** How many of the first 48 candidates (up to p.base.enough_grasps) plan a grasp approach
    * from q_at: FindPlacement's score of a base pose. */
   int ReachableGrasps(const std::vector<internal::Candidate>& cands,

@@ -68,7 +68,7 @@ struct EndPoint {
 inline EndPoint EndOf(const PickOutcome& o) {
   EndPoint e;
   for (const auto& st : o.stages) {
-    if (st.status != "done" && st.status != "skipped") {
+    if (st.status != StageStatus::kDone && st.status != StageStatus::kSkipped) {
       e.stage = st.name;
       break;
     }
@@ -80,8 +80,9 @@ inline EndPoint EndOf(const CompliantOutcome& o) {
   EndPoint e;
   for (const auto& ph : o.phases) {
     if (ph.recovery) {
-      if (ph.status == "done") e.recovered.push_back(ph.name);
-    } else if (e.stage.empty() && (ph.status == "failed" || ph.status == "cancelled")) {
+      if (ph.status == PhaseStatus::kDone) e.recovered.push_back(ph.name);
+    } else if (e.stage.empty() &&
+               (ph.status == PhaseStatus::kFailed || ph.status == PhaseStatus::kCancelled)) {
       e.stage = ph.name;
     }
   }
@@ -129,7 +130,8 @@ struct RobotExecutor::Impl {
     {
       std::lock_guard<std::mutex> lock(mu);
       job->info.sim_time_s = outcome.sim_time_s;
-      const bool cancelled = outcome.status == "cancelled" || job->cancel.cancelled();
+      const bool cancelled =
+          outcome.status == decltype(outcome.status)::kCancelled || job->cancel.cancelled();
       const JobState end = cancelled           ? JobState::kCancelled
                            : outcome.success() ? JobState::kDone
                                                : JobState::kFailed;

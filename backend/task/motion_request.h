@@ -8,6 +8,8 @@
 
 #include <string>
 
+#include "task/statuses.h"
+
 namespace tandem::task {
 
 /** One recovery motion. */
@@ -45,19 +47,19 @@ struct MotionParams {
 /** How a recovery motion went. */
 struct MotionOutcome {
   /**
-   * "success"; "blocked" (a jog stopped short before a collision, or home found no path: the
-   * arm stays where it stopped), "at_limit" (a jog clipped to the joint's limit, or already
-   * there), "cancelled" (the e-stop or Cancel: frozen within a tick), "invalid_request" (the
+   * kSuccess; kBlocked (a jog stopped short before a collision, or home found no path: the
+   * arm stays where it stopped), kAtLimit (a jog clipped to the joint's limit, or already
+   * there), kCancelled (the e-stop or Cancel: frozen within a tick), kInvalidRequest (the
    * field in the reason).
    */
-  std::string status;
+  MotionStatus status = MotionStatus::kInvalidRequest;
   std::string reason;
   std::string kind;   ///< MotionKindName
   double moved = 0;   ///< jog: how far the joint moved, rad or m
   double plan_s = 0;  ///< wall time planning (home) or checking (jog)
   double sim_time_s = 0;
   double wall_s = 0;
-  bool success() const { return status == "success"; }
+  bool success() const { return status == MotionStatus::kSuccess; }
 };
 
 }  // namespace tandem::task

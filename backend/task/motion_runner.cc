@@ -81,7 +81,8 @@ class MotionRun {
         break;
     }
     if (m_.cancel.cancelled()) {
-      out_.status = "cancelled";
+      out_.status = MotionStatus::kCancelled;
+      ended_ = true;
       out_.reason = "cancelled during the " + out_.kind + " motion: the arm holds where it is";
     }
   }
@@ -94,8 +95,10 @@ class MotionRun {
     }
   }
 
-  void Done(const std::string& status, const std::string& reason = "") {
-    if (out_.status.empty()) out_.status = status;
+  /** The first call decides the outcome. */
+  void Done(MotionStatus status, const std::string& reason = "") {
+    if (!ended_) out_.status = status;
+    ended_ = true;
     if (out_.reason.empty()) out_.reason = reason;
   }
 
@@ -131,12 +134,12 @@ class MotionRun {
         why += "]";
       }
       m_.target = -1;
-      return Done("blocked", why + "; jog the arm free first");
+      return Done(MotionStatus::kBlocked, why + "; jog the arm free first");
     }
     m_.stage = PickStage::kHome;
     if (!m_.Follow(m_.planner->space(), plan.trajectory)) return;
     m_.target = -1;
-    Done("success", recovered);
+    Done(MotionStatus::kSuccess, recovered);
   }
 
   void Gripper() {
@@ -156,7 +159,7 @@ class MotionRun {
     }
     const double f = m_.Now()[m_.finger_q];
     const bool reached = std::abs(f - goal) < 2e-3;
-    Done("success",
+    Done(MotionStatus::kSuccess,
          reached ? ""
                  : "the fingers stopped at " + internal::Num(200 * f) + " cm apart (on something)");
   }
@@ -167,7 +170,7 @@ class MotionRun {
     if (it == space.names.end()) {
       std::string names;
       for (const auto& n : space.names) names += (names.empty() ? "" : ", ") + n;
-      return Done("invalid_request",
+      return Done(MotionStatus::kInvalidRequest,
                   "motion.joint: '" + r_.joint + "' cannot be jogged (joints: " + names + ")");
     }
     const int k = static_cast<int>(it - space.names.begin());
@@ -176,9 +179,9 @@ class MotionRun {
     const double unit = prismatic ? 0.1 : 1.0;  // m per rad of the jog limits
     const double max_jog = m_.p.motion.max_jog * unit;
     if (!std::isfinite(r_.delta) || r_.delta == 0 || std::abs(r_.delta) > max_jog) {
-      return Done("invalid_request", "motion.delta_rad: must be non-zero and at most " +
-                                         internal::Num(max_jog) + (prismatic ? " m" : " rad") +
-                                         " in magnitude");
+      return Done(MotionStatus::kInvalidRequest, "motion.delta_rad: must be non-zero and at most " +
+                                                     internal::Num(max_jog) +
+                                                     (prismatic ? " m" : " rad") + " in magnitude");
     }
     const int qi = space.q_indices[k];
     std::vector<double> q = m_.Now();
@@ -186,7 +189,7 @@ class MotionRun {
     double to = std::clamp(from + r_.delta, space.lower[k], space.upper[k]);
     std::string note;
     if (std::abs(to - from) < 1e-6) {
-      return Done("at_limit",
+      return Done(MotionStatus::kAtLimit,
                   r_.joint + " is at its " + (r_.delta > 0 ? "upper" : "lower") + " limit (" +
                       internal::Num(r_.delta > 0 ? space.upper[k] : space.lower[k]) + ")");
     }
@@ -212,7 +215,8 @@ class MotionRun {
     }
     out_.plan_s = SecondsSince(t0);
     if (std::abs(free_to - from) < 1e-6) {
-      return Done("blocked", "a jog of " + r_.joint + " would collide at once (" + blocked + ")");
+      return Done(MotionStatus::kBlocked,
+                  "a jog of " + r_.joint + " would collide at once (" + blocked + ")");
     }
     // Slowly, tick by tick.
     const double speed = m_.p.motion.jog_speed * unit;
@@ -229,15 +233,17 @@ class MotionRun {
     }
     out_.moved = m_.Now()[qi] - from;
     if (!blocked.empty()) {
-      return Done("blocked", "stopped " + internal::Num(length) + (prismatic ? " m" : " rad") +
-                                 " along, before a collision (" + blocked + ")");
+      return Done(MotionStatus::kBlocked, "stopped " + internal::Num(length) +
+                                              (prismatic ? " m" : " rad") +
+                                              " along, before a collision (" + blocked + ")");
     }
-    Done("success", note);
+    Done(MotionStatus::kSuccess, note);
   }
 
   PickRunner::Impl& m_;
   const MotionRequest& r_;
   MotionOutcome& out_;
+  bool ended_ = false;  // out_.status is decided (the first Done)
 };
 
 }  // namespace internal

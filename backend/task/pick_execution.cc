@@ -9,7 +9,8 @@
 namespace tandem::task {
 
 using internal::Clock;
-using internal::StatusOf;
+using internal::PickStatusOf;
+using internal::StageStatusOf;
 using planning::ContactMode;
 
 void PickRunner::Impl::ApplyMode(ContactMode m, const Eigen::Isometry3d& X_PO) {
@@ -94,13 +95,13 @@ bool PickRunner::Impl::Execute(const planning::StagePlan& plan) {
   const auto t0 = Clock::now();
   const double sim0 = world->time_s();
   if (!Follow(planner->space(), plan.trajectory)) {
-    so.status = "cancelled";
+    so.status = StageStatus::kCancelled;
     so.reason = "cancelled during the motion";
     so.execute_s = world->time_s() - sim0;
     so.wall_s = SecondsSince(t0);
     return false;
   }
-  so.status = "done";
+  so.status = StageStatus::kDone;
   so.execute_s = world->time_s() - sim0;
   so.wall_s = SecondsSince(t0);
   so.object_p_W = world->ObjectPoses()[target].translation();
@@ -119,7 +120,7 @@ bool PickRunner::Impl::MoveGripper(double finger_m) {
   // Done when the fingers reach the command or stop (the force limit) for a few ticks.
   while (world->time_s() - sim0 < p.gripper_timeout_s && still < 6) {
     if (!Tick(q)) {
-      so.status = "cancelled";
+      so.status = StageStatus::kCancelled;
       so.reason = "cancelled while the gripper moved";
       return false;
     }
@@ -130,7 +131,7 @@ bool PickRunner::Impl::MoveGripper(double finger_m) {
       progress({stage, (world->time_s() - sim0) / p.gripper_timeout_s, world->time_s(), Label(),
                 recovering});
   }
-  so.status = "done";
+  so.status = StageStatus::kDone;
   so.execute_s += world->time_s() - sim0;  // adds to a motion's time when it waits after one
   so.wall_s += SecondsSince(t0);
   so.object_p_W = world->ObjectPoses()[target].translation();
@@ -140,7 +141,7 @@ bool PickRunner::Impl::MoveGripper(double finger_m) {
 bool PickRunner::Impl::PlanFailed(const planning::StagePlan& plan) {
   if (plan.ok()) return false;
   StageOutcome& so = Stage(plan.stage);
-  so.status = StatusOf(plan.status);
+  so.status = StageStatusOf(plan.status);
   so.reason = plan.reason;
   so.method = plan.method;
   so.plan_s = plan.ik_time_s + plan.plan_time_s;
@@ -151,7 +152,7 @@ bool PickRunner::Impl::PlanFailed(const planning::StagePlan& plan) {
     checker->InCollision(plan.q_blocked, p.plan.linear_padding_m, &report);
     for (const auto& pair : report.pairs) so.reason += " [" + pair.a + " - " + pair.b + "]";
   }
-  out->status = so.status;
+  out->status = PickStatusOf(plan.status);
   out->reason = std::string(PickStageName(plan.stage)) + ": " + so.reason;
   return true;
 }

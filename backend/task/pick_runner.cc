@@ -125,7 +125,7 @@ PickPreview PickRunner::Preview(const PickRequest& request, const CancelToken& c
   pv.object = request.object;
   m.target = FindObject(request.object);
   if (m.target < 0) {
-    pv.status = "unknown_object";
+    pv.status = PickStatus::kUnknownObject;
     pv.reason = "object: no object '" + request.object + "' in scene '" + m.scene.name + "'";
     return pv;
   }
@@ -136,7 +136,7 @@ PickPreview PickRunner::Preview(const PickRequest& request, const CancelToken& c
     so.name = PickStageName(s);
     out.stages.push_back(so);
   }
-  out.status = "planned";
+  out.status = PickStatus::kPlanned;
   m.out = &out;
   m.cancel = cancel;
   m.planner->set_seed(request.seed);  // plans as Run will
@@ -145,9 +145,9 @@ PickPreview PickRunner::Preview(const PickRequest& request, const CancelToken& c
   const bool ok = m.SelectAndApproach(request, 0, plan, used);
   m.out = nullptr;
   if (!ok && request.drive_if_needed && m.base && !cancel.cancelled() &&
-      (out.status == "unreachable" || out.status == "planning_failed")) {
+      (out.status == PickStatus::kUnreachable || out.status == PickStatus::kPlanningFailed)) {
     // As Run does: the base drives near the object, then the pick is planned from there.
-    pv.status = "planned";
+    pv.status = PickStatus::kPlanned;
     pv.drive_first = true;
     pv.reason = "no grasp plans from where the base stands (" + out.reason +
                 "): the base drives near the object first";
@@ -155,7 +155,8 @@ PickPreview PickRunner::Preview(const PickRequest& request, const CancelToken& c
     pv.plan_s = SecondsSince(t0);
     return pv;
   }
-  pv.status = ok ? "planned" : (cancel.cancelled() ? "cancelled" : out.status);
+  pv.status =
+      ok ? PickStatus::kPlanned : (cancel.cancelled() ? PickStatus::kCancelled : out.status);
   pv.reason = out.reason;
   pv.grasp_index = used.index;
   pv.grasp_kind = used.kind;
@@ -206,7 +207,7 @@ bool PickRunner::Impl::ExecuteGrasp(const Candidate& used,
     if (CarryAndPlace(p_W_target)) ReleaseRetreatHome(open_m);
     return true;
   }
-  if (!ok || out->status != "grasp_failed") return false;
+  if (!ok || out->status != PickStatus::kGraspFailed) return false;
   // Let go of whatever the fingers touch and go home, so a retry or the next job starts clean.
   return ReleaseRetreatHome(open_m);
 }
@@ -221,12 +222,12 @@ bool PickRunner::Impl::Attempts(const PickRequest& request, const Eigen::Vector3
   Candidate last;
   bool drove = false;
   for (int attempt = 1;; ++attempt) {
-    o.status = "success";
+    o.status = PickStatus::kSuccess;
     planning::GraspApproachPlan approach;
     Candidate used;
     const bool ok = SelectAndApproach(request, min_index, approach, used);
     if (!ok && attempt == 1 && !drove && request.drive_if_needed && base && !cancel.cancelled() &&
-        (o.status == "unreachable" || o.status == "planning_failed")) {
+        (o.status == PickStatus::kUnreachable || o.status == PickStatus::kPlanningFailed)) {
       // No grasp plans from where the base stands (the back row): drive, then plan again.
       drove = true;
       o.grasps_tried = 0;
@@ -238,7 +239,7 @@ bool PickRunner::Impl::Attempts(const PickRequest& request, const Eigen::Vector3
     }
     if (!ok && attempt > 1 && !cancel.cancelled()) {
       // No further grasp to try: the pick failed at the last executed grasp's lift.
-      o.status = "grasp_failed";
+      o.status = PickStatus::kGraspFailed;
       o.reason = o.failed_attempts.back() + "; no further grasp: " + o.reason;
       o.failed_attempts.pop_back();
       o.stages = std::move(last_stages);
@@ -282,7 +283,7 @@ PickOutcome PickRunner::Run(const PickRequest& request, const CancelToken& cance
   if (m.target < 0) {
     std::string names;
     for (const auto& o : m.scene.objects) names += (names.empty() ? "" : ", ") + o.name;
-    out.status = "unknown_object";
+    out.status = PickStatus::kUnknownObject;
     out.reason = "object: no object '" + request.object + "' in scene '" + m.scene.name +
                  "' (objects: " + names + ")";
     return out;
@@ -304,13 +305,15 @@ PickOutcome PickRunner::Run(const PickRequest& request, const CancelToken& cance
 
   const bool placing = m.Attempts(request, p_W_target);
   if (cancel.cancelled()) {
-    out.status = "cancelled";
-    out.reason = std::string("cancelled during ") +
-                 (out.drive && out.drive->status == "cancelled" ? "drive" : PickStageName(m.stage));
+    out.status = PickStatus::kCancelled;
+    out.reason =
+        std::string("cancelled during ") +
+        (out.drive && out.drive->status == DriveStatus::kCancelled ? "drive"
+                                                                   : PickStageName(m.stage));
   } else {
     m.world->Settle(m.p.settle_s);
   }
-  m.Judge(p_W_target, placing && out.status == "success", toppled0, fell0);
+  m.Judge(p_W_target, placing && out.status == PickStatus::kSuccess, toppled0, fell0);
   if (m.attached) m.ApplyMode(ContactMode::kFree);
   if (m.base) out.base = Wrapped(m.base->Pose(m.Now()));
   out.sim_time_s = m.world->time_s() - sim0;

@@ -23,6 +23,7 @@
 #include "sim/sim_world.h"
 #include "task/compliant_action.h"
 #include "task/motion_request.h"
+#include "task/statuses.h"
 
 namespace tandem::task {
 namespace internal {
@@ -128,11 +129,10 @@ PickRunnerParams PickRunnerParamsFor(const scene::RobotModel& robot, PickRunnerP
 struct StageOutcome {
   std::string name;
   /**
-   * "done", "unreachable", "planning_failed", "grasp_failed", "cancelled", "skipped";
-   * "place_failed" on the release (the object stayed in the hand) or the lowering (it ended
+   * kPlaceFailed marks the release (the object stayed in the hand) or the lowering (it ended
    * off the target) of a pick whose place the judge failed.
    */
-  std::string status = "skipped";
+  StageStatus status = StageStatus::kSkipped;
   std::string reason;
   /** "cartesian", the planner's name, or "gripper". */
   std::string method;
@@ -153,12 +153,12 @@ struct MinorCollision {
 /** The outcome of a drive of the base. */
 struct DriveOutcome {
   /**
-   * "done" (at the target), "unreachable" (no base pose reaches the object; the base did not
-   * move), "blocked" (every path to the target collides: the base drove the straight path to
-   * its last collision-free state and stopped there), "cancelled" (stopped within one tick
-   * where it was), "unknown_object", "invalid_request" (the field in the reason).
+   * kDone (at the target), kUnreachable (no base pose reaches the object; the base did not
+   * move), kBlocked (every path to the target collides: the base drove the straight path to
+   * its last collision-free state and stopped there), kCancelled (stopped within one tick
+   * where it was), kUnknownObject, kInvalidRequest (the field in the reason).
    */
-  std::string status;
+  DriveStatus status = DriveStatus::kInvalidRequest;
   std::string reason;
   /** "straight" or "rotate_drive_rotate" (planning::BasePath), empty when nothing ran. */
   std::string method;
@@ -175,33 +175,33 @@ struct DriveOutcome {
   /** Distance driven from the start to `base`, m, and the turn, rad (>= 0). */
   double distance_m = 0;
   double turn_rad = 0;
-  bool success() const { return status == "done"; }
+  bool success() const { return status == DriveStatus::kDone; }
 };
 
 /** The outcome of PointHead. */
 struct HeadOutcome {
   /**
-   * "done" (the camera looks at the point), "out_of_limits" (turned as far as the limits
-   * allow), "unreachable" (no aim exists; the head did not move), "cancelled",
-   * "invalid_request" (a point that is not finite, a robot without a head; in the reason).
+   * kDone (the camera looks at the point), kOutOfLimits (turned as far as the limits
+   * allow), kUnreachable (no aim exists; the head did not move), kCancelled,
+   * kInvalidRequest (a point that is not finite, a robot without a head; in the reason).
    */
-  std::string status;
+  HeadStatus status = HeadStatus::kInvalidRequest;
   std::string reason;
   double pan_rad = 0, tilt_rad = 0;  ///< the head joints at the end
   double error_rad = 0;  ///< angle between the viewing axis and the ray to the point at the aim
   double sim_time_s = 0;
   double wall_s = 0;
-  bool success() const { return status == "done"; }
+  bool success() const { return status == HeadStatus::kDone; }
 };
 
 /** The outcome of a pick, judged by physics. */
 struct PickOutcome {
   /**
-   * "success" (lifted, and placed when a place ran), or the first failure: "unknown_object",
-   * "no_grasps", "unreachable", "planning_failed", "grasp_failed", "place_failed",
-   * "cancelled".
+   * kSuccess (lifted, and placed when a place ran), or the first failure: kUnknownObject,
+   * kNoGrasps, kUnreachable, kPlanningFailed, kGraspFailed, kPlaceFailed, kCancelled,
+   * kInvalidRequest. Never kPlanned.
    */
-  std::string status;
+  PickStatus status = PickStatus::kInvalidRequest;
   std::string reason;
   std::string object;
   int grasp_index = -1;  ///< index of the grasp used, -1 for an explicit or no grasp
@@ -229,7 +229,7 @@ struct PickOutcome {
   double select_s = 0;  ///< wall time of grasp generation and selection
   double sim_time_s = 0;
   double wall_s = 0;
-  bool success() const { return status == "success"; }
+  bool success() const { return status == PickStatus::kSuccess; }
 };
 
 /** Progress of a run, once per control tick. */
@@ -256,8 +256,8 @@ struct PickProgress {
  * take for the same request, and the tool's path through pre-grasp, approach and lift.
  */
 struct PickPreview {
-  /** "planned", or the status Run would end with ("unknown_object", "unreachable", ...). */
-  std::string status;
+  /** kPlanned, or the status Run would end with (kUnknownObject, kUnreachable, ...). */
+  PickStatus status = PickStatus::kInvalidRequest;
   std::string reason;
   std::string object;
   int grasp_index = -1;  ///< pass it as PickRequest::grasp_index to run this grasp
@@ -274,7 +274,7 @@ struct PickPreview {
   bool drive_first = false;
   Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();  ///< the grasp's tool pose
   double plan_s = 0;                                       ///< wall time of selection and planning
-  bool ok() const { return status == "planned"; }
+  bool ok() const { return status == PickStatus::kPlanned; }
 };
 
 /**

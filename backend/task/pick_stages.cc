@@ -51,7 +51,7 @@ bool PickRunner::Impl::SelectAndApproach(const PickRequest& r, int min_index,
     error = "grasp: no candidate of '" + scene.objects[target].name + "' left to try";
   }
   if (cands.empty()) {
-    out->status = "no_grasps";
+    out->status = PickStatus::kNoGrasps;
     out->reason = error;
     out->select_s = SecondsSince(t0);
     return false;
@@ -90,8 +90,8 @@ bool PickRunner::Impl::LiftAndCheck() {
   if (!out->lifted) {
     const double dz =
         world->ObjectPoses()[target].translation().z() - scene.table.X_WT.translation().z();
-    Stage(PickStage::kLift).status = "grasp_failed";
-    out->status = "grasp_failed";
+    Stage(PickStage::kLift).status = StageStatus::kGraspFailed;
+    out->status = PickStatus::kGraspFailed;
     out->reason = "lift: the object is " + std::to_string(dz * 100).substr(0, 5) +
                   " cm above the table, fingers touching it: left " +
                   (world->ObjectTouchesLink(target, p.sim.left_finger_link) ? "yes" : "no") +
@@ -173,8 +173,8 @@ void PickRunner::Impl::Judge(const Eigen::Vector3d& p_W_target, bool placing,
   const bool on_table = std::abs(p_WO.z() - p_W_target.z()) < 0.02;
   out->placed = out->place_error_m <= p.place_tolerance_m && on_table && !in_hand &&
                 (out->upright || !out->started_upright);
-  if (!out->placed && out->status == "success") {
-    out->status = "place_failed";
+  if (!out->placed && out->status == PickStatus::kSuccess) {
+    out->status = PickStatus::kPlaceFailed;
     out->reason = "place: the object ended " + std::to_string(out->place_error_m * 100) +
                   " cm from the target" + (on_table ? "" : ", not resting on the table") +
                   (in_hand ? ", still in the hand" : "") +
@@ -184,7 +184,7 @@ void PickRunner::Impl::Judge(const Eigen::Vector3d& p_W_target, bool placing,
     const std::string at = PickStageName(in_hand ? PickStage::kRelease : PickStage::kLower);
     for (auto& st : out->stages) {
       if (st.name != at) continue;
-      st.status = "place_failed";
+      st.status = StageStatus::kPlaceFailed;
       st.reason = out->reason;
     }
   }

@@ -129,13 +129,6 @@ void RobotExecutor::Impl::ProcessCompliant(const std::shared_ptr<Job>& job) {
     return std::make_pair(p.label, (i + f) / static_cast<double>(phases.size()));
   });
   CompliantOutcome outcome = runner->RunCompliant(request, job->cancel, progress);
-  if (outcome.status.empty()) {
-    // A defect, not an outcome: the operator still learns how far the action got.
-    outcome.status = "failed";
-    outcome.reason =
-        "the action ended without a status after its " +
-        (outcome.phases.empty() ? std::string("start") : outcome.phases.back().name + " phase");
-  }
   End(job, std::move(outcome), &JobInfo::compliant_outcome);
 }
 

@@ -84,12 +84,12 @@ void Print(const CompliantOutcome& o) {
   std::printf(
       "%-5s %-14s object %-12s lifted %d in_bin %d moved %.3f m contact %.1f N at %.4f m "
       "support peak %.1f N sim %.1f s wall %.1f s  %s\n",
-      o.action.c_str(), o.status.c_str(), o.object.c_str(), o.lifted, o.in_bin, o.object_moved_m,
-      o.contact_force_N, o.contact_height_m, o.peak_support_force_N, o.sim_time_s, o.wall_s,
-      o.reason.c_str());
+      o.action.c_str(), task::StatusName(o.status), o.object.c_str(), o.lifted, o.in_bin,
+      o.object_moved_m, o.contact_force_N, o.contact_height_m, o.peak_support_force_N, o.sim_time_s,
+      o.wall_s, o.reason.c_str());
   for (const auto& p : o.phases) {
-    std::printf("    %-13s %-9s %5.2f s peak %6.1f N  %s\n", p.name.c_str(), p.status.c_str(),
-                p.sim_time_s, p.peak_force_N, p.reason.c_str());
+    std::printf("    %-13s %-9s %5.2f s peak %6.1f N  %s\n", p.name.c_str(),
+                task::StatusName(p.status), p.sim_time_s, p.peak_force_N, p.reason.c_str());
   }
 }
 
@@ -111,7 +111,7 @@ TEST(CompliantRunnerTest, GraspsABoxFromItsTopExactlyAndWithError) {
     const CompliantOutcome o = RunOn(w, s, [&](const PickRunner& r) {
       return WithError(TopOf(r, 0), err, dir, err > 0 ? 5 * M_PI / 180 : 0);
     });
-    EXPECT_EQ(o.status, "success") << o.reason;
+    EXPECT_EQ(o.status, task::CompliantStatus::kSuccess) << o.reason;
     EXPECT_TRUE(o.lifted);
     EXPECT_EQ(o.object, "box");
     EXPECT_GE(o.contact_force_N, PickRunnerParams{}.compliant.contact_force_N);
@@ -132,7 +132,7 @@ TEST(CompliantRunnerTest, GraspsObjectsOfTheArmTableScene) {
     ASSERT_FALSE(object.name.empty());
     const scene::Scene s = Alone(w.scene, object, 0.55, 0.0, 0.2);
     const CompliantOutcome o = RunOn(w, s, [](const PickRunner& r) { return TopOf(r, 0); });
-    EXPECT_EQ(o.status, "success") << o.reason;
+    EXPECT_EQ(o.status, task::CompliantStatus::kSuccess) << o.reason;
     EXPECT_TRUE(o.lifted);
     EXPECT_LT(o.peak_support_force_N, kMaxSupportForce_N);
   }
@@ -180,7 +180,7 @@ TEST(CompliantRunnerTest, PushMovesAnObjectAwayFromTheBaseAndPullTowardIt) {
             runner.RunCompliant(WithError(TopOf(runner, 0, action), err, 1.0, 5 * M_PI / 180));
         Print(o);
         p1 = runner.world().ObjectPoses()[0].translation();
-        EXPECT_EQ(o.status, "success") << o.reason;
+        EXPECT_EQ(o.status, task::CompliantStatus::kSuccess) << o.reason;
         EXPECT_EQ(o.object, s.objects[0].name);
         // Away from the base (at the world origin) for a push, toward it for a pull.
         const double radial = (p1 - p0).head<2>().dot(p0.head<2>().normalized());
@@ -211,10 +211,10 @@ TEST(CompliantRunnerTest, CancelFreezesTheArmWithinOneTick) {
             cancel.Cancel();
           }
         });
-    EXPECT_EQ(o.status, "cancelled") << o.reason;
+    EXPECT_EQ(o.status, task::CompliantStatus::kCancelled) << o.reason;
     ASSERT_FALSE(q_at_cancel.empty());
     EXPECT_EQ(runner.world().joint_positions(), q_at_cancel);
-    EXPECT_EQ(o.phases.back().status, "cancelled");
+    EXPECT_EQ(o.phases.back().status, task::PhaseStatus::kCancelled);
   }
 }
 
@@ -227,7 +227,7 @@ TEST(CompliantRunnerTest, BadFieldsAreInvalidRequestsNamingTheField) {
     r.support_d = -kTableTop_m;
     spoil(r);
     const CompliantOutcome o = runner.RunCompliant(r);
-    EXPECT_EQ(o.status, "invalid_request");
+    EXPECT_EQ(o.status, task::CompliantStatus::kInvalidRequest);
     EXPECT_TRUE(o.phases.empty());
     return o.reason;
   };
@@ -255,14 +255,14 @@ TEST(CompliantRunnerTest, BadFieldsAreInvalidRequestsNamingTheField) {
   CompliantRequest far;
   far.target_W = {2.0, 0.0, kTableTop_m};
   far.support_d = -kTableTop_m;
-  EXPECT_EQ(runner.RunCompliant(far).status, "unreachable");
+  EXPECT_EQ(runner.RunCompliant(far).status, task::CompliantStatus::kUnreachable);
 }
 
 TEST(CompliantRunnerTest, OutcomeJsonHasThePhasesAndUnits) {
   CompliantOutcome o;
   o.action = "grasp";
-  o.status = "success";
-  o.phases.push_back({"launch", "done", "", 1.5, 0});
+  o.status = task::CompliantStatus::kSuccess;
+  o.phases.push_back({"launch", task::PhaseStatus::kDone, "", 1.5, 0});
   const auto j = CompliantOutcomeJson(o);
   EXPECT_EQ(j["status"], "success");
   EXPECT_TRUE(j["success"].get<bool>());
@@ -282,7 +282,7 @@ TEST(CompliantRunnerTest, GraspTrialsReachTheReadmeFigures) {
   for (const auto& t : r.trials) {
     if (!t.success) {
       std::printf("  failed: %-10s error %d: %s %s\n", t.object.c_str(), t.with_error,
-                  t.outcome.status.c_str(), t.outcome.reason.c_str());
+                  task::StatusName(t.outcome.status), t.outcome.reason.c_str());
     }
   }
   EXPECT_EQ(r.exact_trials, 25);
@@ -299,8 +299,8 @@ TEST(CompliantRunnerTest, GraspTrialsRunsThePaperExperimentOnce) {
   const GraspTrialsResult r = RunGraspTrials(p);
   for (const auto& t : r.trials) {
     std::printf("%-10s error %d (%.1f cm, %.1f deg): %s %s\n", t.object.c_str(), t.with_error,
-                100 * t.position_error_m, t.axis_error_rad * 180 / M_PI, t.outcome.status.c_str(),
-                t.outcome.reason.c_str());
+                100 * t.position_error_m, t.axis_error_rad * 180 / M_PI,
+                task::StatusName(t.outcome.status), t.outcome.reason.c_str());
   }
   EXPECT_EQ(r.exact_trials, 5);
   EXPECT_EQ(r.error_trials, 5);

@@ -140,7 +140,8 @@ TEST(ExperimentTest, OneSceneTwoObjectsRunsTheWholeProtocol) {
         t.selection.rect.height, t.selection.strokes, t.selection.iou,
         t.selection.iou_trace.front(), t.fit_status.c_str(), t.fit_model.c_str(), t.fitness,
         1e3 * t.position_error_m, t.status.c_str(), t.lifted, t.placed, t.grasps_planned,
-        t.grasps_executed, t.drive_status.c_str(), t.reason.c_str());
+        t.grasps_executed, t.drive_status ? task::StatusName(*t.drive_status) : "",
+        t.reason.c_str());
     // The selection ran: visible object, a rectangle around its box, one IoU per request,
     // strokes until the target or the budget.
     ASSERT_TRUE(t.visible);

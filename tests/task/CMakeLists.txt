@@ -21,3 +21,8 @@ tandem_target_warnings(pick_outcome_test)
 add_test(NAME pick_outcome_shuffled
   COMMAND pick_outcome_test --gtest_shuffle --gtest_random_seed=7)
 set_tests_properties(pick_outcome_shuffled PROPERTIES LABELS "integration;slow" TIMEOUT 1500)
+
+# The outcomes' typed statuses and their API words.
+tandem_add_test(statuses_test LABELS unit
+  SOURCES statuses_test.cc
+  LIBS tandem::task)

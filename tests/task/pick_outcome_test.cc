@@ -68,7 +68,8 @@ Judged PickAndJudge(const Loaded& w, const std::string& name, uint64_t seed) {
   const PickOutcome& o = j.outcome;
   const sim::SimWorld& world = runner.world();
   j.final_poses = world.ObjectPoses();
-  if (!o.success()) j.failures.push_back("status " + o.status + ": " + o.reason);
+  if (!o.success())
+    j.failures.push_back(std::string("status ") + task::StatusName(o.status) + ": " + o.reason);
   if (!o.lifted) j.failures.push_back("not lifted");
   if (!o.placed || !(o.place_error_m >= 0 && o.place_error_m <= 0.03)) {
     j.failures.push_back("placed " + std::to_string(o.place_error_m) + " m from its target");
@@ -90,7 +91,9 @@ Judged PickAndJudge(const Loaded& w, const std::string& name, uint64_t seed) {
   // A failed pick says where: never every stage done beside a failure.
   if (!o.success()) {
     bool marked = false;
-    for (const auto& s : o.stages) marked = marked || (s.status != "done" && s.status != "skipped");
+    for (const auto& s : o.stages)
+      marked = marked ||
+               (s.status != task::StageStatus::kDone && s.status != task::StageStatus::kSkipped);
     if (!marked) j.failures.push_back("failed with every stage 'done'");
   }
   return j;
@@ -108,9 +111,9 @@ TEST_P(PickOutcomeTest, PickedPlacedAndReleasedWithoutDisturbingTheTable) {
     std::printf(
         "%-15s seed %llu  %-12s grasp %d (%s, %d tried) place %.1f mm, neighbours "
         "<= %.1f mm, sim %.1f s wall %.1f s%s\n",
-        name.c_str(), static_cast<unsigned long long>(seed), o.status.c_str(), o.grasp_index,
-        o.grasp_kind.c_str(), o.grasps_tried, 1e3 * o.place_error_m, 1e3 * j.neighbour_move_m,
-        o.sim_time_s, o.wall_s, j.failures.empty() ? "  WHOLE" : "");
+        name.c_str(), static_cast<unsigned long long>(seed), task::StatusName(o.status),
+        o.grasp_index, o.grasp_kind.c_str(), o.grasps_tried, 1e3 * o.place_error_m,
+        1e3 * j.neighbour_move_m, o.sim_time_s, o.wall_s, j.failures.empty() ? "  WHOLE" : "");
     for (const auto& f : j.failures) std::printf("    - %s\n", f.c_str());
     whole += j.failures.empty() ? 1 : 0;
     lifted += o.lifted ? 1 : 0;

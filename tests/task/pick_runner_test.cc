@@ -27,13 +27,14 @@ void Print(const PickOutcome& o) {
   std::printf(
       "%-15s %-14s lifted %d placed %d grasp %d (%s, %d tried) minor %zu major %zu "
       "sim %.1f s wall %.1f s  %s\n",
-      o.object.c_str(), o.status.c_str(), o.lifted, o.placed, o.grasp_index, o.grasp_kind.c_str(),
-      o.grasps_tried, o.minor_collisions.size(), o.major_collisions.size(), o.sim_time_s, o.wall_s,
-      o.reason.c_str());
+      o.object.c_str(), task::StatusName(o.status), o.lifted, o.placed, o.grasp_index,
+      o.grasp_kind.c_str(), o.grasps_tried, o.minor_collisions.size(), o.major_collisions.size(),
+      o.sim_time_s, o.wall_s, o.reason.c_str());
   for (const auto& s : o.stages) {
     std::printf("    %-9s %-15s %-10s plan %6.1f ms  run %5.2f s  object at (%.3f %.3f %.3f)  %s\n",
-                s.name.c_str(), s.status.c_str(), s.method.c_str(), 1e3 * s.plan_s, s.execute_s,
-                s.object_p_W.x(), s.object_p_W.y(), s.object_p_W.z(), s.reason.c_str());
+                s.name.c_str(), task::StatusName(s.status), s.method.c_str(), 1e3 * s.plan_s,
+                s.execute_s, s.object_p_W.x(), s.object_p_W.y(), s.object_p_W.z(),
+                s.reason.c_str());
   }
   for (const auto& c : o.minor_collisions) {
     std::printf("    minor: %s - %s in %s at %.2f s\n", c.link.c_str(), c.body.c_str(),
@@ -59,9 +60,9 @@ TEST(PickRunnerTest, EachHouseholdObjectOfTheDefaultSceneIsLifted) {
     if (o.drive) {
       std::printf(
           "    drive %s to (%.3f %.3f %.3f), %d grasps reachable, plan %.0f ms, %.2f s  %s\n",
-          o.drive->status.c_str(), o.drive->base.x_m, o.drive->base.y_m, o.drive->base.theta_rad,
-          o.drive->grasps_reachable, 1e3 * o.drive->plan_s, o.drive->sim_time_s,
-          o.drive->reason.c_str());
+          task::StatusName(o.drive->status), o.drive->base.x_m, o.drive->base.y_m,
+          o.drive->base.theta_rad, o.drive->grasps_reachable, 1e3 * o.drive->plan_s,
+          o.drive->sim_time_s, o.drive->reason.c_str());
     }
     // The back row must drive; the front row is picked from where the base stands (the pick
     // drives only when none of its grasps plans from here).
@@ -69,7 +70,7 @@ TEST(PickRunnerTest, EachHouseholdObjectOfTheDefaultSceneIsLifted) {
     if (back_row) {
       EXPECT_TRUE(o.drove);
       ASSERT_TRUE(o.drive.has_value());
-      EXPECT_EQ(o.drive->status, "done") << o.drive->reason;
+      EXPECT_EQ(o.drive->status, task::DriveStatus::kDone) << o.drive->reason;
       EXPECT_GT(o.base.x_m, 0.02);  // nearer the table than it started
       EXPECT_TRUE(o.drive->contacts.empty());
       // The base stands where the outcome says, and the pick's home stage left it there.
@@ -94,7 +95,7 @@ TEST(PickRunnerTest, EachHouseholdObjectOfTheDefaultSceneIsLifted) {
     const size_t ran = o.success() ? o.stages.size() : 4;  // pregrasp .. lift
     for (size_t i = 0; i < ran; ++i) {
       const StageOutcome& s = o.stages[i];
-      EXPECT_EQ(s.status, "done") << s.name << ": " << s.reason;
+      EXPECT_EQ(s.status, task::StageStatus::kDone) << s.name << ": " << s.reason;
       EXPECT_FALSE(s.method.empty()) << s.name;
       EXPECT_GT(s.execute_s, 0.0) << s.name;
       if (s.method != "gripper") {
@@ -106,14 +107,16 @@ TEST(PickRunnerTest, EachHouseholdObjectOfTheDefaultSceneIsLifted) {
     // "done" beside a failed status; a failed place is marked on the release or the lowering.
     if (!o.success()) {
       const bool marked = std::any_of(o.stages.begin(), o.stages.end(), [](const StageOutcome& s) {
-        return s.status != "done" && s.status != "skipped";
+        return s.status != task::StageStatus::kDone && s.status != task::StageStatus::kSkipped;
       });
       EXPECT_TRUE(marked) << object.name << ": " << o.status << " with every stage done";
     }
-    if (o.status == "place_failed") {
+    if (o.status == task::PickStatus::kPlaceFailed) {
       const auto& release = o.stages[static_cast<size_t>(planning::PickStage::kRelease)];
       const auto& lower = o.stages[static_cast<size_t>(planning::PickStage::kLower)];
-      EXPECT_TRUE(release.status == "place_failed" || lower.status == "place_failed") << o.reason;
+      EXPECT_TRUE(release.status == task::StageStatus::kPlaceFailed ||
+                  lower.status == task::StageStatus::kPlaceFailed)
+          << o.reason;
     }
   }
   std::printf("placed back within 3 cm: %d of %zu\n", placed, w.scene.objects.size());
@@ -134,9 +137,10 @@ TEST(PickRunnerTest, DriveIntoTheTableIsBlockedAndLeavesTheRobotWhereItStopped) 
     EXPECT_EQ(p.label, "drive");
     ++ticks;
   });
-  std::printf("drive %s at (%.3f %.3f %.3f) after %.2f s, %d ticks: %s\n", d.status.c_str(),
-              d.base.x_m, d.base.y_m, d.base.theta_rad, d.sim_time_s, ticks, d.reason.c_str());
-  EXPECT_EQ(d.status, "blocked");
+  std::printf("drive %s at (%.3f %.3f %.3f) after %.2f s, %d ticks: %s\n",
+              task::StatusName(d.status), d.base.x_m, d.base.y_m, d.base.theta_rad, d.sim_time_s,
+              ticks, d.reason.c_str());
+  EXPECT_EQ(d.status, task::DriveStatus::kBlocked);
   EXPECT_NE(d.reason.find("table"), std::string::npos) << d.reason;  // names what it hit
   EXPECT_GT(ticks, 10);
   // It drove towards the table and stopped short of it.
@@ -157,7 +161,7 @@ TEST(PickRunnerTest, DriveIntoTheTableIsBlockedAndLeavesTheRobotWhereItStopped) 
   // The next drive starts from there: back where it came from.
   request.base = planning::BasePose{0.0, 0.0, 0.0};
   const DriveOutcome back = runner.Drive(request);
-  EXPECT_EQ(back.status, "done") << back.reason;
+  EXPECT_EQ(back.status, task::DriveStatus::kDone) << back.reason;
   EXPECT_NEAR(back.distance_m, d.base.x_m, 1e-9);
   EXPECT_DOUBLE_EQ(Joint(w, runner.world().joint_positions(), "base_x_joint"), 0.0);
   const std::string json = app::DriveOutcomeJson(back).dump(2);
@@ -178,7 +182,7 @@ TEST(PickRunnerTest, CancelStopsTheBaseWithinOneTickAndTheNextDriveGoesOn) {
       q_at_cancel = runner.world().joint_positions();
     }
   });
-  EXPECT_EQ(d.status, "cancelled") << d.reason;
+  EXPECT_EQ(d.status, task::DriveStatus::kCancelled) << d.reason;
   ASSERT_FALSE(q_at_cancel.empty());
   const auto& q = runner.world().joint_positions();
   for (size_t i = 0; i < q.size(); ++i) EXPECT_DOUBLE_EQ(q[i], q_at_cancel[i]) << i;
@@ -186,7 +190,7 @@ TEST(PickRunnerTest, CancelStopsTheBaseWithinOneTickAndTheNextDriveGoesOn) {
   EXPECT_GT(d.distance_m, 0.0);
   // Re-entrant: the same request, uncancelled, gets there from where the base stopped.
   const DriveOutcome again = runner.Drive(request);
-  EXPECT_EQ(again.status, "done") << again.reason;
+  EXPECT_EQ(again.status, task::DriveStatus::kDone) << again.reason;
   EXPECT_GE(again.grasps_reachable, 1);
   EXPECT_NEAR(again.base.x_m, again.target.x_m, 1e-9);
   EXPECT_NEAR(again.base.y_m, again.target.y_m, 1e-9);
@@ -202,7 +206,7 @@ TEST(PickRunnerTest, HeadLooksAtAnObjectInPhysics) {
     EXPECT_EQ(p.label, "head");
     ++ticks;
   });
-  ASSERT_EQ(h.status, "done") << h.reason;
+  ASSERT_EQ(h.status, task::HeadStatus::kDone) << h.reason;
   EXPECT_GT(ticks, 1);
   EXPECT_GT(h.sim_time_s, 0.0);
   // The camera's optical axis (+z) passes through the bowl, as physics now holds the head.
@@ -214,7 +218,7 @@ TEST(PickRunnerTest, HeadLooksAtAnObjectInPhysics) {
   EXPECT_GT(p_C.z(), 0.3);
   EXPECT_LT(std::hypot(p_C.x(), p_C.y()) / p_C.z(), 2e-3);
   EXPECT_GT(h.pan_rad, 0.1);  // the bowl stands to the left (y 0.30 m)
-  EXPECT_EQ(runner.PointHead({NAN, 0, 0}).status, "invalid_request");
+  EXPECT_EQ(runner.PointHead({NAN, 0, 0}).status, task::HeadStatus::kInvalidRequest);
 }
 
 TEST(PickRunnerTest, BadDriveRequestsAndNoDriveAreStatuses) {
@@ -223,17 +227,17 @@ TEST(PickRunnerTest, BadDriveRequestsAndNoDriveAreStatuses) {
   DriveRequest both;
   both.base = planning::BasePose{0.1, 0, 0};
   both.reach_object = "wood_bowl";
-  EXPECT_EQ(runner.Drive(both).status, "invalid_request");
-  EXPECT_EQ(runner.Drive(DriveRequest{}).status, "invalid_request");
+  EXPECT_EQ(runner.Drive(both).status, task::DriveStatus::kInvalidRequest);
+  EXPECT_EQ(runner.Drive(DriveRequest{}).status, task::DriveStatus::kInvalidRequest);
   DriveRequest nan;
   nan.base = planning::BasePose{NAN, 0, 0};
   const DriveOutcome n = runner.Drive(nan);
-  EXPECT_EQ(n.status, "invalid_request");
+  EXPECT_EQ(n.status, task::DriveStatus::kInvalidRequest);
   EXPECT_NE(n.reason.find("x_m"), std::string::npos) << n.reason;
   DriveRequest teapot;
   teapot.reach_object = "teapot";
   const DriveOutcome t = runner.Drive(teapot);
-  EXPECT_EQ(t.status, "unknown_object");
+  EXPECT_EQ(t.status, task::DriveStatus::kUnknownObject);
   EXPECT_NE(t.reason.find("reach_object"), std::string::npos) << t.reason;
   EXPECT_DOUBLE_EQ(runner.base_pose().x_m, 0.0);
 }
@@ -258,7 +262,8 @@ TEST(PickRunnerTest, GraspFiveCentimetresToTheSideReportsFailure) {
   Print(o);
   EXPECT_FALSE(o.lifted);
   EXPECT_FALSE(o.success());
-  EXPECT_EQ(o.status, "grasp_failed") << o.reason;  // executed, and judged by physics
+  EXPECT_EQ(o.status, task::PickStatus::kGraspFailed)
+      << o.reason;  // executed, and judged by physics
   EXPECT_FALSE(o.reason.empty());
 }
 
@@ -270,7 +275,7 @@ TEST(PickRunnerTest, PlaceEndsWithinThreeCentimetresOfTheTarget) {
   request.place_xy_W = Eigen::Vector2d(0.55, -0.20);  // a free spot nearer the robot
   const PickOutcome o = runner.Run(request);
   Print(o);
-  ASSERT_EQ(o.status, "success") << o.reason;
+  ASSERT_EQ(o.status, task::PickStatus::kSuccess) << o.reason;
   EXPECT_TRUE(o.placed);
   EXPECT_TRUE(o.upright);
   EXPECT_LE(o.place_error_m, 0.03);
@@ -291,13 +296,13 @@ TEST(PickRunnerTest, UnknownObjectAndGraspOutOfRangeAreStatusesNamingTheField) {
   PickRequest request;
   request.object = "teapot";
   PickOutcome o = runner.Run(request);
-  EXPECT_EQ(o.status, "unknown_object");
+  EXPECT_EQ(o.status, task::PickStatus::kUnknownObject);
   EXPECT_NE(o.reason.find("object"), std::string::npos) << o.reason;
   EXPECT_NE(o.reason.find("soup_can"), std::string::npos) << o.reason;  // lists what exists
   request.object = "soup_can";
   request.grasp_index = 100000;
   o = runner.Run(request);
-  EXPECT_EQ(o.status, "no_grasps");
+  EXPECT_EQ(o.status, task::PickStatus::kNoGrasps);
   EXPECT_NE(o.reason.find("grasp"), std::string::npos) << o.reason;
   EXPECT_FALSE(o.lifted);
 }
@@ -316,13 +321,13 @@ TEST(PickRunnerTest, CancelStopsTheArmWithinOneTick) {
       q_at_cancel = runner.world().joint_positions();
     }
   });
-  EXPECT_EQ(o.status, "cancelled");
+  EXPECT_EQ(o.status, task::PickStatus::kCancelled);
   ASSERT_FALSE(q_at_cancel.empty());
   // Not one more tick of motion after the one in which the cancel came.
   const auto& q = runner.world().joint_positions();
   for (size_t i = 0; i < q.size(); ++i) EXPECT_DOUBLE_EQ(q[i], q_at_cancel[i]) << i;
-  EXPECT_EQ(o.stages[0].status, "cancelled");
-  EXPECT_EQ(o.stages[1].status, "skipped");
+  EXPECT_EQ(o.stages[0].status, task::StageStatus::kCancelled);
+  EXPECT_EQ(o.stages[1].status, task::StageStatus::kSkipped);
 }
 
 }  // namespace

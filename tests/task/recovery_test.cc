@@ -73,7 +73,7 @@ TEST(RecoveryTest, JogMovesOneJointSlowlyWithinItsLimitsAndHomeBringsTheArmBack)
     last = q;
     last_t = p.sim_time_s;
   });
-  EXPECT_EQ(o.status, "success") << o.reason;
+  EXPECT_EQ(o.status, task::MotionStatus::kSuccess) << o.reason;
   EXPECT_NEAR(runner.world().joint_positions()[qi] - q0, 0.3, 0.01);
   EXPECT_NEAR(o.moved, 0.3, 0.01);
   // Slowly: about MotionParams::jog_speed (0.25 rad/s), never at the URDF's 2 rad/s.
@@ -87,20 +87,21 @@ TEST(RecoveryTest, JogMovesOneJointSlowlyWithinItsLimitsAndHomeBringsTheArmBack)
   }
   // Past the limit: clipped there; at the limit: refused with the limit named.
   const MotionOutcome to_limit = runner.RunMotion(Jog("elbow_flex_joint", 0.5));
-  EXPECT_EQ(to_limit.status, "success") << to_limit.reason;
+  EXPECT_EQ(to_limit.status, task::MotionStatus::kSuccess) << to_limit.reason;
   const int ei = QIndex(*w.robot, "elbow_flex_joint");
   if (std::abs(runner.world().joint_positions()[ei]) < 1e-3) {
     const MotionOutcome at = runner.RunMotion(Jog("elbow_flex_joint", 0.1));
-    EXPECT_EQ(at.status, "at_limit") << at.reason;
+    EXPECT_EQ(at.status, task::MotionStatus::kAtLimit) << at.reason;
     EXPECT_NE(at.reason.find("upper limit"), std::string::npos) << at.reason;
   }
-  EXPECT_EQ(runner.RunMotion(Jog("no_such_joint", 0.1)).status, "invalid_request");
-  EXPECT_EQ(runner.RunMotion(Jog(joint, 2.0)).status, "invalid_request");
+  EXPECT_EQ(runner.RunMotion(Jog("no_such_joint", 0.1)).status,
+            task::MotionStatus::kInvalidRequest);
+  EXPECT_EQ(runner.RunMotion(Jog(joint, 2.0)).status, task::MotionStatus::kInvalidRequest);
   // Home: every planning joint back at the home pose, nothing touched.
   MotionRequest home;
   home.kind = MotionRequest::Kind::kHome;
   const MotionOutcome h = runner.RunMotion(home);
-  EXPECT_EQ(h.status, "success") << h.reason;
+  EXPECT_EQ(h.status, task::MotionStatus::kSuccess) << h.reason;
   for (const auto& name : joints) {
     const int k = QIndex(*w.robot, name);
     EXPECT_NEAR(runner.world().joint_positions()[k], w.q_home[k], 0.02) << name;
@@ -121,15 +122,15 @@ TEST(RecoveryTest, AJogNeverDrivesTheArmIntoTheTable) {
       for (int i = 0; i < 6; ++i) {
         const MotionOutcome o = runner.RunMotion(Jog(joint, 0.5 * sign));
         SCOPED_TRACE(joint + " " + std::to_string(sign) + " #" + std::to_string(i) + ": " +
-                     o.status + " " + o.reason);
-        std::printf("%-20s %+.1f #%d: %-8s %s\n", joint.c_str(), 0.5 * sign, i, o.status.c_str(),
-                    o.reason.c_str());
+                     task::StatusName(o.status) + " " + o.reason);
+        std::printf("%-20s %+.1f #%d: %-8s %s\n", joint.c_str(), 0.5 * sign, i,
+                    task::StatusName(o.status), o.reason.c_str());
         EXPECT_FALSE(Touching(runner));
-        if (o.status == "blocked") {
+        if (o.status == task::MotionStatus::kBlocked) {
           ++blocked;
           EXPECT_NE(o.reason.find(" - "), std::string::npos);
         }
-        if (o.status != "success") break;
+        if (o.status != task::MotionStatus::kSuccess) break;
       }
     }
   }
@@ -143,10 +144,10 @@ TEST(RecoveryTest, GripperOpensAndCloses) {
   MotionRequest g;
   g.kind = MotionRequest::Kind::kGripper;
   g.open = false;
-  EXPECT_EQ(runner.RunMotion(g).status, "success");
+  EXPECT_EQ(runner.RunMotion(g).status, task::MotionStatus::kSuccess);
   EXPECT_LT(runner.world().joint_positions()[fi], 0.003);
   g.open = true;
-  EXPECT_EQ(runner.RunMotion(g).status, "success");
+  EXPECT_EQ(runner.RunMotion(g).status, task::MotionStatus::kSuccess);
   EXPECT_GT(runner.world().joint_positions()[fi], 0.04);
 }
 
@@ -207,7 +208,8 @@ TEST(RecoveryTest, AGraspThatFailsItsLiftEndsTheJobAtTheLiftWithItsRecoveryRepor
   ASSERT_TRUE(end);
   ASSERT_TRUE(end->compliant_outcome);
   EXPECT_EQ(end->state, JobState::kFailed) << end->message;
-  EXPECT_EQ(end->compliant_outcome->status, "grasp_failed") << end->compliant_outcome->reason;
+  EXPECT_EQ(end->compliant_outcome->status, task::CompliantStatus::kGraspFailed)
+      << end->compliant_outcome->reason;
   EXPECT_EQ(end->stage, "lift");
   EXPECT_EQ(end->failed_stage, "lift");
   EXPECT_EQ(end->recovered, (std::vector<std::string>{"release", "retreat", "home"}));
@@ -251,7 +253,7 @@ TEST(RecoveryTest, AConfirmFirstCompliantActionPlansItsLaunchAndWaitsForConfirm)
   ASSERT_TRUE(awaiting);
   ASSERT_EQ(awaiting->state, JobState::kAwaitingConfirmation) << awaiting->message;
   ASSERT_TRUE(awaiting->preview);
-  EXPECT_EQ(awaiting->preview->status, "planned");
+  EXPECT_EQ(awaiting->preview->status, task::PickStatus::kPlanned);
   EXPECT_EQ(awaiting->preview->grasp_kind, "push");
   // The path goes to the launch pose, then down and along the push (12 cm) at table height.
   const auto& path = awaiting->preview->tool_path_W;
