@@ -120,15 +120,9 @@ std::string ExperimentToJson(const ExperimentResult& r) {
                       {"unsettled", sc.unsettled}});
   j["scenes"] = scenes;
   json trials = json::array();
-  std::map<std::string, ExperimentTally> by_object, by_scene;
-  ExperimentTally all;
-  for (const auto& t : r.trials) {
-    by_object[t.object].Add(t);
-    by_scene[t.scene].Add(t);
-    all.Add(t);
-    trials.push_back(TrialJson(t));
-  }
+  for (const auto& t : r.trials) trials.push_back(TrialJson(t));
   j["trials"] = trials;
+  const auto [by_object, by_scene, all] = experiment::TallyTrials(r);
   json per_object = json::object(), per_scene = json::object();
   for (const auto& [k, v] : by_object) per_object[k] = TallyJson(v);
   for (const auto& [k, v] : by_scene) per_scene[k] = TallyJson(v);

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -214,6 +215,13 @@ struct ExperimentTally {
   double iou_rect = 0, iou = 0, segment_ms = 0, fit_ms = 0, pick_s = 0;
   void Add(const ExperimentTrial& trial);
 };
+
+/** A run's tallies: per object, per scene (by name) and over all trials. */
+struct ExperimentTallies {
+  std::map<std::string, ExperimentTally> by_object, by_scene;
+  ExperimentTally all;
+};
+ExperimentTallies TallyTrials(const ExperimentResult& result);
 
 /** Object names in the order of the run's trials (first appearance). */
 std::vector<std::string> ObjectOrder(const ExperimentResult& result);

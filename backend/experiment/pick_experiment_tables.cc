@@ -55,17 +55,21 @@ std::vector<std::string> ObjectOrder(const ExperimentResult& r) {
   return names;
 }
 
+ExperimentTallies TallyTrials(const ExperimentResult& r) {
+  ExperimentTallies t;
+  for (const auto& trial : r.trials) {
+    t.by_object[trial.object].Add(trial);
+    t.by_scene[trial.scene].Add(trial);
+    t.all.Add(trial);
+  }
+  return t;
+}
+
 std::string ExperimentTables(const ExperimentResult& r) {
   std::string s;
   char line[512];
   const std::vector<std::string> objects = ObjectOrder(r);
-  std::map<std::string, ExperimentTally> by_object, by_scene;
-  ExperimentTally all;
-  for (const auto& t : r.trials) {
-    by_object[t.object].Add(t);
-    by_scene[t.scene].Add(t);
-    all.Add(t);
-  }
+  auto [by_object, by_scene, all] = TallyTrials(r);  // operator[] below
   s += "Pick success per object (paper 000 Fig. 6 top: the object lifted >= 5 cm in both "
        "fingers, judged by physics)\n";
   std::snprintf(line, sizeof line, "%-15s", "object");
