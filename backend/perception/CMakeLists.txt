@@ -35,3 +35,9 @@ set_source_files_properties(object_fitter.cc PROPERTIES COMPILE_OPTIONS -Wno-arr
 # (internal_facet_steps.cc, OpenCV's mean shift), PCL's integral-image normals and RANSAC
 # plane in internal_facet_pcl.cc only.
 target_sources(tandem_perception PRIVATE facets.cc internal_facet_steps.cc internal_facet_pcl.cc)
+# The perceived world model (issue 12): supports, fitted objects, and the rest as occupancy
+# in an OctoMap (Debian liboctomap-dev), included by world_model.cc only.
+find_package(octomap REQUIRED)
+target_sources(tandem_perception PRIVATE world_model.cc)
+target_include_directories(tandem_perception SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(tandem_perception PRIVATE ${OCTOMAP_LIBRARIES})

@@ -3,6 +3,7 @@ add_library(tandem_scene
   mesh_loader.cc
   robot_model.cc
   kinematics.cc
+  body_boxes.cc
   world.cc
   world_json.cc
   resources.cc

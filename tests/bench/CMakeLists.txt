@@ -53,3 +53,11 @@ target_link_libraries(facet_bench PRIVATE tandem::perception tandem::sensor tand
 target_compile_definitions(facet_bench PRIVATE
   TANDEM_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 tandem_target_warnings(facet_bench)
+
+# The perceived world model (issue 12): one update per 640x480 snapshot, step by step.
+find_package(octomap REQUIRED)
+add_executable(world_model_bench world_model_bench.cc)
+target_link_libraries(world_model_bench PRIVATE
+  tandem::perception tandem::sensor tandem::scene tandem::render ${OCTOMAP_LIBRARIES})
+target_include_directories(world_model_bench SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+tandem_target_warnings(world_model_bench)

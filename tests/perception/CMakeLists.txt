@@ -24,3 +24,7 @@ tandem_add_test(grabcut_figures_test LABELS integration
   SOURCES grabcut_figures_test.cc
   LIBS tandem::perception ${OpenCV_LIBS})
 target_include_directories(grabcut_figures_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+# Issue 12: the perceived world model on the default scene as the head camera sees it.
+tandem_add_test(world_model_test LABELS integration
+  SOURCES world_model_test.cc
+  LIBS tandem::perception tandem::sensor tandem::scene)
