@@ -14,7 +14,7 @@ JOBS="${TANDEM_JOBS:-2}"
 DEBIAN_PACKAGES=(
   build-essential cmake ninja-build ccache pkg-config git
   libeigen3-dev libassimp-dev liburdfdom-dev libtinyxml-dev
-  libpcl-dev libopencv-dev libbullet-dev libompl-dev liboctomap-dev
+  libpcl-dev libopencv-dev libbullet-dev libompl-dev liboctomap-dev libdynamicedt3d-dev
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libgles-dev
   libpng-dev libturbojpeg0-dev libsqlite3-dev sqlite3
   libcpp-httplib-dev libssl-dev zlib1g-dev libbrotli-dev nlohmann-json3-dev

@@ -37,7 +37,10 @@ set_source_files_properties(object_fitter.cc PROPERTIES COMPILE_OPTIONS -Wno-arr
 target_sources(tandem_perception PRIVATE facets.cc internal_facet_steps.cc internal_facet_pcl.cc)
 # The perceived world model (issue 12): supports, fitted objects, and the rest as occupancy
 # in an OctoMap (Debian liboctomap-dev), included by world_model.cc only.
+# Its distance field for collision checks is DynamicEDT3D (Debian libdynamicedt3d-dev).
 find_package(octomap REQUIRED)
+find_package(dynamicEDT3D REQUIRED)
 target_sources(tandem_perception PRIVATE world_model.cc)
-target_include_directories(tandem_perception SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(tandem_perception PRIVATE ${OCTOMAP_LIBRARIES})
+target_include_directories(tandem_perception SYSTEM PRIVATE
+  ${OCTOMAP_INCLUDE_DIRS} ${DYNAMICEDT3D_INCLUDE_DIRS})
+target_link_libraries(tandem_perception PRIVATE ${OCTOMAP_LIBRARIES} ${DYNAMICEDT3D_LIBRARIES})

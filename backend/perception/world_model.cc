@@ -1,8 +1,10 @@
 // The perceived world model: supports from RANSAC planes with their inlier hull
 // (cv::convexHull), fitted objects, and the rest as an OctoMap occupancy tree with free space
-// cleared along the camera rays. The only file that includes OctoMap.
+// cleared along the camera rays, and a distance field over it (DynamicEDT3D) for collision
+// checks. The only file that includes OctoMap.
 #include "perception/world_model.h"
 
+#include <dynamicEDT3D/dynamicEDTOctomap.h>
 #include <octomap/OcTree.h>
 
 #include <Eigen/Eigenvalues>
@@ -121,10 +123,13 @@ void WorldModelParams::Validate() const {
   range("plane_min_inliers", plane_min_inliers, 10, 1e7);
   range("explained_margin_m", explained_margin_m, 0, 0.1);
   range("free_height_m", free_height_m, 0, 5);
+  range("max_distance_m", max_distance_m, 0.05, 1);
+  range("field_margin_m", field_margin_m, 0, 2);
+  range("field_height_m", field_height_m, 0.1, 3);
 }
 
 struct WorldModel::Occupancy3d {
-  explicit Occupancy3d(double resolution) : tree(resolution) {}
+  explicit Occupancy3d(double resolution) : tree(resolution) { tree.enableChangeDetection(true); }
   /**
    * Forgets leaves: barely free (log-odds -0.01), so the next frame that sees something there
    * decides. (OctoMap's deleteNode asserts on pruned leaves, hence no deletion.)
@@ -132,8 +137,13 @@ struct WorldModel::Occupancy3d {
   void Forget(const std::vector<octomap::OcTreeNode*>& leaves) {
     for (octomap::OcTreeNode* n : leaves) n->setLogOdds(-0.01f);
     tree.updateInnerOccupancy();
+    field.reset();  // edits in place escape the change detection: rebuild the field
   }
   octomap::OcTree tree;
+  /** The distance field over the support, and the support's plane it was built for. */
+  std::unique_ptr<DynamicEDTOctomap> field;
+  SupportSurface field_plane;
+  Eigen::AlignedBox3d field_box;
 };
 
 WorldModel::WorldModel(const WorldModelParams& params) : params_(params) {
@@ -284,6 +294,9 @@ WorldModelUpdate WorldModel::Update(const Snapshot& snap, const std::vector<Orie
   }
   InsertOccupancy(world, snap.X_WC.translation(), support, up);
   up.occupancy_ms = sw.ms();
+  sw = Stopwatch();
+  RefreshField();
+  up.field_ms = sw.ms();
   up.total_ms = total.ms();
   return up;
 }
@@ -323,6 +336,7 @@ int WorldModel::AddObject(PerceivedObject object) {
     if (object.Explains(c, params_.explained_margin_m)) explained.push_back(&*it);
   }
   occupancy_->Forget(explained);
+  RefreshField();
   objects_.push_back(std::move(object));
   return objects_.back().id;
 }
@@ -367,6 +381,60 @@ void WorldModel::ClearBox(const Eigen::Vector3d& min_W, const Eigen::Vector3d& m
     if (tree.isNodeOccupied(*it)) leaves.push_back(&*it);
   }
   occupancy_->Forget(leaves);
+  RefreshField();
+}
+
+void WorldModel::RefreshField() {
+  Occupancy3d& o = *occupancy_;
+  const PerceivedSupport* top = nullptr;
+  for (const auto& s : supports_) {
+    if (s.hull_W.size() >= 3 && (top == nullptr || s.height_m > top->height_m)) top = &s;
+  }
+  if (top == nullptr) {
+    o.field.reset();
+    return;
+  }
+  const bool same = o.field && SamePlane(o.field_plane, top->plane);
+  if (!same) {
+    Eigen::AlignedBox3d box;
+    for (const auto& p : top->hull_W) box.extend(p);
+    const double m = params_.field_margin_m;
+    box.min() -= Eigen::Vector3d(m, m, 0.05);
+    box.max() += Eigen::Vector3d(m, m, params_.field_height_m);
+    const auto f = [](const Eigen::Vector3d& p) {
+      return octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                              static_cast<float>(p.z()));
+    };
+    o.field = std::make_unique<DynamicEDTOctomap>(static_cast<float>(params_.max_distance_m),
+                                                  &o.tree, f(box.min()), f(box.max()),
+                                                  /*treatUnknownAsOccupied=*/false);
+    o.field_plane = top->plane;
+    o.field_box = box;
+  }
+  o.field->update(true);
+  o.tree.resetChangeDetection();
+}
+
+double WorldModel::ObstacleDistance(const Eigen::Vector3d& p_W) const {
+  const Occupancy3d& o = *occupancy_;
+  if (!o.field || !o.field_box.contains(p_W)) return params_.max_distance_m;
+  const float d = o.field->getDistance(octomap::point3d(
+      static_cast<float>(p_W.x()), static_cast<float>(p_W.y()), static_cast<float>(p_W.z())));
+  return d < 0 ? params_.max_distance_m : std::min<double>(d, params_.max_distance_m);
+}
+
+bool WorldModel::SpheresHitObstacles(const std::vector<Sphere>& spheres, double padding_m) const {
+  return std::any_of(spheres.begin(), spheres.end(), [&](const Sphere& s) {
+    const double r = s.radius_m + padding_m;
+    // A support is solid below its plane (within its hull); a fitted object is its box.
+    for (const auto& sup : supports_) {
+      if (sup.plane.Height(s.center_W) < r && sup.OverHull(s.center_W, r)) return true;
+    }
+    for (const auto& obj : objects_) {
+      if (obj.Explains(s.center_W, r)) return true;
+    }
+    return ObstacleDistance(s.center_W) < r;
+  });
 }
 
 std::vector<Eigen::Vector3d> WorldModel::OccupiedVoxels() const {

@@ -64,10 +64,14 @@ struct WorldModelParams {
   int plane_min_inliers = 1500;  ///< fewer: no support from this frame
   /**
    * Free space is recorded up to this height above the frame's support (the arm's workspace
-   * over the table); the air above stays unknown, which halves the cost of an update. 0: all
-   * along the rays.
+   * over the table); the air above stays unknown. 0: all along the rays.
    */
   double free_height_m = 0.6;
+  /** The distance field: distances are clamped here, m (0.05..1). */
+  double max_distance_m = 0.3;
+  /** The field's extent over the support: its hull grown by this, and up to field_height_m. */
+  double field_margin_m = 0.3;
+  double field_height_m = 1.0;
   /** Points closer than this to a support (and over its hull) or to an object are explained. */
   double explained_margin_m = 0.015;
   /** Throws std::invalid_argument naming the field out of range. */
@@ -82,7 +86,7 @@ struct WorldModelUpdate {
   int on_objects = 0;     ///< explained by a fitted object
   int occupied = 0;       ///< the rest: marked occupied
   bool support_found = false;
-  double self_filter_ms = 0, planes_ms = 0, occupancy_ms = 0, total_ms = 0;
+  double self_filter_ms = 0, planes_ms = 0, occupancy_ms = 0, field_ms = 0, total_ms = 0;
 };
 
 /** What the model says of a point. */
@@ -122,6 +126,19 @@ class WorldModel {
   bool SphereHitsOccupied(const Eigen::Vector3d& c_W, double radius_m) const;
   /** Forgets the occupied voxels inside the axis-aligned box (a grasped object's, attached). */
   void ClearBox(const Eigen::Vector3d& min_W, const Eigen::Vector3d& max_W);
+  /**
+   * Distance from p_W to the nearest occupied voxel's center, m, from a distance field kept
+   * over the support (its hull grown by field_margin_m, from just under it to field_height_m
+   * above; DynamicEDT3D). max_distance_m when farther, or outside the field, or before any
+   * support was seen.
+   */
+  double ObstacleDistance(const Eigen::Vector3d& p_W) const;
+  /**
+   * Whether a sphere comes closer than its radius plus padding_m to what the robot perceived:
+   * an occupied voxel, a support (solid below its plane, within its hull) or a fitted object's
+   * box.
+   */
+  bool SpheresHitObstacles(const std::vector<Sphere>& spheres, double padding_m = 0) const;
   /** Centers of the occupied voxels, world. */
   std::vector<Eigen::Vector3d> OccupiedVoxels() const;
   /** Voxels known (free or occupied). */
@@ -144,6 +161,8 @@ class WorldModel {
    * marks the unexplained ends occupied. */
   void InsertOccupancy(const std::vector<Eigen::Vector3d>& world, const Eigen::Vector3d& origin_W,
                        const PerceivedSupport* support, WorldModelUpdate& up);
+  /** Brings the distance field up to date with the occupancy (rebuilt over a new support). */
+  void RefreshField();
   WorldModelParams params_;
   std::vector<PerceivedSupport> supports_;
   std::vector<PerceivedObject> objects_;

@@ -14,8 +14,12 @@
 
 namespace tandem::scene {
 
-/** Throws std::invalid_argument for q of the wrong size or a negative padding. */
+/**
+ * `link_of` (when given) gets each box's link index (robot.links() order). Throws
+ * std::invalid_argument for q of the wrong size or a negative padding.
+ */
 std::vector<OrientedBox> RobotBodyBoxes(const RobotModel& robot, std::span<const double> q,
-                                        const Eigen::Isometry3d& X_WB, double padding_m);
+                                        const Eigen::Isometry3d& X_WB, double padding_m,
+                                        std::vector<int>* link_of = nullptr);
 
 }  // namespace tandem::scene

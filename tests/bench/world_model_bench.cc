@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@
 #include "render/render_thread.h"
 #include "scene/body_boxes.h"
 #include "sensor/head_camera.h"
+#include "sim/collision_checker.h"
 
 namespace {
 
@@ -33,16 +35,21 @@ double Median(std::vector<double> v) {
 }
 
 struct Steps {
-  std::vector<double> self, planes, occupancy, total;
+  std::vector<double> self, planes, occupancy, field, insert, total;
   void Add(const tp::WorldModelUpdate& u) {
     self.push_back(u.self_filter_ms);
     planes.push_back(u.planes_ms);
     occupancy.push_back(u.occupancy_ms);
+    field.push_back(u.field_ms);
+    insert.push_back(u.self_filter_ms + u.planes_ms + u.occupancy_ms);
     total.push_back(u.total_ms);
   }
   void Print(const char* what) const {
-    std::printf("%-28s median %6.1f ms | self-filter %5.1f, plane + hull %5.1f, occupancy %5.1f\n",
-                what, Median(total), Median(self), Median(planes), Median(occupancy));
+    std::printf(
+        "%-24s self-filter + plane + octomap %6.1f ms (%4.1f + %4.1f + %5.1f) | distance field "
+        "%5.1f | all %6.1f\n",
+        what, Median(insert), Median(self), Median(planes), Median(occupancy), Median(field),
+        Median(total));
   }
 };
 
@@ -87,7 +94,8 @@ int main(int argc, char** argv) {
       last.support_found ? "found" : "none", kept.KnownVoxels(), kept.OccupiedVoxels().size());
   fresh.Print("update, fresh model");
   again.Print("update, model holds it");
-  std::printf("target: an update under 60 ms: %s\n", Median(fresh.total) < 60 ? "met" : "NOT met");
+  std::printf("target: self-filter + planes + octomap insert under 60 ms: %s\n",
+              Median(fresh.insert) < 60 ? "met" : "NOT met");
 
   // The same at 1 cm voxels.
   tp::WorldModelParams fine;
@@ -124,6 +132,59 @@ int main(int argc, char** argv) {
   }
   std::printf("baseline: octomap insertPointCloud of the same %zu points, median %6.1f ms\n",
               scan.size(), Median(base));
-  std::printf("ratio update / baseline: %.2fx\n", Median(fresh.total) / Median(base));
+  std::printf("ratio (self-filter + plane + octomap) / baseline: %.2fx\n",
+              Median(fresh.insert) / Median(base));
+
+  // Collision checks at random arm configurations: the robot's link boxes as covering spheres
+  // against the world model (what the robot perceived) vs sim::CollisionChecker (Bullet, the
+  // true meshes and poses: the current checker), each timed per call, in the same run.
+  tandem::sim::CollisionChecker truth(w.scene, *w.robot, {w.q_home});
+  std::mt19937_64 rng(1);
+  std::vector<std::vector<double>> qs(1000, w.q_home);
+  for (auto& q : qs) {
+    for (const auto& name : tandem::testing::ArmJoints()) {
+      const auto& j = w.robot->joints()[*w.robot->FindJoint(name)];
+      q[j.q_index] = std::uniform_real_distribution<double>(j.lower, j.upper)(rng);
+    }
+  }
+  // As the true-mesh checker disables pairs in contact at home, links whose boxes touch the
+  // model at home (the base over the perceived floor) are left out.
+  std::vector<int> link_of;
+  std::vector<bool> skip(w.robot->links().size(), false);
+  const auto home =
+      tandem::scene::RobotBodyBoxes(*w.robot, w.q_home, w.scene.robot.X_WB, 0, &link_of);
+  for (size_t i = 0; i < home.size(); ++i) {
+    if (kept.SpheresHitObstacles(tandem::CoveringSpheres(home[i]), 0.01)) skip[link_of[i]] = true;
+  }
+  int skipped = 0;
+  for (bool b : skip) skipped += b;
+  std::vector<double> t_model, t_truth;
+  int hits_model = 0, hits_truth = 0, agree = 0;
+  for (const auto& q : qs) {
+    tandem::Stopwatch sw;
+    std::vector<tandem::Sphere> spheres;
+    const auto boxes = tandem::scene::RobotBodyBoxes(*w.robot, q, w.scene.robot.X_WB, 0, &link_of);
+    for (size_t i = 0; i < boxes.size(); ++i) {
+      if (skip[link_of[i]]) continue;
+      const auto c = tandem::CoveringSpheres(boxes[i]);
+      spheres.insert(spheres.end(), c.begin(), c.end());
+    }
+    const bool m = kept.SpheresHitObstacles(spheres, 0.01);
+    t_model.push_back(1e3 * sw.ms());
+    sw = tandem::Stopwatch();
+    const bool t = truth.InCollision(q, 0.01);
+    t_truth.push_back(1e3 * sw.ms());
+    hits_model += m;
+    hits_truth += t;
+    agree += m == t;
+  }
+  std::printf(
+      "collision check, %zu random arm configurations, 1 cm padding: world model %.1f us "
+      "median (target < 50 us), true-mesh Bullet checker %.1f us (%.2fx); in collision: "
+      "model %d, truth %d, agree %d (the model checks no self-collision and knows only what the "
+      "camera saw, the truth checks both against the true meshes; %d links touching the model "
+      "at home left out)\n",
+      qs.size(), Median(t_model), Median(t_truth), Median(t_model) / Median(t_truth), hits_model,
+      hits_truth, agree, skipped);
   return 0;
 }

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 #include "../test_utilities/default_world.h"
 #include "render/render_thread.h"
@@ -105,6 +106,46 @@ TEST(WorldModel, ObjectsAreOccupiedAndTheRaysToTheTableAreFree) {
   // Under the middle of the table top nothing was seen.
   const Eigen::Vector3d under = s.w.scene.table.X_WT * Eigen::Vector3d(0, 0, -0.15);
   EXPECT_EQ(wm.At(under), Occupancy::kUnknown);
+}
+
+TEST(WorldModel, TheDistanceFieldAndSphereChecksSeeWhatTheCameraSaw) {
+  Seen s = SeeDefaultScene(false);
+  WorldModel wm;
+  wm.Update(s.snap, s.body);
+  const double far = wm.params().max_distance_m;
+  // 3 cm over the highest occupied voxel on each object the nearest obstacle is that voxel;
+  // high over the table and out of the field it is "far".
+  const std::vector<Eigen::Vector3d> voxels = wm.OccupiedVoxels();
+  for (const auto& o : s.w.scene.objects) {
+    const Eigen::AlignedBox3f b = o.mesh->Bounds();
+    std::optional<Eigen::Vector3d> top;
+    for (const auto& v : voxels) {
+      const Eigen::Vector3f v_O = (o.X_WO.inverse() * v).cast<float>();
+      if (b.exteriorDistance(v_O) < 0.01f && (!top || v.z() > top->z())) top = v;
+    }
+    ASSERT_TRUE(top) << o.name;
+    EXPECT_LT(wm.ObstacleDistance(*top + Eigen::Vector3d(0, 0, 0.03)), 0.03 + 0.02) << o.name;
+  }
+  const Eigen::Vector3d high = s.w.scene.table.X_WT * Eigen::Vector3d(0, 0, 0.9);
+  EXPECT_GT(wm.ObstacleDistance(high), 0.2);
+  EXPECT_EQ(wm.ObstacleDistance({50, 50, 50}), far);
+  // A sphere in the table top hits the support; a small one in the air over it does not.
+  const Eigen::Vector3d in_table = s.w.scene.table.X_WT * Eigen::Vector3d(0.1, 0.1, -0.01);
+  EXPECT_TRUE(wm.SpheresHitObstacles({{in_table, 0.02}}));
+  EXPECT_FALSE(wm.SpheresHitObstacles({{high, 0.02}}));
+  // Covering spheres of a box contain its corners.
+  OrientedBox box;
+  box.X_WB = Eigen::Translation3d(1, 2, 3) * Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ());
+  box.half_extents_m = Eigen::Vector3d(0.2, 0.03, 0.05);
+  const auto spheres = CoveringSpheres(box);
+  EXPECT_GE(spheres.size(), 4u);
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d corner = box.X_WB * box.half_extents_m.cwiseProduct(Eigen::Vector3d(
+                                                  c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1));
+    bool covered = false;
+    for (const auto& sp : spheres) covered |= (corner - sp.center_W).norm() <= sp.radius_m + 1e-9;
+    EXPECT_TRUE(covered) << c;
+  }
 }
 
 TEST(WorldModel, TheSelfFilterDropsThePointsOnTheRobotsBody) {
