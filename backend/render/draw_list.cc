@@ -322,7 +322,8 @@ std::vector<DrawItem> BuildSceneDrawList(const scene::Scene& scene, const scene:
   }
   if (options.include_objects) {
     for (const scene::SceneObject& object : scene.objects) {
-      if (object.mesh) {
+      // An invisible object (a simulator honesty check) is in physics only.
+      if (object.mesh && object.visible) {
         items.push_back(ObjectItem(object, options));
       }
     }

@@ -82,6 +82,11 @@ double JsonField::NumberIn(double lo, double hi) const {
   return v;
 }
 
+bool JsonField::Bool() const {
+  if (!value_.is_boolean()) Fail(std::string("must be true or false, got ") + value_.type_name());
+  return value_.get<bool>();
+}
+
 std::string JsonField::String() const {
   if (!value_.is_string()) {
     Fail("expected a string, got " + Brief(value_));

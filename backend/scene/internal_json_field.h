@@ -36,6 +36,8 @@ class JsonField {
   /** A number in [lo, hi]. */
   double NumberIn(double lo, double hi) const;
   std::string String() const;
+  /** A boolean; fails naming the path for another type. */
+  bool Bool() const;
   /** An array of exactly n numbers. */
   Eigen::VectorXd Numbers(int n) const;
   /** An array of 4 numbers in [0, 1]. */

@@ -216,7 +216,8 @@ Eigen::Isometry3d OnTable(const JsonField& f, const Table& table, const TriMesh&
 }
 
 SceneObject ParseObject(const JsonField& f, const Table& table, ParseContext& ctx) {
-  f.RequireObject({"name", "mesh", "scale", "pose", "on_table", "mass_kg", "rgba", "material"});
+  f.RequireObject({"name", "mesh", "scale", "pose", "on_table", "mass_kg", "rgba", "material",
+                   "visible", "physical"});
   SceneObject o;
   if (f.Has("scale")) {
     o.scale = ParseScale(f.Get("scale"));
@@ -245,6 +246,9 @@ SceneObject ParseObject(const JsonField& f, const Table& table, ParseContext& ct
   if (f.Has("material")) {
     o.material = ParseMaterial(f.Get("material"), o);
   }
+  if (f.Has("visible")) o.visible = f.Get("visible").Bool();
+  if (f.Has("physical")) o.physical = f.Get("physical").Bool();
+  if (!o.visible && !o.physical) f.Fail("an object neither visible nor physical is not there");
   return o;
 }
 

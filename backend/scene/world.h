@@ -34,6 +34,13 @@ struct SceneObject {
   Material material = Material::kOpaque;
   /** Label in rendered label images: 1-based index of the object in Scene::objects. */
   uint16_t label = 0;
+  /**
+   * Honesty checks of the simulator (issue 12): an invisible object is in physics but the
+   * camera does not see it; a non-physical one is seen but physics does not have it (nothing
+   * touches it and it does not fall). Scene files: "visible": false, "physical": false.
+   */
+  bool visible = true;
+  bool physical = true;
 };
 
 /** A table: a top of size_m (x, y) and thickness at height_m (top surface), on four legs. */

@@ -44,6 +44,8 @@ json ObjectToJson(const SceneObject& o) {
   if (o.scale != Eigen::Vector3d::Ones()) {
     j["scale"] = {o.scale.x(), o.scale.y(), o.scale.z()};
   }
+  if (!o.visible) j["visible"] = false;
+  if (!o.physical) j["physical"] = false;
   return j;
 }
 

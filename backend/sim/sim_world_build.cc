@@ -132,10 +132,16 @@ void SimWorld::Impl::AddObjects(const scene::Scene& scene) {
     }
     ObjectBody ob;
     ob.X_CO = Eigen::Translation3d(-p_OC);
-    const double mass = o.mass_kg > 0 ? o.mass_kg : 0.1;
+    // A non-physical object (an honesty check: seen, not there) is a static body that
+    // collides with nothing.
+    const double mass = !o.physical ? 0.0 : o.mass_kg > 0 ? o.mass_kg : 0.1;
     ob.body =
         AddBody(std::move(compound), mass, internal::ToBt(o.X_WO * Eigen::Translation3d(p_OC)),
                 kObject, static_cast<int>(i), p.object_friction);
+    if (!o.physical) {
+      world.removeRigidBody(ob.body);
+      world.addRigidBody(ob.body, btBroadphaseProxy::StaticFilter, 0);
+    }
     ob.body->setRollingFriction(btScalar(p.object_rolling_friction));
     ob.body->setSpinningFriction(btScalar(p.object_rolling_friction));
     ob.body->setSleepingThresholds(btScalar(p.sleep_linear_mps), btScalar(p.sleep_angular_radps));

@@ -8,3 +8,7 @@ target_sources(sim_test PRIVATE pile_test.cc)
 tandem_add_test(support_contact_test LABELS unit
   SOURCES support_contact_test.cc
   LIBS tandem::sim tandem::planning)
+# Issue 12, item 6: invisible and non-physical objects (the simulator's honesty checks).
+tandem_add_test(honesty_flags_test LABELS integration
+  SOURCES honesty_flags_test.cc
+  LIBS tandem::sim tandem::sensor tandem::render tandem::scene)
