@@ -10,6 +10,7 @@
 
 #include "scene/natural_objects.h"
 #include "scene/scene_robot.h"
+#include "sim/ground_truth.h"
 #include "task/pick_runner.h"
 
 namespace tandem::experiment {
@@ -119,7 +120,7 @@ GraspTrialsResult RunGraspTrials(const GraspTrialsParams& p, const CancelToken& 
     PickRunner runner(s, robot, q_home, PickRunnerParamsFor(robot));
     runner.Settle();
     // The fixed pose is where the object settled the first time; each trial starts from it.
-    const Eigen::Isometry3d X_WO0 = runner.world().ObjectPoses()[0];
+    const Eigen::Isometry3d X_WO0 = sim::TrueObjectPoses(runner.world())[0];
     for (const bool with_error : {false, true}) {
       if (with_error && !p.with_error) continue;
       for (int k = 0; k < p.grasps_per_object; ++k) {

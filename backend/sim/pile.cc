@@ -5,6 +5,8 @@
 #include <string>
 #include <utility>
 
+#include "sim/ground_truth.h"
+
 namespace tandem::sim {
 namespace {
 
@@ -34,9 +36,9 @@ PileOutcome SettlePile(scene::Scene& scene, const scene::RobotModel& robot,
   if (!outcome.at_rest) {
     // Speeds can stay above the rest thresholds while a body only rocks in place (a thin
     // scanned stone on the gravel): what counts is that nothing moves any more.
-    const std::vector<Eigen::Isometry3d> before = sim.ObjectPoses();
+    const std::vector<Eigen::Isometry3d> before = sim::TrueObjectPoses(sim);
     sim.Step(0.25);
-    const std::vector<Eigen::Isometry3d> after = sim.ObjectPoses();
+    const std::vector<Eigen::Isometry3d> after = sim::TrueObjectPoses(sim);
     double moved_m = 0;
     for (size_t i = 0; i < before.size(); ++i) {
       moved_m = std::max(moved_m, (after[i].translation() - before[i].translation()).norm());

@@ -155,8 +155,6 @@ class SimWorld {
   double time_s() const;
   /** Current robot positions, the fingers as they are (blocked or not). */
   const std::vector<double>& joint_positions() const;
-  /** Object poses X_WO (Scene::objects order, the mesh frame O), from the physics state. */
-  std::vector<Eigen::Isometry3d> ObjectPoses() const;
   /** Writes the object poses into `scene` (the renderer then draws the physics state). */
   void ApplyToScene(scene::Scene& scene) const;
 
@@ -193,6 +191,11 @@ class SimWorld {
   void SetObjectPose(int i, const Eigen::Isometry3d& X_WO);
 
  private:
+  /** Object poses X_WO (Scene::objects order), from the physics state: the simulator's truth,
+   * read through sim/ground_truth.h (TrueObjectPoses) only. */
+  std::vector<Eigen::Isometry3d> ObjectPoses() const;
+  friend std::vector<Eigen::Isometry3d> TrueObjectPoses(const SimWorld& world);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

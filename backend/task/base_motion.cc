@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "scene/kinematics.h"
+#include "sim/ground_truth.h"
 #include "task/internal_pick_runner.h"
 
 namespace tandem::task {
@@ -46,7 +47,7 @@ std::optional<planning::BasePath> PickRunner::Impl::PlanReachDrive(const DriveRe
           ? planning::BasePlacement{}
           : base->FindPlacement(
                 q, scene.table,
-                r.X_WO_perceived.value_or(world->ObjectPoses()[target]).translation(), X_WG,
+                r.X_WO_perceived.value_or(sim::TrueObjectPoses(*world)[target]).translation(), X_WG,
                 Validity(), cancel,
                 [&](const std::vector<double>& q_at) { return ReachableGrasps(cands, q_at); });
   d.grasps_reachable = placement.grasps_reachable;

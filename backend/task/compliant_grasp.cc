@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "common/log.h"
+#include "sim/ground_truth.h"
 #include "task/internal_compliant_run.h"
 
 namespace tandem::task::internal {
@@ -138,7 +139,7 @@ bool CompliantRun::Drop() {
   for (double t = 0; t < cp_.drop_wait_s; t += m_.p.tick_s) {
     if (!Hold()) return Fail(CompliantStatus::kCancelled, "cancelled");
   }
-  const Eigen::Vector3d p_WO = m_.world->ObjectPoses()[held_].translation();
+  const Eigen::Vector3d p_WO = sim::TrueObjectPoses(*m_.world)[held_].translation();
   if (!m_.scene.bin) return Finish(PhaseStatus::kDone, "no bin in the scene: dropped at drop_W");
   out_.in_bin = m_.scene.bin->Contains(p_WO);
   if (!out_.in_bin) {
@@ -217,7 +218,7 @@ bool CompliantRun::Grasp() {
   GraspShape(axis, close_dir, opening);
   if (!Launch(GraspLaunch(p_s_, close_dir), 0.5 * opening)) return false;
   {
-    const auto X_WO = m_.world->ObjectPoses();
+    const auto X_WO = sim::TrueObjectPoses(*m_.world);
     for (size_t i = 0; i < X_WO.size(); ++i) {
       const Eigen::Vector3d d = X_WO[i].translation() - p_s_;
       if (InPlane(d).norm() > 0.12) continue;

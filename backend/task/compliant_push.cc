@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sim/ground_truth.h"
 #include "task/internal_compliant_run.h"
 
 namespace tandem::task::internal {
@@ -47,7 +48,7 @@ bool CompliantRun::Push(bool push) {
   Home();
   if (!ok) return false;
   // Judged in Run: an object moved at least moved_success_m.
-  const auto X_WO = m_.world->ObjectPoses();
+  const auto X_WO = sim::TrueObjectPoses(*m_.world);
   double most = 0;
   for (size_t i = 0; i < X_WO.size(); ++i) {
     most = std::max(most, (X_WO[i].translation() - X_WO0_[i].translation()).norm());

@@ -10,6 +10,7 @@
 
 #include "common/log.h"
 #include "scene/kinematics.h"
+#include "sim/ground_truth.h"
 #include "task/internal_compliant_run.h"
 #include "task/internal_pick_runner.h"
 #include "task/pick_runner.h"
@@ -53,7 +54,7 @@ namespace internal {
 
 void CompliantRun::Run() {
   const int n = static_cast<int>(m_.scene.objects.size());
-  X_WO0_ = m_.world->ObjectPoses();
+  X_WO0_ = sim::TrueObjectPoses(*m_.world);
   const auto& X_WO0 = X_WO0_;
   bool ok = r_.action == "grasp" ? Grasp() : Push(r_.action == "push");
   if (m_.cancel.cancelled()) {
@@ -64,7 +65,7 @@ void CompliantRun::Run() {
     ok = false;
   }
   // The object acted on: the held one, else the one that moved most.
-  const auto X_WO1 = m_.world->ObjectPoses();
+  const auto X_WO1 = sim::TrueObjectPoses(*m_.world);
   int most = -1;
   double moved = 0;
   for (int i = 0; i < n; ++i) {

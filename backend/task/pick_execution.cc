@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/check.h"
+#include "sim/ground_truth.h"
 #include "task/internal_pick_runner.h"
 
 namespace tandem::task {
@@ -31,7 +32,7 @@ void PickRunner::Impl::ApplyMode(ContactMode m, const Eigen::Isometry3d& X_PO) {
 }
 
 void PickRunner::Impl::SyncChecker() {
-  const auto poses = world->ObjectPoses();
+  const auto poses = sim::TrueObjectPoses(*world);
   for (size_t i = 0; i < poses.size(); ++i) checker->SetObjectPose(static_cast<int>(i), poses[i]);
 }
 
@@ -104,7 +105,7 @@ bool PickRunner::Impl::Execute(const planning::StagePlan& plan) {
   so.status = StageStatus::kDone;
   so.execute_s = world->time_s() - sim0;
   so.wall_s = SecondsSince(t0);
-  so.object_p_W = world->ObjectPoses()[target].translation();
+  so.object_p_W = sim::TrueObjectPoses(*world)[target].translation();
   return true;
 }
 
@@ -134,7 +135,7 @@ bool PickRunner::Impl::MoveGripper(double finger_m) {
   so.status = StageStatus::kDone;
   so.execute_s += world->time_s() - sim0;  // adds to a motion's time when it waits after one
   so.wall_s += SecondsSince(t0);
-  so.object_p_W = world->ObjectPoses()[target].translation();
+  so.object_p_W = sim::TrueObjectPoses(*world)[target].translation();
   return true;
 }
 

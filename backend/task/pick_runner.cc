@@ -11,6 +11,7 @@
 #include "grasp/grasp_cache.h"
 #include "scene/kinematics.h"
 #include "sim/collision_checker.h"
+#include "sim/ground_truth.h"
 #include "task/internal_pick_runner.h"
 
 namespace tandem::task {
@@ -298,7 +299,7 @@ PickOutcome PickRunner::Run(const PickRequest& request, const CancelToken& cance
     fell0[i] = m.world->ObjectFellOffTable(i);
   }
   out.started_upright = !toppled0[m.target];
-  const Eigen::Vector3d p_W0 = m.world->ObjectPoses()[m.target].translation();
+  const Eigen::Vector3d p_W0 = sim::TrueObjectPoses(*m.world)[m.target].translation();
   const Eigen::Vector2d xy = request.place_xy_W.value_or(p_W0.head<2>());
   const Eigen::Vector3d p_W_target(xy.x(), xy.y(), p_W0.z());
   out.place_target_xy_W = xy;

@@ -6,6 +6,7 @@
 
 #include "grasp/grasp_cache.h"
 #include "scene/kinematics.h"
+#include "sim/ground_truth.h"
 #include "task/internal_pick_runner.h"
 
 namespace tandem::task {
@@ -30,7 +31,7 @@ std::vector<Candidate> PickRunner::Impl::Candidates(const PickRequest& r,
             std::to_string(n - 1) + ")";
     return {};
   }
-  const Eigen::Isometry3d X_WO = r.X_WO_perceived.value_or(world->ObjectPoses()[target]);
+  const Eigen::Isometry3d X_WO = r.X_WO_perceived.value_or(sim::TrueObjectPoses(*world)[target]);
   std::vector<Candidate> out;
   for (int i = 0; i < n; ++i) {
     if (r.grasp_index && i != *r.grasp_index) continue;
@@ -89,7 +90,7 @@ bool PickRunner::Impl::LiftAndCheck() {
   out->lifted = world->ObjectLifted(target, p.lift_success_m);
   if (!out->lifted) {
     const double dz =
-        world->ObjectPoses()[target].translation().z() - scene.table.X_WT.translation().z();
+        sim::TrueObjectPoses(*world)[target].translation().z() - scene.table.X_WT.translation().z();
     Stage(PickStage::kLift).status = StageStatus::kGraspFailed;
     out->status = PickStatus::kGraspFailed;
     out->reason = "lift: the object is " + std::to_string(dz * 100).substr(0, 5) +
@@ -106,7 +107,7 @@ bool PickRunner::Impl::CarryAndPlace(const Eigen::Vector3d& p_W_target) {
   // The object where physics holds it: its pose in the hand, carried with the palm.
   const std::vector<double> q = Now();
   const auto X_WL = scene::ForwardKinematics(*robot, q, scene.robot.X_WB);
-  const Eigen::Isometry3d X_WO = world->ObjectPoses()[target];
+  const Eigen::Isometry3d X_WO = sim::TrueObjectPoses(*world)[target];
   const Eigen::Isometry3d X_WG = planner->ToolPose(q);
   SyncChecker();
   ApplyMode(ContactMode::kCarrying, X_WL[carry_link].inverse() * X_WO);
@@ -122,7 +123,7 @@ bool PickRunner::Impl::CarryAndPlace(const Eigen::Vector3d& p_W_target) {
   // Aim the lowering with the object where it now sits in the hand (it may have shifted).
   const std::vector<double> q2 = Now();
   const Eigen::Isometry3d X_WG2 = planner->ToolPose(q2);
-  const Eigen::Isometry3d X_WO2 = world->ObjectPoses()[target];
+  const Eigen::Isometry3d X_WO2 = sim::TrueObjectPoses(*world)[target];
   const Eigen::Isometry3d X_place2 = planning::PlacePose(
       Lowest(p_W_target, X_WO2), X_WO2, X_WG2.inverse() * X_WO2, p.plan.place_clearance_m);
   const Eigen::Vector3d d = X_place2.translation() - X_WG2.translation();
@@ -166,7 +167,7 @@ void PickRunner::Impl::Judge(const Eigen::Vector3d& p_W_target, bool placing,
       out->major_collisions.push_back(scene.objects[i].name);
     }
   }
-  const Eigen::Vector3d p_WO = world->ObjectPoses()[target].translation();
+  const Eigen::Vector3d p_WO = sim::TrueObjectPoses(*world)[target].translation();
   out->upright = !world->ObjectToppled(target);
   if (!placing) return;
   out->place_error_m = (p_WO - p_W_target).head<2>().norm();

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "common/log.h"
+#include "sim/ground_truth.h"
 #include "task/internal_robot_executor.h"
 
 namespace tandem::task {
@@ -70,7 +71,7 @@ void RobotExecutor::Impl::Notify(const Job& job) {
 void RobotExecutor::Impl::PublishWorld(double sim_time_s) {
   WorldState w;
   w.q = runner->world().joint_positions();
-  w.X_WO = runner->world().ObjectPoses();
+  w.X_WO = sim::TrueObjectPoses(runner->world());
   w.sim_time_s = sim_time_s;
   {
     std::lock_guard<std::mutex> lock(mu);
@@ -169,7 +170,7 @@ RobotExecutor::RobotExecutor(const scene::Scene& scene, const scene::RobotModel&
   m.on_job = std::move(on_job);
   m.on_world = std::move(on_world);
   m.world.q = m.runner->world().joint_positions();
-  m.world.X_WO = m.runner->world().ObjectPoses();
+  m.world.X_WO = sim::TrueObjectPoses(m.runner->world());
   m.thread = std::thread([&m] { m.Loop(); });
 }
 

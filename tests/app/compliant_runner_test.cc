@@ -23,6 +23,7 @@
 #include "experiment/grasp_trials.h"
 #include "scene/natural_objects.h"
 #include "scene/scene_robot.h"
+#include "sim/ground_truth.h"
 #include "store/store.h"
 
 namespace tandem::app {
@@ -60,7 +61,7 @@ scene::SceneObject Rock(uint32_t seed, double size_m) {
 /** Ground truth of object i as perception would give it: top-face center and principal axis. */
 CompliantRequest TopOf(const PickRunner& runner, int i, const std::string& action = "grasp") {
   const scene::SceneObject& o = runner.scene().objects[i];
-  const Eigen::Isometry3d X_WO = runner.world().ObjectPoses()[i];
+  const Eigen::Isometry3d X_WO = sim::TrueObjectPoses(runner.world())[i];
   const Eigen::AlignedBox3f b = o.mesh->Bounds();
   const Eigen::Vector3d size = b.sizes().cast<double>();
   CompliantRequest r;
@@ -147,8 +148,9 @@ TEST(CompliantRunnerTest, GraspsRocksExactlyAndWithErrorAndDropsThemInTheBin) {
     for (const double err : {0.0, 0.015}) {
       SCOPED_TRACE("rock " + std::to_string(seed) + " error " + std::to_string(err));
       const CompliantOutcome o = RunOn(w, s, [&](const PickRunner& r) {
-        CompliantRequest q = WithError(GroundTruthGrasp(r.scene(), 0, r.world().ObjectPoses()[0]),
-                                       err, 0.7 + seed, err > 0 ? 5 * M_PI / 180 : 0);
+        CompliantRequest q =
+            WithError(GroundTruthGrasp(r.scene(), 0, sim::TrueObjectPoses(r.world())[0]), err,
+                      0.7 + seed, err > 0 ? 5 * M_PI / 180 : 0);
         q.drop_W = CompliantArmDropPoint(r.scene());
         return q;
       });
@@ -175,11 +177,11 @@ TEST(CompliantRunnerTest, PushMovesAnObjectAwayFromTheBaseAndPullTowardIt) {
         Eigen::Vector3d p0, p1;
         PickRunner runner(s, *w.robot, w.q_home, PickRunnerParamsFor(*w.robot));
         runner.Settle();
-        p0 = runner.world().ObjectPoses()[0].translation();
+        p0 = sim::TrueObjectPoses(runner.world())[0].translation();
         const CompliantOutcome o =
             runner.RunCompliant(WithError(TopOf(runner, 0, action), err, 1.0, 5 * M_PI / 180));
         Print(o);
-        p1 = runner.world().ObjectPoses()[0].translation();
+        p1 = sim::TrueObjectPoses(runner.world())[0].translation();
         EXPECT_EQ(o.status, task::CompliantStatus::kSuccess) << o.reason;
         EXPECT_EQ(o.object, s.objects[0].name);
         // Away from the base (at the world origin) for a push, toward it for a pull.

@@ -28,6 +28,7 @@
 #include "scene/kinematics.h"
 #include "scene/scene_robot.h"
 #include "scene/world.h"
+#include "sim/ground_truth.h"
 #include "sim/sim_world.h"
 
 namespace {
@@ -72,7 +73,7 @@ int Queries(const sim::SimWorld& w, const sim::SimParams& p, int target) {
 
 double MaxDrift(const sim::SimWorld& w, const scene::Scene& s, int skip) {
   double d = 0;
-  const auto poses = w.ObjectPoses();
+  const auto poses = sim::TrueObjectPoses(w);
   for (size_t i = 0; i < poses.size(); ++i) {
     if (static_cast<int>(i) == skip) continue;
     d = std::max(d, (poses[i].translation() - s.objects[i].X_WO.translation()).norm());

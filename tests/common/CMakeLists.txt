@@ -9,3 +9,6 @@ tandem_add_test(dependency_rules_test LABELS unit
 # run time, so it needs no library).
 tandem_add_test(code_size_test LABELS unit
   SOURCES code_size_test.cc)
+# Issue 12: the one door to the simulator's truth (sim/ground_truth.h) and who may open it.
+tandem_add_test(truth_door_test LABELS unit
+  SOURCES truth_door_test.cc)

@@ -10,6 +10,7 @@
 #include "render/render_thread.h"
 #include "scene/world.h"
 #include "sensor/head_camera.h"
+#include "sim/ground_truth.h"
 #include "sim/sim_world.h"
 
 namespace tandem::sim {
@@ -41,7 +42,7 @@ double CubeRestsAt(const scene::Scene& s, const scene::RobotModel& robot,
                    const std::vector<double>& q) {
   SimWorld world(s, robot, q);
   world.Settle(3.0);
-  return world.ObjectPoses()[1].translation().z() - TableTop(s);
+  return sim::TrueObjectPoses(world)[1].translation().z() - TableTop(s);
 }
 
 TEST(HonestyFlags, AnInvisibleBlockHoldsTheCubeAndANonPhysicalOneLetsItThrough) {
@@ -55,8 +56,9 @@ TEST(HonestyFlags, AnInvisibleBlockHoldsTheCubeAndANonPhysicalOneLetsItThrough) 
   const scene::Scene ghost = Stack(w.scene, true, false);
   SimWorld world(ghost, *w.robot, w.q_home);
   world.Settle(3.0);
-  EXPECT_LT((world.ObjectPoses()[0].translation() - ghost.objects[0].X_WO.translation()).norm(),
-            1e-6);
+  EXPECT_LT(
+      (sim::TrueObjectPoses(world)[0].translation() - ghost.objects[0].X_WO.translation()).norm(),
+      1e-6);
 }
 
 TEST(HonestyFlags, TheCameraDoesNotSeeAnInvisibleObject) {

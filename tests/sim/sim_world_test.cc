@@ -7,6 +7,7 @@
 
 #include "../test_utilities/default_world.h"
 #include "planning/ik.h"
+#include "sim/ground_truth.h"
 
 namespace tandem::sim {
 namespace {
@@ -25,7 +26,7 @@ TEST(SimWorldTest, DefaultSceneSettlesWhereItStands) {
   SimWorld sim(w.scene, *w.robot, w.q_home);
   const double t = sim.Settle(3.0);
   EXPECT_LT(t, 3.0);  // came to rest
-  const auto poses = sim.ObjectPoses();
+  const auto poses = sim::TrueObjectPoses(sim);
   ASSERT_EQ(poses.size(), w.scene.objects.size());
   for (size_t i = 0; i < poses.size(); ++i) {
     const auto& o = w.scene.objects[i];
@@ -118,7 +119,7 @@ TEST(SimWorldTest, ToppledAndFallenObjectsAreDetected) {
   EXPECT_TRUE(sim.ObjectToppled(can));
   EXPECT_FALSE(sim.ObjectFellOffTable(can));
   EXPECT_TRUE(sim.ObjectFellOffTable(saucer));
-  EXPECT_LT(sim.ObjectPoses()[saucer].translation().z(), 0.05);  // on the floor
+  EXPECT_LT(sim::TrueObjectPoses(sim)[saucer].translation().z(), 0.05);  // on the floor
 }
 
 TEST(SimWorldTest, BadSleepParametersNameTheField) {
@@ -142,7 +143,7 @@ TEST(SimWorldTest, DefaultSceneSettlesWithBulletsIslandsAndSleeping) {
   p.sleep_after_s = 2.0;
   SimWorld sim(w.scene, *w.robot, w.q_home, p);
   EXPECT_LT(sim.Settle(3.0), 3.0);
-  const auto poses = sim.ObjectPoses();
+  const auto poses = sim::TrueObjectPoses(sim);
   for (size_t i = 0; i < poses.size(); ++i) {
     EXPECT_LT((poses[i].translation() - w.scene.objects[i].X_WO.translation()).norm(), 0.005)
         << w.scene.objects[i].name;

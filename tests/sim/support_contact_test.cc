@@ -8,6 +8,7 @@
 #include "planning/ik.h"
 #include "scene/kinematics.h"
 #include "scene/scene_robot.h"
+#include "sim/ground_truth.h"
 #include "sim/sim_world.h"
 
 namespace tandem::sim {
@@ -91,17 +92,17 @@ TEST(SupportContactTest, AnObjectDroppedOverTheBinLandsInIt) {
   a.scene.objects = {o};
   SimWorld sim(a.scene, *a.robot, a.q_home);
   sim.Settle(3.0);
-  const Eigen::Vector3d p = sim.ObjectPoses()[0].translation();
+  const Eigen::Vector3d p = sim::TrueObjectPoses(sim)[0].translation();
   EXPECT_TRUE(bin.Contains(p)) << p.transpose();
   EXPECT_NEAR(p.z(), kTop_m + bin.wall_m, 0.003);  // on the bin's floor
   // Reset: back above the table, at rest; it falls onto the table, not into the bin.
   const Eigen::Isometry3d X =
       Eigen::Translation3d(0.6, 0.2, kTop_m) * Eigen::Isometry3d::Identity();
   sim.SetObjectPose(0, X);
-  EXPECT_TRUE(sim.ObjectPoses()[0].isApprox(X, 1e-6));
+  EXPECT_TRUE(sim::TrueObjectPoses(sim)[0].isApprox(X, 1e-6));
   sim.Settle(2.0);
-  EXPECT_LT((sim.ObjectPoses()[0].translation() - X.translation()).norm(), 0.005);
-  EXPECT_FALSE(bin.Contains(sim.ObjectPoses()[0].translation()));
+  EXPECT_LT((sim::TrueObjectPoses(sim)[0].translation() - X.translation()).norm(), 0.005);
+  EXPECT_FALSE(bin.Contains(sim::TrueObjectPoses(sim)[0].translation()));
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "../test_utilities/default_world.h"
+#include "sim/ground_truth.h"
 #include "task/pick_runner.h"
 
 namespace tandem::task {
@@ -58,7 +59,7 @@ Judged PickAndJudge(const Loaded& w, const std::string& name, uint64_t seed) {
   PickRunner runner(w.scene, *w.robot, w.q_home);  // a fresh world per pick
   const int target = runner.FindObject(name);
   EXPECT_GE(target, 0) << name;
-  const auto before = runner.world().ObjectPoses();
+  const auto before = sim::TrueObjectPoses(runner.world());
   PickRequest request;
   request.object = name;
   request.drive_if_needed = true;  // the back row is beyond reach from where the base stands
@@ -67,7 +68,7 @@ Judged PickAndJudge(const Loaded& w, const std::string& name, uint64_t seed) {
   j.outcome = runner.Run(request);
   const PickOutcome& o = j.outcome;
   const sim::SimWorld& world = runner.world();
-  j.final_poses = world.ObjectPoses();
+  j.final_poses = sim::TrueObjectPoses(world);
   if (!o.success())
     j.failures.push_back(std::string("status ") + task::StatusName(o.status) + ": " + o.reason);
   if (!o.lifted) j.failures.push_back("not lifted");

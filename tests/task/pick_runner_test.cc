@@ -16,6 +16,7 @@
 #include "scene/kinematics.h"
 #include "scene/scene_robot.h"
 #include "sim/collision_checker.h"
+#include "sim/ground_truth.h"
 
 namespace tandem::task {
 namespace {
@@ -200,7 +201,7 @@ TEST(PickRunnerTest, HeadLooksAtAnObjectInPhysics) {
   const Loaded w = LoadDefault();
   PickRunner runner(w.scene, *w.robot, w.q_home);
   const int bowl = runner.FindObject("white_bowl");
-  const Eigen::Vector3d p_W = runner.world().ObjectPoses()[bowl].translation();
+  const Eigen::Vector3d p_W = sim::TrueObjectPoses(runner.world())[bowl].translation();
   int ticks = 0;
   const HeadOutcome h = runner.PointHead(p_W, {}, [&](const PickProgress& p) {
     EXPECT_EQ(p.label, "head");
@@ -280,7 +281,7 @@ TEST(PickRunnerTest, PlaceEndsWithinThreeCentimetresOfTheTarget) {
   EXPECT_TRUE(o.upright);
   EXPECT_LE(o.place_error_m, 0.03);
   const Eigen::Vector3d p =
-      runner.world().ObjectPoses()[runner.FindObject("soup_can")].translation();
+      sim::TrueObjectPoses(runner.world())[runner.FindObject("soup_can")].translation();
   EXPECT_LE((p.head<2>() - *request.place_xy_W).norm(), 0.03);
   // The outcome JSON carries what the CLI prints.
   const std::string json = app::PickOutcomeJson(o).dump(2);
