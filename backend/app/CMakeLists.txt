@@ -42,6 +42,8 @@ target_link_libraries(tandem_app PUBLIC tandem::planning tandem::sim tandem::gra
 # The experiments' commands and JSON documents (`tandem experiment`, `tandem grasp-trials`);
 # the protocols are the experiment module's.
 target_sources(tandem_app PRIVATE experiment_command.cc grasp_trials_command.cc wire_experiment.cc)
+# The perceived world (issue 12): GET /api/v1/world.
+target_sources(tandem_app PRIVATE wire_world.cc)
 target_link_libraries(tandem_app PUBLIC tandem::experiment)
 
 # Facets of natural objects (issue 5, paper 001): facet sets, compliant jobs, the clearing task.

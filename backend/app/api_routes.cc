@@ -11,6 +11,7 @@
 #include "app/selection_routes.h"
 #include "app/service_http.h"
 #include "app/wire_outcomes.h"
+#include "app/wire_world.h"
 #include "common/image_io.h"
 #include "sensor/false_color.h"
 #include "sensor/snapshot_io.h"
@@ -325,6 +326,9 @@ ApiServices RegisterApiRoutes(server::HttpServer& srv, Workstation& ws, server::
   srv.SetErrorMapper(ServiceHttpError);
   ApiServices services;
   services.facets = MakeFacetService(ws);
+  // What the robot perceived (issue 12): its world model after the snapshots taken.
+  srv.Handle(Method::kGet, "/api/v1/world",
+             [&ws](const Request&) { return Response::Json(PerceivedWorldJson(ws.Perceived())); });
   srv.Handle(Method::kGet, "/api/v1/state",
              [&ws, executor](const Request&) { return Response::Json(StateJson(ws, executor)); });
   RegisterHeadRoute(srv, ws, events);

@@ -10,6 +10,7 @@
 #include "common/log.h"
 #include "common/stopwatch.h"
 #include "planning/base_placement.h"
+#include "scene/body_boxes.h"
 #include "scene/kinematics.h"
 #include "scene/scene_robot.h"
 #include "sensor/snapshot_io.h"
@@ -304,9 +305,37 @@ std::shared_ptr<const Snapshot> Workstation::TakeSnapshot(
   Persist(*shared, session_id);
   if (timing != nullptr) timing->persist_ms = MsSince(t_persist);
   std::lock_guard<std::mutex> lock(mu_);
+  pending_world_.emplace_back(shared, recorded_ ? std::vector<double>{} : q_);
+  while (static_cast<int>(pending_world_.size()) > kPendingWorldFrames) pending_world_.pop_front();
   snapshots_.push_front(shared);
   while (static_cast<int>(snapshots_.size()) > params_.memory_snapshots) snapshots_.pop_back();
   return shared;
+}
+
+Workstation::PerceivedWorld Workstation::Perceived() {
+  std::lock_guard<std::mutex> world_lock(world_mu_);
+  std::deque<std::pair<std::shared_ptr<const Snapshot>, std::vector<double>>> pending;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    pending.swap(pending_world_);
+  }
+  if (!world_model_) world_model_ = std::make_unique<perception::WorldModel>();
+  for (const auto& [snap, q] : pending) {
+    // A recorded frame's camera is not on this robot: nothing of it to filter out.
+    const auto body = q.empty() ? std::vector<OrientedBox>{}
+                                : scene::RobotBodyBoxes(*robot_, q, scene_.robot.X_WB, 0.02);
+    world_last_ = world_model_->Update(*snap, body);
+    ++world_frames_;
+  }
+  PerceivedWorld out;
+  out.supports = world_model_->supports();
+  out.objects = world_model_->objects();
+  out.occupied_voxels = world_model_->OccupiedVoxels().size();
+  out.known_voxels = world_model_->KnownVoxels();
+  out.voxel_m = world_model_->params().voxel_m;
+  out.snapshots = world_frames_;
+  out.last_update = world_last_;
+  return out;
 }
 
 void Workstation::Persist(const Snapshot& snap, const std::optional<std::string>& session_id) {

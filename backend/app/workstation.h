@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "common/snapshot.h"
+#include "perception/world_model.h"
 #include "render/draw_list.h"
 #include "render/render_thread.h"
 #include "scene/robot_model.h"
@@ -171,6 +172,23 @@ class Workstation {
   std::optional<std::vector<SnapshotSummary>> ListSnapshots(
       int limit, const std::optional<std::string>& before = std::nullopt) const;
 
+  /** What the robot perceived (issue 12): its world model after the snapshots taken. */
+  struct PerceivedWorld {
+    std::vector<perception::PerceivedSupport> supports;
+    std::vector<perception::PerceivedObject> objects;
+    size_t occupied_voxels = 0, known_voxels = 0;
+    double voxel_m = 0;
+    int snapshots = 0;  ///< integrated so far
+    std::optional<perception::WorldModelUpdate> last_update;
+  };
+  /**
+   * Integrates the snapshots taken since the last call into the world model (with the
+   * robot's body at the joints of each capture filtered out) and returns its state. Lazy, so
+   * a snapshot costs no more; at most kPendingWorldFrames wait (older ones are skipped).
+   */
+  PerceivedWorld Perceived();
+  static constexpr int kPendingWorldFrames = 8;
+
   /** JPEG of a free orbit view. Throws std::invalid_argument naming the bad field. */
   std::vector<uint8_t> RenderViewJpeg(const OrbitViewRequest& request,
                                       FrameTiming* timing = nullptr);
@@ -213,7 +231,13 @@ class Workstation {
   scene::MeshPtr cog_marker_;            // sphere at a facet's COG
   scene::MeshPtr axis_marker_;           // spheres along a facet's axes
   std::deque<std::shared_ptr<const Snapshot>> snapshots_;  // newest first, guarded
-  uint64_t snapshot_counter_ = 0;                          // guarded
+  /** Snapshots not yet in the world model, with the joints at capture (guarded by mu_). */
+  std::deque<std::pair<std::shared_ptr<const Snapshot>, std::vector<double>>> pending_world_;
+  std::mutex world_mu_;  // the world model (taken before mu_, never inside it)
+  std::unique_ptr<perception::WorldModel> world_model_;
+  int world_frames_ = 0;
+  std::optional<perception::WorldModelUpdate> world_last_;
+  uint64_t snapshot_counter_ = 0;  // guarded
   std::string id_prefix_;
 };
 

@@ -65,6 +65,37 @@ TEST(Api, SimulatedSnapshotAndItsImages) {
   ASSERT_TRUE(rec.has_value());
 }
 
+TEST(Api, TheWorldModelListsWhatTheRobotPerceived) {
+  Served s("api_world");
+  auto c = s.Client();
+  auto world = c.Get("/api/v1/world");
+  ASSERT_TRUE(world);
+  ASSERT_EQ(world->status, 200);
+  json w = json::parse(world->body);
+  EXPECT_EQ(w["snapshots"], 0);
+  EXPECT_TRUE(w["supports"].empty());
+  EXPECT_TRUE(w["last_update"].is_null());
+  for (int i = 0; i < 2; ++i) {
+    const auto r = c.Post("/api/v1/snapshots", "{}", "application/json");
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 201) << r->body;
+  }
+  world = c.Get("/api/v1/world");
+  ASSERT_TRUE(world);
+  ASSERT_EQ(world->status, 200);
+  w = json::parse(world->body);
+  EXPECT_EQ(w["snapshots"], 2);
+  ASSERT_EQ(w["supports"].size(), 1u) << w.dump(1);
+  const json& table = w["supports"][0];
+  EXPECT_EQ(table["source"], "ransac");
+  // The default scene's table top is 0.75 m high (the scene file; judged here, not used).
+  EXPECT_NEAR(table["height_m"].get<double>(), 0.75, 0.015);
+  EXPECT_GE(table["hull_m"].size(), 3u);
+  EXPECT_GT(w["occupancy"]["occupied_voxels"].get<int>(), 100) << "the objects on the table";
+  EXPECT_TRUE(w["last_update"]["support_found"].get<bool>());
+  EXPECT_TRUE(w["objects"].empty()) << "no fit was added";
+}
+
 TEST(Api, RecordedPcdReplaysAndItsColorIsServed) {
   WorkstationParams p;
   p.replay_path =
