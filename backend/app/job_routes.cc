@@ -6,13 +6,12 @@
 
 #include "app/facet_routes.h"
 #include "app/route_names.h"
+#include "app/wire_geometry.h"
 #include "app/wire_outcomes.h"
 #include "common/log.h"
 
 namespace tandem::app {
 namespace {
-
-json Xyz(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
 
 template <typename F>
 Response Answer(F&& call, int status = 200) {
@@ -270,14 +269,14 @@ std::string EStopReason(const std::string& body) {
 
 json PreviewJson(const PickPreview& pv) {
   json path = json::array();
-  for (const auto& q : pv.tool_path_W) path.push_back(Xyz(q));
+  for (const auto& q : pv.tool_path_W) path.push_back(Vector3Json(q));
   return {{"status", StatusName(pv.status)},
           {"reason", pv.reason},
           {"grasp_index", pv.grasp_index},
           {"grasp_kind", pv.grasp_kind},
           {"grasps_tried", pv.grasps_tried},
           {"drive_first", pv.drive_first},
-          {"grasp_xyz_m", Xyz(pv.X_WG.translation())},
+          {"grasp_xyz_m", Vector3Json(pv.X_WG.translation())},
           {"tool_path_m", path},
           {"plan_ms", 1e3 * pv.plan_s}};
 }
@@ -336,7 +335,7 @@ json JobJson(const JobInfo& j) {
     const CompliantRequest& c = *j.request.compliant;
     out["action"] = c.action;
     out["object"] = j.compliant_outcome ? j.compliant_outcome->object : "";
-    out["target_m"] = Xyz(c.target_W);
+    out["target_m"] = Vector3Json(c.target_W);
     out["facet"] = j.request.facets_id.empty()
                        ? json(nullptr)
                        : json({{"facets_id", j.request.facets_id}, {"id", j.request.facet}});

@@ -1,20 +1,20 @@
 #include "app/wire_world.h"
 
+#include "app/wire_geometry.h"
+
 namespace tandem::app {
 namespace {
 
 using nlohmann::json;
 
-json Xyz(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
-
 json SupportJson(const perception::PerceivedSupport& s) {
   json hull = json::array();
-  for (const auto& p : s.hull_W) hull.push_back(Xyz(p));
+  for (const auto& p : s.hull_W) hull.push_back(Vector3Json(p));
   return {{"source", s.plane.source},
-          {"normal", Xyz(s.plane.n_W)},
+          {"normal", Vector3Json(s.plane.n_W)},
           {"offset_m", s.plane.d},
           {"height_m", s.height_m},
-          {"centroid_m", Xyz(s.centroid_W)},
+          {"centroid_m", Vector3Json(s.centroid_W)},
           {"extent_m", {s.extent_m.x(), s.extent_m.y()}},
           {"hull_m", hull},
           {"inliers", s.inliers},
@@ -24,7 +24,7 @@ json SupportJson(const perception::PerceivedSupport& s) {
 json ObjectJson(const perception::PerceivedObject& o) {
   return {{"id", o.id},
           {"model", o.model},
-          {"xyz_m", Xyz(o.X_WO.translation())},
+          {"xyz_m", Vector3Json(o.X_WO.translation())},
           {"fitness", o.fitness},
           {"snapshot_id", o.snapshot_id}};
 }

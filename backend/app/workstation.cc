@@ -330,7 +330,7 @@ Workstation::PerceivedWorld Workstation::Perceived() {
   PerceivedWorld out;
   out.supports = world_model_->supports();
   out.objects = world_model_->objects();
-  out.occupied_voxels = world_model_->OccupiedVoxels().size();
+  out.occupied_voxels = world_model_->OccupiedVoxelCount();
   out.known_voxels = world_model_->KnownVoxels();
   out.voxel_m = world_model_->params().voxel_m;
   out.snapshots = world_frames_;

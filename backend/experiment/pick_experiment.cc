@@ -567,11 +567,10 @@ ExperimentResult RunExperiment(const ExperimentParams& params_in,
     // The scene as its file reads back (what `tandem snapshot --scene` would show), seen by
     // the robot's head camera from home; snapshot n's depth noise is seeded base + n.
     const scene::Scene shown = scene::LoadSceneFile(rec.file);
-    const scene::RobotModel shown_robot = scene::LoadPlacedRobot(shown.robot);
-    const sensor::HeadCamera camera(shown, shown_robot, render, p.camera);
+    const sensor::HeadCamera camera(shown, robot, render, p.camera);
     const std::vector<Eigen::Isometry3d> X_WO = ObjectPoses(shown);
     const uint64_t noise_seed = p.seed * 1000 + 100 * k;
-    SceneContext c{static_cast<int>(k), rec.name, &shown, &shown_robot, q_home, &db, &p};
+    SceneContext c{static_cast<int>(k), rec.name, &shown, &robot, q_home, &db, &p};
     std::vector<std::shared_ptr<const Snapshot>> snaps;
     std::vector<uint64_t> seeds;
     for (int i : objects) {

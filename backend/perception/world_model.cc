@@ -446,6 +446,14 @@ std::vector<Eigen::Vector3d> WorldModel::OccupiedVoxels() const {
   return out;
 }
 
+size_t WorldModel::OccupiedVoxelCount() const {
+  size_t n = 0;
+  const octomap::OcTree& tree = occupancy_->tree;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it)
+    n += tree.isNodeOccupied(*it) ? 1 : 0;
+  return n;
+}
+
 size_t WorldModel::KnownVoxels() const { return occupancy_->tree.getNumLeafNodes(); }
 
 }  // namespace tandem::perception

@@ -141,6 +141,7 @@ class WorldModel {
   bool SpheresHitObstacles(const std::vector<Sphere>& spheres, double padding_m = 0) const;
   /** Centers of the occupied voxels, world. */
   std::vector<Eigen::Vector3d> OccupiedVoxels() const;
+  size_t OccupiedVoxelCount() const;
   /** Voxels known (free or occupied). */
   size_t KnownVoxels() const;
   const WorldModelParams& params() const { return params_; }

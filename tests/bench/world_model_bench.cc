@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
       "points %d (stride 4), self-filtered %d, on the support %d, occupied %d; "
       "support %s, %zu voxels known, %zu occupied\n",
       last.points, last.self_filtered, last.on_supports, last.occupied,
-      last.support_found ? "found" : "none", kept.KnownVoxels(), kept.OccupiedVoxels().size());
+      last.support_found ? "found" : "none", kept.KnownVoxels(), kept.OccupiedVoxelCount());
   fresh.Print("update, fresh model");
   again.Print("update, model holds it");
   std::printf("target: self-filter + planes + octomap insert under 60 ms: %s\n",
