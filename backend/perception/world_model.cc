@@ -293,6 +293,7 @@ WorldModelUpdate WorldModel::Update(const Snapshot& snap, const std::vector<Orie
     if (up.support_found && (support == nullptr || s.height_m > support->height_m)) support = &s;
   }
   InsertOccupancy(world, snap.X_WC.translation(), support, up);
+  last_camera_W_ = snap.X_WC.translation();
   up.occupancy_ms = sw.ms();
   sw = Stopwatch();
   RefreshField();

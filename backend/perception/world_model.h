@@ -145,6 +145,8 @@ class WorldModel {
   /** Voxels known (free or occupied). */
   size_t KnownVoxels() const;
   const WorldModelParams& params() const { return params_; }
+  /** Where the camera was at the last Update with depth; none before one. */
+  const std::optional<Eigen::Vector3d>& last_camera_W() const { return last_camera_W_; }
 
  private:
   struct Occupancy3d;
@@ -168,6 +170,7 @@ class WorldModel {
   std::vector<PerceivedSupport> supports_;
   std::vector<PerceivedObject> objects_;
   int next_object_id_ = 1;
+  std::optional<Eigen::Vector3d> last_camera_W_;
   std::unique_ptr<Occupancy3d> occupancy_;
 };
 

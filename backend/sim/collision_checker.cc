@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <tuple>
 
 #include "common/check.h"
 #include "scene/kinematics.h"
@@ -53,6 +54,8 @@ struct CollisionChecker::Impl : public btOverlapFilterCallback {
   std::vector<char> allowed;   // key x key: contacts the caller allows for now
   std::vector<Body> bodies;
   std::vector<std::vector<int>> object_bodies;  // bodies of each scene object
+  int occupancy_key = -1;
+  std::vector<Body> occupancy;  // SetOccupancy's runs (not in `bodies`: replaced wholesale)
   double margin = -1;
   long checks = 0;
 
@@ -62,6 +65,10 @@ struct CollisionChecker::Impl : public btOverlapFilterCallback {
   btCollisionWorld world{&dispatcher, &broadphase, &config};
 
   bool IsRobot(int key) const { return key < keys.links; }
+  /** Occupancy runs carry userIndex2 -1: always enabled. */
+  bool Enabled(const btCollisionObject* o) const {
+    return o->getUserIndex2() < 0 || bodies[o->getUserIndex2()].enabled;
+  }
   bool Disabled(int a, int b) const {
     return disabled[static_cast<size_t>(a) * key_names.size() + b] != 0;
   }
@@ -75,7 +82,7 @@ struct CollisionChecker::Impl : public btOverlapFilterCallback {
     const auto* b = static_cast<const btCollisionObject*>(p1->m_clientObject);
     const int ka = a->getUserIndex(), kb = b->getUserIndex();
     if (ka == kb || (!IsRobot(ka) && !IsRobot(kb))) return false;
-    if (!bodies[a->getUserIndex2()].enabled || !bodies[b->getUserIndex2()].enabled) return false;
+    if (!Enabled(a) || !Enabled(b)) return false;
     return !Disabled(ka, kb) && !allowed[static_cast<size_t>(ka) * key_names.size() + kb];
   }
 
@@ -134,6 +141,8 @@ void CollisionChecker::Impl::AddScene(const scene::Scene& scene) {
   key_names.push_back("floor");
   key_names.push_back("table");
   for (const auto& o : scene.objects) key_names.push_back(o.name);
+  occupancy_key = static_cast<int>(key_names.size());
+  key_names.push_back("occupancy");
   disabled.assign(key_names.size() * key_names.size(), 0);
   allowed.assign(key_names.size() * key_names.size(), 0);
   auto add_static = [&](const std::string& name, int key, std::unique_ptr<btConvexHullShape> s,
@@ -164,7 +173,7 @@ void CollisionChecker::Impl::AddScene(const scene::Scene& scene) {
                hy = std::max(0.0, 0.5 * t.size_m.y() - w);
   for (const double sx : {-1.0, 1.0}) {
     for (const double sy : {-1.0, 1.0}) {
-      if (leg <= 0) break;
+      if (leg <= 0 || !params.table_legs) break;
       add_static("table", keys.table(),
                  internal::BoxHull({w, w, leg}, Eigen::Isometry3d::Identity()),
                  t.X_WT * Eigen::Translation3d(sx * hx, sy * hy, -t.thickness_m - 0.5 * leg));
@@ -293,6 +302,7 @@ CollisionChecker::CollisionChecker(const scene::Scene& scene, const scene::Robot
 
 CollisionChecker::~CollisionChecker() {
   for (auto& b : impl_->bodies) impl_->world.removeCollisionObject(b.co.get());
+  for (auto& b : impl_->occupancy) impl_->world.removeCollisionObject(b.co.get());
 }
 
 bool CollisionChecker::InCollision(const std::vector<double>& q, double padding_m,
@@ -382,6 +392,52 @@ std::vector<std::pair<std::string, std::string>> CollisionChecker::DisabledPairs
   }
   return out;
 }
+
+void CollisionChecker::SetOccupancy(const std::vector<Eigen::Vector3d>& centers_W, double voxel_m) {
+  Impl& m = *impl_;
+  if (!(voxel_m > 0)) {
+    throw std::invalid_argument(
+        "CollisionChecker::SetOccupancy: voxel_m = " + std::to_string(voxel_m) + " must be > 0");
+  }
+  for (auto& b : m.occupancy) m.world.removeCollisionObject(b.co.get());
+  m.occupancy.clear();
+  // Grid cells sorted by (z, y, x); consecutive cells along x become one box.
+  std::vector<Eigen::Vector3i> cells;
+  cells.reserve(centers_W.size());
+  for (const auto& c : centers_W) {
+    if (!c.allFinite()) continue;
+    cells.emplace_back((c / voxel_m).array().floor().cast<int>());
+  }
+  std::sort(cells.begin(), cells.end(), [](const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
+    return std::tie(a.z(), a.y(), a.x()) < std::tie(b.z(), b.y(), b.x());
+  });
+  cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+  for (size_t i = 0; i < cells.size();) {
+    size_t j = i + 1;
+    while (j < cells.size() && cells[j].z() == cells[i].z() && cells[j].y() == cells[i].y() &&
+           cells[j].x() == cells[j - 1].x() + 1) {
+      ++j;
+    }
+    const double n = static_cast<double>(j - i);
+    const Eigen::Vector3d lo = cells[i].cast<double>() * voxel_m;
+    const Eigen::Vector3d center = lo + Eigen::Vector3d(0.5 * n, 0.5, 0.5) * voxel_m;
+    Impl::Body b;
+    b.name = "occupancy";
+    b.key = m.occupancy_key;
+    b.shape = internal::BoxHull({n * voxel_m, voxel_m, voxel_m}, Eigen::Isometry3d::Identity());
+    b.co = std::make_unique<btCollisionObject>();
+    b.co->setCollisionShape(b.shape.get());
+    b.co->setWorldTransform(internal::ToBt(Eigen::Isometry3d(Eigen::Translation3d(center))));
+    b.co->setUserIndex(b.key);
+    b.co->setUserIndex2(-1);
+    b.co->setCollisionFlags(b.co->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
+    m.world.addCollisionObject(b.co.get());
+    m.occupancy.push_back(std::move(b));
+    i = j;
+  }
+}
+
+int CollisionChecker::occupancy_bodies() const { return static_cast<int>(impl_->occupancy.size()); }
 
 long CollisionChecker::num_checks() const { return impl_->checks; }
 

@@ -28,6 +28,11 @@ struct CollisionCheckerParams {
   bool include_table = true;
   /** Square legs of the table, side in m, inset by one side (as render::DrawListOptions). */
   double table_leg_width_m = 0.05;
+  /**
+   * The table's legs: off for a perceived support (task::PlanningWorld), of which the robot
+   * saw only the top; what it saw below is occupancy.
+   */
+  bool table_legs = true;
 };
 
 /** One colliding pair: names of the two bodies (robot link, object, "table" or "floor"). */
@@ -74,6 +79,15 @@ class CollisionChecker {
    */
   bool InCollision(const std::vector<double>& q, double padding_m,
                    CollisionReport* report = nullptr);
+
+  /**
+   * Replaces the occupied space (a perceived world's voxels, task::PlanningWorld): axis-aligned
+   * cubes of side voxel_m (> 0) centred at centers_W, merged into runs along x so that a few
+   * thousand voxels stay a few hundred bodies. Reported as "occupancy"; never disabled at home.
+   */
+  void SetOccupancy(const std::vector<Eigen::Vector3d>& centers_W, double voxel_m);
+  /** Bodies the occupancy is made of now (after merging). */
+  int occupancy_bodies() const;
 
   /** Moves scene object `index` (Scene::objects order) to X_WO, e.g. from the physics world. */
   void SetObjectPose(int index, const Eigen::Isometry3d& X_WO);

@@ -15,8 +15,10 @@ add_library(tandem_task
   robot_executor.cc
   robot_jobs.cc
   statuses.cc
+  planning_world.cc
 )
 add_library(tandem::task ALIAS tandem_task)
 target_link_libraries(tandem_task
-  PUBLIC tandem::common tandem::scene tandem::planning tandem::sim tandem::grasp)
+  PUBLIC tandem::common tandem::scene tandem::planning tandem::sim tandem::grasp
+         tandem::perception)
 tandem_target_warnings(tandem_task)

@@ -33,8 +33,12 @@ std::optional<planning::BasePath> PickRunner::Impl::PlanReachDrive(const DriveRe
                                                                    DriveOutcome& d) {
   // The grasps where physics holds the object, the fingers pre-shaped as for the first.
   PickRequest pick;
-  pick.object = scene.objects[target].name;
-  pick.X_WO_perceived = r.X_WO_perceived;
+  if (perceived) {
+    pick.perceived_object = planning->object_ids[plan_target];
+  } else {
+    pick.object = scene.objects[target].name;
+    pick.X_WO_perceived = r.X_WO_perceived;
+  }
   std::string error;
   const std::vector<Candidate> cands = Candidates(pick, error);
   std::vector<Eigen::Isometry3d> X_WG;
@@ -46,9 +50,11 @@ std::optional<planning::BasePath> PickRunner::Impl::PlanReachDrive(const DriveRe
       cands.empty()
           ? planning::BasePlacement{}
           : base->FindPlacement(
-                q, scene.table,
-                r.X_WO_perceived.value_or(sim::TrueObjectPoses(*world)[target]).translation(), X_WG,
-                Validity(), cancel,
+                q, PlanScene().table,
+                perceived
+                    ? BelievedTargetPose().translation()
+                    : r.X_WO_perceived.value_or(sim::TrueObjectPoses(*world)[target]).translation(),
+                X_WG, Validity(), cancel,
                 [&](const std::vector<double>& q_at) { return ReachableGrasps(cands, q_at); });
   d.grasps_reachable = placement.grasps_reachable;
   if (!placement.ok()) {
@@ -117,8 +123,12 @@ DriveOutcome PickRunner::Impl::DriveTo(const DriveRequest& r) {
 bool PickRunner::Impl::DriveForPick(PickOutcome& o,
                                     const std::optional<Eigen::Isometry3d>& X_WO_perceived) {
   DriveRequest r;
-  r.reach_object = scene.objects[target].name;
-  r.X_WO_perceived = X_WO_perceived;
+  if (perceived) {
+    r.reach_perceived = planning->object_ids[plan_target];
+  } else {
+    r.reach_object = scene.objects[target].name;
+    r.X_WO_perceived = X_WO_perceived;
+  }
   DriveOutcome d = DriveTo(r);
   o.minor_collisions.insert(o.minor_collisions.end(), d.contacts.begin(), d.contacts.end());
   o.drove = d.distance_m > 0 || d.turn_rad > 0;
@@ -141,9 +151,11 @@ DriveOutcome PickRunner::Drive(const DriveRequest& request, const CancelToken& c
     return d;
   }
   d.base = Wrapped(m.base->Pose(m.Now()));
-  if (request.base.has_value() == !request.reach_object.empty()) {
+  const int targets = (request.base ? 1 : 0) + (request.reach_object.empty() ? 0 : 1) +
+                      (request.reach_perceived ? 1 : 0);
+  if (targets != 1) {
     d.status = DriveStatus::kInvalidRequest;
-    d.reason = "drive: give exactly one of base (x, y, theta) and reach_object";
+    d.reason = "drive: give exactly one of base (x, y, theta), reach_object and reach_perceived";
     return d;
   }
   if (request.base && !(std::isfinite(request.base->x_m) && std::isfinite(request.base->y_m) &&
@@ -152,8 +164,19 @@ DriveOutcome PickRunner::Drive(const DriveRequest& request, const CancelToken& c
     d.reason = "base: x_m, y_m and theta_rad must be finite numbers";
     return d;
   }
-  m.target = request.base ? -1 : FindObject(request.reach_object);
-  if (!request.base && m.target < 0) {
+  if (request.reach_perceived) {
+    if (!m.planning || m.planning->FindId(*request.reach_perceived) < 0) {
+      d.status = DriveStatus::kUnknownObject;
+      d.reason = "reach_perceived: no perceived object " +
+                 std::to_string(*request.reach_perceived) + " in the planning world";
+      return d;
+    }
+    m.UsePlanning(request.reach_perceived);
+  } else {
+    m.UsePlanning(std::nullopt);
+    m.target = request.base ? -1 : FindObject(request.reach_object);
+  }
+  if (!request.base && !request.reach_perceived && m.target < 0) {
     d.status = DriveStatus::kUnknownObject;
     d.reason =
         "reach_object: no object '" + request.reach_object + "' in scene '" + m.scene.name + "'";
@@ -184,6 +207,7 @@ HeadOutcome PickRunner::PointHead(const Eigen::Vector3d& p_W, const CancelToken&
     return h;
   }
   m.out = nullptr;
+  m.UsePlanning(std::nullopt);
   m.target = -1;
   m.cancel = cancel;
   m.progress = progress;

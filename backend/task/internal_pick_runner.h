@@ -20,6 +20,7 @@
 #include "common/stopwatch.h"
 #include "sim/collision_checker.h"
 #include "task/pick_runner.h"
+#include "task/planning_world.h"
 
 namespace tandem::task {
 namespace internal {
@@ -80,12 +81,29 @@ struct Candidate {
 }  // namespace internal
 
 struct PickRunner::Impl {
+  PickRunner* owner = nullptr;
   scene::Scene scene;
   const scene::RobotModel* robot = nullptr;
   std::vector<double> q_home;
   PickRunnerParams p;
   std::unique_ptr<sim::SimWorld> world;
-  std::unique_ptr<sim::CollisionChecker> checker;
+  /** The checker of the true scene (the legacy picks by object name, compliant actions). */
+  std::unique_ptr<sim::CollisionChecker> truth_checker;
+  /** SetPlanningWorld's world and its checker; null before the first. */
+  std::optional<PlanningWorld> planning;
+  std::unique_ptr<sim::CollisionChecker> planning_checker;
+  mutable std::vector<std::optional<std::vector<grasp::GraspCandidate>>> planning_grasps;
+  /** The checker motions are checked with now: planning_checker while `perceived`. */
+  sim::CollisionChecker* checker = nullptr;
+  /**
+   * The run in progress plans on `planning` (a PickRequest or DriveRequest with a
+   * perceived_object): the checker, the target's mesh, pose and grasps are the perceived
+   * world's; `target` is then only the judge's (which true object it was, or -1).
+   */
+  bool perceived = false;
+  int plan_target = -1;
+  /** The target in the tool frame as the hand closed on it (where the robot believes it is). */
+  Eigen::Isometry3d X_GO_held = Eigen::Isometry3d::Identity();
   std::unique_ptr<planning::PickPlacePlanner> planner;
   /** Null when the robot has no base joints (PickRunnerParams::base.base_joints). */
   std::unique_ptr<planning::BasePlanner> base;
@@ -98,6 +116,7 @@ struct PickRunner::Impl {
   mutable std::vector<std::optional<std::vector<grasp::GraspCandidate>>> grasps;
 
   // State of the run in progress.
+  /** Scene index of the target in physics (the judge's; the checker's unless `perceived`). */
   int target = -1;
   planning::ContactMode mode = planning::ContactMode::kFree;
   bool attached = false;
@@ -118,6 +137,7 @@ struct PickRunner::Impl {
   void BeginAction(const CancelToken& c, std::function<void(const PickProgress&)> report) {
     out = nullptr;
     contacts = nullptr;
+    UsePlanning(std::nullopt);
     cancel = c;
     progress = std::move(report);
     target = -1;
@@ -125,6 +145,15 @@ struct PickRunner::Impl {
     planner->set_seed(0);  // a compliant action or a motion plans the same way each time
   }
 
+  /** The scene motions are planned in, and the target's index in it. */
+  const scene::Scene& PlanScene() const { return perceived ? planning->scene : scene; }
+  int PlanTarget() const { return perceived ? plan_target : target; }
+  /** Switches to planning on the perceived world (`perceived_id`) or the truth (nullopt). */
+  void UsePlanning(std::optional<int> perceived_id);
+  /** Sets the target of a pick request (and the planning it uses); false with status. */
+  bool Target(const PickRequest& r, PickStatus& status, std::string& reason);
+  /** Where the robot believes the target is now: in the hand (X_GO_held) when attached. */
+  Eigen::Isometry3d BelievedTargetPose() const;
   StageOutcome& Stage(planning::PickStage s) { return out->stages[static_cast<int>(s)]; }
   std::string Label() const { return activity.empty() ? PickStageName(stage) : activity; }
   /** Runs a trajectory of `space`'s joints tick by tick, then holds hold_s; false if cancelled. */
@@ -186,7 +215,7 @@ struct PickRunner::Impl {
    */
   Eigen::Vector3d Lowest(const Eigen::Vector3d& p_W_target, const Eigen::Isometry3d& X_WO) const {
     double min_z = 0;
-    for (const auto& p_O : scene.objects[target].mesh->positions) {
+    for (const auto& p_O : PlanScene().objects[PlanTarget()].mesh->positions) {
       min_z = std::min(min_z, (X_WO.linear() * p_O.cast<double>()).z());
     }
     return p_W_target - Eigen::Vector3d(0, 0, min_z);

@@ -15,23 +15,25 @@ using internal::StageStatusOf;
 using planning::ContactMode;
 
 void PickRunner::Impl::ApplyMode(ContactMode m, const Eigen::Isometry3d& X_PO) {
-  if (target < 0) {  // a drive to an explicit pose: no object the hand may touch
+  const int t = PlanTarget();
+  if (t < 0) {  // a drive to an explicit pose: no object the hand may touch
     mode = m;
     return;
   }
   const bool touch = m != ContactMode::kFree;
-  for (const auto& link : p.gripper_links) checker->SetContactAllowed(target, link, touch);
+  for (const auto& link : p.gripper_links) checker->SetContactAllowed(t, link, touch);
   if (m == ContactMode::kCarrying && !attached) {
-    checker->AttachObject(target, p.carry_link, X_PO);
+    checker->AttachObject(t, p.carry_link, X_PO);
     attached = true;
   } else if (m != ContactMode::kCarrying && attached) {
-    checker->DetachObject(target);
+    checker->DetachObject(t);
     attached = false;
   }
   mode = m;
 }
 
 void PickRunner::Impl::SyncChecker() {
+  if (perceived) return;  // the planning world's poses change only when the robot moves one
   const auto poses = sim::TrueObjectPoses(*world);
   for (size_t i = 0; i < poses.size(); ++i) checker->SetObjectPose(static_cast<int>(i), poses[i]);
 }
@@ -105,7 +107,7 @@ bool PickRunner::Impl::Execute(const planning::StagePlan& plan) {
   so.status = StageStatus::kDone;
   so.execute_s = world->time_s() - sim0;
   so.wall_s = SecondsSince(t0);
-  so.object_p_W = sim::TrueObjectPoses(*world)[target].translation();
+  if (target >= 0) so.object_p_W = sim::TrueObjectPoses(*world)[target].translation();
   return true;
 }
 
@@ -135,7 +137,7 @@ bool PickRunner::Impl::MoveGripper(double finger_m) {
   so.status = StageStatus::kDone;
   so.execute_s += world->time_s() - sim0;  // adds to a motion's time when it waits after one
   so.wall_s += SecondsSince(t0);
-  so.object_p_W = sim::TrueObjectPoses(*world)[target].translation();
+  if (target >= 0) so.object_p_W = sim::TrueObjectPoses(*world)[target].translation();
   return true;
 }
 

@@ -12,6 +12,7 @@
 #include "scene/kinematics.h"
 #include "sim/collision_checker.h"
 #include "sim/ground_truth.h"
+#include "sim/outcome_judge.h"
 #include "task/internal_pick_runner.h"
 
 namespace tandem::task {
@@ -43,13 +44,15 @@ PickRunner::PickRunner(const scene::Scene& scene, const scene::RobotModel& robot
                                 std::to_string(params.head_speed_scale) + " must be in (0, 1]");
   }
   Impl& m = *impl_;
+  m.owner = this;
   m.scene = scene;
   m.robot = &robot;
   m.q_home = q_home;
   m.p = std::move(params);
   m.world = std::make_unique<sim::SimWorld>(m.scene, robot, q_home, m.p.sim);
-  m.checker = std::make_unique<sim::CollisionChecker>(m.scene, robot,
-                                                      std::vector<std::vector<double>>{q_home});
+  m.truth_checker = std::make_unique<sim::CollisionChecker>(
+      m.scene, robot, std::vector<std::vector<double>>{q_home});
+  m.checker = m.truth_checker.get();
   m.planner = std::make_unique<planning::PickPlacePlanner>(robot, scene.robot.X_WB, m.p.plan);
   const auto j = robot.FindJoint(m.p.sim.finger_joint);
   m.finger_q = robot.joints()[*j].q_index;  // SimWorld checked the finger links; the joint:
@@ -108,6 +111,41 @@ std::vector<grasp::GraspCandidate> PickRunner::Grasps(int index) const {
   return *list;
 }
 
+void PickRunner::SetPlanningWorld(PlanningWorld world) {
+  Impl& m = *impl_;
+  sim::CollisionCheckerParams cp;
+  cp.include_table = world.has_support;
+  cp.table_legs = false;
+  if (m.perceived) m.UsePlanning(std::nullopt);
+  m.planning_checker = std::make_unique<sim::CollisionChecker>(
+      world.scene, *m.robot, std::vector<std::vector<double>>{m.q_home}, cp);
+  m.planning_checker->SetOccupancy(world.voxels_W, world.voxel_m);
+  m.planning_grasps.assign(world.scene.objects.size(), std::nullopt);
+  for (size_t i = 0; i < world.grasps_O.size() && i < m.planning_grasps.size(); ++i) {
+    if (!world.grasps_O[i].empty()) m.planning_grasps[i] = world.grasps_O[i];
+  }
+  m.planning = std::move(world);
+}
+
+const std::optional<PlanningWorld>& PickRunner::planning_world() const { return impl_->planning; }
+
+void PickRunner::Impl::UsePlanning(std::optional<int> perceived_id) {
+  if (attached) ApplyMode(ContactMode::kFree);
+  perceived = perceived_id.has_value() && planning && planning->FindId(*perceived_id) >= 0;
+  plan_target = perceived ? planning->FindId(*perceived_id) : -1;
+  checker = perceived ? planning_checker.get() : truth_checker.get();
+  if (perceived) {
+    // The judge names the object the robot went for (the nearest within 10 cm), to score it.
+    target = sim::ObjectNear(*world, planning->scene.objects[plan_target].X_WO.translation(), 0.10);
+  }
+}
+
+Eigen::Isometry3d PickRunner::Impl::BelievedTargetPose() const {
+  if (attached) return planner->ToolPose(Now()) * X_GO_held;
+  if (perceived) return planning->scene.objects[plan_target].X_WO;
+  return sim::TrueObjectPoses(*world)[target];
+}
+
 const sim::SimWorld& PickRunner::world() const { return *impl_->world; }
 const scene::Scene& PickRunner::scene() const { return impl_->scene; }
 
@@ -124,12 +162,7 @@ PickPreview PickRunner::Preview(const PickRequest& request, const CancelToken& c
   const auto t0 = Clock::now();
   PickPreview pv;
   pv.object = request.object;
-  m.target = FindObject(request.object);
-  if (m.target < 0) {
-    pv.status = PickStatus::kUnknownObject;
-    pv.reason = "object: no object '" + request.object + "' in scene '" + m.scene.name + "'";
-    return pv;
-  }
+  if (!m.Target(request, pv.status, pv.reason)) return pv;
   Settle();
   PickOutcome out;  // SelectAndApproach reports into an outcome; only its status is kept
   for (const PickStage s : planning::kPickStages) {
@@ -185,6 +218,30 @@ PickPreview PickRunner::Preview(const PickRequest& request, const CancelToken& c
   return pv;
 }
 
+bool PickRunner::Impl::Target(const PickRequest& r, PickStatus& status, std::string& reason) {
+  if (r.perceived_object) {
+    if (!planning || planning->FindId(*r.perceived_object) < 0) {
+      status = PickStatus::kUnknownObject;
+      reason = "perceived_object: no perceived object " + std::to_string(*r.perceived_object) +
+               (planning ? " in the planning world (" +
+                               std::to_string(planning->object_ids.size()) + " objects)"
+                         : ": the runner has no planning world yet");
+      return false;
+    }
+    UsePlanning(r.perceived_object);
+    return true;
+  }
+  UsePlanning(std::nullopt);
+  target = owner->FindObject(r.object);
+  if (target >= 0) return true;
+  std::string names;
+  for (const auto& o : scene.objects) names += (names.empty() ? "" : ", ") + o.name;
+  status = PickStatus::kUnknownObject;
+  reason =
+      "object: no object '" + r.object + "' in scene '" + scene.name + "' (objects: " + names + ")";
+  return false;
+}
+
 void PickRunner::Impl::ResetStages() const {
   for (auto& so : out->stages) {
     StageOutcome fresh;
@@ -203,6 +260,7 @@ bool PickRunner::Impl::ExecuteGrasp(const Candidate& used,
   ok = ok && Execute(approach.approach);
   stage = PickStage::kClose;
   ok = ok && MoveGripper(0.0);
+  if (ok) X_GO_held = planner->ToolPose(Now()).inverse() * BelievedTargetPose();
   lifted = ok && LiftAndCheck();
   if (lifted) {
     if (CarryAndPlace(p_W_target)) ReleaseRetreatHome(open_m);
@@ -280,15 +338,8 @@ PickOutcome PickRunner::Run(const PickRequest& request, const CancelToken& cance
   m.planner->set_seed(request.seed);
   m.contacts = &out.minor_collisions;
   m.activity.clear();
-  m.target = FindObject(request.object);
-  if (m.target < 0) {
-    std::string names;
-    for (const auto& o : m.scene.objects) names += (names.empty() ? "" : ", ") + o.name;
-    out.status = PickStatus::kUnknownObject;
-    out.reason = "object: no object '" + request.object + "' in scene '" + m.scene.name +
-                 "' (objects: " + names + ")";
-    return out;
-  }
+  if (!m.Target(request, out.status, out.reason)) return out;
+  if (m.perceived && m.target >= 0) out.object = m.scene.objects[m.target].name;
   Settle();
   m.touching.clear();
   const double sim0 = m.world->time_s();
@@ -298,8 +349,8 @@ PickOutcome PickRunner::Run(const PickRequest& request, const CancelToken& cance
     toppled0[i] = m.world->ObjectToppled(i);
     fell0[i] = m.world->ObjectFellOffTable(i);
   }
-  out.started_upright = !toppled0[m.target];
-  const Eigen::Vector3d p_W0 = sim::TrueObjectPoses(*m.world)[m.target].translation();
+  out.started_upright = m.target < 0 || !toppled0[m.target];
+  const Eigen::Vector3d p_W0 = m.BelievedTargetPose().translation();
   const Eigen::Vector2d xy = request.place_xy_W.value_or(p_W0.head<2>());
   const Eigen::Vector3d p_W_target(xy.x(), xy.y(), p_W0.z());
   out.place_target_xy_W = xy;

@@ -23,6 +23,7 @@
 #include "sim/sim_world.h"
 #include "task/compliant_action.h"
 #include "task/motion_request.h"
+#include "task/planning_world.h"
 #include "task/statuses.h"
 
 namespace tandem::task {
@@ -33,8 +34,17 @@ class MotionRun;
 
 /** What to pick and where to put it. */
 struct PickRequest {
-  /** Scene object name. */
+  /**
+   * Scene object name: the legacy pick that plans on the simulator's truth (tests, `tandem
+   * pick --object`); ignored with perceived_object.
+   */
   std::string object;
+  /**
+   * The id of a perceived object (PlanningWorld::object_ids, from the world model): the pick
+   * plans only on the planning world (PickRunner::SetPlanningWorld) and takes the grasps of
+   * the fitted model at the fitted pose; physics judges the outcome.
+   */
+  std::optional<int> perceived_object;
   /** Index into PickRunner::Grasps(object) (best first); none = try them best first. */
   std::optional<int> grasp_index;
   /**
@@ -74,6 +84,8 @@ struct DriveRequest {
   std::optional<planning::BasePose> base;
   /** A scene object name: the base goes to planning::BasePlanner::FindPlacement's pose. */
   std::string reach_object;
+  /** A perceived object's id instead (PickRequest::perceived_object): planned on its world. */
+  std::optional<int> reach_perceived;
   /** reach_object's pose as perception fitted it (its grasps posed by it); none = physics'. */
   std::optional<Eigen::Isometry3d> X_WO_perceived;
 };
@@ -95,6 +107,11 @@ struct PickRunnerParams {
   double hold_s = 0.2;
   /** Lifted: the object at least this far above the table and in both fingers, m. */
   double lift_success_m = 0.05;
+  /**
+   * After the lift, the fingers stopped at least this far from closed: the hand holds
+   * something (the robot's own check, from the finger encoder; perceived picks), m.
+   */
+  double held_min_finger_m = 0.001;
   /**
    * Grasps executed at most per pick when the request leaves the grasp open: after a lift
    * that fails (judged by physics) the hand lets go, goes home and tries the next candidate
@@ -353,6 +370,15 @@ class PickRunner {
    * experiments reset an object to the same pose before each trial.
    */
   void ResetObject(int index, const Eigen::Isometry3d& X_WO);
+
+  /**
+   * What picks and drives with a perceived object plan against from now on (issue 12): the
+   * world model's support, fitted objects and occupied voxels (PlanningWorldFrom). Call it
+   * again after each snapshot or fit; a pick updates the placed object's pose in it.
+   */
+  void SetPlanningWorld(PlanningWorld world);
+  /** The planning world as the last pick left it (nullopt before SetPlanningWorld). */
+  const std::optional<PlanningWorld>& planning_world() const;
 
   /** Where the base stands: its joint values in the model-root frame. */
   planning::BasePose base_pose() const;

@@ -19,26 +19,30 @@ using planning::PickStage;
 std::vector<Candidate> PickRunner::Impl::Candidates(const PickRequest& r,
                                                     std::string& error) const {
   if (r.X_WG) return {{*r.X_WG, r.opening_m, -1, "explicit"}};
-  auto& list = grasps[target];
+  const scene::Scene& ps = PlanScene();
+  const int t = PlanTarget();
+  auto& list = perceived ? planning_grasps[t] : grasps[t];
+  // A perceived object's grasps are its model's, named by the model (the grasp cache's key).
+  const std::string& name = perceived ? planning->models[t] : ps.objects[t].name;
   if (!list) {
     const grasp::GraspCache cache(p.grasp_cache_dir, p.grasp);
-    list = cache.Get(*scene.objects[target].mesh, scene.objects[target].name);
+    list = cache.Get(*ps.objects[t].mesh, name);
   }
   const int n = static_cast<int>(list->size());
   if (r.grasp_index && (*r.grasp_index < 0 || *r.grasp_index >= n)) {
-    error = "grasp: index " + std::to_string(*r.grasp_index) + " is out of range: '" +
-            scene.objects[target].name + "' has " + std::to_string(n) + " grasps (0.." +
-            std::to_string(n - 1) + ")";
+    error = "grasp: index " + std::to_string(*r.grasp_index) + " is out of range: '" + name +
+            "' has " + std::to_string(n) + " grasps (0.." + std::to_string(n - 1) + ")";
     return {};
   }
-  const Eigen::Isometry3d X_WO = r.X_WO_perceived.value_or(sim::TrueObjectPoses(*world)[target]);
+  const Eigen::Isometry3d X_WO =
+      perceived ? ps.objects[t].X_WO : r.X_WO_perceived.value_or(BelievedTargetPose());
   std::vector<Candidate> out;
   for (int i = 0; i < n; ++i) {
     if (r.grasp_index && i != *r.grasp_index) continue;
     const auto& g = (*list)[i];
     out.push_back({X_WO * g.X_OG, g.pregrasp_opening_m, i, g.kind});
   }
-  if (out.empty()) error = "grasp: '" + scene.objects[target].name + "' has no grasps";
+  if (out.empty()) error = "grasp: '" + name + "' has no grasps";
   return out;
 }
 
@@ -49,7 +53,7 @@ bool PickRunner::Impl::SelectAndApproach(const PickRequest& r, int min_index,
   std::vector<Candidate> cands = Candidates(r, error);
   std::erase_if(cands, [&](const Candidate& c) { return c.index >= 0 && c.index < min_index; });
   if (cands.empty() && error.empty()) {
-    error = "grasp: no candidate of '" + scene.objects[target].name + "' left to try";
+    error = "grasp: no candidate of '" + PlanScene().objects[PlanTarget()].name + "' left to try";
   }
   if (cands.empty()) {
     out->status = PickStatus::kNoGrasps;
@@ -87,27 +91,38 @@ bool PickRunner::Impl::LiftAndCheck() {
   const auto lift = planner->PlanLinear(PickStage::kLift, Now(), {0, 0, p.plan.lift_m},
                                         ContactMode::kTouchTarget, Validity(), cancel);
   if (PlanFailed(lift) || !Execute(lift)) return false;
-  out->lifted = world->ObjectLifted(target, p.lift_success_m);
-  if (!out->lifted) {
+  // The robot's own check: the fingers closed on something (the finger encoder). The judge's
+  // (physics: the object up and in both fingers) is the outcome's; it decides the legacy
+  // picks, which plan on the truth anyway.
+  const double finger_m = Now()[finger_q];
+  const bool held = finger_m > p.held_min_finger_m;
+  out->lifted = target >= 0 && world->ObjectLifted(target, p.lift_success_m);
+  if (perceived ? held : out->lifted) return true;
+  Stage(PickStage::kLift).status = StageStatus::kGraspFailed;
+  out->status = PickStatus::kGraspFailed;
+  if (perceived) {
+    out->reason =
+        "lift: the fingers closed to " + internal::Num(2e3 * finger_m) + " mm: nothing in the hand";
+  } else {
     const double dz =
         sim::TrueObjectPoses(*world)[target].translation().z() - scene.table.X_WT.translation().z();
-    Stage(PickStage::kLift).status = StageStatus::kGraspFailed;
-    out->status = PickStatus::kGraspFailed;
     out->reason = "lift: the object is " + std::to_string(dz * 100).substr(0, 5) +
                   " cm above the table, fingers touching it: left " +
                   (world->ObjectTouchesLink(target, p.sim.left_finger_link) ? "yes" : "no") +
                   ", right " +
                   (world->ObjectTouchesLink(target, p.sim.right_finger_link) ? "yes" : "no");
-    Stage(PickStage::kLift).reason = out->reason;
   }
-  return out->lifted;
+  Stage(PickStage::kLift).reason = out->reason;
+  return false;
 }
 
 bool PickRunner::Impl::CarryAndPlace(const Eigen::Vector3d& p_W_target) {
   // The object where physics holds it: its pose in the hand, carried with the palm.
   const std::vector<double> q = Now();
   const auto X_WL = scene::ForwardKinematics(*robot, q, scene.robot.X_WB);
-  const Eigen::Isometry3d X_WO = sim::TrueObjectPoses(*world)[target];
+  // Perceived: where the hand closed on it, carried up with the hand since.
+  const Eigen::Isometry3d X_WO =
+      perceived ? planner->ToolPose(q) * X_GO_held : sim::TrueObjectPoses(*world)[target];
   const Eigen::Isometry3d X_WG = planner->ToolPose(q);
   SyncChecker();
   ApplyMode(ContactMode::kCarrying, X_WL[carry_link].inverse() * X_WO);
@@ -123,7 +138,8 @@ bool PickRunner::Impl::CarryAndPlace(const Eigen::Vector3d& p_W_target) {
   // Aim the lowering with the object where it now sits in the hand (it may have shifted).
   const std::vector<double> q2 = Now();
   const Eigen::Isometry3d X_WG2 = planner->ToolPose(q2);
-  const Eigen::Isometry3d X_WO2 = sim::TrueObjectPoses(*world)[target];
+  const Eigen::Isometry3d X_WO2 =
+      perceived ? BelievedTargetPose() : sim::TrueObjectPoses(*world)[target];
   const Eigen::Isometry3d X_place2 = planning::PlacePose(
       Lowest(p_W_target, X_WO2), X_WO2, X_WG2.inverse() * X_WO2, p.plan.place_clearance_m);
   const Eigen::Vector3d d = X_place2.translation() - X_WG2.translation();
@@ -134,6 +150,14 @@ bool PickRunner::Impl::CarryAndPlace(const Eigen::Vector3d& p_W_target) {
 
 bool PickRunner::Impl::ReleaseRetreatHome(double open_finger_m) {
   stage = PickStage::kRelease;
+  if (perceived && attached) {
+    // The robot puts the object down where it believes it holds it: the planning world's pose.
+    const Eigen::Isometry3d X_WO = BelievedTargetPose();
+    planning->scene.objects[plan_target].X_WO = X_WO;
+    checker->DetachObject(plan_target);
+    attached = false;
+    checker->SetObjectPose(plan_target, X_WO);
+  }
   if (!MoveGripper(open_finger_m)) return false;
   SyncChecker();
   ApplyMode(ContactMode::kTouchTarget);
@@ -159,6 +183,13 @@ bool PickRunner::Impl::ReleaseRetreatHome(double open_finger_m) {
 
 void PickRunner::Impl::Judge(const Eigen::Vector3d& p_W_target, bool placing,
                              const std::vector<bool>& toppled0, const std::vector<bool>& fell0) {
+  if (target < 0) {  // the fit stood where no object is: nothing was lifted or placed
+    if (out->status == PickStatus::kSuccess) {
+      out->status = PickStatus::kGraspFailed;
+      out->reason = "judge: no object within 10 cm of the perceived one";
+    }
+    return;
+  }
   const bool in_hand = world->ObjectTouchesLink(target, p.sim.left_finger_link) ||
                        world->ObjectTouchesLink(target, p.sim.right_finger_link);
   for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
@@ -169,6 +200,12 @@ void PickRunner::Impl::Judge(const Eigen::Vector3d& p_W_target, bool placing,
   }
   const Eigen::Vector3d p_WO = sim::TrueObjectPoses(*world)[target].translation();
   out->upright = !world->ObjectToppled(target);
+  if (perceived && !out->lifted && out->status == PickStatus::kSuccess) {
+    // The hand held something, but the judge saw the target stay down.
+    out->status = PickStatus::kGraspFailed;
+    out->reason = "judge: the fingers held something, but the object was not lifted";
+    return;
+  }
   if (!placing) return;
   out->place_error_m = (p_WO - p_W_target).head<2>().norm();
   const bool on_table = std::abs(p_WO.z() - p_W_target.z()) < 0.02;

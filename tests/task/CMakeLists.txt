@@ -26,3 +26,9 @@ set_tests_properties(pick_outcome_shuffled PROPERTIES LABELS "integration;slow" 
 tandem_add_test(statuses_test LABELS unit
   SOURCES statuses_test.cc
   LIBS tandem::task)
+
+# Issue 12, items 3 and 6: picks planned on the perceived world model only; a post that only
+# the camera has is avoided, one that only physics has is hit and reported by the judge.
+tandem_add_test(perceived_pick_test LABELS integration slow
+  SOURCES perceived_pick_test.cc
+  LIBS tandem::task tandem::sensor tandem::render)
