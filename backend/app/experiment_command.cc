@@ -21,6 +21,7 @@ const char* const kExperimentUsage =
     "tandem experiment [--scenes N (3)] [--seed S (1)] [--objects NAME,NAME...] [--json FILE]\n"
     "                  [--scene FILE] [--scene-dir DIR] [--jobs N (2)] [--grasp-cache DIR]\n"
     "                  [--mode color|range|color+range] [--no-noise] [--no-drive]\n"
+    "                  [--plan-on-truth]\n"
     "Paper 000's experiment in simulation: N scenes of the base scene's objects (default\n"
     "scene; scene 1 as it is, then close rows, partly occluded rows and random layouts in\n"
     "turn, drawn from --seed). For each scene and object: a head-camera snapshot of the\n"
@@ -28,7 +29,10 @@ const char* const kExperimentUsage =
     "with +-3 px jitter, then fg/bg strokes at the largest error region until IoU >= 0.9 or 5\n"
     "strokes), the model fit, and the fitted model's grasps picked in a fresh physics world\n"
     "(when the arm reaches none of them, the base drives to the object first; --no-drive:\n"
-    "such objects are reported unreachable).\n"
+    "such objects are reported unreachable). The robot plans only on what it perceived: the\n"
+    "snapshot's world model (support plane, the fit, everything else as occupied voxels);\n"
+    "physics judges. --plan-on-truth plans on the simulator's true scene instead (the\n"
+    "figures before issue 12, printed as such).\n"
     "Prints pick success per object and per scene (Fig. 6) and the selection effort;\n"
     "--json writes every trial. The settled scenes are written to --scene-dir (default a\n"
     "temporary folder) for `tandem pick --scene`. Exit 0 when the protocol ran (whatever\n"
@@ -61,7 +65,8 @@ int RunExperimentCommand(const std::vector<std::string>& argv) {
       .Option("grasp-cache")
       .Option("mode")
       .Flag("no-noise")
-      .Flag("no-drive");
+      .Flag("no-drive")
+      .Flag("plan-on-truth");
   args.Parse(argv);
   if (!args.positional().empty())
     throw UsageError("unexpected argument '" + args.positional()[0] + "'");
@@ -79,6 +84,7 @@ int RunExperimentCommand(const std::vector<std::string>& argv) {
   if (const auto mode = args.Get("mode")) p.mode = ParseModeOption(*mode);
   p.depth_noise = !args.Has("no-noise");
   p.drive_if_needed = !args.Has("no-drive");
+  p.plan_on_truth = args.Has("plan-on-truth");
   const auto json_path = args.Get("json");
 
   ExperimentResult result;

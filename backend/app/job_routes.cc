@@ -18,24 +18,6 @@ Response Answer(F&& call, int status = 200) {
   return Response::Json(JobJson(call()), status);
 }
 
-/** The scene object a fit stands for: the model's name at the fit's pose, else the nearest. */
-int MatchObject(const Workstation& ws, const SelectionFit& fit) {
-  const auto poses = ws.object_poses();
-  int best = -1;
-  double best_d = 0.10;  // the fit must be within 10 cm of the object's origin
-  for (int pass = 0; pass < 2 && best < 0; ++pass) {
-    for (size_t i = 0; i < poses.size(); ++i) {
-      if (pass == 0 && ws.scene().objects[i].name != fit.model) continue;
-      const double d = (poses[i].translation() - fit.X_WO.translation()).norm();
-      if (d < best_d) {
-        best_d = d;
-        best = static_cast<int>(i);
-      }
-    }
-  }
-  return best;
-}
-
 /**
  * A compliant job (paper 001): {"facet": {"facets_id", "id"}, "action"} on a detected facet,
  * or {"pixel": {"snapshot_id", "u", "v"}, "action"} where the operator points ("act here").
@@ -145,7 +127,7 @@ JobRequest ParseMotionJob(const json& body, const RobotExecutor& ex) {
 
 // The pick of body's "selection_id": the scene object its fit stands for, at the fitted pose,
 // origin the selection's id. Returns the largest grasp index the fit offers.
-int PickFromSelection(const json& body, const Workstation& ws, SelectionService* selections,
+int PickFromSelection(const json& body, Workstation& ws, SelectionService* selections,
                       JobRequest& r) {
   if (selections == nullptr) {
     throw HttpError(400, "invalid_field", "selections are not served here", "selection_id");
@@ -170,16 +152,13 @@ int PickFromSelection(const json& body, const Workstation& ws, SelectionService*
         "selection " + id + " fits no model (" + sel->fit->status + ": " + sel->fit->message + ")",
         "selection_id");
   }
-  const int k = MatchObject(ws, *sel->fit);
-  if (k < 0) {
-    throw HttpError(409, "no_object",
-                    "the fitted " + sel->fit->model +
-                        " is more than 10 cm from every object "
-                        "the robot knows",
-                    "selection_id");
-  }
-  r.pick.object = ws.scene().objects[k].name;
+  // The fit joins the world model; the pick plans on that alone (issue 12).
+  const Workstation::PerceivedTarget target =
+      ws.PerceiveFit(sel->fit->model, sel->fit->X_WO, sel->fit->fitness, sel->snapshot_id);
+  r.pick.perceived_object = target.id;
+  r.pick.object = sel->fit->model;  // what the robot believes it picks; the judge names it
   r.pick.X_WO_perceived = sel->fit->X_WO;
+  r.planning = target.world;
   r.origin = id;
   return static_cast<int>(sel->fit->grasps.size()) - 1;
 }
@@ -209,7 +188,7 @@ Eigen::Vector2d PlaceOnTable(const json& p, const Workstation& ws) {
  * and pose), optional "grasp" (index into the object's grasps, best first), "place_xy_m"
  * [x, y] on the table, "confirm_first" (default true), "origin".
  */
-JobRequest ParseJob(const json& body, const Workstation& ws, SelectionService* selections,
+JobRequest ParseJob(const json& body, Workstation& ws, SelectionService* selections,
                     FacetService* facets, const RobotExecutor& ex) {
   if (!body.is_object()) throw HttpError(400, "invalid_json", "the body must be a JSON object");
   if (body.contains("motion")) return ParseMotionJob(body, ex);
@@ -347,6 +326,7 @@ json JobJson(const JobInfo& j) {
   const PickRequest& p = j.request.pick;
   out["object"] = p.object;
   out["fitted"] = p.X_WO_perceived.has_value();
+  out["perceived_object"] = p.perceived_object ? json(*p.perceived_object) : json(nullptr);
   out["grasp"] = p.grasp_index ? json(*p.grasp_index) : json(nullptr);
   out["place_xy_m"] = p.place_xy_W ? json({p.place_xy_W->x(), p.place_xy_W->y()}) : json(nullptr);
   if (j.outcome) out["outcome"] = PickOutcomeJson(*j.outcome);

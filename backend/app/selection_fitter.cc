@@ -97,22 +97,11 @@ std::filesystem::path GraspCacheDir(const Workstation& workstation) {
 }
 
 FitHook MakeSceneFitHook(const Workstation& workstation) {
-  // shared_ptr: every copy of the hook shares the one database, built once.
-  struct Lazy {
-    std::once_flag once;
-    std::shared_ptr<const grasp::ObjectDatabase> db;
-  };
-  auto lazy = std::make_shared<Lazy>();
-  const scene::Scene* scene = &workstation.scene();
-  grasp::ObjectDatabaseParams params;
-  params.grasp_cache_dir = GraspCacheDir(workstation);
-  return [lazy, scene, params](const Snapshot& snapshot, const Image<uint8_t>& mask,
-                               const CancelToken& cancel) -> std::optional<SelectionFit> {
-    std::call_once(lazy->once, [&] {
-      lazy->db = std::make_shared<const grasp::ObjectDatabase>(
-          grasp::ObjectDatabase::FromScene(*scene, params));
-    });
-    return FitSelection(snapshot, mask, *lazy->db, {}, cancel);
+  // The workstation's one database (Workstation::Models), built on the first fit.
+  const Workstation* ws = &workstation;
+  return [ws](const Snapshot& snapshot, const Image<uint8_t>& mask,
+              const CancelToken& cancel) -> std::optional<SelectionFit> {
+    return FitSelection(snapshot, mask, *ws->Models(), {}, cancel);
   };
 }
 

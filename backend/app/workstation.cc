@@ -8,6 +8,7 @@
 
 #include "common/image_io.h"
 #include "common/log.h"
+#include "common/service_error.h"
 #include "common/stopwatch.h"
 #include "planning/base_placement.h"
 #include "scene/body_boxes.h"
@@ -312,8 +313,7 @@ std::shared_ptr<const Snapshot> Workstation::TakeSnapshot(
   return shared;
 }
 
-Workstation::PerceivedWorld Workstation::Perceived() {
-  std::lock_guard<std::mutex> world_lock(world_mu_);
+void Workstation::IntegratePending() {
   std::deque<std::pair<std::shared_ptr<const Snapshot>, std::vector<double>>> pending;
   {
     std::lock_guard<std::mutex> lock(mu_);
@@ -327,6 +327,11 @@ Workstation::PerceivedWorld Workstation::Perceived() {
     world_last_ = world_model_->Update(*snap, body);
     ++world_frames_;
   }
+}
+
+Workstation::PerceivedWorld Workstation::Perceived() {
+  std::lock_guard<std::mutex> world_lock(world_mu_);
+  IntegratePending();
   PerceivedWorld out;
   out.supports = world_model_->supports();
   out.objects = world_model_->objects();
@@ -336,6 +341,46 @@ Workstation::PerceivedWorld Workstation::Perceived() {
   out.snapshots = world_frames_;
   out.last_update = world_last_;
   return out;
+}
+
+std::shared_ptr<const grasp::ObjectDatabase> Workstation::Models() const {
+  std::call_once(models_once_, [this] {
+    grasp::ObjectDatabaseParams params;
+    params.grasp_cache_dir = params_.store != nullptr
+                                 ? params_.store->data_dir() / "grasps"
+                                 : std::filesystem::temp_directory_path() / "tandem-grasps";
+    models_ = std::make_shared<const grasp::ObjectDatabase>(
+        grasp::ObjectDatabase::FromScene(scene_, params));
+  });
+  return models_;
+}
+
+Workstation::PerceivedTarget Workstation::PerceiveFit(const std::string& model,
+                                                      const Eigen::Isometry3d& X_WO, double fitness,
+                                                      const std::string& snapshot_id) {
+  const auto models = Models();
+  const grasp::ObjectModel* m = models->Find(model);
+  if (m == nullptr) {
+    throw ServiceError(ErrorKind::kInfeasible, "model",
+                       "the object database has no model '" + model + "'", "unknown_model");
+  }
+  std::lock_guard<std::mutex> world_lock(world_mu_);
+  IntegratePending();
+  for (const auto& o : std::vector<perception::PerceivedObject>(world_model_->objects())) {
+    if (o.model == model && (o.X_WO.translation() - X_WO.translation()).norm() < 0.05) {
+      world_model_->RemoveObject(o.id);
+    }
+  }
+  PerceivedTarget t;
+  t.id = world_model_->AddObject(task::PerceivedFit(*m, X_WO, fitness, snapshot_id));
+  t.world = std::make_shared<const task::PlanningWorld>(
+      task::PlanningWorldFrom(*world_model_, *models, scene_.robot));
+  return t;
+}
+
+bool Workstation::ForgetObject(int id) {
+  std::lock_guard<std::mutex> world_lock(world_mu_);
+  return world_model_ && world_model_->RemoveObject(id);
 }
 
 void Workstation::Persist(const Snapshot& snap, const std::optional<std::string>& session_id) {

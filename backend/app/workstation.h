@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "common/snapshot.h"
+#include "grasp/object_database.h"
 #include "perception/world_model.h"
 #include "render/draw_list.h"
 #include "render/render_thread.h"
@@ -26,6 +27,7 @@
 #include "sensor/recorded_source.h"
 #include "sensor/simulated_camera.h"
 #include "store/store.h"
+#include "task/planning_world.h"
 
 namespace tandem::app {
 
@@ -189,6 +191,27 @@ class Workstation {
   PerceivedWorld Perceived();
   static constexpr int kPendingWorldFrames = 8;
 
+  /**
+   * The object models that fits and picks use: the scene's objects as a model database
+   * (ObjectDatabase::FromScene; meshes and grasps, never poses), built on the first call.
+   */
+  std::shared_ptr<const grasp::ObjectDatabase> Models() const;
+  /** A fit in the world model, and the planning world a pick of it plans on. */
+  struct PerceivedTarget {
+    int id = -1;
+    std::shared_ptr<const task::PlanningWorld> world;
+  };
+  /**
+   * Adds a selection's fit (model at X_WO, from snapshot_id) to the world model after the
+   * snapshots taken so far, replacing an earlier fit of the same model within 5 cm (the
+   * operator selected it again), and returns the planning world (task::PlanningWorldFrom).
+   * Throws ServiceError kInfeasible naming "model" when the database has no such model.
+   */
+  PerceivedTarget PerceiveFit(const std::string& model, const Eigen::Isometry3d& X_WO,
+                              double fitness, const std::string& snapshot_id);
+  /** Removes a wrong fit from the world model (the operator's call); false for an unknown id. */
+  bool ForgetObject(int id);
+
   /** JPEG of a free orbit view. Throws std::invalid_argument naming the bad field. */
   std::vector<uint8_t> RenderViewJpeg(const OrbitViewRequest& request,
                                       FrameTiming* timing = nullptr);
@@ -210,6 +233,8 @@ class Workstation {
                                   bool with_overlay = false,
                                   const std::vector<FacetAxesOverlay>& axes = {});
   std::string NextSnapshotId();
+  /** Integrates pending snapshots into world_model_ (world_mu_ held). */
+  void IntegratePending();
   void Persist(const Snapshot& snap, const std::optional<std::string>& session_id);
 
   WorkstationParams params_;
@@ -237,6 +262,8 @@ class Workstation {
   std::unique_ptr<perception::WorldModel> world_model_;
   int world_frames_ = 0;
   std::optional<perception::WorldModelUpdate> world_last_;
+  mutable std::once_flag models_once_;
+  mutable std::shared_ptr<const grasp::ObjectDatabase> models_;
   uint64_t snapshot_counter_ = 0;  // guarded
   std::string id_prefix_;
 };

@@ -20,9 +20,11 @@
 #include "grasp/object_database.h"
 #include "perception/graph_cut_segmenter.h"
 #include "render/render_thread.h"
+#include "scene/body_boxes.h"
 #include "scene/scene_robot.h"
 #include "sensor/head_camera.h"
 #include "sim/sim_world.h"
+#include "task/planning_world.h"
 
 namespace tandem::experiment {
 namespace {
@@ -256,15 +258,42 @@ struct Picks {
   std::optional<PickOutcome> last, last_executed;
 };
 
-/** The fitted model's grasps, best first, as explicit grasps, until one lifts. */
+/**
+ * What the robot plans on in a trial: the world model of the trial's snapshot (taken from
+ * home, the robot's body filtered out at those joints) with the fit added; or nullopt when
+ * the experiment plans on the simulator's truth (ExperimentParams::plan_on_truth).
+ */
+struct TrialWorld {
+  std::optional<task::PlanningWorld> world;
+  int id = -1;  ///< the fit's id in it
+};
+
+TrialWorld PerceiveTrial(const SceneContext& c, const Snapshot& snap,
+                         const grasp::ObjectModel& model, const perception::ModelFitScore& fit) {
+  TrialWorld tw;
+  if (c.params->plan_on_truth) return tw;
+  perception::WorldModel wm;
+  wm.Update(snap, scene::RobotBodyBoxes(*c.robot, c.q_home, c.scene->robot.X_WB, 0.03));
+  tw.id = wm.AddObject(task::PerceivedFit(model, fit.X_WO, fit.fitness, snap.id));
+  tw.world = task::PlanningWorldFrom(wm, *c.db, c.scene->robot);
+  return tw;
+}
+
+/** The fitted model's grasps, best first, until one lifts (planned on the trial's world). */
 void TryGrasps(PickRunner& runner, const grasp::ObjectModel& model, const Eigen::Isometry3d& X_WO,
-               int max_executed, bool after_drive, ExperimentTrial& t, Picks& picks) {
+               const TrialWorld& tw, int max_executed, bool after_drive, ExperimentTrial& t,
+               Picks& picks) {
   for (size_t i = 0; i < model.grasps.size(); ++i) {
     const auto& g = model.grasps[i];
     PickRequest request;
-    request.object = t.object;
-    request.X_WG = X_WO * g.X_OG;
-    request.opening_m = g.pregrasp_opening_m;
+    if (tw.world) {
+      request.perceived_object = tw.id;
+      request.grasp_index = static_cast<int>(i);
+    } else {
+      request.object = t.object;
+      request.X_WG = X_WO * g.X_OG;
+      request.opening_m = g.pregrasp_opening_m;
+    }
     PickOutcome o = runner.Run(request);
     ++t.grasps_planned;
     // Both stages are planned before anything moves: a pre-grasp that ran means the arm moved.
@@ -285,23 +314,28 @@ void TryGrasps(PickRunner& runner, const grasp::ObjectModel& model, const Eigen:
  * from where the base stands, the base drives (PickRunner::Drive) and they are tried again.
  */
 void Pick(const SceneContext& c, const grasp::ObjectModel& model, const Eigen::Isometry3d& X_WO,
-          ExperimentTrial& t) {
+          const TrialWorld& tw, ExperimentTrial& t) {
   const ExperimentParams& p = *c.params;
   const auto t0 = Clock::now();
   PickRunnerParams rp = p.pick;
   rp.grasp_cache_dir = p.grasp_cache_dir.string();
   PickRunner runner(*c.scene, *c.robot, c.q_home, rp);
+  if (tw.world) runner.SetPlanningWorld(*tw.world);
   Picks picks;
-  TryGrasps(runner, model, X_WO, p.max_executed_grasps, false, t, picks);
+  TryGrasps(runner, model, X_WO, tw, p.max_executed_grasps, false, t, picks);
   std::string drive_reason;
   if (picks.last && !picks.last_executed && p.drive_if_needed) {
     DriveRequest drive;
-    drive.reach_object = t.object;
+    if (tw.world) {
+      drive.reach_perceived = tw.id;
+    } else {
+      drive.reach_object = t.object;
+    }
     const DriveOutcome d = runner.Drive(drive);
     t.drive_status = d.status;
     t.drive_distance_m = d.distance_m;
     drive_reason = d.reason;
-    if (d.success()) TryGrasps(runner, model, X_WO, p.max_executed_grasps, true, t, picks);
+    if (d.success()) TryGrasps(runner, model, X_WO, tw, p.max_executed_grasps, true, t, picks);
   }
   t.pick_wall_s = SecondsSince(t0);
   if (!picks.last) {
@@ -310,8 +344,10 @@ void Pick(const SceneContext& c, const grasp::ObjectModel& model, const Eigen::I
     return;
   }
   const PickOutcome& o = picks.last_executed ? *picks.last_executed : *picks.last;
-  t.lifted = o.lifted;
-  t.placed = o.placed;
+  // The judge names the object the pick went for; another one lifted is not this trial's.
+  const bool other = tw.world && picks.last_executed && o.object != t.object;
+  t.lifted = o.lifted && !other;
+  t.placed = o.placed && !other;
   t.pick = o;
   if (!picks.last_executed) {
     t.status = "unreachable";
@@ -320,6 +356,12 @@ void Pick(const SceneContext& c, const grasp::ObjectModel& model, const Eigen::I
     if (t.drive_status) {
       t.reason += std::string("; drive: ") + task::StatusName(*t.drive_status) + " " + drive_reason;
     }
+    return;
+  }
+  if (other) {
+    t.status = "wrong_object";
+    t.reason = "the pick went for '" + (o.object.empty() ? std::string("nothing") : o.object) +
+               "' (the judge's nearest object to the fit)";
     return;
   }
   // A later stage that could not be planned is a planning failure of this pick, not an
@@ -360,7 +402,7 @@ ExperimentTrial RunTrial(const SceneContext& c, const Snapshot& snap, int object
   t.fit_model = model.name;
   t.model_correct = model.mesh_uri == obj.mesh_uri;
   t.position_error_m = (fit.best.X_WO.translation() - obj.X_WO.translation()).norm();
-  Pick(c, model, fit.best.X_WO, t);
+  Pick(c, model, fit.best.X_WO, PerceiveTrial(c, snap, model, fit.best), t);
   t.wall_s = SecondsSince(t0);
   return t;
 }

@@ -106,6 +106,12 @@ struct ExperimentParams {
    * to where the object can be grasped (PickRunner::Drive with reach_object) and try again.
    */
   bool drive_if_needed = true;
+  /**
+   * Plan on the simulator's true scene instead of the trial's world model (the figures before
+   * issue 12; printed as "planned on the truth"). Default: the robot plans only on what it
+   * perceived (the snapshot's support, the fit, the rest as occupancy).
+   */
+  bool plan_on_truth = false;
   /** Trials run at once (each its own physics world), [1, 16]. */
   int jobs = 2;
   PickRunnerParams pick;

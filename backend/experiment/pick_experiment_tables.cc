@@ -70,6 +70,10 @@ std::string ExperimentTables(const ExperimentResult& r) {
   char line[512];
   const std::vector<std::string> objects = ObjectOrder(r);
   auto [by_object, by_scene, all] = TallyTrials(r);  // operator[] below
+  s += r.params.plan_on_truth
+           ? "Planned on the simulator's truth (--plan-on-truth): not a perception-only figure.\n"
+           : "Planned on perception only: the snapshot's world model (support, the fit, the rest "
+             "as occupied voxels); physics judges.\n";
   s += "Pick success per object (paper 000 Fig. 6 top: the object lifted >= 5 cm in both "
        "fingers, judged by physics)\n";
   std::snprintf(line, sizeof line, "%-15s", "object");
@@ -130,6 +134,16 @@ std::string ExperimentTables(const ExperimentResult& r) {
   };
   for (const auto& name : objects) effort_row(name, by_object[name]);
   effort_row("all", all);
+  s += "\nEvery miss (not lifted), with its cause\n";
+  int misses = 0;
+  for (const auto& t : r.trials) {
+    if (t.lifted) continue;
+    ++misses;
+    std::snprintf(line, sizeof line, "%-13s %-15s %-15s ", t.scene.c_str(), t.object.c_str(),
+                  t.status.c_str());
+    s += line + t.reason.substr(0, 300) + "\n";
+  }
+  if (misses == 0) s += "(none)\n";
   std::snprintf(line, sizeof line, "\n%zu trials in %zu scenes, %.0f s wall\n", r.trials.size(),
                 r.scenes.size(), r.wall_s);
   s += line;

@@ -279,6 +279,7 @@ WorldModelUpdate WorldModel::Update(const Snapshot& snap, const std::vector<Orie
   const Stopwatch total;
   WorldModelUpdate up;
   if (snap.depth_m.empty()) return up;
+  up.objects_forgotten = ForgetSeenThrough(snap);
   Stopwatch sw;
   Image<float> points_C;
   const std::vector<Eigen::Vector3d> world = TakePoints(snap, body, points_C, up);
@@ -340,6 +341,32 @@ int WorldModel::AddObject(PerceivedObject object) {
   RefreshField();
   objects_.push_back(std::move(object));
   return objects_.back().id;
+}
+
+int WorldModel::ForgetSeenThrough(const Snapshot& snap) {
+  const Eigen::Isometry3d X_CW = snap.X_WC.inverse();
+  const CameraIntrinsics& k = snap.intrinsics;
+  const auto seen_through = [&](const PerceivedObject& o) {
+    const Eigen::Vector3d half = 0.5 * (o.box_max_O - o.box_min_O);
+    const Eigen::Vector3d mid = 0.5 * (o.box_max_O + o.box_min_O);
+    const double reach = half.norm();
+    // The box's centre and four points around it at mid height: each must be in view, have
+    // a reading, and read beyond the whole box.
+    for (const auto& d_O :
+         {Eigen::Vector3d::Zero().eval(), Eigen::Vector3d(0.5 * half.x(), 0, 0),
+          Eigen::Vector3d(-0.5 * half.x(), 0, 0), Eigen::Vector3d(0, 0.5 * half.y(), 0),
+          Eigen::Vector3d(0, -0.5 * half.y(), 0)}) {
+      const Eigen::Vector3d c = X_CW * (o.X_WO * (mid + d_O));
+      if (c.z() < 0.1) return false;
+      const int u = static_cast<int>(std::lround(k.fx_px * c.x() / c.z() + k.cx_px));
+      const int v = static_cast<int>(std::lround(k.fy_px * c.y() / c.z() + k.cy_px));
+      if (u < 0 || v < 0 || u >= snap.depth_m.width() || v >= snap.depth_m.height()) return false;
+      const float d = snap.depth_m.at(u, v);
+      if (!(d > 0) || d < c.z() + reach + 0.02) return false;
+    }
+    return true;
+  };
+  return static_cast<int>(std::erase_if(objects_, seen_through));
 }
 
 bool WorldModel::RemoveObject(int id) {

@@ -86,6 +86,8 @@ struct WorldModelUpdate {
   int on_objects = 0;     ///< explained by a fitted object
   int occupied = 0;       ///< the rest: marked occupied
   bool support_found = false;
+  /** Fitted objects the frame sees through (gone from where they were fitted), forgotten. */
+  int objects_forgotten = 0;
   double self_filter_ms = 0, planes_ms = 0, occupancy_ms = 0, field_ms = 0, total_ms = 0;
 };
 
@@ -102,10 +104,10 @@ class WorldModel {
   /**
    * Integrates a snapshot: drops the points inside `body` (the robot's padded link boxes at
    * its measured joints, scene::RobotBodyBoxes),
-   * fits the dominant plane (replacing a RANSAC support it matches, else adding one; an
-   * operator support stays), and inserts the rest into the occupancy: every point clears the
-   * voxels along its ray from the camera, the unexplained ones are marked occupied. A
-   * snapshot without depth changes nothing.
+   * forgets fitted objects it sees through (moved away), fits the dominant plane (replacing a
+   * RANSAC support it matches, else adding one; an operator support stays), and inserts the rest
+   * into the occupancy: every point clears the voxels along its ray from the camera, the
+   * unexplained ones are marked occupied. A snapshot without depth changes nothing.
    */
   WorldModelUpdate Update(const Snapshot& snapshot, const std::vector<OrientedBox>& body = {});
 
@@ -155,6 +157,11 @@ class WorldModel {
   std::vector<Eigen::Vector3d> TakePoints(const Snapshot& snap,
                                           const std::vector<OrientedBox>& body,
                                           Image<float>& points_C, WorldModelUpdate& up) const;
+  /**
+   * Forgets the fitted objects that the frame sees through: at the box's centre and around
+   * it the depth reads beyond the whole box (the object was moved away). Returns how many.
+   */
+  int ForgetSeenThrough(const Snapshot& snap);
   /** Fits the frame's dominant plane and replaces (or adds) the support it is. */
   void UpdateSupports(const Image<float>& points_C, const std::vector<Eigen::Vector3d>& world,
                       const Snapshot& snap, WorldModelUpdate& up);

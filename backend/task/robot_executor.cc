@@ -189,7 +189,13 @@ RobotExecutor::~RobotExecutor() {
 
 JobInfo RobotExecutor::Submit(const JobRequest& request) {
   Impl& m = *impl_;
-  if (!request.compliant && !request.motion &&
+  if (!request.compliant && !request.motion && request.pick.perceived_object &&
+      (!request.planning || request.planning->FindId(*request.pick.perceived_object) < 0)) {
+    throw ServiceError(ErrorKind::kBadInput, "perceived_object",
+                       "perceived_object: " + std::to_string(*request.pick.perceived_object) +
+                           " is not in the job's planning world");
+  }
+  if (!request.compliant && !request.motion && !request.pick.perceived_object &&
       std::find(m.object_names.begin(), m.object_names.end(), request.pick.object) ==
           m.object_names.end()) {
     std::string names;

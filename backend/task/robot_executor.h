@@ -40,6 +40,11 @@ bool IsTerminal(JobState state);
 struct JobRequest {
   PickRequest pick;
   /**
+   * What a pick of a perceived object (pick.perceived_object) plans on: the world model as it
+   * stood when the job was asked for (PickRunner::SetPlanningWorld before it runs).
+   */
+  std::shared_ptr<const PlanningWorld> planning;
+  /**
    * A compliant grasp, push or pull (paper 001) instead of the pick; `pick` is then unused.
    * With confirm_first it plans its launch and approach (PickRunner::PreviewCompliant) and
    * waits for Confirm, like a pick.

@@ -142,10 +142,13 @@ void RobotExecutor::Impl::Process(const std::shared_ptr<Job>& job) {
     return;
   }
   PickRequest pick;
+  std::shared_ptr<const PlanningWorld> planning;
   {
     std::lock_guard<std::mutex> lock(mu);
     pick = job->info.request.pick;
+    planning = job->info.request.planning;
   }
+  if (planning) runner->SetPlanningWorld(*planning);
   if (job->info.request.confirm_first) {
     const PickPreview pv = runner->Preview(pick, job->cancel);
     if (!AwaitConfirmation(job, pv)) return;

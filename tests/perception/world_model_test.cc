@@ -210,6 +210,29 @@ TEST(WorldModel, AFittedObjectExplainsItsPointsAndCanBeRemoved) {
   EXPECT_FALSE(wm.SphereHitsOccupied(mid, r));
 }
 
+TEST(WorldModel, AFitTheCameraSeesThroughIsForgottenAndOneItSeesStays) {
+  Seen s = SeeDefaultScene(true);
+  WorldModel wm;
+  wm.Update(s.snap, s.body);
+  const scene::SceneObject& cup = s.w.scene.objects[1];
+  ASSERT_EQ(cup.name, "coffee_cup");
+  const Eigen::AlignedBox3f b = cup.mesh->Bounds();
+  PerceivedObject fit;
+  fit.model = cup.name;
+  fit.X_WO = cup.X_WO;
+  fit.box_min_O = b.min().cast<double>();
+  fit.box_max_O = b.max().cast<double>();
+  const int kept = wm.AddObject(fit);
+  // The same model where the table is bare (the cup was carried away from there).
+  fit.X_WO.translation() = s.w.scene.table.X_WT * Eigen::Vector3d(0.25, 0.0, 0.0);
+  const int gone = wm.AddObject(fit);
+  const WorldModelUpdate up = wm.Update(s.snap, s.body);
+  EXPECT_EQ(up.objects_forgotten, 1);
+  ASSERT_EQ(wm.objects().size(), 1u);
+  EXPECT_EQ(wm.objects()[0].id, kept);
+  EXPECT_FALSE(wm.RemoveObject(gone));
+}
+
 TEST(WorldModel, TheOperatorsSupportStaysAndBadParamsNameTheField) {
   Seen s = SeeDefaultScene(false);
   WorldModel wm;
