@@ -13,6 +13,7 @@ add_library(tandem_perception
   internal_validate.cc
   internal_fit_points.cc
   object_fitter.cc
+  silhouette_fit.cc
   point_model.cc
   simulated_operator.cc
 )

@@ -19,6 +19,7 @@
 
 #include "common/stopwatch.h"
 #include "perception/internal_fit_points.h"
+#include "perception/silhouette_fit.h"
 
 namespace tandem::perception {
 namespace {
@@ -426,6 +427,10 @@ void ObjectFitParams::Validate() const {
   Require(icp_iterations >= 1, "icp_iterations", icp_iterations, ">= 1");
   Require(inlier_distance_m > 0, "inlier_distance_m", inlier_distance_m, "> 0");
   Require(min_fitness >= 0 && min_fitness <= 1, "min_fitness", min_fitness, "in [0, 1]");
+  Require(silhouette_depth_fraction >= 0 && silhouette_depth_fraction <= 1,
+          "silhouette_depth_fraction", silhouette_depth_fraction, "in [0, 1]");
+  Require(silhouette_min_iou > 0 && silhouette_min_iou <= 1, "silhouette_min_iou",
+          silhouette_min_iou, "in (0, 1]");
 }
 
 ObjectFit FitObjectToPoints(const std::vector<Eigen::Vector3f>& points_W, const FitView& view,
@@ -492,7 +497,32 @@ ObjectFit FitObject(const Snapshot& snapshot, const Image<uint8_t>& mask,
   Eigen::AlignedBox2i box;
   const internal::Cloud::Ptr raw = internal::MaskPoints(snapshot, mask, box);
   fit.mask_points = static_cast<int>(raw->size());
+  fit.mask_pixels = static_cast<int>(std::count_if(mask.vector().begin(), mask.vector().end(),
+                                                   [](uint8_t m) { return m >= 128; }));
   fit.timing.points_ms = MsSince(t0);
+  if (fit.mask_pixels > 0 && fit.mask_points < params.silhouette_depth_fraction * fit.mask_pixels) {
+    // Glass: almost no depth under the outline; the outline standing on the support is fitted.
+    const auto t1 = Clock::now();
+    const std::optional<SupportPlane> support = internal::FindSupport(snapshot, mask, box, params);
+    fit.timing.support_ms = MsSince(t1);
+    if (!support) {
+      fit.timing.total_ms = MsSince(t0);
+      return NoFit(fit, "little depth under the mask (" + std::to_string(fit.mask_points) + " of " +
+                            std::to_string(fit.mask_pixels) +
+                            " pixels) and no support plane around it for its outline");
+    }
+    SilhouetteFitParams sp;
+    sp.min_iou = params.silhouette_min_iou;
+    sp.yaw_steps = params.yaw_steps;
+    ObjectFit outline = FitSilhouette(snapshot, mask, *support, models, sp);
+    outline.method = "silhouette";
+    outline.mask_points = fit.mask_points;
+    outline.mask_pixels = fit.mask_pixels;
+    outline.timing.points_ms = fit.timing.points_ms;
+    outline.timing.support_ms = fit.timing.support_ms;
+    outline.timing.total_ms = MsSince(t0);
+    return outline;
+  }
   if (fit.mask_points < params.min_points) {
     fit.timing.total_ms = MsSince(t0);
     return NoFit(fit, "too few 3D points under the mask (" + std::to_string(fit.mask_points) +

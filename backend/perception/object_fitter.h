@@ -55,6 +55,15 @@ struct ObjectFitParams {
   /** Best fitness below this = status no_fit. [0, 1]. */
   double min_fitness = 0.75;
 
+  // --- Outline only (glass: perception/silhouette_fit.h).
+  /**
+   * Fewer of the mask's pixels than this fraction with a depth reading: the object is fitted
+   * by its silhouette standing on the support instead of its points. [0, 1]; 0 = never.
+   */
+  double silhouette_depth_fraction = 0.35;
+  /** The silhouette fit's IoU below this = no_fit. (0, 1]. */
+  double silhouette_min_iou = 0.70;
+
   /** Throws std::invalid_argument naming the first field out of range. */
   void Validate() const;
 };
@@ -96,8 +105,11 @@ struct ObjectFit {
   ModelFitScore best;                 ///< the best model's score (status ok or a weak no_fit)
   std::vector<ModelFitScore> scores;  ///< every model scored, best first
   int mask_points = 0;                ///< mask pixels with a valid 3D point
-  int used_points = 0;                ///< points matched after cleaning and thinning
-  bool support_found = false;         ///< a support plane was found around the mask
+  int mask_pixels = 0;                ///< pixels of the mask
+  /** "points" (ICP on the mask's points) or "silhouette" (the outline on the support). */
+  std::string method = "points";
+  int used_points = 0;         ///< points matched after cleaning and thinning
+  bool support_found = false;  ///< a support plane was found around the mask
   Eigen::Vector3d support_normal_W = Eigen::Vector3d::UnitZ();
   double support_offset_m = 0;  ///< the plane: support_normal_W . p_W = support_offset_m
   struct Timing {

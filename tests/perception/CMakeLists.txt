@@ -28,3 +28,7 @@ target_include_directories(grabcut_figures_test SYSTEM PRIVATE ${OpenCV_INCLUDE_
 tandem_add_test(world_model_test LABELS integration
   SOURCES world_model_test.cc
   LIBS tandem::perception tandem::sensor tandem::scene)
+# Issue 12, item 4: glass fitted from its outline standing on the support.
+tandem_add_test(silhouette_fit_test LABELS integration
+  SOURCES silhouette_fit_test.cc
+  LIBS tandem::perception tandem::sensor tandem::scene tandem::grasp)
