@@ -9,6 +9,7 @@ add_library(tandem_app
   segment_command.cc
   segment_inputs.cc
   select_command.cc
+  select_plan.cc
   selection_fitter.cc
   selection_migrations.cc
   selection_outline.cc

@@ -59,6 +59,7 @@ const std::vector<Command>& Commands() {
        "              (--rect x,y,width,height [--strokes JSON] [--mode M] | --mask MASK.png)\n"
        "              [--scene FILE | --models NAME|MESH,...] [--grasp-cache DIR] [--max-grasps "
        "N]\n"
+       "              [--plan [--robot-pose x,y,z,yaw]]\n"
        "Segments as `tandem segment` does (or takes --mask, 255 = object), fits the models of\n"
        "the scene's objects (default scenes/default.json; or --models: built-in names or mesh\n"
        "files such as YCB textured.obj) by upright alignment + ICP and prints JSON: status\n"
@@ -66,7 +67,14 @@ const std::vector<Command>& Commands() {
        "grasps [{pose, approach, width_m, score}] in the world, timings. World poses need\n"
        "the camera pose: --snapshot DIR (a `tandem snapshot` folder) or an intrinsics JSON\n"
        "with \"X_WC\" (snapshot.json works). Grasps are cached per mesh in --grasp-cache\n"
-       "(default <temp>/tandem-grasps). Exit 0 for ok and no_fit; 1 for a bad file.",
+       "(default <temp>/tandem-grasps). Exit 0 for ok and no_fit; 1 for a bad file.\n"
+       "--plan: the frame plans too (no simulator): a frame without a world (a PCD) is\n"
+       "levelled on its dominant plane (z up, the plane at 0.60 m), the fit and the rest of\n"
+       "the frame go into a world model (support, fitted object, occupied voxels), and the\n"
+       "fixed arm (tandem_arm) plans a collision-free grasp of the fit against it; \"plan\"\n"
+       "in the JSON. The arm stands behind the plane's edge nearest the camera, 0.55 m from\n"
+       "the object and facing it, or at --robot-pose (m, rad; in the frame's world). Exit 1 when\n"
+       "the frame has no plane or nothing fits.",
        RunSelect},
       {"pick", "pick and place a scene object in physics, print the outcome JSON", kPickUsage,
        RunPick},

@@ -1,14 +1,18 @@
 // `tandem select`: segment an object in a frame (as `tandem segment`), fit an object model to
 // its 3D points and print the model, its pose and its grasps in the world (paper 000, sec. IV).
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "app/cli_args.h"
 #include "app/commands.h"
 #include "app/segment_inputs.h"
+#include "app/select_plan.h"
 #include "app/selection_fitter.h"
 #include "app/selection_wire.h"
 #include "common/image_io.h"
@@ -144,6 +148,26 @@ json SelectionJson(const perception::ObjectFit& fit, const SelectionFit& sel,
   return out;
 }
 
+// --robot-pose x,y,z,yaw (m, rad).
+std::optional<ArmPose> ParseArmPose(const CliArgs& args) {
+  const auto text = args.Get("robot-pose");
+  if (!text) return std::nullopt;
+  std::vector<double> v;
+  std::stringstream ss(*text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    try {
+      size_t used = 0;
+      v.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw UsageError("--robot-pose: '" + item + "' is not a number (x,y,z,yaw in m and rad)");
+    }
+  }
+  if (v.size() != 4 || !std::all_of(v.begin(), v.end(), [](double d) { return std::isfinite(d); }))
+    throw UsageError("--robot-pose: give four finite numbers x,y,z,yaw (m, rad)");
+  return ArmPose{v[0], v[1], v[2], v[3]};
+}
+
 }  // namespace
 
 int RunSelect(const std::vector<std::string>& argv) {
@@ -151,6 +175,7 @@ int RunSelect(const std::vector<std::string>& argv) {
   CliArgs args;
   AddSegmentOptions(args);
   args.Option("mask").Option("scene").Option("models").Option("grasp-cache").Option("max-grasps");
+  args.Flag("plan").Option("robot-pose");
   args.Parse(argv);
   if (!args.positional().empty())
     throw UsageError("unexpected argument '" + args.positional()[0] + "'");
@@ -159,11 +184,24 @@ int RunSelect(const std::vector<std::string>& argv) {
   const int max_grasps = args.GetInt("max-grasps", 1000, 0, 100000);
 
   // With --mask the rectangle (and strokes) are not needed.
-  const SegmentInputs in = LoadSegmentInputs(args, /*rect_required=*/!args.Has("mask"));
+  SegmentInputs in = LoadSegmentInputs(args, /*rect_required=*/!args.Has("mask"));
   if (in.frame.depth_m.empty() || in.frame.cloud_C.points.empty())
     throw UsageError(
         "select needs 3D points: give --snapshot DIR, --cloud PCD or "
         "--depth with --intrinsics");
+  const bool plan = args.Has("plan");
+  if (args.Has("robot-pose") && !plan) throw UsageError("--robot-pose needs --plan");
+  const std::optional<ArmPose> arm = ParseArmPose(args);
+  if (plan && in.frame.X_WC.isApprox(Eigen::Isometry3d::Identity())) {
+    // A frame without a world (a PCD): levelled on its dominant plane.
+    const auto X_WC = LevelledCamera(in.frame);
+    if (!X_WC) {
+      throw std::runtime_error(
+          "--plan: the frame has no support plane (no plane of 2000 points within 1 cm): "
+          "nothing to stand the object on or plan over");
+    }
+    in.frame.X_WC = *X_WC;
+  }
   const double load_ms = MsSince(t0);
 
   auto t1 = Clock::now();
@@ -179,6 +217,13 @@ int RunSelect(const std::vector<std::string>& argv) {
   const SelectionFit sel = ToSelectionFit(fit, db);
 
   json out = SelectionJson(fit, sel, db, segmentation, max_grasps);
+  if (plan) {
+    if (sel.status != "ok") {
+      std::cout << out.dump(2) << std::endl;
+      throw std::runtime_error("--plan: no model fits the selection (" + sel.message + ")");
+    }
+    out["plan"] = PlanSelectedGrasp(in.frame, fit, db, arm);
+  }
   out["timing_ms"] = {{"load", load_ms},
                       {"database", db_ms},
                       {"segment", segment_ms},

@@ -266,3 +266,93 @@ TEST(Select, CliSnapshotThenSelect) {
 
 }  // namespace
 }  // namespace tandem::app
+
+namespace tandem::app {
+namespace {
+
+// Issue 12, item 5: a recorded frame plans too. A real stereo cloud of a mug on a table (PCL's
+// table_scene_mug_stereo_textured.pcd) is levelled on the table, the mug fitted, and the fixed
+// arm plans a collision-free grasp against the frame's world model: no simulator runs. A cloud
+// with no plane says so and exits 1.
+TEST(Select, CliPlansAGraspOnARealCloudAndRefusesOneWithoutAPlane) {
+  const std::string bin = TANDEM_BIN;
+  const fs::path pcd =
+      fs::path(TANDEM_SHARED_DATA_DIR) / "pcl-organized-rgbd/table_scene_mug_stereo_textured.pcd";
+  std::string out;
+  const std::string cmd = bin + " select --cloud " + pcd.string() +
+                          " --rect 305,220,200,170 --max-grasps 0 --plan --grasp-cache " +
+                          GraspCache().string() + " 2>/dev/null";
+  ASSERT_EQ(RunShell(cmd, &out), 0) << cmd << "\n" << out.substr(0, 2000);
+  const nlohmann::json j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_EQ(j["model"], "coffee_cup") << "the mug";
+  const nlohmann::json& plan = j["plan"];
+  ASSERT_EQ(plan["status"], "planned") << plan.dump(1);
+  EXPECT_TRUE(plan["robot_pose"]["default"]);
+  EXPECT_NEAR(plan["world"]["support_height_m"].get<double>(), 0.60, 0.01) << "levelled table";
+  EXPECT_GT(plan["world"]["occupied_voxels"].get<int>(), 100) << "the rest of the frame";
+  ASSERT_EQ(plan["stages"].size(), 3u);
+  for (const auto& s : plan["stages"]) EXPECT_EQ(s["status"], "planned") << s.dump();
+  // The tool ends at the grasp and lifts from it: the path's lowest point is the grasp.
+  const auto& grasp_xyz = plan["grasp"]["pose"]["xyz"];
+  double nearest = 1e9;
+  for (const auto& p : plan["tool_path_m"]) {
+    nearest = std::min(nearest, std::hypot(p[0].get<double>() - grasp_xyz[0].get<double>(),
+                                           p[1].get<double>() - grasp_xyz[1].get<double>(),
+                                           p[2].get<double>() - grasp_xyz[2].get<double>()));
+  }
+  EXPECT_LT(nearest, 0.005);
+  // The grasp is on the fitted mug (within its size of the fit).
+  const auto& fit_xyz = j["pose"]["xyz"];
+  EXPECT_LT(std::hypot(grasp_xyz[0].get<double>() - fit_xyz[0].get<double>(),
+                       grasp_xyz[1].get<double>() - fit_xyz[1].get<double>()),
+            0.12);
+  // An explicit pose far from the table: the arm cannot reach, said as such (exit 0).
+  ASSERT_EQ(RunShell(bin + " select --cloud " + pcd.string() +
+                         " --rect 305,220,200,170 --max-grasps 0 --plan --robot-pose -3,0,0,0 "
+                         "--grasp-cache " +
+                         GraspCache().string() + " 2>/dev/null",
+                     &out),
+            0);
+  EXPECT_EQ(nlohmann::json::parse(out)["plan"]["status"], "unreachable");
+  EXPECT_EQ(RunShell(bin + " select --cloud " + pcd.string() +
+                         " --rect 305,220,200,170 --plan --robot-pose 1,2 2>/dev/null",
+                     &out),
+            2);
+
+  // A dome and nothing else: no plane within 1 cm holds 2000 of its points.
+  const fs::path dir = tandem::testing::UniqueTempDir("select_plan");
+  const fs::path dome = dir / "dome.pcd";
+  {
+    std::ofstream f(dome);
+    const int w = 160, h = 120;
+    f << "VERSION .7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH " << w
+      << "\nHEIGHT " << h << "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << w * h << "\nDATA ascii\n";
+    for (int v = 0; v < h; ++v) {
+      for (int u = 0; u < w; ++u) {
+        // A sphere of 0.5 m radius centred 1.5 m ahead, where each pixel's ray meets it
+        // (a pinhole camera, focal length 120 px).
+        const Eigen::Vector3d d((u - w / 2.0) / 120.0, (v - h / 2.0) / 120.0, 1.0);
+        const Eigen::Vector3d c(0, 0, 1.5);
+        const double b = d.dot(c), disc = b * b - d.squaredNorm() * (c.squaredNorm() - 0.25);
+        if (disc < 0) {
+          f << "nan nan nan 0\n";
+          continue;
+        }
+        const double t = (b - std::sqrt(disc)) / d.squaredNorm();
+        const double x = t * d.x(), y = t * d.y(), z = t * d.z();
+        f << x << " " << y << " " << z << " 4.2108e+06\n";
+      }
+    }
+  }
+  EXPECT_EQ(RunShell(bin + " select --cloud " + dome.string() + " --rect 50,40,60,40 --plan " +
+                         "--grasp-cache " + GraspCache().string() + " 2>" + (dir / "err").string(),
+                     &out),
+            1);
+  std::ifstream err(dir / "err");
+  const std::string message((std::istreambuf_iterator<char>(err)), {});
+  EXPECT_NE(message.find("no support plane"), std::string::npos) << message;
+}
+
+}  // namespace
+}  // namespace tandem::app
