@@ -144,6 +144,7 @@ std::string GraspTrialsToJson(const experiment::GraspTrialsResult& r) {
                       {"with_error", t.with_error},
                       {"position_error_m", t.position_error_m},
                       {"axis_error_rad", t.axis_error_rad},
+                      {"target_source", t.target_source},
                       {"success", t.success},
                       {"outcome", CompliantOutcomeJson(t.outcome)}});
   }

@@ -3,13 +3,18 @@
 #include "experiment/grasp_trials.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <random>
 #include <stdexcept>
 
+#include "perception/facets.h"
+#include "render/render_thread.h"
 #include "scene/natural_objects.h"
 #include "scene/scene_robot.h"
+#include "sensor/head_camera.h"
 #include "sim/ground_truth.h"
 #include "task/pick_runner.h"
 
@@ -99,6 +104,143 @@ CompliantRequest GroundTruthGrasp(const scene::Scene& s, int i, const Eigen::Iso
   return r;
 }
 
+namespace {
+
+/**
+ * The target from the 3D points (of facet `facet_label`, or of any pixel for -1) that stand
+ * 1..30 cm above the support within 6 cm (along it) of `seed_W`: their centroid at the highest
+ * one's height, their principal axis in the plane, their width across it (as the clearing task's
+ * uncovered object).
+ */
+std::optional<CompliantRequest> PointsGrasp(const Snapshot& snap, const LabelImage& facets,
+                                            int facet_label, const perception::SupportSurface& s,
+                                            const Eigen::Vector3d& seed_W) {
+  const Eigen::Vector3d n = s.n_W.normalized();
+  std::vector<Eigen::Vector3d> blob;
+  for (int v = 0; v < snap.depth_m.height(); ++v) {
+    for (int u = 0; u < snap.depth_m.width(); ++u) {
+      const float d = snap.depth_m.at(u, v);
+      if (!(d > 0) || (facet_label >= 0 && facets.at(u, v) != facet_label)) continue;
+      const Eigen::Vector3d p = snap.X_WC * snap.intrinsics.Backproject(u, v, d);
+      const double h = s.Height(p);
+      Eigen::Vector3d off = p - seed_W;
+      off -= off.dot(n) * n;
+      if (h >= 0.01 && h <= 0.30 && off.norm() < 0.06) blob.push_back(p);
+    }
+  }
+  if (blob.size() < 12) return std::nullopt;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  double top = 0;
+  for (const auto& p : blob) {
+    mean += p;
+    top = std::max(top, s.Height(p));
+  }
+  mean /= static_cast<double>(blob.size());
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (const auto& p : blob) {
+    Eigen::Vector3d d = p - mean;
+    d -= d.dot(n) * n;
+    C += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
+  const Eigen::Vector3d axis = eig.eigenvectors().col(2);
+  const Eigen::Vector3d across = n.cross(axis).normalized();
+  double lo = 1e9, hi = -1e9;
+  for (const auto& p : blob) {
+    lo = std::min(lo, (p - mean).dot(across));
+    hi = std::max(hi, (p - mean).dot(across));
+  }
+  CompliantRequest r;
+  r.action = "grasp";
+  r.target_W = mean + (top - s.Height(mean)) * n;
+  r.axis_W = axis;
+  r.support_n_W = n;
+  r.support_d = s.d;
+  r.top_height_m = top;
+  r.grasp_width_m = std::clamp(hi - lo, 0.0, 0.3);
+  return r;
+}
+
+}  // namespace
+
+std::optional<CompliantRequest> FacetGrasp(const Snapshot& snap, uint16_t label, std::string* why,
+                                           std::string* source) {
+  perception::FacetImages images;
+  const perception::FacetSet set = perception::DetectFacets(
+      snap.depth_m, snap.intrinsics, snap.X_WC, perception::FacetParams{}, images);
+  // The operator's pick: the facet with the most pixels on the object; and where the operator
+  // points (the object's pixel nearest the middle of its pixels that has depth).
+  std::vector<int> on(set.facets.size() + 1, 0);
+  const auto& facet_px = images.labels.vector();
+  const auto& truth_px = snap.labels->vector();
+  Eigen::Vector2d mid = Eigen::Vector2d::Zero();
+  int truth = 0;
+  for (size_t i = 0; i < facet_px.size() && i < truth_px.size(); ++i) {
+    if (truth_px[i] != label) continue;
+    ++truth;
+    mid += Eigen::Vector2d(static_cast<double>(i % snap.depth_m.width()),
+                           static_cast<double>(i / snap.depth_m.width()));
+    if (facet_px[i] > 0 && facet_px[i] < on.size()) ++on[facet_px[i]];
+  }
+  if (truth == 0) {
+    *why = "the object is not in the snapshot";
+    return std::nullopt;
+  }
+  mid /= truth;
+  int best = 0, any = 0;
+  for (const auto& f : set.facets) {
+    if (!f.is_support && on[f.id] > (best ? on[best] : 0)) best = f.id;
+    if (on[f.id] > (any ? on[any] : 0)) any = f.id;
+  }
+  if (best > 0) {
+    const perception::Facet& f = set.facets[best - 1];
+    // A facet is one face of a stone: the grasp aims at the stone it belongs to, the points
+    // standing above the support around the facet's COG (paper 001's compliant grasp then
+    // centres itself on the contact).
+    if (auto around = PointsGrasp(snap, images.labels, -1, set.support, f.cog_W)) {
+      *source = "facet " + std::to_string(best) + " (" + std::to_string(on[best]) +
+                " px on it): the points above the support around its COG";
+      return around;
+    }
+    CompliantRequest r;
+    r.action = "grasp";
+    r.target_W = f.cog_W;
+    r.axis_W = f.axes_W.col(0);
+    r.support_n_W = set.support.n_W;
+    r.support_d = set.support.d;
+    r.top_height_m = f.top_height_m;
+    r.grasp_width_m = f.grasp_width_m;
+    *source = "facet " + std::to_string(best) + " (" + std::to_string(on[best]) + " px on it)";
+    return r;
+  }
+  // The object merged into the support's facet (a low stone seen from afar): the operator
+  // points at it, and the robot takes that facet's points standing above the support there.
+  std::optional<Eigen::Vector3d> seed;
+  double best_d = 1e9;
+  for (int v = 0; v < snap.depth_m.height(); ++v) {
+    for (int u = 0; u < snap.depth_m.width(); ++u) {
+      const size_t i = static_cast<size_t>(v) * snap.depth_m.width() + u;
+      const float d = snap.depth_m.at(u, v);
+      if (truth_px[i] != label || !(d > 0)) continue;
+      const double dist = (Eigen::Vector2d(u, v) - mid).norm();
+      if (dist < best_d) {
+        best_d = dist;
+        seed = snap.X_WC * snap.intrinsics.Backproject(u, v, d);
+      }
+    }
+  }
+  const auto r =
+      seed && any > 0 ? PointsGrasp(snap, images.labels, any, set.support, *seed) : std::nullopt;
+  if (!r) {
+    *why = "no facet lies on the object and no points stand above the support where it is (" +
+           std::to_string(set.facets.size()) + " facets)";
+    return std::nullopt;
+  }
+  *source = "points above the support at the operator's point (facet " + std::to_string(any) +
+            ", the support's, holds the object)";
+  return r;
+}
+
 GraspTrialsResult RunGraspTrials(const GraspTrialsParams& p, const CancelToken& cancel) {
   Validate(p);
   const std::string path =
@@ -111,6 +253,13 @@ GraspTrialsResult RunGraspTrials(const GraspTrialsParams& p, const CancelToken& 
   std::mt19937_64 rng(p.seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   GraspTrialsResult result;
+  std::unique_ptr<render::RenderThread> render;
+  if (!p.oracle) {
+    render::RendererParams rp;
+    rp.platform = p.egl_platform;
+    render = std::make_unique<render::RenderThread>(rp);
+  }
+  uint64_t frames = 0;
   for (const std::string& uri : p.object_uris) {
     scene::Scene s = base;
     scene::SceneObject o = NaturalSceneObject(uri);
@@ -119,6 +268,11 @@ GraspTrialsResult RunGraspTrials(const GraspTrialsParams& p, const CancelToken& 
     s.objects = {o};
     PickRunner runner(s, robot, q_home, PickRunnerParamsFor(robot));
     runner.Settle();
+    std::unique_ptr<sensor::HeadCamera> camera;
+    if (render) {
+      camera = std::make_unique<sensor::HeadCamera>(s, robot, *render,
+                                                    sensor::RgbdCameraParams::Kinect());
+    }
     // The fixed pose is where the object settled the first time; each trial starts from it.
     const Eigen::Isometry3d X_WO0 = sim::TrueObjectPoses(runner.world())[0];
     for (const bool with_error : {false, true}) {
@@ -130,7 +284,26 @@ GraspTrialsResult RunGraspTrials(const GraspTrialsParams& p, const CancelToken& 
         t.object = o.name;
         t.trial = k;
         t.with_error = with_error;
-        CompliantRequest r = GroundTruthGrasp(s, 0, X_WO0);
+        CompliantRequest r;
+        if (camera) {
+          // What the arm's camera sees now (the simulated sensor renders the physics state).
+          const Snapshot snap = camera->Capture(runner.world().joint_positions(),
+                                                sim::TrueObjectPoses(runner.world()), true,
+                                                p.seed * 100000 + ++frames);
+          std::string why;
+          const auto facet = FacetGrasp(snap, s.objects[0].label, &why, &t.target_source);
+          if (!facet) {
+            t.outcome.status = task::CompliantStatus::kFailed;
+            t.outcome.reason = "perception: " + why;
+            (with_error ? result.error_trials : result.exact_trials)++;
+            result.trials.push_back(std::move(t));
+            continue;
+          }
+          r = *facet;
+        } else {
+          r = GroundTruthGrasp(s, 0, X_WO0);
+          t.target_source = "ground truth";
+        }
         if (with_error) {
           t.position_error_m = p.error_min_m + (p.error_max_m - p.error_min_m) * unit(rng);
           const double dir = 2 * M_PI * unit(rng);

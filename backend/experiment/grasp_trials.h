@@ -8,10 +8,12 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "common/cancel.h"
+#include "common/snapshot.h"
 #include "scene/world.h"
 #include "task/compliant_action.h"
 
@@ -35,8 +37,11 @@ struct GraspTrialsParams {
                                           "natural:wood?seed=5"};
   /** Grasps per object and condition (>= 1). */
   int grasps_per_object = 5;
-  /** The fixed pose: where on the table (world x, y, m) and the yaw, rad. */
-  Eigen::Vector2d object_xy_W{0.55, 0.05};
+  /**
+   * The fixed pose: where on the table (world x, y, m) and the yaw, rad. Off the table's
+   * middle strip, which the arm at home hides from its camera.
+   */
+  Eigen::Vector2d object_xy_W{0.55, 0.20};
   double object_yaw_rad = 0.4;
   /** Injected error: position offset in [min, max] m in a random direction, axis turned +-. */
   double error_min_m = 0.01;
@@ -45,6 +50,15 @@ struct GraspTrialsParams {
   /** Also run the condition with error. */
   bool with_error = true;
   uint64_t seed = 1;
+  /**
+   * Targets from the simulator's truth (GroundTruthGrasp; `--oracle`, printed as ground
+   * truth). Default: from perception, as the page's facet grasp: before each grasp the arm's
+   * camera takes a snapshot (Kinect noise), facets are detected, and the simulated operator
+   * picks the facet lying most on the object; its COG, principal axis, top height and width
+   * and the frame's support plane are the target.
+   */
+  bool oracle = false;
+  std::string egl_platform = "auto";
 };
 
 /** One grasp of the experiment. */
@@ -54,6 +68,8 @@ struct GraspTrial {
   bool with_error = false;
   double position_error_m = 0;
   double axis_error_rad = 0;
+  /** "ground truth", or "facet <id> (<n> px on the object)" the target came from. */
+  std::string target_source;
   CompliantOutcome outcome;
   /** Lifted and dropped in the bin. */
   bool success = false;
@@ -78,6 +94,13 @@ Eigen::Vector3d CompliantArmDropPoint(const scene::Scene& scene);
  * and its principal axis (PCA of the mesh's vertices in the table plane), the table's plane.
  */
 CompliantRequest GroundTruthGrasp(const scene::Scene& scene, int i, const Eigen::Isometry3d& X_WO);
+/**
+ * The target from perception: facets of `snap` (DetectFacets, the frame's own support plane),
+ * the operator's choice the non-support facet with the most pixels of `label` (the operator
+ * sees the object). nullopt, with `why`, when no facet lies on it.
+ */
+std::optional<CompliantRequest> FacetGrasp(const Snapshot& snap, uint16_t label, std::string* why,
+                                           std::string* source);
 
 /**
  * Runs the experiment. Throws std::invalid_argument for a bad parameter or object URI, and
