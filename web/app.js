@@ -39,6 +39,7 @@ import { HeadControls } from './views/head_controls.js';
 import { StatusBar } from './views/status_bar.js';
 import { HelpOverlay } from './views/help_overlay.js';
 import { ObjectsList } from './views/objects_list.js';
+import { messageOf } from './actions/context.js';
 import { HistoryView } from './views/history_view.js';
 import { ActivityLog } from './views/activity_log.js';
 import { ScrollCue } from './views/scroll_cue.js';
@@ -95,7 +96,10 @@ const orbitView = new OrbitView({
 const headControls = new HeadControls(head.setTarget, head.center);
 const status = new StatusBar();
 const help = new HelpOverlay(shortcuts.setHelp);
-const objects = new ObjectsList(head.lookAt);
+const objects = new ObjectsList({
+  load: () => api.world(), forget: (id) => api.forgetObject(id), onLook: head.lookAt,
+  onError: (e) => ctx.reportError(messageOf(e)),
+});
 const historyView = new HistoryView(snapshot.select);
 const activity = new ActivityLog();
 const selectionView = new SelectionView({

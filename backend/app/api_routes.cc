@@ -1,6 +1,7 @@
 #include "app/api_routes.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <string>
 
@@ -329,6 +330,16 @@ ApiServices RegisterApiRoutes(server::HttpServer& srv, Workstation& ws, server::
   // What the robot perceived (issue 12): its world model after the snapshots taken.
   srv.Handle(Method::kGet, "/api/v1/world",
              [&ws](const Request&) { return Response::Json(PerceivedWorldJson(ws.Perceived())); });
+  // The operator removes a wrong fit from it.
+  srv.Handle(Method::kDelete, "/api/v1/world/objects/{id}", [&ws](const Request& req) {
+    const std::string& text = req.path_params.at("id");
+    int id = 0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), id);
+    if (ec != std::errc() || end != text.data() + text.size() || !ws.ForgetObject(id)) {
+      throw HttpError(404, "not_found", "no perceived object '" + text + "'", "id");
+    }
+    return Response::Json(PerceivedWorldJson(ws.Perceived()));
+  });
   srv.Handle(Method::kGet, "/api/v1/state",
              [&ws, executor](const Request&) { return Response::Json(StateJson(ws, executor)); });
   RegisterHeadRoute(srv, ws, events);

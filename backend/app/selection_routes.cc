@@ -7,6 +7,7 @@
 #include "app/selection_service.h"
 #include "app/selection_wire.h"
 #include "common/image_io.h"
+#include "common/log.h"
 
 namespace tandem::app {
 namespace {
@@ -114,7 +115,18 @@ std::shared_ptr<SelectionService> RegisterSelectionRoutes(server::HttpServer& sr
   // Shared by the handlers, which the server keeps until it is destroyed.
   auto svc = std::make_shared<SelectionService>(
       [&ws](const std::string& id) { return ws.FindSnapshot(id); }, params, std::move(fit),
-      [&events](const SelectionFitEvent& e) { events.Publish("selection_fit", FitEventJson(e)); });
+      [&events, &ws](const SelectionFitEvent& e) {
+        // A fit joins what the robot perceived (GET /api/v1/world) as soon as it arrives.
+        if (e.fit && e.fit->status == "ok") {
+          try {
+            ws.AddFit(e.fit->model, e.fit->X_WO, e.fit->fitness, e.snapshot_id);
+          } catch (const std::exception& ex) {
+            TANDEM_LOG(kWarning,
+                       "selection " << e.id << ": fit not added to the world model: " << ex.what());
+          }
+        }
+        events.Publish("selection_fit", FitEventJson(e));
+      });
   srv.Handle(Method::kPost, "/api/v1/snapshots/{id}/selections", [svc](const Request& req) {
     const json body = req.JsonBody();
     const SelectionLimits limits;

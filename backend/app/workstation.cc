@@ -355,24 +355,37 @@ std::shared_ptr<const grasp::ObjectDatabase> Workstation::Models() const {
   return models_;
 }
 
-Workstation::PerceivedTarget Workstation::PerceiveFit(const std::string& model,
-                                                      const Eigen::Isometry3d& X_WO, double fitness,
-                                                      const std::string& snapshot_id) {
-  const auto models = Models();
-  const grasp::ObjectModel* m = models->Find(model);
+int Workstation::AddFitLocked(const grasp::ObjectDatabase& models, const std::string& model,
+                              const Eigen::Isometry3d& X_WO, double fitness,
+                              const std::string& snapshot_id) {
+  const grasp::ObjectModel* m = models.Find(model);
   if (m == nullptr) {
     throw ServiceError(ErrorKind::kInfeasible, "model",
                        "the object database has no model '" + model + "'", "unknown_model");
   }
-  std::lock_guard<std::mutex> world_lock(world_mu_);
   IntegratePending();
   for (const auto& o : std::vector<perception::PerceivedObject>(world_model_->objects())) {
     if (o.model == model && (o.X_WO.translation() - X_WO.translation()).norm() < 0.05) {
       world_model_->RemoveObject(o.id);
     }
   }
+  return world_model_->AddObject(task::PerceivedFit(*m, X_WO, fitness, snapshot_id));
+}
+
+int Workstation::AddFit(const std::string& model, const Eigen::Isometry3d& X_WO, double fitness,
+                        const std::string& snapshot_id) {
+  const auto models = Models();
+  std::lock_guard<std::mutex> world_lock(world_mu_);
+  return AddFitLocked(*models, model, X_WO, fitness, snapshot_id);
+}
+
+Workstation::PerceivedTarget Workstation::PerceiveFit(const std::string& model,
+                                                      const Eigen::Isometry3d& X_WO, double fitness,
+                                                      const std::string& snapshot_id) {
+  const auto models = Models();
+  std::lock_guard<std::mutex> world_lock(world_mu_);
   PerceivedTarget t;
-  t.id = world_model_->AddObject(task::PerceivedFit(*m, X_WO, fitness, snapshot_id));
+  t.id = AddFitLocked(*models, model, X_WO, fitness, snapshot_id);
   t.world = std::make_shared<const task::PlanningWorld>(
       task::PlanningWorldFrom(*world_model_, *models, scene_.robot));
   return t;

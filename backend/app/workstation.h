@@ -209,6 +209,9 @@ class Workstation {
    */
   PerceivedTarget PerceiveFit(const std::string& model, const Eigen::Isometry3d& X_WO,
                               double fitness, const std::string& snapshot_id);
+  /** PerceiveFit without the planning world (a selection's fit as it arrives); its id. */
+  int AddFit(const std::string& model, const Eigen::Isometry3d& X_WO, double fitness,
+             const std::string& snapshot_id);
   /** Removes a wrong fit from the world model (the operator's call); false for an unknown id. */
   bool ForgetObject(int id);
 
@@ -235,6 +238,9 @@ class Workstation {
   std::string NextSnapshotId();
   /** Integrates pending snapshots into world_model_ (world_mu_ held). */
   void IntegratePending();
+  /** AddFit with world_mu_ held. */
+  int AddFitLocked(const grasp::ObjectDatabase& models, const std::string& model,
+                   const Eigen::Isometry3d& X_WO, double fitness, const std::string& snapshot_id);
   void Persist(const Snapshot& snap, const std::optional<std::string>& session_id);
 
   WorkstationParams params_;

@@ -3,6 +3,7 @@ import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
 import path from 'node:path';
 import { artifactsDir, launchBrowser, startServer } from './harness.js';
+import { decodeGrayPng, labelBoxes } from './png.js';
 
 /** @type {Awaited<ReturnType<typeof startServer>>} */
 let server;
@@ -135,22 +136,55 @@ test('head moves by arrow key and the server confirms it', async () => {
   await page.close();
 });
 
-test('clicking an object in the list points the head at it', async () => {
+test('the perceived list shows the table and each fit, never the scene file; clicking a fit points the head at it', async (t) => {
   const page = await browser.context.newPage();
+  const probe = await page.request.get(`${server.origin}/api/v1/world`, { headers: { Authorization: `Bearer ${server.token}` } });
+  if (probe.status() === 404) {
+    t.skip('this server keeps no world model (tests/server/fake_workstation)');
+    await page.close();
+    return;
+  }
   await page.goto(server.url);
   await page.waitForSelector('#conn[data-tone="ok"]', { timeout: 30000 });
-  await page.waitForSelector('#objects li.clickable');
+  await page.waitForSelector('#objects li', { hasText: 'Nothing perceived yet' });
   const auth = { headers: { Authorization: `Bearer ${server.token}` } };
   const state = await (await page.request.get(`${server.origin}/api/v1/state`, auth)).json();
   // The object farthest to a side of the robot: the head must pan towards that side.
   const side = state.scene.objects.reduce((a, o) => (Math.abs(o.xyz_m[1]) > Math.abs(a.xyz_m[1]) ? o : a));
+  await page.keyboard.press('Space');  // a snapshot: the table is perceived, nothing is fitted
+  await page.waitForSelector('#objects li.support', { hasText: 'table', timeout: 60000 });
+  assert.equal(await page.locator('#objects li.clickable').count(), 0, 'listed objects nobody fitted');
+  // The operator selects the object (a rectangle around its pixels); its fit joins the list.
+  const snaps = await (await page.request.get(`${server.origin}/api/v1/snapshots`, auth)).json();
+  const snap = snaps.snapshots.at(-1);
+  const labels = decodeGrayPng(/** @type {Buffer} */ (await (await page.request.get(
+    `${server.origin}/api/v1/snapshots/${snap.id}/labels16.png`, auth)).body()));
+  const box = labelBoxes(labels).get(side.label);
+  assert.ok(box, `${side.name} is not in the snapshot`);
+  const rect = { x: box.x - 8, y: box.y - 8, width: box.width + 16, height: box.height + 16 };
+  const sel = await (await page.request.post(`${server.origin}/api/v1/snapshots/${snap.id}/selections`,
+    { ...auth, data: { rect } })).json();
+  let fit = null;
+  for (let i = 0; i < 600 && (!fit || fit.status === 'pending'); i++) {
+    await page.waitForTimeout(200);
+    fit = (await (await page.request.get(`${server.origin}/api/v1/selections/${sel.id}`, auth)).json()).fit;
+  }
+  assert.equal(fit?.status, 'ok', JSON.stringify(fit));
+  await page.keyboard.press('Space');  // the list reloads with the next snapshot
+  const item = page.locator('#objects li.clickable', { hasText: fit.model.replaceAll('_', ' ') }).first();
+  await item.waitFor({ timeout: 60000 });
   const sign = Math.sign(side.xyz_m[1]);
-  await page.locator('#objects li', { hasText: side.name.replaceAll('_', ' ') }).first().click();
+  await item.click();
   await page.waitForFunction((sgn) => {
     const v = Number(/** @type {HTMLInputElement} */ (document.querySelector('#pan')).value);
     return v * sgn > 0.05;
   }, sign, { timeout: 30000 });
   const after = await (await page.request.get(`${server.origin}/api/v1/state`, auth)).json();
   assert.ok(after.robot.head.pan_rad * sign > 0.05, `pan ${after.robot.head.pan_rad} towards ${side.name}`);
+  // A wrong fit is removed with its button.
+  await item.locator('button.forget').click();
+  await page.waitForFunction(() => document.querySelectorAll('#objects li.clickable').length === 0, null, { timeout: 30000 });
+  const world = await (await page.request.get(`${server.origin}/api/v1/world`, auth)).json();
+  assert.equal(world.objects.length, 0);
   await page.close();
 });

@@ -26,6 +26,7 @@ import { API_PREFIX } from './wire.js';
 /** @typedef {import('./wire.js').ClearingRequest} ClearingRequest */
 /** @typedef {import('./wire.js').ActivityList} ActivityList */
 /** @typedef {import('./wire.js').LogEntry} LogEntry */
+/** @typedef {import('./wire.js').PerceivedWorld} PerceivedWorld */
 /** @typedef {import('../transport/http.js').HttpClient} HttpClient */
 
 export class TandemApi {
@@ -42,6 +43,16 @@ export class TandemApi {
   /** @returns {Promise<WorkstationState>} */
   state() {
     return this.http.json('GET', `${API_PREFIX}/state`);
+  }
+
+  /** What the robot perceived: supports, fitted objects, occupancy. @returns {Promise<PerceivedWorld>} */
+  world() {
+    return this.http.json('GET', `${API_PREFIX}/world`);
+  }
+
+  /** Removes a wrong fit from the world model. @param {number} id @returns {Promise<PerceivedWorld>} */
+  forgetObject(id) {
+    return this.http.json('DELETE', `${API_PREFIX}/world/objects/${encodeURIComponent(String(id))}`);
   }
 
   /** @param {{ noise?: boolean }} [options] @returns {Promise<SnapshotInfo>} */

@@ -57,6 +57,16 @@ export const API_PREFIX = '/api/v1';
  */
 
 /**
+ * GET /api/v1/world: what the robot perceived from its own camera (issue 12), never the
+ * simulator's truth.
+ * @typedef {object} PerceivedWorld
+ * @property {{ source: string, height_m: number, extent_m: number[], centroid_m: number[], inliers: number, snapshot_id: string }[]} supports
+ * @property {{ id: number, model: string, xyz_m: number[], fitness: number, snapshot_id: string }[]} objects
+ * @property {{ voxel_m: number, occupied_voxels: number, known_voxels: number }} occupancy
+ * @property {number} snapshots  Snapshots integrated so far.
+ */
+
+/**
  * GET /api/v1/state
  * @typedef {object} WorkstationState
  * @property {Scene} scene
