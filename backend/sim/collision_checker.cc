@@ -5,8 +5,10 @@
 #include <tuple>
 
 #include "common/check.h"
+#include "scene/body_boxes.h"
 #include "scene/kinematics.h"
 #include "sim/internal_bullet_shapes.h"
+#include "sim/internal_occupancy_field.h"
 
 namespace tandem::sim {
 namespace {
@@ -54,8 +56,19 @@ struct CollisionChecker::Impl : public btOverlapFilterCallback {
   std::vector<char> allowed;   // key x key: contacts the caller allows for now
   std::vector<Body> bodies;
   std::vector<std::vector<int>> object_bodies;  // bodies of each scene object
-  int occupancy_key = -1;
-  std::vector<Body> occupancy;  // SetOccupancy's runs (not in `bodies`: replaced wholesale)
+  std::vector<std::vector<double>> homes;
+  std::vector<Eigen::AlignedBox3d> object_box_O;  // each scene object's mesh bounds
+  internal::OccupancyField field;                 // SetOccupancy's voxels, as distances
+  int occupancy_voxels = 0;
+  // The same voxels as Bullet boxes (runs along x), in a world of their own: the exact test
+  // of the links that the field's conservative spheres flag.
+  btDefaultCollisionConfiguration occ_config;
+  btCollisionDispatcher occ_dispatcher{&occ_config};
+  btDbvtBroadphase occ_broadphase;
+  btCollisionWorld occ_world{&occ_dispatcher, &occ_broadphase, &occ_config};
+  std::vector<Body> occ_bodies;
+  std::vector<bool> skip_occupancy;  // links touching the occupancy at home
+  std::vector<int> link_of;          // scratch of OccupancyHit
   double margin = -1;
   long checks = 0;
 
@@ -65,10 +78,9 @@ struct CollisionChecker::Impl : public btOverlapFilterCallback {
   btCollisionWorld world{&dispatcher, &broadphase, &config};
 
   bool IsRobot(int key) const { return key < keys.links; }
-  /** Occupancy runs carry userIndex2 -1: always enabled. */
-  bool Enabled(const btCollisionObject* o) const {
-    return o->getUserIndex2() < 0 || bodies[o->getUserIndex2()].enabled;
-  }
+  bool Enabled(const btCollisionObject* o) const { return bodies[o->getUserIndex2()].enabled; }
+  /** The robot's link boxes and carried objects' boxes (as covering spheres) vs the field. */
+  bool OccupancyHit(const std::vector<double>& q, double padding_m, CollisionReport* report);
   bool Disabled(int a, int b) const {
     return disabled[static_cast<size_t>(a) * key_names.size() + b] != 0;
   }
@@ -141,8 +153,6 @@ void CollisionChecker::Impl::AddScene(const scene::Scene& scene) {
   key_names.push_back("floor");
   key_names.push_back("table");
   for (const auto& o : scene.objects) key_names.push_back(o.name);
-  occupancy_key = static_cast<int>(key_names.size());
-  key_names.push_back("occupancy");
   disabled.assign(key_names.size() * key_names.size(), 0);
   allowed.assign(key_names.size() * key_names.size(), 0);
   auto add_static = [&](const std::string& name, int key, std::unique_ptr<btConvexHullShape> s,
@@ -292,6 +302,10 @@ CollisionChecker::CollisionChecker(const scene::Scene& scene, const scene::Robot
   m.params = params;
   m.broadphase.getOverlappingPairCache()->setOverlapFilterCallback(&m);
   m.world.setForceUpdateAllAabbs(false);
+  m.homes = homes;
+  for (const auto& o : scene.objects) {
+    m.object_box_O.push_back(o.mesh ? o.mesh->Bounds().cast<double>() : Eigen::AlignedBox3d());
+  }
   m.AddRobot();
   m.AddScene(scene);
   m.DisableAdjacent();
@@ -302,7 +316,7 @@ CollisionChecker::CollisionChecker(const scene::Scene& scene, const scene::Robot
 
 CollisionChecker::~CollisionChecker() {
   for (auto& b : impl_->bodies) impl_->world.removeCollisionObject(b.co.get());
-  for (auto& b : impl_->occupancy) impl_->world.removeCollisionObject(b.co.get());
+  for (auto& b : impl_->occ_bodies) impl_->occ_world.removeCollisionObject(b.co.get());
 }
 
 bool CollisionChecker::InCollision(const std::vector<double>& q, double padding_m,
@@ -318,7 +332,77 @@ bool CollisionChecker::InCollision(const std::vector<double>& q, double padding_
   m.Pose(q);
   // Robot shapes grow by the padding: robot-scene distances read padding_m short, robot-robot
   // distances twice that.
-  return m.Detect(m.params.self_padding_m - 2 * padding_m, 0.0, report);
+  const bool hit = m.Detect(m.params.self_padding_m - 2 * padding_m, 0.0, report);
+  if (hit && !report) return true;
+  return m.OccupancyHit(q, padding_m, report) || hit;
+}
+
+bool CollisionChecker::Impl::OccupancyHit(const std::vector<double>& q, double padding_m,
+                                          CollisionReport* report) {
+  if (field.empty()) return false;
+  // Exact: the body's padded shape (posed by Pose) against the voxel boxes.
+  struct Touch : btCollisionWorld::ContactResultCallback {
+    bool hit = false;
+    btScalar addSingleResult(btManifoldPoint& p, const btCollisionObjectWrapper*, int, int,
+                             const btCollisionObjectWrapper*, int, int) override {
+      if (p.getDistance() < 0) hit = true;
+      return 0;
+    }
+  };
+  auto exact = [&](int key) {
+    for (Body& b : bodies) {
+      if (b.key != key || b.link < 0 || !b.enabled) continue;
+      Touch t;
+      occ_world.contactTest(b.co.get(), t);
+      if (t.hit) return true;
+    }
+    return false;
+  };
+  bool hit = false;
+  // Conservative first: a link none of whose covering spheres comes near a voxel is clear.
+  auto check = [&](const OrientedBox& box, int key) {
+    for (const Sphere& sp : CoveringSpheres(box)) {
+      if (!field.Hits(sp.center_W, sp.radius_m + padding_m)) continue;
+      if (!exact(key)) return;
+      hit = true;
+      if (report) report->pairs.push_back({key_names[key], "occupancy", -padding_m});
+      return;
+    }
+  };
+  const auto boxes = scene::RobotBodyBoxes(*robot, q, X_WB, 0, &link_of);
+  std::vector<char> done(key_names.size(), 0);
+  for (size_t i = 0; i < boxes.size() && !(hit && !report); ++i) {
+    const int l = link_of[i];
+    if (done[l] || (!skip_occupancy.empty() && skip_occupancy[l])) continue;
+    done[l] = 1;
+    check(boxes[i], l);
+  }
+  // Carried objects (Pose placed their bodies with their links).
+  for (size_t o = 0; o < object_bodies.size() && !(hit && !report); ++o) {
+    if (object_bodies[o].empty() || bodies[object_bodies[o].front()].link < 0) continue;
+    const Body& b = bodies[object_bodies[o].front()];
+    OrientedBox box;
+    box.X_WB = internal::FromBt(b.co->getWorldTransform()) *
+               Eigen::Translation3d(object_box_O[o].center());
+    box.half_extents_m = 0.5 * object_box_O[o].sizes();
+    for (const Sphere& sp : CoveringSpheres(box)) {
+      if (!field.Hits(sp.center_W, sp.radius_m + padding_m)) continue;
+      bool touch = false;
+      for (const int bi : object_bodies[o]) {
+        Touch t;
+        occ_world.contactTest(bodies[bi].co.get(), t);
+        touch = touch || t.hit;
+      }
+      if (touch) {
+        hit = true;
+        if (report)
+          report->pairs.push_back(
+              {key_names[keys.object(static_cast<int>(o))], "occupancy", -padding_m});
+      }
+      break;
+    }
+  }
+  return hit;
 }
 
 void CollisionChecker::SetObjectPose(int index, const Eigen::Isometry3d& X_WO) {
@@ -399,17 +483,20 @@ void CollisionChecker::SetOccupancy(const std::vector<Eigen::Vector3d>& centers_
     throw std::invalid_argument(
         "CollisionChecker::SetOccupancy: voxel_m = " + std::to_string(voxel_m) + " must be > 0");
   }
-  for (auto& b : m.occupancy) m.world.removeCollisionObject(b.co.get());
-  m.occupancy.clear();
+  std::vector<Eigen::Vector3d> finite;
+  finite.reserve(centers_W.size());
+  for (const auto& c : centers_W)
+    if (c.allFinite()) finite.push_back(c);
+  m.occupancy_voxels = static_cast<int>(finite.size());
+  m.field = internal::OccupancyField(finite, voxel_m, 0.25);
+  for (auto& b : m.occ_bodies) m.occ_world.removeCollisionObject(b.co.get());
+  m.occ_bodies.clear();
   // Grid cells sorted by (z, y, x); consecutive cells along x become one box.
   std::vector<Eigen::Vector3i> cells;
-  cells.reserve(centers_W.size());
-  for (const auto& c : centers_W) {
-    if (!c.allFinite()) continue;
-    cells.emplace_back((c / voxel_m).array().floor().cast<int>());
-  }
+  cells.reserve(finite.size());
+  for (const auto& c : finite) cells.emplace_back((c / voxel_m).array().floor().cast<int>());
   std::sort(cells.begin(), cells.end(), [](const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
-    return std::tie(a.z(), a.y(), a.x()) < std::tie(b.z(), b.y(), b.x());
+    return std::make_tuple(a.z(), a.y(), a.x()) < std::make_tuple(b.z(), b.y(), b.x());
   });
   cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
   for (size_t i = 0; i < cells.size();) {
@@ -420,24 +507,33 @@ void CollisionChecker::SetOccupancy(const std::vector<Eigen::Vector3d>& centers_
     }
     const double n = static_cast<double>(j - i);
     const Eigen::Vector3d lo = cells[i].cast<double>() * voxel_m;
-    const Eigen::Vector3d center = lo + Eigen::Vector3d(0.5 * n, 0.5, 0.5) * voxel_m;
     Impl::Body b;
     b.name = "occupancy";
-    b.key = m.occupancy_key;
     b.shape = internal::BoxHull({n * voxel_m, voxel_m, voxel_m}, Eigen::Isometry3d::Identity());
     b.co = std::make_unique<btCollisionObject>();
     b.co->setCollisionShape(b.shape.get());
-    b.co->setWorldTransform(internal::ToBt(Eigen::Isometry3d(Eigen::Translation3d(center))));
-    b.co->setUserIndex(b.key);
-    b.co->setUserIndex2(-1);
-    b.co->setCollisionFlags(b.co->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
-    m.world.addCollisionObject(b.co.get());
-    m.occupancy.push_back(std::move(b));
+    b.co->setWorldTransform(internal::ToBt(Eigen::Isometry3d(
+        Eigen::Translation3d(lo + Eigen::Vector3d(0.5 * n, 0.5, 0.5) * voxel_m))));
+    m.occ_world.addCollisionObject(b.co.get());
+    m.occ_bodies.push_back(std::move(b));
     i = j;
+  }
+  m.occ_world.updateAabbs();
+  // As the home contacts of the scene: a link that touches the occupancy at home (the base
+  // over a perceived floor) is not checked against it.
+  m.skip_occupancy.assign(m.robot->links().size(), false);
+  for (const auto& q : m.homes) {
+    std::vector<int> link_of;
+    const auto boxes = scene::RobotBodyBoxes(*m.robot, q, m.X_WB, 0, &link_of);
+    for (size_t i = 0; i < boxes.size(); ++i) {
+      for (const Sphere& sp : CoveringSpheres(boxes[i])) {
+        if (m.field.Hits(sp.center_W, sp.radius_m)) m.skip_occupancy[link_of[i]] = true;
+      }
+    }
   }
 }
 
-int CollisionChecker::occupancy_bodies() const { return static_cast<int>(impl_->occupancy.size()); }
+int CollisionChecker::occupancy_voxels() const { return impl_->occupancy_voxels; }
 
 long CollisionChecker::num_checks() const { return impl_->checks; }
 

@@ -81,13 +81,19 @@ class CollisionChecker {
                    CollisionReport* report = nullptr);
 
   /**
-   * Replaces the occupied space (a perceived world's voxels, task::PlanningWorld): axis-aligned
-   * cubes of side voxel_m (> 0) centred at centers_W, merged into runs along x so that a few
-   * thousand voxels stay a few hundred bodies. Reported as "occupancy"; never disabled at home.
+   * Replaces the occupied space (a perceived world's voxels, task::PlanningWorld): cubes of
+   * side voxel_m (> 0) centred at centers_W. InCollision then also checks the robot against
+   * them in two stages: the links' boxes (and carried objects' boxes) as covering spheres
+   * against a distance field of the voxels (exact EDT over their bounds grown by 25 cm), and
+   * only a link whose spheres come near a voxel is tested exactly, its padded hull against the
+   * voxels as Bullet boxes (runs along x). A link that touches them at a home configuration is
+   * not checked (as DisableAtHome does for the floor). Reported as "occupancy". About as fast
+   * as the checker without voxels (world_model_bench); a Bullet body per voxel in the main
+   * world cost 15 times that.
    */
   void SetOccupancy(const std::vector<Eigen::Vector3d>& centers_W, double voxel_m);
-  /** Bodies the occupancy is made of now (after merging). */
-  int occupancy_bodies() const;
+  /** Voxels the occupancy holds now. */
+  int occupancy_voxels() const;
 
   /** Moves scene object `index` (Scene::objects order) to X_WO, e.g. from the physics world. */
   void SetObjectPose(int index, const Eigen::Isometry3d& X_WO);

@@ -181,10 +181,24 @@ TEST(Select, ANoFitSaysWhetherRefiningTheMaskCanHelp) {
   ASSERT_TRUE(sel.has_value());
   std::printf("red glass: %d px, %.0f %% with depth: %s: %s\n", area, 100 * coverage,
               sel->status.c_str(), sel->message.c_str());
-  // Structured light mostly misses the translucent glass (scene::Material::kTranslucent).
-  ASSERT_EQ(sel->status, "no_fit") << sel->model;
+  // Structured light mostly misses the translucent glass (scene::Material::kTranslucent), so
+  // it is fitted by its outline standing on the table (issue 12, item 4).
   EXPECT_LT(coverage, 0.6);
-  EXPECT_NE(sel->message.find("will not help"), std::string::npos) << sel->message;
+  ASSERT_EQ(sel->status, "ok") << sel->message;
+  EXPECT_EQ(sel->model, "red_glass");
+  // A sliver of it (4 px wide) is no model's outline, and more strokes cannot bring depth.
+  Image<uint8_t> sliver(mask.width(), mask.height(), 1, 0);
+  int u_mid = 0, n = 0;
+  for (int v = 0; v < mask.height(); ++v)
+    for (int u = 0; u < mask.width(); ++u)
+      if (mask.at(u, v)) u_mid += u, ++n;
+  u_mid /= std::max(1, n);
+  for (int v = 0; v < mask.height(); ++v)
+    for (int u = u_mid - 2; u < u_mid + 2; ++u) sliver.at(u, v) = mask.at(u, v);
+  const auto thin = hook(*f.noisy, sliver, CancelToken{});
+  ASSERT_TRUE(thin.has_value());
+  ASSERT_EQ(thin->status, "no_fit") << thin->model;
+  EXPECT_NE(thin->message.find("will not help"), std::string::npos) << thin->message;
   EXPECT_EQ(NoFitAdvice("m", 0.9).find("will not help"), std::string::npos);
   EXPECT_NE(NoFitAdvice("m", 0.9).find("refine the mask"), std::string::npos);
   EXPECT_NE(NoFitAdvice("m", 0.2).find("only 20 %"), std::string::npos);

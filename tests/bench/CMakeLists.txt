@@ -58,6 +58,7 @@ tandem_target_warnings(facet_bench)
 find_package(octomap REQUIRED)
 add_executable(world_model_bench world_model_bench.cc)
 target_link_libraries(world_model_bench PRIVATE
-  tandem::perception tandem::sensor tandem::scene tandem::render tandem::sim ${OCTOMAP_LIBRARIES})
+  tandem::perception tandem::sensor tandem::scene tandem::render tandem::sim tandem::task
+  ${OCTOMAP_LIBRARIES})
 target_include_directories(world_model_bench SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 tandem_target_warnings(world_model_bench)

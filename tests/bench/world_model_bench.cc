@@ -24,6 +24,7 @@
 #include "scene/body_boxes.h"
 #include "sensor/head_camera.h"
 #include "sim/collision_checker.h"
+#include "task/planning_world.h"
 
 namespace {
 
@@ -158,8 +159,17 @@ int main(int argc, char** argv) {
   }
   int skipped = 0;
   for (bool b : skip) skipped += b;
-  std::vector<double> t_model, t_truth;
-  int hits_model = 0, hits_truth = 0, agree = 0;
+  // What planning checks since issue 12, item 3: the Bullet checker on the planning world (the
+  // support as a top, the occupied voxels as boxes merged along x, self-collision too).
+  const tandem::task::PlanningWorld pw =
+      tandem::task::PlanningWorldFrom(kept, tandem::grasp::ObjectDatabase{}, w.scene.robot);
+  tandem::sim::CollisionCheckerParams cp;
+  cp.include_table = pw.has_support;
+  cp.table_legs = false;
+  tandem::sim::CollisionChecker planning(pw.scene, *w.robot, {w.q_home}, cp);
+  planning.SetOccupancy(pw.voxels_W, pw.voxel_m);
+  std::vector<double> t_model, t_truth, t_planning;
+  int hits_model = 0, hits_truth = 0, agree = 0, hits_planning = 0;
   for (const auto& q : qs) {
     tandem::Stopwatch sw;
     std::vector<tandem::Sphere> spheres;
@@ -174,6 +184,9 @@ int main(int argc, char** argv) {
     sw = tandem::Stopwatch();
     const bool t = truth.InCollision(q, 0.01);
     t_truth.push_back(1e3 * sw.ms());
+    sw = tandem::Stopwatch();
+    hits_planning += planning.InCollision(q, 0.01);
+    t_planning.push_back(1e3 * sw.ms());
     hits_model += m;
     hits_truth += t;
     agree += m == t;
@@ -186,5 +199,11 @@ int main(int argc, char** argv) {
       "at home left out)\n",
       qs.size(), Median(t_model), Median(t_truth), Median(t_model) / Median(t_truth), hits_model,
       hits_truth, agree, skipped);
+  std::printf(
+      "planning's checker on the perceived world (Bullet: the support top, fits; %zu voxels: a "
+      "distance field first, exact Bullet boxes where it flags a link): %.1f us median (target < "
+      "50 us), %.2fx the true-mesh "
+      "checker; in collision %d\n",
+      pw.voxels_W.size(), Median(t_planning), Median(t_planning) / Median(t_truth), hits_planning);
   return 0;
 }

@@ -26,17 +26,24 @@ const std::set<std::string>& AllowedModules() {
   return modules;
 }
 
-// Files that read the truth today although they decide: each goes when planning and
-// execution use the perceived world model (issue 12, item 3).
+// Files that read the truth today although they decide. Picks and drives of a perceived object
+// (PickRequest::perceived_object, the page's and the experiment's) no longer do; what is left
+// is the legacy pick by object name (tests, `tandem pick --object`) and the compliant actions,
+// each to move onto the world model.
 const std::map<std::string, std::string>& KnownTruthReaders() {
   static const std::map<std::string, std::string> files = {
-      {"task/base_motion.cc", "base placement aims at the true object pose"},
-      {"task/compliant_grasp.cc", "the drop check and the object held (judge, to split out)"},
-      {"task/compliant_push.cc", "the push's moved check (judge, to split out)"},
-      {"task/compliant_runner.cc", "the acted-on object (judge, to split out)"},
-      {"task/pick_execution.cc", "the checker's object poses: planning against the truth"},
-      {"task/pick_runner.cc", "the lift check's start pose (judge, to split out)"},
-      {"task/pick_stages.cc", "grasp targets and the place from the true pose"},
+      {"task/base_motion.cc",
+       "a named-object drive aims at the true pose (perceived: reach_perceived)"},
+      {"task/compliant_grasp.cc",
+       "compliant actions plan on the true scene; the drop check (judge)"},
+      {"task/compliant_push.cc",
+       "compliant actions plan on the true scene; the moved check (judge)"},
+      {"task/compliant_runner.cc", "compliant actions plan on the true scene; the acted-on object"},
+      {"task/pick_execution.cc",
+       "named-object picks plan on the truth; where the object is (judge)"},
+      {"task/pick_runner.cc",
+       "named-object picks believe the true pose (perceived_object does not)"},
+      {"task/pick_stages.cc", "named-object picks' lift check and place aim; the judge"},
       {"task/robot_executor.cc", "the world state the page draws (the simulated world's view)"},
   };
   return files;
