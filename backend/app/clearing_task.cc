@@ -1,6 +1,5 @@
 #include "app/clearing_task.h"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -8,6 +7,7 @@
 #include "common/log.h"
 #include "common/snapshot.h"
 #include "common/stopwatch.h"
+#include "perception/points_target.h"
 
 namespace tandem::app {
 namespace {
@@ -85,35 +85,20 @@ std::optional<CompliantRequest> UncoveredObject(const Snapshot& snap, const Face
   });
   const Eigen::Vector3d seed = *top;
   std::vector<Eigen::Vector3d> blob;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& p : pts) {
     const Eigen::Vector3d d = p - seed;
-    if ((d - d.dot(n) * n).norm() < 0.05) blob.push_back(p), mean += p;
+    if ((d - d.dot(n) * n).norm() < 0.05) blob.push_back(p);
   }
-  if (static_cast<int>(blob.size()) < kMinPoints) return std::nullopt;
-  mean /= static_cast<double>(blob.size());
-  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-  for (const auto& p : blob) {
-    Eigen::Vector3d d = p - mean;
-    d -= d.dot(n) * n;
-    C += d * d.transpose();
-  }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
-  const Eigen::Vector3d axis = eig.eigenvectors().col(2);
-  const Eigen::Vector3d across = n.cross(axis).normalized();
-  double lo = 1e9, hi = -1e9;
-  for (const auto& p : blob) {
-    lo = std::min(lo, (p - mean).dot(across));
-    hi = std::max(hi, (p - mean).dot(across));
-  }
+  const auto t = perception::TargetFromPoints(blob, support, kMinPoints);
+  if (!t) return std::nullopt;
   CompliantRequest r;
   r.action = "grasp";
-  r.target_W = mean + (support.Height(seed) - support.Height(mean)) * n;
-  r.axis_W = axis;
+  r.target_W = t->target_W;
+  r.axis_W = t->axis_W;
   r.support_n_W = n;
   r.support_d = support.d;
-  r.top_height_m = support.Height(seed);
-  r.grasp_width_m = std::clamp(hi - lo, 0.0, 0.3);
+  r.top_height_m = t->top_height_m;
+  r.grasp_width_m = t->width_m;
   r.origin = "pixel:" + snap.id + ":uncovered";
   return r;
 }

@@ -344,6 +344,11 @@ RobotExecutor::JobCallback MakeJobPublisher(server::EventHub& events, Workstatio
     } else if (j.state != JobState::kQueued && j.state != JobState::kPlanning) {
       ws.SetPlanOverlay(std::nullopt);
     }
+    // A perceived object the robot put down is where it believes it put it.
+    if (IsTerminal(j.state) && j.request.pick.perceived_object && j.outcome &&
+        j.outcome->X_WO_released) {
+      ws.MoveObject(*j.request.pick.perceived_object, *j.outcome->X_WO_released);
+    }
     const json doc = JobJson(j);
     events.Publish("job", doc);
     if (recorder && IsTerminal(j.state)) {

@@ -73,6 +73,79 @@ json StageJson(const planning::StagePlan& s) {
           {"q_end", s.q_end}};
 }
 
+/**
+ * The fixed arm's grasp of world object `id` (model `m` at X_WO): each of its grasps, best
+ * first, until one plans against `world` alone; the plan (or why none) into `out`. Returns the
+ * grasps tried.
+ */
+int PlanArmGrasp(const task::PlanningWorld& world, const scene::RobotModel& robot,
+                 const scene::RobotPlacement& placement, const std::vector<double>& q_home,
+                 const grasp::ObjectModel& m, const Eigen::Isometry3d& X_WO, int id, json& out) {
+  sim::CollisionCheckerParams cp;
+  cp.include_floor = false;  // the frame's floor, if any, is in its voxels
+  cp.table_legs = false;
+  sim::CollisionChecker checker(world.scene, robot, {q_home}, cp);
+  checker.SetOccupancy(world.voxels_W, world.voxel_m);
+  const int target = world.FindId(id);
+  const task::PickRunnerParams rp = task::PickRunnerParamsFor(robot);
+  planning::PickPlacePlanner planner(robot, placement.X_WB, rp.plan);
+  planning::ContactMode mode = planning::ContactMode::kFree;
+  const auto valid = [&](const std::vector<double>& q, planning::ContactMode want, double pad) {
+    if (want != mode) {
+      for (const auto& link : rp.gripper_links)
+        checker.SetContactAllowed(target, link, want != planning::ContactMode::kFree);
+      mode = want;
+    }
+    return !checker.InCollision(q, pad);
+  };
+  const int finger_q = robot.joints()[*robot.FindJoint(rp.sim.finger_joint)].q_index;
+  sim::CollisionReport start;
+  if (checker.InCollision(q_home, 0.0, &start)) {
+    out["status"] = "invalid_start";
+    out["reason"] = "the arm at home touches the perceived world (" + start.pairs.front().a +
+                    " - " + start.pairs.front().b + "): give --robot-pose";
+    return 0;
+  }
+  out["status"] = "unreachable";
+  int tried = 0;
+  for (size_t i = 0; i < m.grasps.size(); ++i) {
+    const auto& g = m.grasps[i];
+    std::vector<double> q = q_home;
+    q[finger_q] = 0.5 * g.pregrasp_opening_m;
+    const Eigen::Isometry3d X_WG = X_WO * g.X_OG;
+    ++tried;
+    const planning::GraspApproachPlan plan = planner.PlanGraspApproach(q, X_WG, valid);
+    if (!plan.ok()) {
+      const planning::StagePlan& bad = !plan.pregrasp.ok()   ? plan.pregrasp
+                                       : !plan.approach.ok() ? plan.approach
+                                                             : plan.lift;
+      out["reason"] = "none of " + std::to_string(tried) +
+                      " grasps plans; the last: " + planning::PickStageName(bad.stage) + ": " +
+                      bad.reason;
+      continue;
+    }
+    out["status"] = "planned";
+    out.erase("reason");
+    out["grasp"] = {{"index", i},
+                    {"kind", g.kind},
+                    {"pose", PoseOf(X_WG)},
+                    {"opening_m", g.pregrasp_opening_m}};
+    out["stages"] = {StageJson(plan.pregrasp), StageJson(plan.approach), StageJson(plan.lift)};
+    json path = json::array();
+    for (const planning::StagePlan* sp : {&plan.pregrasp, &plan.approach, &plan.lift}) {
+      const double d = sp->trajectory.duration_s();
+      for (int k = 0; k <= 10; ++k) {
+        std::vector<double> qk = q_home;
+        planner.space().Insert(sp->trajectory.Sample(d * k / 10).q, qk);
+        path.push_back(Vector3Json(planner.ToolPose(qk).translation()));
+      }
+    }
+    out["tool_path_m"] = path;
+    break;
+  }
+  return tried;
+}
+
 }  // namespace
 
 std::optional<Eigen::Isometry3d> LevelledCamera(const Snapshot& frame) {
@@ -132,69 +205,7 @@ json PlanSelectedGrasp(const Snapshot& frame, const perception::ObjectFit& fit,
                   {"points", up.points},
                   {"occupied_voxels", world.voxels_W.size()},
                   {"objects", world.scene.objects.size()}};
-  sim::CollisionCheckerParams cp;
-  cp.include_floor = false;  // the frame's floor, if any, is in its voxels
-  cp.table_legs = false;
-  sim::CollisionChecker checker(world.scene, robot, {q_home}, cp);
-  checker.SetOccupancy(world.voxels_W, world.voxel_m);
-  const int target = world.FindId(id);
-  const task::PickRunnerParams rp = task::PickRunnerParamsFor(robot);
-  planning::PickPlacePlanner planner(robot, placement.X_WB, rp.plan);
-  planning::ContactMode mode = planning::ContactMode::kFree;
-  const auto valid = [&](const std::vector<double>& q, planning::ContactMode want, double pad) {
-    if (want != mode) {
-      for (const auto& link : rp.gripper_links)
-        checker.SetContactAllowed(target, link, want != planning::ContactMode::kFree);
-      mode = want;
-    }
-    return !checker.InCollision(q, pad);
-  };
-  const int finger_q = robot.joints()[*robot.FindJoint(rp.sim.finger_joint)].q_index;
-  sim::CollisionReport start;
-  if (checker.InCollision(q_home, 0.0, &start)) {
-    out["status"] = "invalid_start";
-    out["reason"] = "the arm at home touches the perceived world (" + start.pairs.front().a +
-                    " - " + start.pairs.front().b + "): give --robot-pose";
-    out["plan_ms"] = total.ms();
-    return out;
-  }
-  out["status"] = "unreachable";
-  int tried = 0;
-  for (size_t i = 0; i < m.grasps.size(); ++i) {
-    const auto& g = m.grasps[i];
-    std::vector<double> q = q_home;
-    q[finger_q] = 0.5 * g.pregrasp_opening_m;
-    const Eigen::Isometry3d X_WG = fit.best.X_WO * g.X_OG;
-    ++tried;
-    const planning::GraspApproachPlan plan = planner.PlanGraspApproach(q, X_WG, valid);
-    if (!plan.ok()) {
-      const planning::StagePlan& bad = !plan.pregrasp.ok()   ? plan.pregrasp
-                                       : !plan.approach.ok() ? plan.approach
-                                                             : plan.lift;
-      out["reason"] = "none of " + std::to_string(tried) +
-                      " grasps plans; the last: " + planning::PickStageName(bad.stage) + ": " +
-                      bad.reason;
-      continue;
-    }
-    out["status"] = "planned";
-    out.erase("reason");
-    out["grasp"] = {{"index", i},
-                    {"kind", g.kind},
-                    {"pose", PoseOf(X_WG)},
-                    {"opening_m", g.pregrasp_opening_m}};
-    out["stages"] = {StageJson(plan.pregrasp), StageJson(plan.approach), StageJson(plan.lift)};
-    json path = json::array();
-    for (const planning::StagePlan* sp : {&plan.pregrasp, &plan.approach, &plan.lift}) {
-      const double d = sp->trajectory.duration_s();
-      for (int k = 0; k <= 10; ++k) {
-        std::vector<double> qk = q_home;
-        planner.space().Insert(sp->trajectory.Sample(d * k / 10).q, qk);
-        path.push_back(Vector3Json(planner.ToolPose(qk).translation()));
-      }
-    }
-    out["tool_path_m"] = path;
-    break;
-  }
+  const int tried = PlanArmGrasp(world, robot, placement, q_home, m, fit.best.X_WO, id, out);
   out["grasps_tried"] = tried;
   out["plan_ms"] = total.ms();
   return out;

@@ -391,6 +391,11 @@ Workstation::PerceivedTarget Workstation::PerceiveFit(const std::string& model,
   return t;
 }
 
+bool Workstation::MoveObject(int id, const Eigen::Isometry3d& X_WO) {
+  std::lock_guard<std::mutex> world_lock(world_mu_);
+  return world_model_ && world_model_->MoveObject(id, X_WO);
+}
+
 bool Workstation::ForgetObject(int id) {
   std::lock_guard<std::mutex> world_lock(world_mu_);
   return world_model_ && world_model_->RemoveObject(id);

@@ -212,6 +212,8 @@ class Workstation {
   /** PerceiveFit without the planning world (a selection's fit as it arrives); its id. */
   int AddFit(const std::string& model, const Eigen::Isometry3d& X_WO, double fitness,
              const std::string& snapshot_id);
+  /** Moves a fit to where the robot put it (a pick's release); false for an unknown id. */
+  bool MoveObject(int id, const Eigen::Isometry3d& X_WO);
   /** Removes a wrong fit from the world model (the operator's call); false for an unknown id. */
   bool ForgetObject(int id);
 

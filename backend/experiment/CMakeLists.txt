@@ -5,6 +5,7 @@
 add_library(tandem_experiment
   pick_experiment.cc
   pick_experiment_tables.cc
+  pick_experiment_layouts.cc
   grasp_trials.cc
 )
 add_library(tandem::experiment ALIAS tandem_experiment)

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "perception/facets.h"
+#include "perception/points_target.h"
 #include "render/render_thread.h"
 #include "scene/natural_objects.h"
 #include "scene/scene_robot.h"
@@ -128,36 +129,16 @@ std::optional<CompliantRequest> PointsGrasp(const Snapshot& snap, const LabelIma
       if (h >= 0.01 && h <= 0.30 && off.norm() < 0.06) blob.push_back(p);
     }
   }
-  if (blob.size() < 12) return std::nullopt;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  double top = 0;
-  for (const auto& p : blob) {
-    mean += p;
-    top = std::max(top, s.Height(p));
-  }
-  mean /= static_cast<double>(blob.size());
-  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-  for (const auto& p : blob) {
-    Eigen::Vector3d d = p - mean;
-    d -= d.dot(n) * n;
-    C += d * d.transpose();
-  }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
-  const Eigen::Vector3d axis = eig.eigenvectors().col(2);
-  const Eigen::Vector3d across = n.cross(axis).normalized();
-  double lo = 1e9, hi = -1e9;
-  for (const auto& p : blob) {
-    lo = std::min(lo, (p - mean).dot(across));
-    hi = std::max(hi, (p - mean).dot(across));
-  }
+  const auto t = perception::TargetFromPoints(blob, s);
+  if (!t) return std::nullopt;
   CompliantRequest r;
   r.action = "grasp";
-  r.target_W = mean + (top - s.Height(mean)) * n;
-  r.axis_W = axis;
+  r.target_W = t->target_W;
+  r.axis_W = t->axis_W;
   r.support_n_W = n;
   r.support_d = s.d;
-  r.top_height_m = top;
-  r.grasp_width_m = std::clamp(hi - lo, 0.0, 0.3);
+  r.top_height_m = t->top_height_m;
+  r.grasp_width_m = t->width_m;
   return r;
 }
 

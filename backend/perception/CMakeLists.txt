@@ -14,6 +14,7 @@ add_library(tandem_perception
   internal_fit_points.cc
   object_fitter.cc
   silhouette_fit.cc
+  points_target.cc
   point_model.cc
   simulated_operator.cc
 )

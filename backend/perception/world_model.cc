@@ -369,6 +369,15 @@ int WorldModel::ForgetSeenThrough(const Snapshot& snap) {
   return static_cast<int>(std::erase_if(objects_, seen_through));
 }
 
+bool WorldModel::MoveObject(int id, const Eigen::Isometry3d& X_WO) {
+  for (auto& o : objects_) {
+    if (o.id != id) continue;
+    o.X_WO = X_WO;
+    return true;
+  }
+  return false;
+}
+
 bool WorldModel::RemoveObject(int id) {
   const auto it =
       std::find_if(objects_.begin(), objects_.end(), [id](const auto& o) { return o.id == id; });

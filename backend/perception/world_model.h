@@ -119,6 +119,8 @@ class WorldModel {
 
   /** Adds a fitted object and forgets the occupied voxels it explains. Returns its id. */
   int AddObject(PerceivedObject object);
+  /** Moves a fit (the robot put the object there); false for an unknown id. */
+  bool MoveObject(int id, const Eigen::Isometry3d& X_WO);
   /** Removes a wrong fit (the operator's call); false for an unknown id. */
   bool RemoveObject(int id);
   const std::vector<PerceivedObject>& objects() const { return objects_; }

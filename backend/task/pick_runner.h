@@ -239,6 +239,11 @@ struct PickOutcome {
   std::vector<StageOutcome> stages;
   /** The drive before the pick (PickRequest::drive_if_needed), when one was needed. */
   std::optional<DriveOutcome> drive;
+  /**
+   * A perceived pick that released the object: where the robot believes it put it (the hand's
+   * pose at the release with the object where the hand closed on it).
+   */
+  std::optional<Eigen::Isometry3d> X_WO_released;
   /** The base drove (a drive ran and moved it). */
   bool drove = false;
   /** Base pose (joint values, model-root frame) at the end of the run. */

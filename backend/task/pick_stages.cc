@@ -154,6 +154,7 @@ bool PickRunner::Impl::ReleaseRetreatHome(double open_finger_m) {
     // The robot puts the object down where it believes it holds it: the planning world's pose.
     const Eigen::Isometry3d X_WO = BelievedTargetPose();
     planning->scene.objects[plan_target].X_WO = X_WO;
+    if (out) out->X_WO_released = X_WO;
     checker->DetachObject(plan_target);
     attached = false;
     checker->SetObjectPose(plan_target, X_WO);

@@ -250,7 +250,12 @@ test('select, place at a clicked table point, pick, preview, confirm, done: the 
   console.log(`# ${TARGET}: moved ${(100 * moved).toFixed(1)} cm, ${(100 * off).toFixed(1)} cm from the target; ${done.outcome.sim_time_s.toFixed(1)} s simulated in ${done.outcome.wall_s.toFixed(1)} s`);
   assert.ok(moved > 0.05, `${TARGET} moved only ${moved} m`);
   assert.ok(off < 0.03, `${TARGET} is ${off} m from the place target`);
-  await page.waitForFunction((x) => document.querySelector('#objects')?.textContent?.includes(x), can1.xyz_m[0].toFixed(2), { timeout: 10000 });
+  // The perceived list follows the robot: the fit now stands where the robot put it.
+  const world = await get('/api/v1/world');
+  const fitNow = world.objects.find((/** @type {{ model: string }} */ o) => o.model === TARGET);
+  assert.ok(fitNow && Math.hypot(fitNow.xyz_m[0] - can1.xyz_m[0], fitNow.xyz_m[1] - can1.xyz_m[1]) < 0.03,
+    `the perceived ${TARGET} is not where physics has it: ${JSON.stringify(world.objects)}`);
+  await page.waitForFunction((x) => document.querySelector('#objects')?.textContent?.includes(x), fitNow.xyz_m[0].toFixed(2), { timeout: 10000 });
   await page.keyboard.press('Space');
   const snap2 = await page.waitForFunction((old) => {
     const d = document.querySelector('#snapshot-canvas')?.getAttribute('data-drawn');
