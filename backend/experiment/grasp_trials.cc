@@ -159,8 +159,9 @@ std::optional<CompliantRequest> FacetGrasp(const Snapshot& snap, uint16_t label,
   for (size_t i = 0; i < facet_px.size() && i < truth_px.size(); ++i) {
     if (truth_px[i] != label) continue;
     ++truth;
-    mid += Eigen::Vector2d(static_cast<double>(i % snap.depth_m.width()),
-                           static_cast<double>(i / snap.depth_m.width()));
+    const size_t w = static_cast<size_t>(snap.depth_m.width());
+    const size_t row = i / w, col = i % w;
+    mid += Eigen::Vector2d(static_cast<double>(col), static_cast<double>(row));
     if (facet_px[i] > 0 && facet_px[i] < on.size()) ++on[facet_px[i]];
   }
   if (truth == 0) {
@@ -210,7 +211,7 @@ std::optional<CompliantRequest> FacetGrasp(const Snapshot& snap, uint16_t label,
       }
     }
   }
-  const auto r =
+  auto r =
       seed && any > 0 ? PointsGrasp(snap, images.labels, any, set.support, *seed) : std::nullopt;
   if (!r) {
     *why = "no facet lies on the object and no points stand above the support where it is (" +
