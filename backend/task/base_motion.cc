@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "scene/kinematics.h"
-#include "sim/ground_truth.h"
 #include "task/internal_pick_runner.h"
 
 namespace tandem::task {
@@ -51,9 +50,8 @@ std::optional<planning::BasePath> PickRunner::Impl::PlanReachDrive(const DriveRe
           ? planning::BasePlacement{}
           : base->FindPlacement(
                 q, PlanScene().table,
-                perceived
-                    ? BelievedTargetPose().translation()
-                    : r.X_WO_perceived.value_or(sim::TrueObjectPoses(*world)[target]).translation(),
+                (r.X_WO_perceived && !perceived ? *r.X_WO_perceived : BelievedTargetPose())
+                    .translation(),
                 X_WG, Validity(), cancel,
                 [&](const std::vector<double>& q_at) { return ReachableGrasps(cands, q_at); });
   d.grasps_reachable = placement.grasps_reachable;

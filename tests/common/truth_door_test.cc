@@ -32,8 +32,6 @@ const std::set<std::string>& AllowedModules() {
 // each to move onto the world model.
 const std::map<std::string, std::string>& KnownTruthReaders() {
   static const std::map<std::string, std::string> files = {
-      {"task/base_motion.cc",
-       "a named-object drive aims at the true pose (perceived: reach_perceived)"},
       {"task/compliant_grasp.cc",
        "compliant actions plan on the true scene; the drop check (judge)"},
       {"task/compliant_push.cc",
