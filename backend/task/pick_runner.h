@@ -112,6 +112,8 @@ struct PickRunnerParams {
    * something (the robot's own check, from the finger encoder; perceived picks), m.
    */
   double held_min_finger_m = 0.001;
+  /** ... or the wrist F/T sensor reads at least this after the lift (a held thin edge), N. */
+  double held_min_load_N = 0.3;
   /**
    * Grasps executed at most per pick when the request leaves the grasp open: after a lift
    * that fails (judged by physics) the hand lets go, goes home and tries the next candidate

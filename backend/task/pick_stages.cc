@@ -94,8 +94,12 @@ bool PickRunner::Impl::LiftAndCheck() {
   // The robot's own check: the fingers closed on something (the finger encoder). The judge's
   // (physics: the object up and in both fingers) is the outcome's; it decides the legacy
   // picks, which plan on the truth anyway.
+  // The robot's own checks: the fingers stopped short of closing (the finger encoder), or the
+  // wrist carries a load after the lift (the F/T sensor: a thin edge held between closed
+  // fingers).
   const double finger_m = Now()[finger_q];
-  const bool held = finger_m > p.held_min_finger_m;
+  const double load_N = world->WristWrench().force_N.norm();
+  const bool held = finger_m > p.held_min_finger_m || load_N > p.held_min_load_N;
   out->lifted = target >= 0 && world->ObjectLifted(target, p.lift_success_m);
   if (perceived ? held : out->lifted) return true;
   Stage(PickStage::kLift).status = StageStatus::kGraspFailed;
