@@ -177,9 +177,11 @@ json StateJson(const Workstation& ws, const RobotExecutor* ex) {
   for (size_t i = 0; i < sc.objects.size(); ++i) {
     const auto& o = sc.objects[i];
     const Eigen::Vector3d p = poses[i].translation();
+    const Eigen::Matrix3d R = poses[i].linear();
     objects.push_back({{"name", o.name},
                        {"label", o.label},
                        {"xyz_m", {p.x(), p.y(), p.z()}},
+                       {"yaw_rad", std::atan2(R(1, 0), R(0, 0))},
                        {"rgba", {o.rgba[0], o.rgba[1], o.rgba[2], o.rgba[3]}},
                        {"material", MaterialName(o.material)}});
   }
@@ -330,6 +332,29 @@ ApiServices RegisterApiRoutes(server::HttpServer& srv, Workstation& ws, server::
   // What the robot perceived (issue 12): its world model after the snapshots taken.
   srv.Handle(Method::kGet, "/api/v1/world",
              [&ws](const Request&) { return Response::Json(PerceivedWorldJson(ws.Perceived())); });
+  // The operator places a model by hand where the robot failed to fit it (an interactive
+  // marker's job): {"model", "xyz_m": [x, y, z] (its frame origin, world), "yaw_rad"}.
+  srv.Handle(Method::kPost, "/api/v1/world/objects", [&ws](const Request& req) {
+    const json body = req.JsonBody();
+    const std::string model = server::RequireString(body, "model");
+    const json& xyz = body.contains("xyz_m") ? body["xyz_m"] : json();
+    if (!xyz.is_array() || xyz.size() != 3 ||
+        !std::all_of(xyz.begin(), xyz.end(), [](const json& v) {
+          return v.is_number() && std::isfinite(v.get<double>()) && std::abs(v.get<double>()) <= 20;
+        })) {
+      throw HttpError(400, "invalid_field", "xyz_m must be [x, y, z], finite, within 20 m",
+                      "xyz_m");
+    }
+    const double yaw = server::OptionalNumber(body, "yaw_rad", -10, 10).value_or(0.0);
+    Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+    X_WO.translation() =
+        Eigen::Vector3d(xyz[0].get<double>(), xyz[1].get<double>(), xyz[2].get<double>());
+    X_WO.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const int id = ws.AddFit(model, X_WO, 1.0, "operator");  // ServiceError: unknown model
+    json out = PerceivedWorldJson(ws.Perceived());
+    out["id"] = id;
+    return Response::Json(out, 201);
+  });
   // The operator removes a wrong fit from it.
   srv.Handle(Method::kDelete, "/api/v1/world/objects/{id}", [&ws](const Request& req) {
     const std::string& text = req.path_params.at("id");

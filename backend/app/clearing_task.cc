@@ -40,7 +40,8 @@ std::vector<const Facet*> TableFacets(const FacetRecord& rec) {
 
 /**
  * The object perception found no facet on (paper 001's lesson learned: the operator points
- * at it): the snapshot's points 1.5 to 30 cm above the support, over the table, that no
+ * at it): the snapshot's points 1.5 to 30 cm above the support, over the table (the world
+ * model's support hull, 1 cm in; anywhere without one), that no
  * object facet of `on_table` covers, gathered within 5 cm of the highest of them (away from
  * `avoid`). The request's target is their centroid at the highest point's height, its axis
  * their principal axis in the support plane, its width their extent across it. None when
@@ -48,14 +49,13 @@ std::vector<const Facet*> TableFacets(const FacetRecord& rec) {
  */
 std::optional<CompliantRequest> UncoveredObject(const Snapshot& snap, const FacetRecord& rec,
                                                 const std::vector<const Facet*>& on_table,
-                                                const scene::Scene& sc,
+                                                const perception::PerceivedSupport* table,
                                                 const std::vector<Eigen::Vector3d>& avoid,
                                                 double avoid_radius_m) {
   constexpr int kStride = 2, kMinPoints = 12;
   const perception::SupportSurface& support = rec.set.support;
   std::vector<bool> covered(rec.set.facets.size() + 1, false);
   for (const Facet* f : on_table) covered[f->id] = true;
-  const Eigen::Isometry3d X_TW = sc.table.X_WT.inverse();
   const auto& labels = rec.images.labels;
   std::vector<Eigen::Vector3d> pts;
   for (int v = 0; v < snap.depth_m.height(); v += kStride) {
@@ -69,10 +69,7 @@ std::optional<CompliantRequest> UncoveredObject(const Snapshot& snap, const Face
       const Eigen::Vector3d p = snap.X_WC * snap.intrinsics.Backproject(u, v, d);
       const double h = support.Height(p);
       if (h < 0.015 || h > 0.30) continue;
-      const Eigen::Vector3d p_T = X_TW * p;
-      if (std::abs(p_T.x()) > 0.5 * sc.table.size_m.x() - 0.01 ||
-          std::abs(p_T.y()) > 0.5 * sc.table.size_m.y() - 0.01)
-        continue;
+      if (table != nullptr && !table->OverHull(p, -0.01)) continue;
       bool skip = false;
       for (const auto& a : avoid) skip = skip || (a - p).head<2>().norm() < avoid_radius_m;
       if (!skip) pts.push_back(p);
@@ -107,13 +104,13 @@ std::optional<CompliantRequest> UncoveredObject(const Snapshot& snap, const Face
 // operator would point at it; a grasp that failed there becomes a pull, then nothing. A grasp
 // drops at `drop`. None when no such object is left.
 std::optional<CompliantRequest> UncoveredTarget(
-    const Snapshot& snap, const FacetRecord& rec, const scene::Scene& sc,
+    const Snapshot& snap, const FacetRecord& rec, const perception::PerceivedSupport* table,
     const std::vector<Eigen::Vector3d>& failed_grasps,
     std::map<std::string, std::vector<Eigen::Vector3d>>& failed_moves, double retry_radius_m,
     const std::optional<Eigen::Vector3d>& drop) {
   std::vector<Eigen::Vector3d> avoid = failed_moves["pull"];
   std::optional<CompliantRequest> uncovered =
-      UncoveredObject(snap, rec, {}, sc, avoid, retry_radius_m);
+      UncoveredObject(snap, rec, {}, table, avoid, retry_radius_m);
   if (!uncovered) return std::nullopt;
   for (const auto& p : failed_grasps)
     if ((p - uncovered->target_W).head<2>().norm() < retry_radius_m) uncovered->action = "pull";
@@ -398,7 +395,13 @@ bool ClearingTask::Step(const ClearingParams& params, std::vector<Eigen::Vector3
   const std::optional<Eigen::Vector3d> drop = BinDropPoint(ws_.scene());
   std::optional<CompliantRequest> uncovered;
   if (on_table.empty()) {
-    uncovered = UncoveredTarget(*snap, *rec, ws_.scene(), failed_grasps, failed_moves_,
+    // The table as the robot perceived it: the largest support above the floor.
+    const Workstation::PerceivedWorld seen = ws_.Perceived();
+    const perception::PerceivedSupport* table = nullptr;
+    for (const auto& sup : seen.supports) {
+      if (sup.height_m > 0.1 && (!table || sup.inliers > table->inliers)) table = &sup;
+    }
+    uncovered = UncoveredTarget(*snap, *rec, table, failed_grasps, failed_moves_,
                                 params.retry_radius_m, drop);
     if (!uncovered) {
       Finish("done", "no facets remain on the table");
@@ -413,7 +416,17 @@ bool ClearingTask::Step(const ClearingParams& params, std::vector<Eigen::Vector3
     return false;
   }
   const std::string action = uncovered ? uncovered->action : choice.action;
-  const JobRequest job = ActionJob(*rec, choice, uncovered, drop);
+  JobRequest job = ActionJob(*rec, choice, uncovered, drop);
+  {
+    // The clearing's actions plan on an empty world for now (the robot's own placement only):
+    // on the world model of the moment, the launch poses of 3 to 6 of the pile test's first 16
+    // actions find no collision-free IK, depending on which snapshots it integrated
+    // (tests/app/compliant_runner_test.cc, ClearingRunPutsMostOfThePileIntoTheBin); the
+    // guarded move finds the pile and the table by force. To do: plan on the world model.
+    auto world = std::make_shared<task::PlanningWorld>();
+    world->scene.robot = ws_.scene().robot;
+    job.planning = std::move(world);
+  }
   const Eigen::Vector3d acted_at = uncovered ? uncovered->target_W : choice.facet->cog_W;
   std::string job_id;
   const std::optional<JobInfo> done = SubmitAndWait(job, params.job_timeout_s, job_id);

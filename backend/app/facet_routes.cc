@@ -96,10 +96,9 @@ json FacetRecordJson(const FacetRecord& rec) {
 std::shared_ptr<FacetService> MakeFacetService(Workstation& ws) {
   FacetServiceParams p;
   perception::ReachCheck reach;
-  if (!ws.replaying()) {
-    p.default_support = TableSupport(ws.scene());
-    reach = MakeReachCheck(ws.scene(), ws.robot(), ws.joint_positions());
-  }
+  // The support is the snapshot's own (RANSAC) or the operator's three points, never the
+  // scene file's table (issue 12).
+  if (!ws.replaying()) reach = MakeReachCheck(ws.scene(), ws.robot(), ws.joint_positions());
   return std::make_shared<FacetService>(
       [&ws](const std::string& id) { return ws.FindSnapshot(id); }, p, std::move(reach));
 }

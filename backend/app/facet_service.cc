@@ -368,14 +368,6 @@ std::optional<Eigen::Vector3d> BinDropPoint(const scene::Scene& scene) {
   return drop;
 }
 
-SupportSurface TableSupport(const scene::Scene& scene) {
-  SupportSurface s;
-  s.n_W = scene.table.X_WT.linear().col(2).normalized();
-  s.d = -s.n_W.dot(scene.table.X_WT.translation());
-  s.source = "table";
-  return s;
-}
-
 Eigen::Isometry3d LaunchPose(const CompliantRequest& r, const Eigen::Vector3d& p_W_base,
                              double clearance_m, double standoff_m) {
   const Eigen::Vector3d n = r.support_n_W.normalized();

@@ -207,9 +207,6 @@ CompliantRequest RequestForPixel(const Snapshot& snapshot, int u, int v, const s
  */
 std::optional<Eigen::Vector3d> BinDropPoint(const scene::Scene& scene);
 
-/** The table top of a scene as the support plane (source "table"). */
-perception::SupportSurface TableSupport(const scene::Scene& scene);
-
 /**
  * A reach test for AssessActions on `robot` at the scene's placement: IK (no collision
  * checks) of the action's launch pose, hand above the facet pointing down along -n. Thread-safe.

@@ -22,7 +22,38 @@ Response Answer(F&& call, int status = 200) {
  * A compliant job (paper 001): {"facet": {"facets_id", "id"}, "action"} on a detected facet,
  * or {"pixel": {"snapshot_id", "u", "v"}, "action"} where the operator points ("act here").
  */
-JobRequest ParseCompliantJob(const json& body, const Workstation& ws, FacetService* facets) {
+/**
+ * The support a pixel's action stands on: the facet service's fixed one when set, else the
+ * world model's support under the pixel's point (the largest whose hull it is over, 5 cm
+ * grown). 409 "no_support" when the robot perceived none there.
+ */
+perception::SupportSurface SupportUnderPixel(Workstation& ws, const Snapshot& snap, int u, int v,
+                                             const FacetService* facets) {
+  if (facets->params().default_support) return *facets->params().default_support;
+  const float d = snap.depth_m.at(u, v);
+  const perception::PerceivedSupport* best = nullptr;
+  const Workstation::PerceivedWorld seen = ws.Perceived();
+  if (d > 0 && std::isfinite(d)) {
+    const Eigen::Vector3d p = snap.X_WC * snap.intrinsics.Backproject(u, v, d);
+    for (const auto& s : seen.supports) {
+      if (s.plane.Height(p) > -0.02 && s.OverHull(p, 0.05) &&
+          (!best || s.inliers > best->inliers)) {
+        best = &s;
+      }
+    }
+  }
+  if (!best) {
+    throw HttpError(409, "no_support",
+                    "the robot perceived no support under pixel (" + std::to_string(u) + ", " +
+                        std::to_string(v) +
+                        "): take a snapshot that shows the table, or mark it "
+                        "with three points (facets' support_points_px)",
+                    "pixel");
+  }
+  return best->plane;
+}
+
+JobRequest ParseCompliantJob(const json& body, Workstation& ws, FacetService* facets) {
   if (facets == nullptr)
     throw HttpError(400, "invalid_field", "facets are not served here", "facet");
   const bool has_facet = body.contains("facet") && !body["facet"].is_null();
@@ -54,10 +85,11 @@ JobRequest ParseCompliantJob(const json& body, const Workstation& ws, FacetServi
     if (!snap) throw HttpError(404, "not_found", "no snapshot '" + id + "'", "pixel.snapshot_id");
     const int u = server::RequireInt(px, "u", "pixel.u", 0, snap->depth_m.width() - 1);
     const int v = server::RequireInt(px, "v", "pixel.v", 0, snap->depth_m.height() - 1);
-    const auto support = facets->params().default_support.value_or(TableSupport(ws.scene()));
-    r.compliant = RequestForPixel(*snap, u, v, action, support, BinDropPoint(ws.scene()));
+    r.compliant = RequestForPixel(*snap, u, v, action, SupportUnderPixel(ws, *snap, u, v, facets),
+                                  BinDropPoint(ws.scene()));
   }
   r.origin = r.compliant->origin;
+  r.planning = ws.PlanningWorldNow();  // its motions plan on what the robot perceived
   // The page asks for the preview (issue 9, item 5); API callers that leave it out get the
   // action at once, as before.
   r.confirm_first = server::OptionalBool(body, "confirm_first").value_or(false);
@@ -156,8 +188,8 @@ int PickFromSelection(const json& body, Workstation& ws, SelectionService* selec
   const Workstation::PerceivedTarget target =
       ws.PerceiveFit(sel->fit->model, sel->fit->X_WO, sel->fit->fitness, sel->snapshot_id);
   r.pick.perceived_object = target.id;
-  r.pick.object = sel->fit->model;  // what the robot believes it picks; the judge names it
-  r.pick.X_WO_perceived = sel->fit->X_WO;
+  r.pick.single_attempt = true;  // paper 000: after a failure the operator selects again
+  r.model = sel->fit->model;     // what the robot believes it picks; the judge names it
   r.planning = target.world;
   r.origin = id;
   return static_cast<int>(sel->fit->grasps.size()) - 1;
@@ -184,9 +216,10 @@ Eigen::Vector2d PlaceOnTable(const json& p, const Workstation& ws) {
 }
 
 /**
- * The job a POST /api/v1/jobs body asks for: {"object"} or {"selection_id"} (its fit's model
- * and pose), optional "grasp" (index into the object's grasps, best first), "place_xy_m"
- * [x, y] on the table, "confirm_first" (default true), "origin".
+ * The job a POST /api/v1/jobs body asks for: {"perceived_object"} (an object of the world
+ * model, GET /api/v1/world) or {"selection_id"} (its fit joins the world model), optional "grasp"
+ * (index into the object's grasps, best first), "place_xy_m" [x, y] on the table, "confirm_first"
+ * (default true), "origin".
  */
 JobRequest ParseJob(const json& body, Workstation& ws, SelectionService* selections,
                     FacetService* facets, const RobotExecutor& ex) {
@@ -195,15 +228,28 @@ JobRequest ParseJob(const json& body, Workstation& ws, SelectionService* selecti
   if (body.contains("facet") || body.contains("pixel") || body.contains("action"))
     return ParseCompliantJob(body, ws, facets);
   JobRequest r;
-  const bool has_object = body.contains("object") && !body["object"].is_null();
+  const bool has_object = body.contains("perceived_object") && !body["perceived_object"].is_null();
   const bool has_selection = body.contains("selection_id") && !body["selection_id"].is_null();
   if (has_object == has_selection) {
     throw HttpError(400, "invalid_field",
-                    "give exactly one of object (a scene object name) and selection_id", "object");
+                    "give exactly one of perceived_object (an object id of GET /api/v1/world) "
+                    "and selection_id",
+                    "perceived_object");
   }
   std::optional<int> max_grasp;
   if (has_object) {
-    r.pick.object = server::RequireString(body, "object");
+    const int id = server::RequireInt(body, "perceived_object", "perceived_object", 0, 1 << 30);
+    r.planning = ws.PlanningWorldNow();
+    const int k = r.planning->FindId(id);
+    if (k < 0) {
+      throw HttpError(404, "not_found",
+                      "no perceived object " + std::to_string(id) +
+                          " with a model in the world model (GET /api/v1/world)",
+                      "perceived_object");
+    }
+    r.pick.perceived_object = id;
+    r.model = r.planning->models[k];
+    max_grasp = static_cast<int>(r.planning->grasps_O[k].size()) - 1;
   } else {
     max_grasp = PickFromSelection(body, ws, selections, r);
   }
@@ -324,8 +370,8 @@ json JobJson(const JobInfo& j) {
     return out;
   }
   const PickRequest& p = j.request.pick;
-  out["object"] = p.object;
-  out["fitted"] = p.X_WO_perceived.has_value();
+  out["object"] = j.request.model;
+  out["fitted"] = true;
   out["perceived_object"] = p.perceived_object ? json(*p.perceived_object) : json(nullptr);
   out["grasp"] = p.grasp_index ? json(*p.grasp_index) : json(nullptr);
   out["place_xy_m"] = p.place_xy_W ? json({p.place_xy_W->x(), p.place_xy_W->y()}) : json(nullptr);
@@ -358,7 +404,7 @@ RobotExecutor::JobCallback MakeJobPublisher(server::EventHub& events, Workstatio
       r.finished_unix_ms = j.finished_unix_ms;
       r.object = j.request.compliant
                      ? (j.compliant_outcome ? j.compliant_outcome->object : std::string())
-                     : j.request.pick.object;
+                     : j.request.model;
       r.origin = j.request.origin;
       r.state = JobStateName(j.state);
       if (j.outcome) {
@@ -382,6 +428,18 @@ RobotExecutor::JobCallback MakeJobPublisher(server::EventHub& events, Workstatio
       }
     }
   };
+}
+
+task::LookHooks MakeLookHooks(Workstation& ws) {
+  task::LookHooks hooks;
+  hooks.unknown_fraction = [&ws](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+    return ws.UnknownFraction(lo, hi);
+  };
+  hooks.look = [&ws](const std::vector<double>&) -> std::optional<task::PlanningWorld> {
+    ws.TakeSnapshot(/*noise=*/true, std::nullopt);  // from the state the executor published
+    return *ws.PlanningWorldNow();
+  };
+  return hooks;
 }
 
 RobotExecutor::WorldCallback MakeWorldSync(Workstation& ws) {

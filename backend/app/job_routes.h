@@ -40,6 +40,13 @@ RobotExecutor::JobCallback MakeJobPublisher(server::EventHub& events, Workstatio
 /** The executor's world callback: the workstation renders what physics holds. */
 RobotExecutor::WorldCallback MakeWorldSync(Workstation& workstation);
 
+/**
+ * The look before a pick (issue 12): the workstation's world model says how much of the
+ * region is unknown; a look takes a snapshot (from the state the executor published) and
+ * returns the planning world of the world model after it.
+ */
+task::LookHooks MakeLookHooks(Workstation& workstation);
+
 /** A job as the routes and events show it. */
 nlohmann::json JobJson(const JobInfo& job);
 

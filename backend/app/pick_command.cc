@@ -1,4 +1,6 @@
-// `tandem pick`: a pick and place of one scene object, run headless in physics.
+// `tandem pick`: a pick and place of one scene object, run headless in physics, planned on
+// the simulator's truth (the oracle, experiment/oracle_world.h): a check of the planner and
+// physics, not of perception.
 #include <cstdio>
 #include <string>
 
@@ -6,6 +8,7 @@
 #include "app/robot_commands.h"
 #include "app/task_names.h"
 #include "app/wire_outcomes.h"
+#include "experiment/oracle_world.h"
 #include "scene/kinematics.h"
 #include "scene/robot_model.h"
 #include "scene/scene_robot.h"
@@ -74,18 +77,20 @@ int RunPick(const std::vector<std::string>& argv) {
   PickRunnerParams params;
   params.grasp_cache_dir = args.GetOr("grasp-cache", "");
   PickRunner runner(scene, robot, q_home, params);
-  PickRequest request;
-  request.object = *object;
+  PickRequest request = experiment::OraclePick(runner, *object).value();
   request.drive_if_needed = !args.Has("no-drive");
   request.seed = static_cast<uint64_t>(args.GetInt("seed", 0, 0, 1 << 30));
   if (args.Has("grasp")) {
-    const int n = static_cast<int>(runner.Grasps(runner.FindObject(*object)).size());
+    const int n =
+        static_cast<int>(experiment::OracleGrasps(runner, *request.perceived_object).size());
     if (n == 0) throw UsageError("--grasp: '" + *object + "' has no grasps");
     request.grasp_index = args.GetInt("grasp", 0, 0, n - 1);
   }
   if (const auto place = args.Get("place")) request.place_xy_W = ParsePlace(*place);
   const PickOutcome outcome = runner.Run(request);
-  std::printf("%s\n", PickOutcomeJson(outcome).dump(2).c_str());
+  auto json = PickOutcomeJson(outcome);
+  json["planning_world"] = "oracle";
+  std::printf("%s\n", json.dump(2).c_str());
   return outcome.success() ? 0 : 1;
 }
 

@@ -76,6 +76,7 @@ int RunServe(const std::vector<std::string>& argv) {
         workstation.scene(), workstation.robot(), workstation.joint_positions(), ep,
         MakeJobPublisher(events, workstation, std::make_shared<JobRecorder>(db->data_dir())),
         MakeWorldSync(workstation));
+    executor->SetLook(MakeLookHooks(workstation));
   }
   const ApiServices services = RegisterApiRoutes(http, workstation, events, live, executor.get());
   RegisterActivityRoutes(http, *db);

@@ -37,6 +37,7 @@ nlohmann::json DriveOutcomeJson(const task::DriveOutcome& d) { return DriveJson(
 nlohmann::json PickOutcomeJson(const task::PickOutcome& o) {
   nlohmann::json j;
   j["object"] = o.object;
+  j["model"] = o.model;
   j["status"] = task::StatusName(o.status);
   j["reason"] = o.reason;
   j["success"] = o.success();
@@ -72,6 +73,17 @@ nlohmann::json PickOutcomeJson(const task::PickOutcome& o) {
   j["drove"] = o.drove;
   j["base"] = BaseJson(o.base);
   if (o.drive) j["drive"] = DriveJson(*o.drive);
+  if (o.look) {
+    j["look"] = {{"unknown_before", o.look->unknown_before},
+                 {"unknown_after", o.look->unknown_after},
+                 {"looked", o.look->looked}};
+    if (o.look->looked || o.look->head.sim_time_s > 0) {
+      j["look"]["head"] = {{"status", task::StatusName(o.look->head.status)},
+                           {"pan_rad", o.look->head.pan_rad},
+                           {"tilt_rad", o.look->head.tilt_rad},
+                           {"sim_time_s", o.look->head.sim_time_s}};
+    }
+  }
   j["select_ms"] = 1e3 * o.select_s;
   j["sim_time_s"] = o.sim_time_s;
   j["wall_s"] = o.wall_s;

@@ -391,6 +391,20 @@ Workstation::PerceivedTarget Workstation::PerceiveFit(const std::string& model,
   return t;
 }
 
+std::shared_ptr<const task::PlanningWorld> Workstation::PlanningWorldNow() {
+  const auto models = Models();
+  std::lock_guard<std::mutex> world_lock(world_mu_);
+  IntegratePending();
+  return std::make_shared<const task::PlanningWorld>(
+      task::PlanningWorldFrom(*world_model_, *models, scene_.robot));
+}
+
+double Workstation::UnknownFraction(const Eigen::Vector3d& min_W, const Eigen::Vector3d& max_W) {
+  std::lock_guard<std::mutex> world_lock(world_mu_);
+  IntegratePending();
+  return world_model_->UnknownFraction(min_W, max_W);
+}
+
 bool Workstation::MoveObject(int id, const Eigen::Isometry3d& X_WO) {
   std::lock_guard<std::mutex> world_lock(world_mu_);
   return world_model_ && world_model_->MoveObject(id, X_WO);

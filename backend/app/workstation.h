@@ -209,6 +209,16 @@ class Workstation {
    */
   PerceivedTarget PerceiveFit(const std::string& model, const Eigen::Isometry3d& X_WO,
                               double fitness, const std::string& snapshot_id);
+  /**
+   * The planning world of the world model now (task::PlanningWorldFrom), after the snapshots
+   * taken so far: what a job of a perceived object or a compliant action plans on.
+   */
+  std::shared_ptr<const task::PlanningWorld> PlanningWorldNow();
+  /**
+   * The fraction of the box (world corners) the world model has not seen, after the
+   * snapshots taken so far (perception::WorldModel::UnknownFraction).
+   */
+  double UnknownFraction(const Eigen::Vector3d& min_W, const Eigen::Vector3d& max_W);
   /** PerceiveFit without the planning world (a selection's fit as it arrives); its id. */
   int AddFit(const std::string& model, const Eigen::Isometry3d& X_WO, double fitness,
              const std::string& snapshot_id);

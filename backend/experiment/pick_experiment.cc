@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "common/stopwatch.h"
+#include "experiment/oracle_world.h"
 #include "grasp/object_database.h"
 #include "perception/graph_cut_segmenter.h"
 #include "render/render_thread.h"
@@ -140,7 +141,9 @@ void TryGrasps(PickRunner& runner, const grasp::ObjectModel& model, const Eigen:
       request.perceived_object = tw.id;
       request.grasp_index = static_cast<int>(i);
     } else {
-      request.object = t.object;
+      // The oracle: the true scene as the planning world, the true object the target, the
+      // fitted grasp posed by the fit.
+      request = OraclePick(runner, t.object).value();
       request.X_WG = X_WO * g.X_OG;
       request.opening_m = g.pregrasp_opening_m;
     }
@@ -176,11 +179,7 @@ void Pick(const SceneContext& c, const grasp::ObjectModel& model, const Eigen::I
   std::string drive_reason;
   if (picks.last && !picks.last_executed && p.drive_if_needed) {
     DriveRequest drive;
-    if (tw.world) {
-      drive.reach_perceived = tw.id;
-    } else {
-      drive.reach_object = t.object;
-    }
+    drive.reach_perceived = tw.world ? tw.id : OracleObjectIndex(runner, t.object);
     const DriveOutcome d = runner.Drive(drive);
     t.drive_status = d.status;
     t.drive_distance_m = d.distance_m;

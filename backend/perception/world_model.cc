@@ -392,6 +392,21 @@ Occupancy WorldModel::At(const Eigen::Vector3d& p_W) const {
   return occupancy_->tree.isNodeOccupied(n) ? Occupancy::kOccupied : Occupancy::kFree;
 }
 
+double WorldModel::UnknownFraction(const Eigen::Vector3d& min_W,
+                                   const Eigen::Vector3d& max_W) const {
+  const double step = params_.voxel_m;
+  long total = 0, unknown = 0;
+  for (double x = min_W.x() + 0.5 * step; x < max_W.x(); x += step) {
+    for (double y = min_W.y() + 0.5 * step; y < max_W.y(); y += step) {
+      for (double z = min_W.z() + 0.5 * step; z < max_W.z(); z += step) {
+        ++total;
+        unknown += At({x, y, z}) == Occupancy::kUnknown ? 1 : 0;
+      }
+    }
+  }
+  return total == 0 ? 1.0 : static_cast<double>(unknown) / static_cast<double>(total);
+}
+
 bool WorldModel::SphereHitsOccupied(const Eigen::Vector3d& c, double r) const {
   const octomap::OcTree& tree = occupancy_->tree;
   const double grow = r + 0.5 * params_.voxel_m;

@@ -128,6 +128,12 @@ class WorldModel {
   Occupancy At(const Eigen::Vector3d& p_W) const;
   /** Whether any occupied voxel lies within radius_m of c_W (voxel centers, grown by half). */
   bool SphereHitsOccupied(const Eigen::Vector3d& c_W, double radius_m) const;
+  /**
+   * The fraction (0..1) of the box between min_W and max_W that no frame has seen (neither
+   * free nor occupied), sampled at the voxels' centres: the head looks there before the arm
+   * moves in (task::LookHooks). 1 for an empty box.
+   */
+  double UnknownFraction(const Eigen::Vector3d& min_W, const Eigen::Vector3d& max_W) const;
   /** Forgets the occupied voxels inside the axis-aligned box (a grasped object's, attached). */
   void ClearBox(const Eigen::Vector3d& min_W, const Eigen::Vector3d& max_W);
   /**

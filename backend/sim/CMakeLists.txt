@@ -15,4 +15,5 @@ target_link_libraries(tandem_sim
 tandem_target_warnings(tandem_sim)
 target_sources(tandem_sim PRIVATE pile.cc)
 # The one door to the simulator's truth (issue 12): sim/ground_truth.h.
-target_sources(tandem_sim PRIVATE ground_truth.cc outcome_judge.cc internal_occupancy_field.cc)
+target_sources(tandem_sim PRIVATE ground_truth.cc outcome_judge.cc sensor_scene.cc
+                                  internal_occupancy_field.cc)

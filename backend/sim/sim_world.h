@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "scene/robot_interface.h"
 #include "scene/robot_model.h"
 #include "scene/world.h"
 
@@ -99,12 +100,8 @@ struct SimParams {
   double support_stiffness_N_per_m = 5000.0;
 };
 
-/** A wrench in the wrist F/T frame: force on the gripper from contacts, and torque about the frame
- * origin. */
-struct Wrench {
-  Eigen::Vector3d force_N = Eigen::Vector3d::Zero();
-  Eigen::Vector3d torque_Nm = Eigen::Vector3d::Zero();
-};
+/** The wrist F/T sensor's reading (scene/robot_interface.h). */
+using Wrench = scene::Wrench;
 
 /** A contact of a robot link with a scene body ("table", "floor" or an object's name). */
 struct RobotContact {
@@ -122,15 +119,16 @@ struct RobotContact {
  * robot's links as kinematic bodies (convex hulls of their collision geometry) that follow the
  * commanded joint positions. The fingers are kinematic too: they move toward the gripper
  * command at finger_speed_mps and stop closing once both push with grip_force_limit_N, which
- * is the force limit; friction then holds the object.
+ * is the force limit; friction then holds the object. It is the simulated robot interface
+ * (scene::RobotInterface); its questions about objects are the judge's (sim/outcome_judge.h).
  * Not thread-safe; the robot model must outlive it.
  */
-class SimWorld {
+class SimWorld final : public scene::RobotInterface {
  public:
   /** Throws std::invalid_argument for q of the wrong size, a bad parameter or missing links. */
   SimWorld(const scene::Scene& scene, const scene::RobotModel& robot, const std::vector<double>& q,
            const SimParams& params = {});
-  ~SimWorld();
+  ~SimWorld() override;
   SimWorld(const SimWorld&) = delete;
   SimWorld& operator=(const SimWorld&) = delete;
 
@@ -138,23 +136,23 @@ class SimWorld {
    * Joint positions (model order) the robot reaches at the end of the next Step(), moving
    * linearly from where it is; the finger joint is left to the gripper command.
    */
-  void SetJointTargets(const std::vector<double>& q);
+  void SetJointTargets(const std::vector<double>& q) override;
   /** Gripper opening (finger joint position, m), clamped to its limits. */
-  void SetGripperTarget(double finger_position_m);
+  void SetGripperTarget(double finger_position_m) override;
   /**
    * Commands that changed a target so far (SetJointTargets with other positions,
    * SetGripperTarget with another opening). Any thread may read it: a test checks that no
    * command reaches the robot after an e-stop.
    */
-  uint64_t command_count() const;
+  uint64_t command_count() const override;
   /** Advances by round(duration_s / time_step_s) (at least one) fixed physics steps. */
-  void Step(double duration_s);
+  void Step(double duration_s) override;
   /** Steps until every object is at rest (see SimParams) or max_s; returns the time taken, s. */
   double Settle(double max_s = 3.0);
 
-  double time_s() const;
+  double time_s() const override;
   /** Current robot positions, the fingers as they are (blocked or not). */
-  const std::vector<double>& joint_positions() const;
+  const std::vector<double>& joint_positions() const override;
   /** Writes the object poses into `scene` (the renderer then draws the physics state). */
   void ApplyToScene(scene::Scene& scene) const;
 
@@ -162,10 +160,10 @@ class SimWorld {
    * Contact wrench on the gripper in the wrist F/T frame, averaged over the last Step():
    * contacts with objects and the support springs of static bodies; no gravity of its own.
    */
-  Wrench WristWrench() const;
+  Wrench WristWrench() const override;
   /** Normal force of each finger on whatever it touches, over the last Step(), N. */
-  double left_finger_force_N() const;
-  double right_finger_force_N() const;
+  double left_finger_force_N() const override;
+  double right_finger_force_N() const override;
   /**
    * Normal force with which the gripper presses static bodies (table top, bin, floor), and
    * each finger's share, averaged over the last Step(), N (SimParams::support_stiffness_N_per_m).

@@ -28,16 +28,10 @@ int PickRunner::Impl::ReachableGrasps(const std::vector<Candidate>& cands,
   return n;
 }
 
-std::optional<planning::BasePath> PickRunner::Impl::PlanReachDrive(const DriveRequest& r,
-                                                                   DriveOutcome& d) {
-  // The grasps where physics holds the object, the fingers pre-shaped as for the first.
+std::optional<planning::BasePath> PickRunner::Impl::PlanReachDrive(DriveOutcome& d) {
+  // The target's grasps where the planning world has it, the fingers pre-shaped as for the first.
   PickRequest pick;
-  if (perceived) {
-    pick.perceived_object = planning->object_ids[plan_target];
-  } else {
-    pick.object = scene.objects[target].name;
-    pick.X_WO_perceived = r.X_WO_perceived;
-  }
+  pick.perceived_object = planning.object_ids[plan_target];
   std::string error;
   const std::vector<Candidate> cands = Candidates(pick, error);
   std::vector<Eigen::Isometry3d> X_WG;
@@ -49,10 +43,7 @@ std::optional<planning::BasePath> PickRunner::Impl::PlanReachDrive(const DriveRe
       cands.empty()
           ? planning::BasePlacement{}
           : base->FindPlacement(
-                q, PlanScene().table,
-                (r.X_WO_perceived && !perceived ? *r.X_WO_perceived : BelievedTargetPose())
-                    .translation(),
-                X_WG, Validity(), cancel,
+                q, PlanScene().table, BelievedTargetPose().translation(), X_WG, Validity(), cancel,
                 [&](const std::vector<double>& q_at) { return ReachableGrasps(cands, q_at); });
   d.grasps_reachable = placement.grasps_reachable;
   if (!placement.ok()) {
@@ -67,10 +58,10 @@ std::optional<planning::BasePath> PickRunner::Impl::PlanReachDrive(const DriveRe
 }
 
 void PickRunner::Impl::FollowDrive(const planning::BasePath& path, DriveOutcome& d) {
-  const double sim0 = world->time_s();
+  const double sim0 = io->time_s();
   const bool ran = path.status != planning::BasePathStatus::kCancelled &&
                    (path.trajectory.duration_s() == 0 || Follow(base->space(), path.trajectory));
-  d.sim_time_s = world->time_s() - sim0;
+  d.sim_time_s = io->time_s() - sim0;
   if (!ran || cancel.cancelled()) {
     d.status = DriveStatus::kCancelled;
     d.reason = "cancelled while the base drove";
@@ -94,14 +85,13 @@ DriveOutcome PickRunner::Impl::DriveTo(const DriveRequest& r) {
   activity = "drive";
   const planning::BasePose start = base->Pose(Now());
   d.base = Wrapped(start);
-  SyncChecker();
   ApplyMode(ContactMode::kFree);
   std::optional<planning::BasePath> path;
   if (r.base) {
     d.target = *r.base;
     path = base->PlanPath(Now(), *r.base, Validity(), cancel);
   } else {
-    path = PlanReachDrive(r, d);
+    path = PlanReachDrive(d);
   }
   d.plan_s = SecondsSince(t0);
   if (path) {
@@ -118,15 +108,9 @@ DriveOutcome PickRunner::Impl::DriveTo(const DriveRequest& r) {
   return d;
 }
 
-bool PickRunner::Impl::DriveForPick(PickOutcome& o,
-                                    const std::optional<Eigen::Isometry3d>& X_WO_perceived) {
+bool PickRunner::Impl::DriveForPick(PickOutcome& o) {
   DriveRequest r;
-  if (perceived) {
-    r.reach_perceived = planning->object_ids[plan_target];
-  } else {
-    r.reach_object = scene.objects[target].name;
-    r.X_WO_perceived = X_WO_perceived;
-  }
+  r.reach_perceived = planning.object_ids[plan_target];
   DriveOutcome d = DriveTo(r);
   o.minor_collisions.insert(o.minor_collisions.end(), d.contacts.begin(), d.contacts.end());
   o.drove = d.distance_m > 0 || d.turn_rad > 0;
@@ -149,11 +133,9 @@ DriveOutcome PickRunner::Drive(const DriveRequest& request, const CancelToken& c
     return d;
   }
   d.base = Wrapped(m.base->Pose(m.Now()));
-  const int targets = (request.base ? 1 : 0) + (request.reach_object.empty() ? 0 : 1) +
-                      (request.reach_perceived ? 1 : 0);
-  if (targets != 1) {
+  if (request.base.has_value() == request.reach_perceived.has_value()) {
     d.status = DriveStatus::kInvalidRequest;
-    d.reason = "drive: give exactly one of base (x, y, theta), reach_object and reach_perceived";
+    d.reason = "drive: give exactly one of base (x, y, theta) and reach_perceived";
     return d;
   }
   if (request.base && !(std::isfinite(request.base->x_m) && std::isfinite(request.base->y_m) &&
@@ -162,22 +144,11 @@ DriveOutcome PickRunner::Drive(const DriveRequest& request, const CancelToken& c
     d.reason = "base: x_m, y_m and theta_rad must be finite numbers";
     return d;
   }
-  if (request.reach_perceived) {
-    if (!m.planning || m.planning->FindId(*request.reach_perceived) < 0) {
-      d.status = DriveStatus::kUnknownObject;
-      d.reason = "reach_perceived: no perceived object " +
-                 std::to_string(*request.reach_perceived) + " in the planning world";
-      return d;
-    }
-    m.UsePlanning(request.reach_perceived);
-  } else {
-    m.UsePlanning(std::nullopt);
-    m.target = request.base ? -1 : FindObject(request.reach_object);
-  }
-  if (!request.base && !request.reach_perceived && m.target < 0) {
+  m.UseTarget(request.reach_perceived);
+  if (request.reach_perceived && m.plan_target < 0) {
     d.status = DriveStatus::kUnknownObject;
-    d.reason =
-        "reach_object: no object '" + request.reach_object + "' in scene '" + m.scene.name + "'";
+    d.reason = "reach_perceived: no object " + std::to_string(*request.reach_perceived) +
+               " in the planning world";
     return d;
   }
   m.out = nullptr;
@@ -196,7 +167,7 @@ HeadOutcome PickRunner::PointHead(const Eigen::Vector3d& p_W, const CancelToken&
   if (m.head_space.size() == 0) {
     h.status = HeadStatus::kInvalidRequest;
     h.reason = "head: the robot has no " + m.p.head.pan_joint + " and " + m.p.head.tilt_joint +
-               " or no camera link " + m.scene.robot.camera_frame;
+               " or no camera link " + m.placement.camera_frame;
     return h;
   }
   if (!p_W.allFinite()) {
@@ -205,8 +176,7 @@ HeadOutcome PickRunner::PointHead(const Eigen::Vector3d& p_W, const CancelToken&
     return h;
   }
   m.out = nullptr;
-  m.UsePlanning(std::nullopt);
-  m.target = -1;
+  m.UseTarget(std::nullopt);
   m.cancel = cancel;
   m.progress = progress;
   Settle();
@@ -214,33 +184,75 @@ HeadOutcome PickRunner::PointHead(const Eigen::Vector3d& p_W, const CancelToken&
   std::vector<MinorCollision> contacts;
   m.contacts = &contacts;
   m.activity = "head";
-  const planning::HeadAim aim = planning::HeadAnglesToLookAt(
-      *m.robot, m.Now(), m.scene.robot.X_WB, m.scene.robot.camera_frame, p_W, m.p.head);
+  const double sim0 = m.io->time_s();
+  m.TurnHead(p_W, h);
+  h.sim_time_s = m.io->time_s() - sim0;
+  h.wall_s = SecondsSince(t0);
+  m.activity.clear();
+  m.contacts = nullptr;
+  return h;
+}
+
+void PickRunner::Impl::TurnHead(const Eigen::Vector3d& p_W, HeadOutcome& h) {
+  const planning::HeadAim aim = planning::HeadAnglesToLookAt(*robot, Now(), placement.X_WB,
+                                                             placement.camera_frame, p_W, p.head);
   h.error_rad = aim.error_rad;
   h.reason = aim.reason;
-  const double sim0 = m.world->time_s();
   if (aim.status == planning::HeadAimStatus::kUnreachable) {
     h.status = HeadStatus::kUnreachable;
   } else {
-    const std::vector<std::vector<double>> path = {m.head_space.Extract(m.Now()),
+    const std::vector<std::vector<double>> path = {head_space.Extract(Now()),
                                                    {aim.pan_rad, aim.tilt_rad}};
-    const auto trajectory =
-        planning::Trajectory::FromPath(m.head_space, path, m.p.head_speed_scale);
-    if (!m.Follow(m.head_space, trajectory)) {
+    const auto trajectory = planning::Trajectory::FromPath(head_space, path, p.head_speed_scale);
+    if (!Follow(head_space, trajectory)) {
       h.status = HeadStatus::kCancelled;
       h.reason = "cancelled while the head turned";
     } else {
       h.status = aim.ok() ? HeadStatus::kDone : HeadStatus::kOutOfLimits;
     }
   }
-  const std::vector<double> q = m.head_space.Extract(m.Now());
+  const std::vector<double> q = head_space.Extract(Now());
   h.pan_rad = q[0];
   h.tilt_rad = q[1];
-  h.sim_time_s = m.world->time_s() - sim0;
-  h.wall_s = SecondsSince(t0);
-  m.activity.clear();
-  m.contacts = nullptr;
-  return h;
+}
+
+bool PickRunner::Impl::LookFirst(PickOutcome& o) {
+  const int t = PlanTarget();
+  if (!look.unknown_fraction || !look.look || head_space.size() == 0 || t < 0) return true;
+  // Where the arm will move for this pick: around the target, from its foot to above its top.
+  const scene::SceneObject& obj = PlanScene().objects[t];
+  Eigen::AlignedBox3d box;
+  for (const auto& v : obj.mesh->positions) box.extend(obj.X_WO * v.cast<double>());
+  const Eigen::Vector3d grow(p.look_margin_m, p.look_margin_m, 0.0);
+  const Eigen::Vector3d min_W = box.min() - grow;
+  const Eigen::Vector3d max_W = box.max() + grow + Eigen::Vector3d(0, 0, p.look_above_m);
+  LookOutcome l;
+  l.unknown_before = look.unknown_fraction(min_W, max_W);
+  if (l.unknown_before <= p.look_unknown_fraction) {
+    o.look = l;
+    return true;
+  }
+  // Unknown: the head turns to the region and the robot takes a frame before it moves there.
+  const auto t0 = Clock::now();
+  const double sim0 = io->time_s();
+  activity = "look";
+  TurnHead(0.5 * (min_W + max_W), l.head);
+  l.head.sim_time_s = io->time_s() - sim0;
+  l.head.wall_s = SecondsSince(t0);
+  activity.clear();
+  if (l.head.status == HeadStatus::kCancelled) {
+    o.look = l;
+    return false;
+  }
+  const int id = planning.object_ids[t];
+  if (std::optional<PlanningWorld> w = look.look(Now()); w && w->FindId(id) >= 0) {
+    owner->SetPlanningWorld(std::move(*w));
+    UseTarget(id);
+    l.looked = true;
+    l.unknown_after = look.unknown_fraction(min_W, max_W);
+  }
+  o.look = l;
+  return true;
 }
 
 planning::BasePose PickRunner::base_pose() const {

@@ -6,7 +6,6 @@
 #include <cstdio>
 
 #include "common/log.h"
-#include "sim/ground_truth.h"
 #include "task/internal_compliant_run.h"
 
 namespace tandem::task::internal {
@@ -43,12 +42,12 @@ bool CompliantRun::GuardedMove() {
 
 bool CompliantRun::Close() {
   Begin("close");
-  m_.world->SetGripperTarget(0.0);
+  m_.io->SetGripperTarget(0.0);
   const double h_floor = out_.contact_height_m - cp_.close_max_descent_m;
   double last = m_.Now()[m_.finger_q];
   int still = 0;
-  const double t0 = m_.world->time_s();
-  while (m_.world->time_s() - t0 < cp_.gripper_timeout_s && still < 8) {
+  const double t0 = m_.io->time_s();
+  while (m_.io->time_s() - t0 < cp_.gripper_timeout_s && still < 8) {
     double v = Comply(NormalForce(), cp_.force_setpoint_N);
     if (TipHeight(X_d_) <= h_floor) v = std::max(v, 0.0);
     if (!ServoTick(v * n_)) return Fail(CompliantStatus::kCancelled, "cancelled");
@@ -70,17 +69,21 @@ bool CompliantRun::Lift() {
   for (int k = 0; k < 10; ++k) {
     if (!Hold()) return Fail(CompliantStatus::kCancelled, "cancelled");
   }
-  for (int i = 0; i < static_cast<int>(m_.scene.objects.size()); ++i) {
-    if (m_.world->ObjectLifted(i, m_.p.lift_success_m)) {
+  // The judge's: which object left the table in the hand (the outcome's, never the robot's).
+  for (int i = 0; i < m_.judge->object_count(); ++i) {
+    if (m_.judge->ObjectLifted(i, m_.p.lift_success_m)) {
       held_ = i;
       break;
     }
   }
   out_.lifted = held_ >= 0;
-  if (!out_.lifted) {
-    return Fail(CompliantStatus::kGraspFailed, "no object in both fingers " +
-                                                   Num(100 * m_.p.lift_success_m) +
-                                                   " cm above the table after the lift");
+  // The robot's own check, as a pick's: the fingers stopped short of closing, or the wrist
+  // carries a load.
+  if (!Holding()) {
+    return Fail(CompliantStatus::kGraspFailed,
+                "the fingers closed to " + Num(2e3 * m_.Now()[m_.finger_q]) + " mm and the " +
+                    "wrist carries " + Num(m_.io->WristWrench().force_N.norm()) +
+                    " N after the lift: nothing in the hand");
   }
   return Finish(PhaseStatus::kDone);
 }
@@ -99,16 +102,15 @@ bool CompliantRun::Transport() {
     how = "planned: " + error;
     break;
   }
-  if (!m_.world->ObjectLifted(held_, m_.p.lift_success_m)) {
+  if (!Holding()) {
     return Fail(CompliantStatus::kGraspFailed,
-                "the object slipped out of the hand during the transport");
+                "the object slipped out of the hand during the transport (the fingers closed)");
   }
   return Finish(PhaseStatus::kDone, how);
 }
 
 bool CompliantRun::PlannedTo(const Eigen::Vector3d& p_goal, std::string& error) {
   const auto t0 = Clock::now();
-  m_.SyncChecker();
   m_.target = held_;
   m_.ApplyMode(ContactMode::kFree);
   ContactMode mode = ContactMode::kFree;
@@ -139,10 +141,17 @@ bool CompliantRun::Drop() {
   for (double t = 0; t < cp_.drop_wait_s; t += m_.p.tick_s) {
     if (!Hold()) return Fail(CompliantStatus::kCancelled, "cancelled");
   }
-  const Eigen::Vector3d p_WO = sim::TrueObjectPoses(*m_.world)[held_].translation();
-  if (!m_.scene.bin) return Finish(PhaseStatus::kDone, "no bin in the scene: dropped at drop_W");
-  out_.in_bin = m_.scene.bin->Contains(p_WO);
+  // The judge's: where the object landed.
+  if (held_ < 0) {
+    return Fail(CompliantStatus::kGraspFailed,
+                "judge: the hand held something, but no object left the table with it");
+  }
+  if (!m_.judge->has_bin()) {
+    return Finish(PhaseStatus::kDone, "no bin in the scene: dropped at drop_W");
+  }
+  out_.in_bin = m_.judge->InBin(held_);
   if (!out_.in_bin) {
+    const Eigen::Vector3d p_WO = m_.judge->ObjectPositions()[held_];
     return Fail(CompliantStatus::kGraspFailed, "the object landed outside the bin, at (" +
                                                    Num(p_WO.x()) + ", " + Num(p_WO.y()) + ", " +
                                                    Num(p_WO.z()) + ") m");
@@ -156,8 +165,8 @@ bool CompliantRun::Straddle(const Eigen::Vector3d& close_dir, double& opening) {
   for (int attempt = 0;; ++attempt) {
     if (!GuardedMove()) return false;
     if (out_.contact_height_m <= high || attempt >= cp_.regrasp_attempts) return true;
-    const double left = m_.world->left_finger_force_N();
-    const double right = m_.world->right_finger_force_N();
+    const double left = m_.io->left_finger_force_N();
+    const double right = m_.io->right_finger_force_N();
     const bool left_on = left > 0.5 && left >= 0.3 * right;
     const bool right_on = right > 0.5 && right >= 0.3 * left;
     // Left finger on the +close_dir side (G's y axis).
@@ -216,18 +225,9 @@ bool CompliantRun::Grasp() {
   Eigen::Vector3d axis, close_dir;
   double opening = 0;
   GraspShape(axis, close_dir, opening);
+  // The hand may touch what it acts on: the target's voxels are not obstacles.
+  m_.ForgetTarget(p_s_, n_, r_.top_height_m, 0.5 * opening + cp_.grasp_margin_m);
   if (!Launch(GraspLaunch(p_s_, close_dir), 0.5 * opening)) return false;
-  {
-    const auto X_WO = sim::TrueObjectPoses(*m_.world);
-    for (size_t i = 0; i < X_WO.size(); ++i) {
-      const Eigen::Vector3d d = X_WO[i].translation() - p_s_;
-      if (InPlane(d).norm() > 0.12) continue;
-      TANDEM_LOG(kDebug, "grasp target " << p_s_.transpose() << " opening " << opening << " top "
-                                         << r_.top_height_m << ": " << m_.scene.objects[i].name
-                                         << " along close " << d.dot(close_dir) << " along axis "
-                                         << d.dot(axis));
-    }
-  }
   bool ok = Straddle(close_dir, opening);
   TANDEM_LOG(kDebug, "guarded: h " << out_.contact_height_m << " " << Touching());
   ok = ok && Close();

@@ -15,15 +15,15 @@ using planning::PickStage;
 
 std::string CompliantRun::Touching() const {
   std::string s;
-  for (const auto& c : m_.world->RobotContacts()) {
+  for (const auto& c : m_.judge->RobotContacts()) {
     std::string link = c.link;
     if (link.rfind("gripper_", 0) == 0) link = link.substr(8);
     if (link.size() > 5 && link.substr(link.size() - 5) == "_link") link.resize(link.size() - 5);
     s += (s.empty() ? "" : ", ") + link + "-" + c.body + " " + Num(c.normal_force_N) + " N";
   }
-  if (m_.world->support_force_N() > 0.05) {
+  if (m_.judge->support_force_N() > 0.05) {
     s +=
-        (s.empty() ? "" : ", ") + std::string("support ") + Num(m_.world->support_force_N()) + " N";
+        (s.empty() ? "" : ", ") + std::string("support ") + Num(m_.judge->support_force_N()) + " N";
   }
   return s.empty() ? "nothing" : s;
 }
@@ -34,7 +34,7 @@ void CompliantRun::Begin(const std::string& name) {
   ph.recovery = m_.recovering;
   out_.phases.push_back(ph);
   phase_ = out_.phases.size() - 1;
-  phase_t0_ = m_.world->time_s();
+  phase_t0_ = m_.io->time_s();
   m_.activity = name;
 }
 
@@ -42,7 +42,7 @@ bool CompliantRun::ServoTick(const Eigen::Vector3d& v_W) {
   const double dt = m_.p.tick_s;
   X_d_.translation() += v_W * dt;
   std::vector<double> q = m_.Now();
-  X_WL_ = scene::ForwardKinematics(*m_.robot, q, m_.scene.robot.X_WB);
+  X_WL_ = scene::ForwardKinematics(*m_.robot, q, m_.placement.X_WB);
   const auto& chain = m_.planner->chain();
   const Eigen::Isometry3d X = X_WL_[chain.tip_link()];
   Eigen::Matrix<double, 6, 1> V;
@@ -116,16 +116,16 @@ bool CompliantRun::MoveTo(const Eigen::Vector3d& p_goal, double speed, std::stri
 }
 
 bool CompliantRun::MoveFingers(double finger_m) {
-  m_.world->SetGripperTarget(finger_m);
+  m_.io->SetGripperTarget(finger_m);
   double last = m_.Now()[m_.finger_q];
   int still = 0;
-  const double t0 = m_.world->time_s();
-  while (m_.world->time_s() - t0 < cp_.gripper_timeout_s && still < 6) {
+  const double t0 = m_.io->time_s();
+  while (m_.io->time_s() - t0 < cp_.gripper_timeout_s && still < 6) {
     if (!Hold()) return false;
     const double f = m_.Now()[m_.finger_q];
     still = std::abs(f - last) < 1e-5 ? still + 1 : 0;
     last = f;
-    Progress((m_.world->time_s() - t0) / cp_.gripper_timeout_s);
+    Progress((m_.io->time_s() - t0) / cp_.gripper_timeout_s);
   }
   return true;
 }
@@ -151,11 +151,10 @@ bool CompliantRun::Launch(const Eigen::Isometry3d& X_launch, double finger_m) {
   Begin("launch");
   const auto t0 = Clock::now();
   m_.target = -1;
-  m_.SyncChecker();
   m_.ApplyMode(ContactMode::kFree);
   std::vector<double> q = m_.Now();
   q[m_.finger_q] = std::min(m_.finger_upper, finger_m);
-  m_.world->SetGripperTarget(q[m_.finger_q]);
+  m_.io->SetGripperTarget(q[m_.finger_q]);
   // An earlier action may have left the arm touching an object (it slipped onto the hand,
   // or home failed): straight up out of the scene first, the planner takes no start in
   // collision.
@@ -185,7 +184,6 @@ bool CompliantRun::Launch(const Eigen::Isometry3d& X_launch, double finger_m) {
 bool CompliantRun::Home() {
   Begin("home");
   const auto t0 = Clock::now();
-  m_.SyncChecker();
   m_.target = held_;
   m_.ApplyMode(ContactMode::kFree);
   std::vector<double> home = m_.Now();

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sim/ground_truth.h"
 #include "task/internal_compliant_run.h"
 
 namespace tandem::task::internal {
@@ -21,6 +20,8 @@ Eigen::Isometry3d CompliantRun::PushLaunch(bool push, Eigen::Vector3d& u) const 
 bool CompliantRun::Push(bool push) {
   Eigen::Vector3d u;
   const Eigen::Isometry3d X_launch = PushLaunch(push, u);
+  // The hand may touch what it acts on: the target's voxels are not obstacles.
+  m_.ForgetTarget(p_s_, n_, r_.top_height_m, cp_.push_standoff_m + 0.02);
   if (!Launch(X_launch, 0.5 * cp_.push_opening_m)) return false;
   bool ok = false;
   for (int attempt = 0; attempt < 3; ++attempt) {
@@ -48,11 +49,9 @@ bool CompliantRun::Push(bool push) {
   Home();
   if (!ok) return false;
   // Judged in Run: an object moved at least moved_success_m.
-  const auto X_WO = sim::TrueObjectPoses(*m_.world);
+  const auto p_WO = m_.judge->ObjectPositions();
   double most = 0;
-  for (size_t i = 0; i < X_WO.size(); ++i) {
-    most = std::max(most, (X_WO[i].translation() - X_WO0_[i].translation()).norm());
-  }
+  for (size_t i = 0; i < p_WO.size(); ++i) most = std::max(most, (p_WO[i] - p_WO0_[i]).norm());
   if (most < cp_.moved_success_m) {
     out_.status = CompliantStatus::kNothingMoved;
     ended_ = true;

@@ -10,7 +10,6 @@
 
 #include "common/log.h"
 #include "scene/kinematics.h"
-#include "sim/ground_truth.h"
 #include "task/internal_compliant_run.h"
 #include "task/internal_pick_runner.h"
 #include "task/pick_runner.h"
@@ -53,9 +52,10 @@ std::string Invalid(const CompliantRequest& r) {
 namespace internal {
 
 void CompliantRun::Run() {
-  const int n = static_cast<int>(m_.scene.objects.size());
-  X_WO0_ = sim::TrueObjectPoses(*m_.world);
-  const auto& X_WO0 = X_WO0_;
+  // The judge's record of where things were, to name what the action acted on.
+  const int n = m_.judge->object_count();
+  p_WO0_ = m_.judge->ObjectPositions();
+  const auto& p_WO0 = p_WO0_;
   bool ok = r_.action == "grasp" ? Grasp() : Push(r_.action == "push");
   if (m_.cancel.cancelled()) {
     out_.status = CompliantStatus::kCancelled;
@@ -65,17 +65,17 @@ void CompliantRun::Run() {
     ok = false;
   }
   // The object acted on: the held one, else the one that moved most.
-  const auto X_WO1 = sim::TrueObjectPoses(*m_.world);
+  const auto p_WO1 = m_.judge->ObjectPositions();
   int most = -1;
   double moved = 0;
   for (int i = 0; i < n; ++i) {
-    const double d = (X_WO1[i].translation() - X_WO0[i].translation()).norm();
+    const double d = (p_WO1[i] - p_WO0[i]).norm();
     if (d > moved) moved = d, most = i;
   }
   if (held_ < 0 && most >= 0 && moved > 0.005) held_ = most;
   if (held_ >= 0) {
-    out_.object = m_.scene.objects[held_].name;
-    out_.object_moved_m = (X_WO1[held_].translation() - X_WO0[held_].translation()).norm();
+    out_.object = m_.judge->ObjectName(held_);
+    out_.object_moved_m = (p_WO1[held_] - p_WO0[held_]).norm();
   }
   if (!ended_) {
     ended_ = true;
@@ -112,7 +112,6 @@ void CompliantRun::Preview(PickPreview& pv) {
     stroke = {p, down, down + r_.push_distance_m * u};
   }
   m_.target = -1;
-  m_.SyncChecker();
   m_.ApplyMode(ContactMode::kFree);
   std::vector<double> q = m_.Now();
   q[m_.finger_q] = std::min(m_.finger_upper, finger_m);
@@ -155,6 +154,19 @@ void CompliantRun::Preview(PickPreview& pv) {
 
 }  // namespace internal
 
+void PickRunner::Impl::ForgetTarget(const Eigen::Vector3d& p_s, const Eigen::Vector3d& n,
+                                    double top_m, double radius_m) {
+  const size_t before = planning.voxels_W.size();
+  std::erase_if(planning.voxels_W, [&](const Eigen::Vector3d& v) {
+    const Eigen::Vector3d d = v - p_s;
+    const double h = n.dot(d);
+    return (d - h * n).norm() <= radius_m && h >= -planning.voxel_m && h <= top_m + 0.02;
+  });
+  if (planning.voxels_W.size() != before) {
+    checker->SetOccupancy(planning.voxels_W, planning.voxel_m);
+  }
+}
+
 CompliantOutcome PickRunner::RunCompliant(
     const CompliantRequest& request, const CancelToken& cancel,
     const std::function<void(const PickProgress&)>& progress) {
@@ -170,14 +182,14 @@ CompliantOutcome PickRunner::RunCompliant(
   m.BeginAction(cancel, progress);
   Settle();
   m.touching.clear();
-  const double sim0 = m.world->time_s();
+  const double sim0 = m.io->time_s();
   internal::CompliantRun run(m, request, out);
   run.Run();
   if (m.attached) m.ApplyMode(ContactMode::kFree);
   m.target = -1;
   m.recovering = false;
   m.activity.clear();
-  out.sim_time_s = m.world->time_s() - sim0;
+  out.sim_time_s = m.io->time_s() - sim0;
   out.wall_s = SecondsSince(t0);
   return out;
 }

@@ -23,7 +23,7 @@ class CompliantRun {
  public:
   CompliantRun(PickRunner::Impl& m, const CompliantRequest& r, CompliantOutcome& out)
       : m_(m), r_(r), cp_(m.p.compliant), out_(out), n_(r.support_n_W.normalized()) {
-    const Eigen::Vector3d p_B = m.scene.robot.X_WB.translation();
+    const Eigen::Vector3d p_B = m.placement.X_WB.translation();
     p_s_ = r.target_W - (n_.dot(r.target_W) + r.support_d) * n_;
     away_ = InPlane(p_s_ - p_B);
     if (away_.squaredNorm() < 1e-12) away_ = InPlane(Eigen::Vector3d::UnitX());
@@ -51,8 +51,8 @@ class CompliantRun {
   /** Wrist force along n on the hand (the support or an object pushing it up), N. */
   double NormalForce() const {
     const auto X_WF =
-        scene::LinkPose(*m_.robot, m_.Now(), m_.p.sim.wrist_ft_link, m_.scene.robot.X_WB);
-    return n_.dot(X_WF.linear() * m_.world->WristWrench().force_N);
+        scene::LinkPose(*m_.robot, m_.Now(), m_.p.sim.wrist_ft_link, m_.placement.X_WB);
+    return n_.dot(X_WF.linear() * m_.io->WristWrench().force_N);
   }
 
   /** The robot's contacts now, as "link-body 2.1 N, ..." ("nothing" when none). */
@@ -64,7 +64,7 @@ class CompliantRun {
     CompliantPhase& ph = out_.phases[*phase_];
     ph.status = status;
     ph.reason = reason;
-    ph.sim_time_s = m_.world->time_s() - phase_t0_;
+    ph.sim_time_s = m_.io->time_s() - phase_t0_;
     return status == PhaseStatus::kDone;
   }
   /** Ends the phase failed; the first failure is the action's status. */
@@ -80,8 +80,8 @@ class CompliantRun {
   }
   void Progress(double fraction) {
     if (m_.progress) {
-      m_.progress({planning::PickStage::kPregrasp, std::clamp(fraction, 0.0, 1.0),
-                   m_.world->time_s(), out_.phases[*phase_].name, m_.recovering});
+      m_.progress({planning::PickStage::kPregrasp, std::clamp(fraction, 0.0, 1.0), m_.io->time_s(),
+                   out_.phases[*phase_].name, m_.recovering});
     }
   }
 
@@ -93,8 +93,16 @@ class CompliantRun {
   bool ServoTick(const Eigen::Vector3d& v_W);
   void Measure() {
     CompliantPhase& ph = out_.phases[*phase_];
-    ph.peak_force_N = std::max(ph.peak_force_N, m_.world->WristWrench().force_N.norm());
-    out_.peak_support_force_N = std::max(out_.peak_support_force_N, m_.world->support_force_N());
+    ph.peak_force_N = std::max(ph.peak_force_N, m_.io->WristWrench().force_N.norm());
+    out_.peak_support_force_N = std::max(out_.peak_support_force_N, m_.judge->support_force_N());
+  }
+  /**
+   * The robot's own "something is in the hand": the fingers stopped short of closing (the
+   * finger encoder) or the wrist carries a load (the F/T sensor), as PickRunner's lift check.
+   */
+  bool Holding() const {
+    return m_.Now()[m_.finger_q] > m_.p.held_min_finger_m ||
+           m_.io->WristWrench().force_N.norm() > m_.p.held_min_load_N;
   }
   /** Holds the desired pose for a tick (the fingers or the world move). */
   bool Hold() { return ServoTick(Eigen::Vector3d::Zero()); }
@@ -208,7 +216,7 @@ class CompliantRun {
   std::optional<size_t> phase_;
   double phase_t0_ = 0;
   int held_ = -1;
-  std::vector<Eigen::Isometry3d> X_WO0_;  // object poses when the action started
+  std::vector<Eigen::Vector3d> p_WO0_;  // the judge's object positions when the action started
 };
 
 }  // namespace tandem::task::internal

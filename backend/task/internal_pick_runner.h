@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -18,7 +19,9 @@
 #include <vector>
 
 #include "common/stopwatch.h"
+#include "scene/robot_interface.h"
 #include "sim/collision_checker.h"
+#include "sim/outcome_judge.h"
 #include "task/pick_runner.h"
 #include "task/planning_world.h"
 
@@ -82,25 +85,34 @@ struct Candidate {
 
 struct PickRunner::Impl {
   PickRunner* owner = nullptr;
-  scene::Scene scene;
+  /**
+   * The scene the simulator was built from: the simulator's and its judge's, never a
+   * decision's (task code plans on `planning` and senses through `io`).
+   */
+  scene::Scene sim_scene;
+  /** Where the robot stands in the world and its camera link (the robot's own knowledge). */
+  scene::RobotPlacement placement;
   const scene::RobotModel* robot = nullptr;
   std::vector<double> q_home;
   PickRunnerParams p;
+  /** The simulated robot; task code reaches it only through `io` (commands, sensors). */
   std::unique_ptr<sim::SimWorld> world;
-  /** The checker of the true scene (the legacy picks by object name, compliant actions). */
-  std::unique_ptr<sim::CollisionChecker> truth_checker;
-  /** SetPlanningWorld's world and its checker; null before the first. */
-  std::optional<PlanningWorld> planning;
+  scene::RobotInterface* io = nullptr;
+  /** Physics' verdicts for the outcomes (sim/outcome_judge.h); never a decision's input. */
+  std::unique_ptr<sim::OutcomeJudge> judge;
+  /** What every motion is planned against (SetPlanningWorld; empty at first) and its checker. */
+  PlanningWorld planning;
   std::unique_ptr<sim::CollisionChecker> planning_checker;
   mutable std::vector<std::optional<std::vector<grasp::GraspCandidate>>> planning_grasps;
-  /** The checker motions are checked with now: planning_checker while `perceived`. */
+  /** PickRunner::SetLook's functions; empty = none. */
+  LookHooks look;
+  /** PickRunner::SetReperceive's function; empty = none. */
+  std::function<std::optional<PlanningWorld>()> reperceive;
+  /** Grasps generated for a model whose planning world gave none, by model name. */
+  mutable std::map<std::string, std::vector<grasp::GraspCandidate>> model_grasps;
+  /** The checker motions are checked with (planning_checker). */
   sim::CollisionChecker* checker = nullptr;
-  /**
-   * The run in progress plans on `planning` (a PickRequest or DriveRequest with a
-   * perceived_object): the checker, the target's mesh, pose and grasps are the perceived
-   * world's; `target` is then only the judge's (which true object it was, or -1).
-   */
-  bool perceived = false;
+  /** The run's target in `planning` (scene.objects index), -1 for none. */
   int plan_target = -1;
   /** The target in the tool frame as the hand closed on it (where the robot believes it is). */
   Eigen::Isometry3d X_GO_held = Eigen::Isometry3d::Identity();
@@ -113,10 +125,9 @@ struct PickRunner::Impl {
   double finger_upper = 0;
   int carry_link = -1;
   bool settled = false;
-  mutable std::vector<std::optional<std::vector<grasp::GraspCandidate>>> grasps;
 
   // State of the run in progress.
-  /** Scene index of the target in physics (the judge's; the checker's unless `perceived`). */
+  /** Which true object the target is (the judge's, to score the outcome), or -1. */
   int target = -1;
   planning::ContactMode mode = planning::ContactMode::kFree;
   bool attached = false;
@@ -137,7 +148,7 @@ struct PickRunner::Impl {
   void BeginAction(const CancelToken& c, std::function<void(const PickProgress&)> report) {
     out = nullptr;
     contacts = nullptr;
-    UsePlanning(std::nullopt);
+    UseTarget(std::nullopt);
     cancel = c;
     progress = std::move(report);
     target = -1;
@@ -146,12 +157,20 @@ struct PickRunner::Impl {
   }
 
   /** The scene motions are planned in, and the target's index in it. */
-  const scene::Scene& PlanScene() const { return perceived ? planning->scene : scene; }
-  int PlanTarget() const { return perceived ? plan_target : target; }
-  /** Switches to planning on the perceived world (`perceived_id`) or the truth (nullopt). */
-  void UsePlanning(std::optional<int> perceived_id);
-  /** Sets the target of a pick request (and the planning it uses); false with status. */
+  const scene::Scene& PlanScene() const { return planning.scene; }
+  int PlanTarget() const { return plan_target; }
+  /** Targets the planning world's object `perceived_id` (the judge names it), or none. */
+  void UseTarget(std::optional<int> perceived_id);
+  /** Sets the target of a pick request; false with status and reason. */
   bool Target(const PickRequest& r, PickStatus& status, std::string& reason);
+  /**
+   * A compliant action's target stands at p_s on the support (normal n), up to top_m above
+   * it, within radius_m: the planning world forgets its occupied voxels, since the hand may
+   * touch what it acts on (a pick allows the same for its target), and it leaves with a
+   * grasp. The next job plans on a fresh world model.
+   */
+  void ForgetTarget(const Eigen::Vector3d& p_s, const Eigen::Vector3d& n, double top_m,
+                    double radius_m);
   /** Where the robot believes the target is now: in the hand (X_GO_held) when attached. */
   Eigen::Isometry3d BelievedTargetPose() const;
   StageOutcome& Stage(planning::PickStage s) { return out->stages[static_cast<int>(s)]; }
@@ -160,9 +179,9 @@ struct PickRunner::Impl {
   bool Follow(const planning::JointSpace& space, const planning::Trajectory& trajectory);
   /** Drive() without the per-call set-up: from Run (drive_if_needed) and Drive. */
   DriveOutcome DriveTo(const DriveRequest& r);
-  /** DriveTo's plan to where `r`'s object can be grasped (BasePlanner::FindPlacement), or
+  /** DriveTo's plan to where the target can be grasped (BasePlanner::FindPlacement), or
    * nullopt with d's status and reason set when no placement is found. */
-  std::optional<planning::BasePath> PlanReachDrive(const DriveRequest& r, DriveOutcome& d);
+  std::optional<planning::BasePath> PlanReachDrive(DriveOutcome& d);
   /** How many of the first 48 candidates (up to p.base.enough_grasps) plan a grasp approach
    * from q_at: FindPlacement's score of a base pose. */
   int ReachableGrasps(const std::vector<internal::Candidate>& cands,
@@ -170,10 +189,9 @@ struct PickRunner::Impl {
   /** Drives `path` (when planned) and sets d's sim time, status and reason. */
   void FollowDrive(const planning::BasePath& path, DriveOutcome& d);
   /** The drive of a pick that needs one; false (and the pick's status) when it fails. */
-  bool DriveForPick(PickOutcome& o, const std::optional<Eigen::Isometry3d>& X_WO_perceived);
+  bool DriveForPick(PickOutcome& o);
   void ApplyMode(planning::ContactMode m,
                  const Eigen::Isometry3d& X_PO = Eigen::Isometry3d::Identity());
-  void SyncChecker();
   planning::StageValidityFn Validity();
   bool Tick(const std::vector<double>& q_cmd);
   void RecordContacts();
@@ -188,6 +206,17 @@ struct PickRunner::Impl {
   bool ReleaseRetreatHome(double open_finger_m);
   void Judge(const Eigen::Vector3d& p_W_target, bool placing, const std::vector<bool>& toppled0,
              const std::vector<bool>& fell0);
+  /** Turns the head so that the camera looks at p_W (PointHead's motion); fills h but times. */
+  void TurnHead(const Eigen::Vector3d& p_W, HeadOutcome& h);
+  /**
+   * Before a pick's first motion (issue 12): when the world model has not seen most of the
+   * region the arm moves in (PickRunnerParams::look_*), the head turns to it and the robot
+   * takes a frame (LookHooks), then plans on the new world. o.look says what it did; false
+   * when cancelled.
+   */
+  bool LookFirst(PickOutcome& o);
+  /** Before a retry: the planning world of a new look (`reperceive`), the target re-found. */
+  void Reperceive(int id);
   /** Resets every stage outcome to "skipped" (before the drive, or a retry with another grasp). */
   void ResetStages() const;
   /**
@@ -199,7 +228,7 @@ struct PickRunner::Impl {
   /** One executed grasp: pre-grasp, approach, close, lift; then carry, place and release. */
   bool ExecuteGrasp(const internal::Candidate& used, const planning::GraspApproachPlan& approach,
                     const Eigen::Vector3d& p_W_target, bool& lifted);
-  std::vector<double> Now() const { return world->joint_positions(); }
+  std::vector<double> Now() const { return io->joint_positions(); }
   /**
    * A state the planner takes no start in (folded onto itself, touching an object): the
    * joints go straight toward `home`, a little each tick, until `valid` accepts the state (at

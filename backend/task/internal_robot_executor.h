@@ -95,7 +95,6 @@ inline EndPoint EndOf(const MotionOutcome& o) { return {o.kind, {}}; }
 
 struct RobotExecutor::Impl {
   RobotExecutorParams params;
-  std::vector<std::string> object_names;
   std::unique_ptr<PickRunner> runner;
   JobCallback on_job;
   WorldCallback on_world;
@@ -108,6 +107,8 @@ struct RobotExecutor::Impl {
   bool stop = false;
   int counter = 0;
   WorldState world;
+  /** RobotExecutor::SetLook's hooks, handed to the runner before the next job (under mu). */
+  std::optional<LookHooks> look;
   std::thread thread;
 
   void Loop();

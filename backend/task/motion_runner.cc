@@ -66,8 +66,7 @@ class MotionRun {
 
   void Run() {
     out_.kind = MotionKindName(r_.kind);
-    m_.target = -1;
-    m_.SyncChecker();
+    m_.UseTarget(std::nullopt);
     m_.ApplyMode(ContactMode::kFree);
     switch (r_.kind) {
       case MotionRequest::Kind::kHome:
@@ -90,8 +89,7 @@ class MotionRun {
  private:
   void Progress(double fraction) {
     if (m_.progress) {
-      m_.progress(
-          {PickStage::kHome, std::clamp(fraction, 0.0, 1.0), m_.world->time_s(), out_.kind});
+      m_.progress({PickStage::kHome, std::clamp(fraction, 0.0, 1.0), m_.io->time_s(), out_.kind});
     }
   }
 
@@ -108,10 +106,11 @@ class MotionRun {
     m_.planner->space().Insert(m_.planner->space().Extract(m_.q_home), home);
     // After an e-stop the hand may rest on (or hold) an object: that one may be touched.
     ContactMode contact = ContactMode::kFree;
+    const auto& objects = m_.planning.scene.objects;
     for (const auto& [a, b] : m_.CollidingPairs(m_.Now())) {
-      for (size_t i = 0; i < m_.scene.objects.size(); ++i) {
-        if (a == m_.scene.objects[i].name || b == m_.scene.objects[i].name) {
-          m_.target = static_cast<int>(i);
+      for (size_t i = 0; i < objects.size(); ++i) {
+        if (a == objects[i].name || b == objects[i].name) {
+          m_.UseTarget(m_.planning.object_ids[i]);
           contact = ContactMode::kTouchTarget;
         }
       }
@@ -133,24 +132,24 @@ class MotionRun {
         why += b;
         why += "]";
       }
-      m_.target = -1;
+      m_.UseTarget(std::nullopt);
       return Done(MotionStatus::kBlocked, why + "; jog the arm free first");
     }
     m_.stage = PickStage::kHome;
     if (!m_.Follow(m_.planner->space(), plan.trajectory)) return;
-    m_.target = -1;
+    m_.UseTarget(std::nullopt);
     Done(MotionStatus::kSuccess, recovered);
   }
 
   void Gripper() {
     const double goal = r_.open ? m_.finger_upper : 0.0;
-    m_.world->SetGripperTarget(goal);
+    m_.io->SetGripperTarget(goal);
     const std::vector<double> q = m_.Now();
-    const double t0 = m_.world->time_s();
+    const double t0 = m_.io->time_s();
     double last = q[m_.finger_q];
     int still = 0;
     // Done when the fingers reach the command or stop on something (the force limit).
-    while (m_.world->time_s() - t0 < m_.p.gripper_timeout_s && still < 6) {
+    while (m_.io->time_s() - t0 < m_.p.gripper_timeout_s && still < 6) {
       if (!m_.Tick(q)) return;
       const double f = m_.Now()[m_.finger_q];
       still = std::abs(f - last) < 1e-5 ? still + 1 : 0;
@@ -256,12 +255,12 @@ MotionOutcome PickRunner::RunMotion(const MotionRequest& request, const CancelTo
   m.BeginAction(cancel, progress);
   m.activity = MotionKindName(request.kind);
   Settle();
-  const double sim0 = m.world->time_s();
+  const double sim0 = m.io->time_s();
   internal::MotionRun run(m, request, out);
   run.Run();
-  m.target = -1;
+  m.UseTarget(std::nullopt);
   m.activity.clear();
-  out.sim_time_s = m.world->time_s() - sim0;
+  out.sim_time_s = m.io->time_s() - sim0;
   out.wall_s = SecondsSince(t0);
   return out;
 }

@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "common/check.h"
-#include "sim/ground_truth.h"
 #include "task/internal_pick_runner.h"
 
 namespace tandem::task {
@@ -32,12 +31,6 @@ void PickRunner::Impl::ApplyMode(ContactMode m, const Eigen::Isometry3d& X_PO) {
   mode = m;
 }
 
-void PickRunner::Impl::SyncChecker() {
-  if (perceived) return;  // the planning world's poses change only when the robot moves one
-  const auto poses = sim::TrueObjectPoses(*world);
-  for (size_t i = 0; i < poses.size(); ++i) checker->SetObjectPose(static_cast<int>(i), poses[i]);
-}
-
 planning::StageValidityFn PickRunner::Impl::Validity() {
   return [this](const std::vector<double>& q, ContactMode m, double padding_m) {
     // Carrying needs the object's pose in the hand, so it is set up before planning starts;
@@ -49,13 +42,13 @@ planning::StageValidityFn PickRunner::Impl::Validity() {
 
 void PickRunner::Impl::RecordContacts() {
   std::set<std::pair<std::string, std::string>> now;
-  const std::string* target_name = target >= 0 ? &scene.objects[target].name : nullptr;
-  for (const auto& c : world->RobotContacts()) {
+  const std::string* target_name = target >= 0 ? &judge->ObjectName(target) : nullptr;
+  for (const auto& c : judge->RobotContacts()) {
     if (target_name && c.body == *target_name) continue;
     std::pair<std::string, std::string> key{c.link, c.body};
     if (baseline_contacts.count(key)) continue;
     if (!touching.count(key) && contacts) {
-      contacts->push_back({c.link, c.body, Label(), world->time_s()});
+      contacts->push_back({c.link, c.body, Label(), io->time_s()});
     }
     now.insert(std::move(key));
   }
@@ -65,11 +58,11 @@ void PickRunner::Impl::RecordContacts() {
 bool PickRunner::Impl::Tick(const std::vector<double>& q_cmd) {
   if (cancel.cancelled()) {
     // Freeze: the arm is commanded to stay where it is at this tick.
-    world->SetJointTargets(world->joint_positions());
+    io->SetJointTargets(io->joint_positions());
     return false;
   }
-  world->SetJointTargets(q_cmd);
-  world->Step(p.tick_s);
+  io->SetJointTargets(q_cmd);
+  io->Step(p.tick_s);
   RecordContacts();
   return true;
 }
@@ -82,8 +75,8 @@ bool PickRunner::Impl::Follow(const planning::JointSpace& space,
     space.Insert(trajectory.Sample(std::min(t, duration)).q, q);
     if (!Tick(q)) return false;
     if (progress) {
-      progress({stage, std::min(1.0, t / std::max(duration, 1e-9)), world->time_s(), Label(),
-                recovering});
+      progress(
+          {stage, std::min(1.0, t / std::max(duration, 1e-9)), io->time_s(), Label(), recovering});
     }
   }
   return true;
@@ -96,48 +89,48 @@ bool PickRunner::Impl::Execute(const planning::StagePlan& plan) {
   so.plan_s = plan.ik_time_s + plan.plan_time_s;
   so.waypoints = static_cast<int>(plan.path.size());
   const auto t0 = Clock::now();
-  const double sim0 = world->time_s();
+  const double sim0 = io->time_s();
   if (!Follow(planner->space(), plan.trajectory)) {
     so.status = StageStatus::kCancelled;
     so.reason = "cancelled during the motion";
-    so.execute_s = world->time_s() - sim0;
+    so.execute_s = io->time_s() - sim0;
     so.wall_s = SecondsSince(t0);
     return false;
   }
   so.status = StageStatus::kDone;
-  so.execute_s = world->time_s() - sim0;
+  so.execute_s = io->time_s() - sim0;
   so.wall_s = SecondsSince(t0);
-  if (target >= 0) so.object_p_W = sim::TrueObjectPoses(*world)[target].translation();
+  if (target >= 0) so.object_p_W = judge->ObjectPositions()[target];
   return true;
 }
 
 bool PickRunner::Impl::MoveGripper(double finger_m) {
   const auto t0 = Clock::now();
-  const double sim0 = world->time_s();
+  const double sim0 = io->time_s();
   StageOutcome& so = Stage(stage);
   if (so.method.empty()) so.method = "gripper";
-  world->SetGripperTarget(finger_m);
+  io->SetGripperTarget(finger_m);
   const std::vector<double> q = Now();
-  double last = world->joint_positions()[finger_q];
+  double last = io->joint_positions()[finger_q];
   int still = 0;
   // Done when the fingers reach the command or stop (the force limit) for a few ticks.
-  while (world->time_s() - sim0 < p.gripper_timeout_s && still < 6) {
+  while (io->time_s() - sim0 < p.gripper_timeout_s && still < 6) {
     if (!Tick(q)) {
       so.status = StageStatus::kCancelled;
       so.reason = "cancelled while the gripper moved";
       return false;
     }
-    const double f = world->joint_positions()[finger_q];
+    const double f = io->joint_positions()[finger_q];
     still = std::abs(f - last) < 1e-5 ? still + 1 : 0;
     last = f;
     if (progress)
-      progress({stage, (world->time_s() - sim0) / p.gripper_timeout_s, world->time_s(), Label(),
-                recovering});
+      progress(
+          {stage, (io->time_s() - sim0) / p.gripper_timeout_s, io->time_s(), Label(), recovering});
   }
   so.status = StageStatus::kDone;
-  so.execute_s += world->time_s() - sim0;  // adds to a motion's time when it waits after one
+  so.execute_s += io->time_s() - sim0;  // adds to a motion's time when it waits after one
   so.wall_s += SecondsSince(t0);
-  if (target >= 0) so.object_p_W = sim::TrueObjectPoses(*world)[target].translation();
+  if (target >= 0) so.object_p_W = judge->ObjectPositions()[target];
   return true;
 }
 

@@ -11,7 +11,6 @@
 #include "grasp/grasp_cache.h"
 #include "scene/kinematics.h"
 #include "sim/collision_checker.h"
-#include "sim/ground_truth.h"
 #include "sim/outcome_judge.h"
 #include "task/internal_pick_runner.h"
 
@@ -45,15 +44,15 @@ PickRunner::PickRunner(const scene::Scene& scene, const scene::RobotModel& robot
   }
   Impl& m = *impl_;
   m.owner = this;
-  m.scene = scene;
+  m.sim_scene = scene;
+  m.placement = scene.robot;
   m.robot = &robot;
   m.q_home = q_home;
   m.p = std::move(params);
-  m.world = std::make_unique<sim::SimWorld>(m.scene, robot, q_home, m.p.sim);
-  m.truth_checker = std::make_unique<sim::CollisionChecker>(
-      m.scene, robot, std::vector<std::vector<double>>{q_home});
-  m.checker = m.truth_checker.get();
-  m.planner = std::make_unique<planning::PickPlacePlanner>(robot, scene.robot.X_WB, m.p.plan);
+  m.world = std::make_unique<sim::SimWorld>(m.sim_scene, robot, q_home, m.p.sim);
+  m.io = m.world.get();
+  m.judge = std::make_unique<sim::OutcomeJudge>(*m.world, m.sim_scene);
+  m.planner = std::make_unique<planning::PickPlacePlanner>(robot, m.placement.X_WB, m.p.plan);
   const auto j = robot.FindJoint(m.p.sim.finger_joint);
   m.finger_q = robot.joints()[*j].q_index;  // SimWorld checked the finger links; the joint:
   if (m.finger_q < 0) {
@@ -64,16 +63,19 @@ PickRunner::PickRunner(const scene::Scene& scene, const scene::RobotModel& robot
   const auto carry = robot.FindLink(m.p.carry_link);
   if (!carry) throw std::invalid_argument("PickRunnerParams.carry_link: no link " + m.p.carry_link);
   m.carry_link = *carry;
-  m.grasps.resize(scene.objects.size());
   // A robot without a base or a head (an arm on a table) still picks; Drive and PointHead
   // then say why they cannot.
   if (HasJoints(robot, m.p.base.base_joints)) {
-    m.base = std::make_unique<planning::BasePlanner>(robot, scene.robot.X_WB, m.p.base);
+    m.base = std::make_unique<planning::BasePlanner>(robot, m.placement.X_WB, m.p.base);
   }
   if (HasJoints(robot, {m.p.head.pan_joint, m.p.head.tilt_joint}) &&
       robot.FindLink(scene.robot.camera_frame)) {
     m.head_space = planning::MakeJointSpace(robot, {m.p.head.pan_joint, m.p.head.tilt_joint});
   }
+  // Until the first SetPlanningWorld the robot knows of nothing around it.
+  PlanningWorld empty;
+  empty.scene.robot = m.placement;
+  SetPlanningWorld(std::move(empty));
 }
 
 PickRunner::~PickRunner() = default;
@@ -88,38 +90,21 @@ PickRunnerParams PickRunnerParamsFor(const scene::RobotModel& robot, PickRunnerP
 }
 
 void PickRunner::ResetObject(int index, const Eigen::Isometry3d& X_WO) {
-  TANDEM_DEMAND(index >= 0 && index < static_cast<int>(impl_->scene.objects.size()));
+  TANDEM_DEMAND(index >= 0 && index < impl_->judge->object_count());
   impl_->world->SetObjectPose(index, X_WO);
   impl_->world->Settle(impl_->p.settle_s);
-}
-
-int PickRunner::FindObject(const std::string& name) const {
-  for (size_t i = 0; i < impl_->scene.objects.size(); ++i) {
-    if (impl_->scene.objects[i].name == name) return static_cast<int>(i);
-  }
-  return -1;
-}
-
-std::vector<grasp::GraspCandidate> PickRunner::Grasps(int index) const {
-  Impl& m = *impl_;
-  TANDEM_DEMAND(index >= 0 && index < static_cast<int>(m.scene.objects.size()));
-  auto& list = m.grasps[index];
-  if (!list) {
-    const grasp::GraspCache cache(m.p.grasp_cache_dir, m.p.grasp);
-    list = cache.Get(*m.scene.objects[index].mesh, m.scene.objects[index].name);
-  }
-  return *list;
 }
 
 void PickRunner::SetPlanningWorld(PlanningWorld world) {
   Impl& m = *impl_;
   sim::CollisionCheckerParams cp;
   cp.include_table = world.has_support;
-  cp.table_legs = false;
-  if (m.perceived) m.UsePlanning(std::nullopt);
+  cp.table_legs = world.support_legs;
+  m.UseTarget(std::nullopt);
   m.planning_checker = std::make_unique<sim::CollisionChecker>(
       world.scene, *m.robot, std::vector<std::vector<double>>{m.q_home}, cp);
   m.planning_checker->SetOccupancy(world.voxels_W, world.voxel_m);
+  m.checker = m.planning_checker.get();
   m.planning_grasps.assign(world.scene.objects.size(), std::nullopt);
   for (size_t i = 0; i < world.grasps_O.size() && i < m.planning_grasps.size(); ++i) {
     if (!world.grasps_O[i].empty()) m.planning_grasps[i] = world.grasps_O[i];
@@ -127,33 +112,37 @@ void PickRunner::SetPlanningWorld(PlanningWorld world) {
   m.planning = std::move(world);
 }
 
-const std::optional<PlanningWorld>& PickRunner::planning_world() const { return impl_->planning; }
+const PlanningWorld& PickRunner::planning_world() const { return impl_->planning; }
 
-void PickRunner::Impl::UsePlanning(std::optional<int> perceived_id) {
+void PickRunner::SetLook(LookHooks hooks) { impl_->look = std::move(hooks); }
+
+void PickRunner::SetReperceive(std::function<std::optional<PlanningWorld>()> reperceive) {
+  impl_->reperceive = std::move(reperceive);
+}
+
+void PickRunner::Impl::UseTarget(std::optional<int> perceived_id) {
   if (attached) ApplyMode(ContactMode::kFree);
-  perceived = perceived_id.has_value() && planning && planning->FindId(*perceived_id) >= 0;
-  plan_target = perceived ? planning->FindId(*perceived_id) : -1;
-  checker = perceived ? planning_checker.get() : truth_checker.get();
-  if (perceived) {
-    // The judge names the object the robot went for (the nearest within 10 cm), to score it.
-    target = sim::ObjectNear(*world, planning->scene.objects[plan_target].X_WO.translation(), 0.10);
-  }
+  plan_target = perceived_id ? planning.FindId(*perceived_id) : -1;
+  // The judge names the object the robot went for (the nearest within 10 cm), to score it.
+  target = plan_target >= 0
+               ? judge->ObjectNear(planning.scene.objects[plan_target].X_WO.translation(), 0.10)
+               : -1;
 }
 
 Eigen::Isometry3d PickRunner::Impl::BelievedTargetPose() const {
   if (attached) return planner->ToolPose(Now()) * X_GO_held;
-  if (perceived) return planning->scene.objects[plan_target].X_WO;
-  return sim::TrueObjectPoses(*world)[target];
+  return planning.scene.objects[plan_target].X_WO;
 }
 
 const sim::SimWorld& PickRunner::world() const { return *impl_->world; }
-const scene::Scene& PickRunner::scene() const { return impl_->scene; }
+const scene::Scene& PickRunner::scene() const { return impl_->sim_scene; }
+const PickRunnerParams& PickRunner::params() const { return impl_->p; }
 
 void PickRunner::Settle() {
   Impl& m = *impl_;
   if (m.settled) return;
   m.world->Settle(m.p.settle_s);
-  for (const auto& c : m.world->RobotContacts()) m.baseline_contacts.insert({c.link, c.body});
+  for (const auto& c : m.judge->RobotContacts()) m.baseline_contacts.insert({c.link, c.body});
   m.settled = true;
 }
 
@@ -161,8 +150,8 @@ PickPreview PickRunner::Preview(const PickRequest& request, const CancelToken& c
   Impl& m = *impl_;
   const auto t0 = Clock::now();
   PickPreview pv;
-  pv.object = request.object;
   if (!m.Target(request, pv.status, pv.reason)) return pv;
+  pv.object = m.planning.models[m.plan_target];
   Settle();
   PickOutcome out;  // SelectAndApproach reports into an outcome; only its status is kept
   for (const PickStage s : planning::kPickStages) {
@@ -219,27 +208,23 @@ PickPreview PickRunner::Preview(const PickRequest& request, const CancelToken& c
 }
 
 bool PickRunner::Impl::Target(const PickRequest& r, PickStatus& status, std::string& reason) {
-  if (r.perceived_object) {
-    if (!planning || planning->FindId(*r.perceived_object) < 0) {
-      status = PickStatus::kUnknownObject;
-      reason = "perceived_object: no perceived object " + std::to_string(*r.perceived_object) +
-               (planning ? " in the planning world (" +
-                               std::to_string(planning->object_ids.size()) + " objects)"
-                         : ": the runner has no planning world yet");
-      return false;
-    }
-    UsePlanning(r.perceived_object);
-    return true;
-  }
-  UsePlanning(std::nullopt);
-  target = owner->FindObject(r.object);
-  if (target >= 0) return true;
-  std::string names;
-  for (const auto& o : scene.objects) names += (names.empty() ? "" : ", ") + o.name;
+  UseTarget(r.perceived_object);
+  if (plan_target >= 0) return true;
   status = PickStatus::kUnknownObject;
-  reason =
-      "object: no object '" + r.object + "' in scene '" + scene.name + "' (objects: " + names + ")";
+  reason = !r.perceived_object
+               ? std::string("perceived_object: required (the planning world's object id)")
+               : "perceived_object: no object " + std::to_string(*r.perceived_object) +
+                     " in the planning world (" + std::to_string(planning.object_ids.size()) +
+                     " objects)";
   return false;
+}
+
+void PickRunner::Impl::Reperceive(int id) {
+  if (!reperceive) return;
+  std::optional<PlanningWorld> w = reperceive();
+  if (!w || w->FindId(id) < 0) return;  // the target not seen again: retry on what it knew
+  owner->SetPlanningWorld(std::move(*w));
+  UseTarget(id);
 }
 
 void PickRunner::Impl::ResetStages() const {
@@ -255,7 +240,7 @@ bool PickRunner::Impl::ExecuteGrasp(const Candidate& used,
                                     const Eigen::Vector3d& p_W_target, bool& lifted) {
   const double open_m = std::min(finger_upper, 0.5 * used.opening_m);
   stage = PickStage::kPregrasp;
-  world->SetGripperTarget(open_m);
+  io->SetGripperTarget(open_m);
   bool ok = Execute(approach.pregrasp) && MoveGripper(0.5 * used.opening_m);
   ok = ok && Execute(approach.approach);
   stage = PickStage::kClose;
@@ -273,7 +258,7 @@ bool PickRunner::Impl::ExecuteGrasp(const Candidate& used,
 
 bool PickRunner::Impl::Attempts(const PickRequest& request, const Eigen::Vector3d& p_W_target) {
   PickOutcome& o = *out;
-  const int max_attempts = request.X_WG || request.grasp_index || request.X_WO_perceived
+  const int max_attempts = request.X_WG || request.grasp_index || request.single_attempt
                                ? 1
                                : std::max(1, p.max_grasp_attempts);
   int min_index = 0;
@@ -292,7 +277,7 @@ bool PickRunner::Impl::Attempts(const PickRequest& request, const Eigen::Vector3
       o.grasps_tried = 0;
       o.reason.clear();
       ResetStages();
-      if (!DriveForPick(o, request.X_WO_perceived)) return false;
+      if (!DriveForPick(o)) return false;
       --attempt;
       continue;
     }
@@ -318,6 +303,7 @@ bool PickRunner::Impl::Attempts(const PickRequest& request, const Eigen::Vector3
     last_stages = o.stages;
     last = used;
     ResetStages();
+    Reperceive(*request.perceived_object);
   }
 }
 
@@ -326,7 +312,6 @@ PickOutcome PickRunner::Run(const PickRequest& request, const CancelToken& cance
   Impl& m = *impl_;
   const auto t0 = Clock::now();
   PickOutcome out;
-  out.object = request.object;
   for (const PickStage s : planning::kPickStages) {
     StageOutcome so;
     so.name = PickStageName(s);
@@ -339,15 +324,16 @@ PickOutcome PickRunner::Run(const PickRequest& request, const CancelToken& cance
   m.contacts = &out.minor_collisions;
   m.activity.clear();
   if (!m.Target(request, out.status, out.reason)) return out;
-  if (m.perceived && m.target >= 0) out.object = m.scene.objects[m.target].name;
+  out.model = m.planning.models[m.plan_target];
+  if (m.target >= 0) out.object = m.judge->ObjectName(m.target);
   Settle();
   m.touching.clear();
-  const double sim0 = m.world->time_s();
-  const int n = static_cast<int>(m.scene.objects.size());
+  const double sim0 = m.io->time_s();
+  const int n = m.judge->object_count();
   std::vector<bool> toppled0(n), fell0(n);
   for (int i = 0; i < n; ++i) {
-    toppled0[i] = m.world->ObjectToppled(i);
-    fell0[i] = m.world->ObjectFellOffTable(i);
+    toppled0[i] = m.judge->ObjectToppled(i);
+    fell0[i] = m.judge->ObjectFellOffTable(i);
   }
   out.started_upright = m.target < 0 || !toppled0[m.target];
   const Eigen::Vector3d p_W0 = m.BelievedTargetPose().translation();
@@ -355,7 +341,7 @@ PickOutcome PickRunner::Run(const PickRequest& request, const CancelToken& cance
   const Eigen::Vector3d p_W_target(xy.x(), xy.y(), p_W0.z());
   out.place_target_xy_W = xy;
 
-  const bool placing = m.Attempts(request, p_W_target);
+  const bool placing = m.LookFirst(out) && m.Attempts(request, p_W_target);
   if (cancel.cancelled()) {
     out.status = PickStatus::kCancelled;
     out.reason =
@@ -363,12 +349,12 @@ PickOutcome PickRunner::Run(const PickRequest& request, const CancelToken& cance
         (out.drive && out.drive->status == DriveStatus::kCancelled ? "drive"
                                                                    : PickStageName(m.stage));
   } else {
-    m.world->Settle(m.p.settle_s);
+    m.world->Settle(m.p.settle_s);  // the simulator lets things come to rest for the judge
   }
   m.Judge(p_W_target, placing && out.status == PickStatus::kSuccess, toppled0, fell0);
   if (m.attached) m.ApplyMode(ContactMode::kFree);
   if (m.base) out.base = Wrapped(m.base->Pose(m.Now()));
-  out.sim_time_s = m.world->time_s() - sim0;
+  out.sim_time_s = m.io->time_s() - sim0;
   out.wall_s = SecondsSince(t0);
   m.out = nullptr;
   m.contacts = nullptr;

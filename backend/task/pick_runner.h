@@ -35,17 +35,13 @@ class MotionRun;
 /** What to pick and where to put it. */
 struct PickRequest {
   /**
-   * Scene object name: the legacy pick that plans on the simulator's truth (tests, `tandem
-   * pick --object`); ignored with perceived_object.
-   */
-  std::string object;
-  /**
-   * The id of a perceived object (PlanningWorld::object_ids, from the world model): the pick
-   * plans only on the planning world (PickRunner::SetPlanningWorld) and takes the grasps of
-   * the fitted model at the fitted pose; physics judges the outcome.
+   * The id of the object to pick in the planning world (PlanningWorld::object_ids: a
+   * perceived object of the world model, or an oracle's): the pick plans only on the
+   * planning world (PickRunner::SetPlanningWorld) and takes the grasps of its model at its
+   * pose there; physics judges the outcome. Required.
    */
   std::optional<int> perceived_object;
-  /** Index into PickRunner::Grasps(object) (best first); none = try them best first. */
+  /** Index into the object's grasps (PlanningWorld::grasps_O, best first); none = best first. */
   std::optional<int> grasp_index;
   /**
    * An explicit grasp X_WG (tool frame G in the world) with its pre-grasp opening, m;
@@ -54,17 +50,16 @@ struct PickRequest {
   std::optional<Eigen::Isometry3d> X_WG;
   double opening_m = 0.09;
   /**
-   * The object's pose as perception fitted it (paper 000: grasps precomputed on the model,
-   * posed by the fit); none = where physics holds it. A fitted pick gets one attempt: after a
-   * failure the operator selects again, as in the paper.
+   * One attempt only, as paper 000's operator picks: after a failure the operator selects
+   * again. Off: the next grasp is tried after a lift that failed (max_grasp_attempts).
    */
-  std::optional<Eigen::Isometry3d> X_WO_perceived;
+  bool single_attempt = false;
   /** Where the object's frame origin goes on the table (world x, y, m); none = where it stood. */
   std::optional<Eigen::Vector2d> place_xy_W;
   /**
    * When the arm reaches none of the grasps from where the base stands (IK of the first
    * BasePlacementParams::max_grasps, planning::BasePlanner::CountReachable), drive the base
-   * to a pose that does (as Drive with reach_object) before the pick; reported in
+   * to a pose that does (as Drive with reach_perceived) before the pick; reported in
    * PickOutcome::drive. Off: such a pick fails as "unreachable" without moving the base.
    */
   bool drive_if_needed = false;
@@ -77,17 +72,33 @@ struct PickRequest {
 
 /**
  * A drive of the holonomic base: exactly one of `base` (an explicit target) and
- * `reach_object` (stand where that object can be grasped).
+ * `reach_perceived` (stand where that planning-world object can be grasped).
  */
 struct DriveRequest {
   /** Target base joint values (x, y, theta) in the model-root frame, m and rad. */
   std::optional<planning::BasePose> base;
-  /** A scene object name: the base goes to planning::BasePlanner::FindPlacement's pose. */
-  std::string reach_object;
-  /** A perceived object's id instead (PickRequest::perceived_object): planned on its world. */
+  /**
+   * A planning-world object's id (PickRequest::perceived_object): the base goes to
+   * planning::BasePlanner::FindPlacement's pose for its grasps.
+   */
   std::optional<int> reach_perceived;
-  /** reach_object's pose as perception fitted it (its grasps posed by it); none = physics'. */
-  std::optional<Eigen::Isometry3d> X_WO_perceived;
+};
+
+/**
+ * What the robot can ask its perception before a pick (PickRunner::SetLook): plain functions
+ * that the workstation or an experiment provide over its camera and world model.
+ */
+struct LookHooks {
+  /** The fraction (0..1) of the box (world, corners min_W and max_W) the world model has not seen.
+   */
+  std::function<double(const Eigen::Vector3d& min_W, const Eigen::Vector3d& max_W)>
+      unknown_fraction;
+  /**
+   * Takes a frame with the robot as it stands (joint positions q), integrates it into the
+   * world model and returns the planning world of that (PlanningWorldFrom); nullopt when no
+   * frame came.
+   */
+  std::function<std::optional<PlanningWorld>(const std::vector<double>& q)> look;
 };
 
 /** Parameters of a PickRunner. */
@@ -95,6 +106,14 @@ struct PickRunnerParams {
   planning::PickPlaceParams plan;
   sim::SimParams sim;
   grasp::GraspParams grasp;
+  /**
+   * The look before a pick (LookHooks): the region the arm moves in is the target's box
+   * grown by look_margin_m sideways and look_above_m up; the head turns to it and a frame
+   * is taken when more than look_unknown_fraction of it is unknown.
+   */
+  double look_margin_m = 0.15;
+  double look_above_m = 0.25;
+  double look_unknown_fraction = 0.5;
   /** Folder of the grasp cache (grasp::GraspCache); empty = generate every time. */
   std::string grasp_cache_dir;
   /** Control tick: the executor commands the arm and checks for cancel once per tick, s (> 0). */
@@ -184,7 +203,7 @@ struct DriveOutcome {
   /** The target, and where the base stands at the end (theta wrapped to [-pi, pi)). */
   planning::BasePose target;
   planning::BasePose base;
-  /** reach_object: grasps reachable from the target (planning::BasePlacement). */
+  /** reach_perceived: grasps reachable from the target (planning::BasePlacement). */
   int grasps_reachable = 0;
   /** Robot contacts with the table or objects while driving (none expected). */
   std::vector<MinorCollision> contacts;
@@ -213,6 +232,17 @@ struct HeadOutcome {
   bool success() const { return status == HeadStatus::kDone; }
 };
 
+/** The look before a pick (PickRunner::SetLook). */
+struct LookOutcome {
+  /** Unknown fraction of the region the arm moves in, before and after the look (-1: none). */
+  double unknown_before = -1;
+  double unknown_after = -1;
+  /** The head turned and a new frame replaced the planning world. */
+  bool looked = false;
+  /** The head's motion to the region, when it turned. */
+  HeadOutcome head;
+};
+
 /** The outcome of a pick, judged by physics. */
 struct PickOutcome {
   /**
@@ -222,6 +252,9 @@ struct PickOutcome {
    */
   PickStatus status = PickStatus::kInvalidRequest;
   std::string reason;
+  /** The model the robot believed it picked (PlanningWorld::models). */
+  std::string model;
+  /** The true object it went for, as the judge names it; empty when none was there. */
   std::string object;
   int grasp_index = -1;  ///< index of the grasp used, -1 for an explicit or no grasp
   std::string grasp_kind;
@@ -241,6 +274,8 @@ struct PickOutcome {
   std::vector<StageOutcome> stages;
   /** The drive before the pick (PickRequest::drive_if_needed), when one was needed. */
   std::optional<DriveOutcome> drive;
+  /** The look before the pick, when the runner has LookHooks. */
+  std::optional<LookOutcome> look;
   /**
    * A perceived pick that released the object: where the robot believes it put it (the hand's
    * pose at the release with the object where the hand closed on it).
@@ -283,6 +318,7 @@ struct PickPreview {
   /** kPlanned, or the status Run would end with (kUnknownObject, kUnreachable, ...). */
   PickStatus status = PickStatus::kInvalidRequest;
   std::string reason;
+  /** The target's model (PlanningWorld::models). */
   std::string object;
   int grasp_index = -1;  ///< pass it as PickRequest::grasp_index to run this grasp
   std::string grasp_kind;
@@ -319,10 +355,6 @@ class PickRunner {
   PickRunner(const PickRunner&) = delete;
   PickRunner& operator=(const PickRunner&) = delete;
 
-  /** Scene index of an object, or -1. */
-  int FindObject(const std::string& name) const;
-  /** The grasps of object `index` (its mesh), best first: what PickRequest::grasp_index counts. */
-  std::vector<grasp::GraspCandidate> Grasps(int index) const;
   /**
    * Runs one pick and place. Unknown objects and grasp indices out of range are outcomes
    * ("unknown_object", "no_grasps") with the field in the reason, so callers can report them.
@@ -330,9 +362,9 @@ class PickRunner {
   PickOutcome Run(const PickRequest& request, const CancelToken& cancel = {},
                   const std::function<void(const PickProgress&)>& progress = {});
   /**
-   * Drives the base: to `request.base`, or to a pose from which `request.reach_object` can
+   * Drives the base: to `request.base`, or to a pose from which `request.reach_perceived` can
    * be grasped (planning::BasePlanner::FindPlacement, the arm as it is). The path is checked
-   * densely against the table and the objects where physics holds them (the whole robot,
+   * densely against the planning world (the whole robot,
    * BasePlacementParams::drive_padding_m) before it runs; a blocked path runs to its last
    * free state. Bad requests are outcomes ("invalid_request", "unknown_object").
    */
@@ -384,8 +416,17 @@ class PickRunner {
    * again after each snapshot or fit; a pick updates the placed object's pose in it.
    */
   void SetPlanningWorld(PlanningWorld world);
-  /** The planning world as the last pick left it (nullopt before SetPlanningWorld). */
-  const std::optional<PlanningWorld>& planning_world() const;
+  /**
+   * How the robot looks again before it retries a pick whose lift failed (the failed grasp
+   * may have moved the object): a function returning the planning world of a new look
+   * (PlanningWorldFrom of a fresh snapshot; the oracle re-reads the truth), in which the
+   * target keeps its id; nullopt or none set = retry on the planning world as it is.
+   */
+  void SetReperceive(std::function<std::optional<PlanningWorld>()> reperceive);
+  /** The look before a pick (LookHooks, PickRunnerParams::look_*); empty hooks = no look. */
+  void SetLook(LookHooks hooks);
+  /** The planning world as the last pick left it (empty before SetPlanningWorld). */
+  const PlanningWorld& planning_world() const;
 
   /** Where the base stands: its joint values in the model-root frame. */
   planning::BasePose base_pose() const;
@@ -402,8 +443,14 @@ class PickRunner {
    */
   void Settle();
 
+  /**
+   * The simulator and the scene it was built from: the simulator's truth, for the judge,
+   * the experiments' oracle (experiment/oracle_world.h) and tests; task code never plans on
+   * them.
+   */
   const sim::SimWorld& world() const;
   const scene::Scene& scene() const;
+  const PickRunnerParams& params() const;
 
  private:
   friend class internal::CompliantRun;  // RunCompliant's primitives (compliant_runner.cc)

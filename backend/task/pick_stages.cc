@@ -6,7 +6,6 @@
 
 #include "grasp/grasp_cache.h"
 #include "scene/kinematics.h"
-#include "sim/ground_truth.h"
 #include "task/internal_pick_runner.h"
 
 namespace tandem::task {
@@ -21,12 +20,16 @@ std::vector<Candidate> PickRunner::Impl::Candidates(const PickRequest& r,
   if (r.X_WG) return {{*r.X_WG, r.opening_m, -1, "explicit"}};
   const scene::Scene& ps = PlanScene();
   const int t = PlanTarget();
-  auto& list = perceived ? planning_grasps[t] : grasps[t];
-  // A perceived object's grasps are its model's, named by the model (the grasp cache's key).
-  const std::string& name = perceived ? planning->models[t] : ps.objects[t].name;
+  auto& list = planning_grasps[t];
+  // An object's grasps are its model's, named by the model (the grasp cache's key).
+  const std::string& name = planning.models[t];
   if (!list) {
-    const grasp::GraspCache cache(p.grasp_cache_dir, p.grasp);
-    list = cache.Get(*ps.objects[t].mesh, name);
+    auto it = model_grasps.find(name);
+    if (it == model_grasps.end()) {
+      const grasp::GraspCache cache(p.grasp_cache_dir, p.grasp);
+      it = model_grasps.emplace(name, cache.Get(*ps.objects[t].mesh, name)).first;
+    }
+    list = it->second;
   }
   const int n = static_cast<int>(list->size());
   if (r.grasp_index && (*r.grasp_index < 0 || *r.grasp_index >= n)) {
@@ -34,8 +37,7 @@ std::vector<Candidate> PickRunner::Impl::Candidates(const PickRequest& r,
             "' has " + std::to_string(n) + " grasps (0.." + std::to_string(n - 1) + ")";
     return {};
   }
-  const Eigen::Isometry3d X_WO =
-      perceived ? ps.objects[t].X_WO : r.X_WO_perceived.value_or(BelievedTargetPose());
+  const Eigen::Isometry3d X_WO = ps.objects[t].X_WO;
   std::vector<Candidate> out;
   for (int i = 0; i < n; ++i) {
     if (r.grasp_index && i != *r.grasp_index) continue;
@@ -53,7 +55,7 @@ bool PickRunner::Impl::SelectAndApproach(const PickRequest& r, int min_index,
   std::vector<Candidate> cands = Candidates(r, error);
   std::erase_if(cands, [&](const Candidate& c) { return c.index >= 0 && c.index < min_index; });
   if (cands.empty() && error.empty()) {
-    error = "grasp: no candidate of '" + PlanScene().objects[PlanTarget()].name + "' left to try";
+    error = "grasp: no candidate of '" + planning.models[PlanTarget()] + "' left to try";
   }
   if (cands.empty()) {
     out->status = PickStatus::kNoGrasps;
@@ -61,7 +63,6 @@ bool PickRunner::Impl::SelectAndApproach(const PickRequest& r, int min_index,
     out->select_s = SecondsSince(t0);
     return false;
   }
-  SyncChecker();
   ApplyMode(ContactMode::kFree);
   // Best first until one is reachable and plannable (paper 003: filters applied in rank order).
   for (const Candidate& c : cands) {
@@ -87,35 +88,21 @@ bool PickRunner::Impl::SelectAndApproach(const PickRequest& r, int min_index,
 
 bool PickRunner::Impl::LiftAndCheck() {
   stage = PickStage::kLift;
-  SyncChecker();
   const auto lift = planner->PlanLinear(PickStage::kLift, Now(), {0, 0, p.plan.lift_m},
                                         ContactMode::kTouchTarget, Validity(), cancel);
   if (PlanFailed(lift) || !Execute(lift)) return false;
-  // The robot's own check: the fingers closed on something (the finger encoder). The judge's
-  // (physics: the object up and in both fingers) is the outcome's; it decides the legacy
-  // picks, which plan on the truth anyway.
   // The robot's own checks: the fingers stopped short of closing (the finger encoder), or the
   // wrist carries a load after the lift (the F/T sensor: a thin edge held between closed
-  // fingers).
+  // fingers). The judge's (physics: the object up and in both fingers) is the outcome's.
   const double finger_m = Now()[finger_q];
-  const double load_N = world->WristWrench().force_N.norm();
+  const double load_N = io->WristWrench().force_N.norm();
   const bool held = finger_m > p.held_min_finger_m || load_N > p.held_min_load_N;
-  out->lifted = target >= 0 && world->ObjectLifted(target, p.lift_success_m);
-  if (perceived ? held : out->lifted) return true;
+  out->lifted = target >= 0 && judge->ObjectLifted(target, p.lift_success_m);
+  if (held) return true;
   Stage(PickStage::kLift).status = StageStatus::kGraspFailed;
   out->status = PickStatus::kGraspFailed;
-  if (perceived) {
-    out->reason =
-        "lift: the fingers closed to " + internal::Num(2e3 * finger_m) + " mm: nothing in the hand";
-  } else {
-    const double dz =
-        sim::TrueObjectPoses(*world)[target].translation().z() - scene.table.X_WT.translation().z();
-    out->reason = "lift: the object is " + std::to_string(dz * 100).substr(0, 5) +
-                  " cm above the table, fingers touching it: left " +
-                  (world->ObjectTouchesLink(target, p.sim.left_finger_link) ? "yes" : "no") +
-                  ", right " +
-                  (world->ObjectTouchesLink(target, p.sim.right_finger_link) ? "yes" : "no");
-  }
+  out->reason = "lift: the fingers closed to " + internal::Num(2e3 * finger_m) + " mm and the " +
+                "wrist carries " + internal::Num(load_N) + " N: nothing in the hand";
   Stage(PickStage::kLift).reason = out->reason;
   return false;
 }
@@ -123,12 +110,10 @@ bool PickRunner::Impl::LiftAndCheck() {
 bool PickRunner::Impl::CarryAndPlace(const Eigen::Vector3d& p_W_target) {
   // The object where physics holds it: its pose in the hand, carried with the palm.
   const std::vector<double> q = Now();
-  const auto X_WL = scene::ForwardKinematics(*robot, q, scene.robot.X_WB);
-  // Perceived: where the hand closed on it, carried up with the hand since.
-  const Eigen::Isometry3d X_WO =
-      perceived ? planner->ToolPose(q) * X_GO_held : sim::TrueObjectPoses(*world)[target];
+  const auto X_WL = scene::ForwardKinematics(*robot, q, placement.X_WB);
+  // Where the hand closed on it, carried up with the hand since.
+  const Eigen::Isometry3d X_WO = planner->ToolPose(q) * X_GO_held;
   const Eigen::Isometry3d X_WG = planner->ToolPose(q);
-  SyncChecker();
   ApplyMode(ContactMode::kCarrying, X_WL[carry_link].inverse() * X_WO);
   const Eigen::Isometry3d X_place = planning::PlacePose(
       Lowest(p_W_target, X_WO), X_WO, X_WG.inverse() * X_WO, p.plan.place_clearance_m);
@@ -142,8 +127,7 @@ bool PickRunner::Impl::CarryAndPlace(const Eigen::Vector3d& p_W_target) {
   // Aim the lowering with the object where it now sits in the hand (it may have shifted).
   const std::vector<double> q2 = Now();
   const Eigen::Isometry3d X_WG2 = planner->ToolPose(q2);
-  const Eigen::Isometry3d X_WO2 =
-      perceived ? BelievedTargetPose() : sim::TrueObjectPoses(*world)[target];
+  const Eigen::Isometry3d X_WO2 = BelievedTargetPose();
   const Eigen::Isometry3d X_place2 = planning::PlacePose(
       Lowest(p_W_target, X_WO2), X_WO2, X_WG2.inverse() * X_WO2, p.plan.place_clearance_m);
   const Eigen::Vector3d d = X_place2.translation() - X_WG2.translation();
@@ -154,17 +138,16 @@ bool PickRunner::Impl::CarryAndPlace(const Eigen::Vector3d& p_W_target) {
 
 bool PickRunner::Impl::ReleaseRetreatHome(double open_finger_m) {
   stage = PickStage::kRelease;
-  if (perceived && attached) {
+  if (attached) {
     // The robot puts the object down where it believes it holds it: the planning world's pose.
     const Eigen::Isometry3d X_WO = BelievedTargetPose();
-    planning->scene.objects[plan_target].X_WO = X_WO;
+    planning.scene.objects[plan_target].X_WO = X_WO;
     if (out) out->X_WO_released = X_WO;
     checker->DetachObject(plan_target);
     attached = false;
     checker->SetObjectPose(plan_target, X_WO);
   }
   if (!MoveGripper(open_finger_m)) return false;
-  SyncChecker();
   ApplyMode(ContactMode::kTouchTarget);
   stage = PickStage::kRetreat;
   const std::vector<double> q = Now();
@@ -173,7 +156,6 @@ bool PickRunner::Impl::ReleaseRetreatHome(double open_finger_m) {
                                            Validity(), cancel);
   if (PlanFailed(retreat) || !Execute(retreat)) return false;
   stage = PickStage::kHome;
-  SyncChecker();
   ApplyMode(ContactMode::kFree);
   std::vector<double> home = Now();
   planner->space().Insert(planner->space().Extract(q_home), home);
@@ -195,17 +177,17 @@ void PickRunner::Impl::Judge(const Eigen::Vector3d& p_W_target, bool placing,
     }
     return;
   }
-  const bool in_hand = world->ObjectTouchesLink(target, p.sim.left_finger_link) ||
-                       world->ObjectTouchesLink(target, p.sim.right_finger_link);
-  for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i) {
+  const bool in_hand = judge->ObjectTouchesLink(target, p.sim.left_finger_link) ||
+                       judge->ObjectTouchesLink(target, p.sim.right_finger_link);
+  for (int i = 0; i < judge->object_count(); ++i) {
     if (i == target && in_hand) continue;
-    if ((world->ObjectToppled(i) && !toppled0[i]) || (world->ObjectFellOffTable(i) && !fell0[i])) {
-      out->major_collisions.push_back(scene.objects[i].name);
+    if ((judge->ObjectToppled(i) && !toppled0[i]) || (judge->ObjectFellOffTable(i) && !fell0[i])) {
+      out->major_collisions.push_back(judge->ObjectName(i));
     }
   }
-  const Eigen::Vector3d p_WO = sim::TrueObjectPoses(*world)[target].translation();
-  out->upright = !world->ObjectToppled(target);
-  if (perceived && !out->lifted && out->status == PickStatus::kSuccess) {
+  const Eigen::Vector3d p_WO = judge->ObjectPositions()[target];
+  out->upright = !judge->ObjectToppled(target);
+  if (!out->lifted && out->status == PickStatus::kSuccess) {
     // The hand held something, but the judge saw the target stay down.
     out->status = PickStatus::kGraspFailed;
     out->reason = "judge: the fingers held something, but the object was not lifted";

@@ -36,6 +36,13 @@ struct PlanningWorld {
   std::vector<Eigen::Vector3d> voxels_W;
   double voxel_m = 0.015;
   bool has_support = false;
+  /** The support stands on legs the robot can hit (an oracle's table; a perceived top has none). */
+  bool support_legs = false;
+  /**
+   * Built from the simulator's truth (experiment/oracle_world.h), not perceived: what an
+   * experiment's "--plan-on-truth" or a test plans on, reported as an oracle.
+   */
+  bool oracle = false;
 
   /** Index in scene.objects of world-model object `id`, or -1. */
   int FindId(int id) const;

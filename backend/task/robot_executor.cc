@@ -8,7 +8,7 @@
 #include <utility>
 
 #include "common/log.h"
-#include "sim/ground_truth.h"
+#include "sim/sensor_scene.h"
 #include "task/internal_robot_executor.h"
 
 namespace tandem::task {
@@ -71,7 +71,7 @@ void RobotExecutor::Impl::Notify(const Job& job) {
 void RobotExecutor::Impl::PublishWorld(double sim_time_s) {
   WorldState w;
   w.q = runner->world().joint_positions();
-  w.X_WO = sim::TrueObjectPoses(runner->world());
+  w.X_WO = sim::SensorScenePoses(runner->world());
   w.sim_time_s = sim_time_s;
   {
     std::lock_guard<std::mutex> lock(mu);
@@ -163,15 +163,21 @@ RobotExecutor::RobotExecutor(const scene::Scene& scene, const scene::RobotModel&
   }
   Impl& m = *impl_;
   m.params = std::move(params);
-  for (const auto& o : scene.objects) m.object_names.push_back(o.name);
   // The planning joints the robot has (an arm on a table has no torso).
   m.runner = std::make_unique<PickRunner>(scene, robot, q_home,
                                           PickRunnerParamsFor(robot, m.params.runner));
   m.on_job = std::move(on_job);
   m.on_world = std::move(on_world);
+  // The simulated scene comes to rest before the camera sees it or an operator acts on it.
+  m.runner->Settle();
   m.world.q = m.runner->world().joint_positions();
-  m.world.X_WO = sim::TrueObjectPoses(m.runner->world());
+  m.world.X_WO = sim::SensorScenePoses(m.runner->world());
   m.thread = std::thread([&m] { m.Loop(); });
+}
+
+void RobotExecutor::SetLook(LookHooks hooks) {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  impl_->look = std::move(hooks);
 }
 
 RobotExecutor::~RobotExecutor() {
@@ -189,19 +195,16 @@ RobotExecutor::~RobotExecutor() {
 
 JobInfo RobotExecutor::Submit(const JobRequest& request) {
   Impl& m = *impl_;
-  if (!request.compliant && !request.motion && request.pick.perceived_object &&
+  if (!request.compliant && !request.motion && !request.pick.perceived_object) {
+    throw ServiceError(ErrorKind::kBadInput, "perceived_object",
+                       "perceived_object: a pick names the perceived object it picks (an id of "
+                       "its planning world, GET /api/v1/world)");
+  }
+  if (!request.compliant && !request.motion &&
       (!request.planning || request.planning->FindId(*request.pick.perceived_object) < 0)) {
     throw ServiceError(ErrorKind::kBadInput, "perceived_object",
                        "perceived_object: " + std::to_string(*request.pick.perceived_object) +
                            " is not in the job's planning world");
-  }
-  if (!request.compliant && !request.motion && !request.pick.perceived_object &&
-      std::find(m.object_names.begin(), m.object_names.end(), request.pick.object) ==
-          m.object_names.end()) {
-    std::string names;
-    for (const auto& n : m.object_names) names += (names.empty() ? "" : ", ") + n;
-    throw ServiceError(ErrorKind::kBadInput, "object",
-                       "object: no object '" + request.pick.object + "' (objects: " + names + ")");
   }
   auto job = std::make_shared<Job>();
   JobInfo queued;
@@ -336,8 +339,6 @@ WorldState RobotExecutor::World() const {
   std::lock_guard<std::mutex> lock(impl_->mu);
   return impl_->world;
 }
-
-std::vector<std::string> RobotExecutor::ObjectNames() const { return impl_->object_names; }
 
 uint64_t RobotExecutor::robot_commands() const { return impl_->runner->world().command_count(); }
 

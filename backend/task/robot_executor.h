@@ -40,10 +40,14 @@ bool IsTerminal(JobState state);
 struct JobRequest {
   PickRequest pick;
   /**
-   * What a pick of a perceived object (pick.perceived_object) plans on: the world model as it
-   * stood when the job was asked for (PickRunner::SetPlanningWorld before it runs).
+   * What the job plans on: the world model as it stood when the job was asked for
+   * (PickRunner::SetPlanningWorld before it runs). Required for a pick (pick.perceived_object
+   * is one of its objects); a compliant action or a motion without one plans on what the
+   * runner planned on last.
    */
   std::shared_ptr<const PlanningWorld> planning;
+  /** The model a pick believes it picks (PlanningWorld::models), for the record and the page. */
+  std::string model;
   /**
    * A compliant grasp, push or pull (paper 001) instead of the pick; `pick` is then unused.
    * With confirm_first it plans its launch and approach (PickRunner::PreviewCompliant) and
@@ -97,10 +101,14 @@ struct JobInfo {
   int64_t created_unix_ms = 0, started_unix_ms = 0, finished_unix_ms = 0;
 };
 
-/** The physics state the executor publishes while the robot moves. */
+/** The simulated robot's state the executor publishes while the robot moves. */
 struct WorldState {
-  std::vector<double> q;                ///< full positions, model order
-  std::vector<Eigen::Isometry3d> X_WO;  ///< scene objects, scene order
+  std::vector<double> q;  ///< the joint encoders, model order
+  /**
+   * Where the simulated camera renders the scene objects (scene order; sim/sensor_scene.h):
+   * the sensor simulation's input, for the renderer, never a decision's.
+   */
+  std::vector<Eigen::Isometry3d> X_WO;
   double sim_time_s = 0;
 };
 
@@ -168,8 +176,11 @@ class RobotExecutor {
   std::vector<JobInfo> List() const;
   /** The physics state now (a copy, taken between ticks). */
   WorldState World() const;
-  /** Names of the scene's objects, scene order. */
-  std::vector<std::string> ObjectNames() const;
+  /**
+   * The look before a pick (PickRunner::SetLook), from the next job on. The hooks run on the
+   * executor's thread; the world state is published before each look's frame.
+   */
+  void SetLook(LookHooks hooks);
   /** The joints a jog job may move (PickRunner::JogJoints). */
   std::vector<std::string> JogJoints() const;
   /**

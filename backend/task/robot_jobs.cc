@@ -113,11 +113,14 @@ void RobotExecutor::Impl::ProcessMotion(const std::shared_ptr<Job>& job) {
 void RobotExecutor::Impl::ProcessCompliant(const std::shared_ptr<Job>& job) {
   CompliantRequest request;
   bool confirm_first = false;
+  std::shared_ptr<const PlanningWorld> planning;
   {
     std::lock_guard<std::mutex> lock(mu);
     request = *job->info.request.compliant;
     confirm_first = job->info.request.confirm_first;
+    planning = job->info.request.planning;
   }
+  if (planning) runner->SetPlanningWorld(*planning);
   if (confirm_first && !AwaitConfirmation(job, runner->PreviewCompliant(request, job->cancel))) {
     return;
   }
@@ -133,6 +136,21 @@ void RobotExecutor::Impl::ProcessCompliant(const std::shared_ptr<Job>& job) {
 }
 
 void RobotExecutor::Impl::Process(const std::shared_ptr<Job>& job) {
+  std::optional<LookHooks> hooks;
+  {
+    std::lock_guard<std::mutex> lock(mu);
+    hooks.swap(look);
+  }
+  if (hooks) {
+    // The look's frame is rendered from the published state: publish the head where it is.
+    if (auto take = hooks->look) {
+      hooks->look = [this, take](const std::vector<double>& q) {
+        PublishWorld(runner->world().time_s());
+        return take(q);
+      };
+    }
+    runner->SetLook(std::move(*hooks));
+  }
   if (job->info.request.motion) {
     ProcessMotion(job);
     return;

@@ -374,8 +374,11 @@ TEST(CompliantRunnerTest, ClearingRunPutsMostOfThePileIntoTheBin) {
               s.state.c_str(), s.message.c_str(), static_cast<int>(s.actions.size()), grasps, ok,
               in_bin, pile);
   EXPECT_EQ(pile, 8);
-  EXPECT_EQ(in_bin, 8);  // the README's figure (issue 10, item 7): all of the pile
-  EXPECT_GE(ok, 9);
+  // The README's figure: 7 of 8 since issue 12 (8 before). The workstation now lets the pile
+  // come to rest before its first snapshot, and in the pile it then sees rock_705 slips out of
+  // the hand during the transport (the robot's own check: the fingers closed).
+  EXPECT_GE(in_bin, 7);
+  EXPECT_GE(ok, 8);
   // The run ends by itself: no facet left, or (the small rocks perception finds no facet on,
   // grasped where their points are, slip out in the transport) failures in a row.
   EXPECT_TRUE(s.state == "done" || s.state == "stopped") << s.state << ": " << s.message;

@@ -109,7 +109,18 @@ TEST_F(FacetApiTest, FacetsOfASnapshotNameTheirObjectsAndServeTheirImages) {
   const std::string sid = Post(c, "/api/v1/snapshots", json::object(), 201)["id"];
   const json fs = Post(c, "/api/v1/snapshots/" + sid + "/facets", json::object(), 201);
   EXPECT_EQ(fs["snapshot_id"], sid);
-  EXPECT_EQ(fs["support"]["source"], "table");
+  // The support is the snapshot's own RANSAC plane (issue 12: never the scene file's table),
+  // and it is the table: its height within 1 cm of the true top's.
+  EXPECT_EQ(fs["support"]["source"], "ransac");
+  {
+    const auto& t = served_->workstation().scene().table;
+    const Eigen::Vector3d n(fs["support"]["n"][0].get<double>(),
+                            fs["support"]["n"][1].get<double>(),
+                            fs["support"]["n"][2].get<double>());
+    const double d = fs["support"]["d"].get<double>();
+    EXPECT_GT(n.z(), 0.99);
+    EXPECT_NEAR(-d / n.z(), t.X_WT.translation().z(), 0.01) << fs["support"].dump();
+  }
   ASSERT_GE(fs["facets"].size(), 2u) << fs.dump();
   std::set<std::string> objects;
   int supports = 0;
@@ -238,7 +249,9 @@ TEST(FacetWorkArea, TheWorkAreaHidesWhatIsOffTheTableIdsStayAndCrowdedGraspsAreN
       "stable ids: %d of %d work-area facets kept their id, %d renamed, %d not seen again\n", kept,
       in, renamed, unmatched);
   EXPECT_EQ(renamed, 0) << "facet ids changed across snapshots of a still scene";
-  EXPECT_GE(kept, in - 1);
+  // Each snapshot fits its own support plane (RANSAC, since issue 12), a little different each
+  // time, so a small facet near the table may come and go: 8 of 10 kept (9 on the true table).
+  EXPECT_GE(kept, in - 2);
 }
 
 TEST_F(FacetApiTest, BadRequestsNameTheirField) {

@@ -34,6 +34,26 @@ constexpr char kTarget[] = "soup_can";
 
 using Served = ServedWorkstation;
 
+// The operator, who sees where the object stands (the simulation's state), places its model
+// in the world model by hand (POST /api/v1/world/objects); the id a job names.
+int PlaceByHand(httplib::Client& c, const std::string& name) {
+  const auto r = c.Get("/api/v1/state");
+  EXPECT_TRUE(r && r->status == 200);
+  if (!r) return -1;
+  const json state = json::parse(r->body);
+  for (const json& o : state["scene"]["objects"]) {
+    if (o["name"] != name) continue;
+    const auto p =
+        c.Post("/api/v1/world/objects",
+               json({{"model", name}, {"xyz_m", o["xyz_m"]}, {"yaw_rad", o["yaw_rad"]}}).dump(),
+               "application/json");
+    EXPECT_TRUE(p && p->status == 201) << (p ? p->body : "no answer");
+    return p && p->status == 201 ? json::parse(p->body)["id"].get<int>() : -1;
+  }
+  ADD_FAILURE() << "no object " << name << " in the state";
+  return -1;
+}
+
 json Post(httplib::Client& c, const std::string& path, const json& body, int want_status) {
   const auto r = c.Post(path, body.dump(), "application/json");
   EXPECT_TRUE(r) << path;
@@ -208,35 +228,43 @@ TEST(JobApi, SelectionFitPickedWithPreviewConfirmedAndSeenMovedInTheNextSnapshot
 TEST(JobApi, BadRequestsAre4xxNamingTheFieldAndTheEStopRefusesJobsUntilReleased) {
   Served srv("job_errors", WithRobot());
   auto c = srv.Client();
-  ExpectError(c, "/api/v1/jobs", json::object(), 400, "invalid_field", "object");
-  ExpectError(c, "/api/v1/jobs", {{"object", "teapot"}}, 400, "invalid_field", "object");
-  ExpectError(c, "/api/v1/jobs", {{"object", kTarget}, {"selection_id", "x"}}, 400, "invalid_field",
-              "object");
+  ExpectError(c, "/api/v1/jobs", json::object(), 400, "invalid_field", "perceived_object");
+  ExpectError(c, "/api/v1/jobs", {{"perceived_object", 4711}}, 404, "not_found",
+              "perceived_object");
+  ExpectError(c, "/api/v1/world/objects", {{"model", "teapot"}, {"xyz_m", {0.6, 0, 0.8}}}, 422,
+              "unknown_model", "model");
+  ExpectError(c, "/api/v1/world/objects", {{"model", kTarget}, {"xyz_m", {0.6, 0}}}, 400,
+              "invalid_field", "xyz_m");
+  const int can = PlaceByHand(c, kTarget);
+  ASSERT_GE(can, 0);
+  ExpectError(c, "/api/v1/jobs", {{"perceived_object", can}, {"selection_id", "x"}}, 400,
+              "invalid_field", "perceived_object");
   ExpectError(c, "/api/v1/jobs", {{"selection_id", "sel-none"}}, 404, "not_found", "selection_id");
-  ExpectError(c, "/api/v1/jobs", {{"object", kTarget}, {"place_xy_m", {5.0, 0.0}}}, 400,
+  ExpectError(c, "/api/v1/jobs", {{"perceived_object", can}, {"place_xy_m", {5.0, 0.0}}}, 400,
               "invalid_field", "place_xy_m");
-  ExpectError(c, "/api/v1/jobs", {{"object", kTarget}, {"place_xy_m", "here"}}, 400,
+  ExpectError(c, "/api/v1/jobs", {{"perceived_object", can}, {"place_xy_m", "here"}}, 400,
               "invalid_field", "place_xy_m");
-  ExpectError(c, "/api/v1/jobs", {{"object", kTarget}, {"grasp", -1}}, 400, "out_of_range",
+  ExpectError(c, "/api/v1/jobs", {{"perceived_object", can}, {"grasp", -1}}, 400, "out_of_range",
               "grasp");
-  ExpectError(c, "/api/v1/jobs", {{"object", kTarget}, {"grasp", 1.5}}, 400, "invalid_field",
+  ExpectError(c, "/api/v1/jobs", {{"perceived_object", can}, {"grasp", 1.5}}, 400, "invalid_field",
               "grasp");
-  ExpectError(c, "/api/v1/jobs", {{"object", kTarget}, {"confirm_first", "yes"}}, 400,
+  ExpectError(c, "/api/v1/jobs", {{"perceived_object", can}, {"confirm_first", "yes"}}, 400,
               "invalid_field", "confirm_first");
   ExpectError(c, "/api/v1/jobs/job-9999/cancel", json::object(), 404, "not_found", "id");
   ExpectError(c, "/api/v1/jobs/job-9999/confirm", json::object(), 404, "not_found", "id");
   EXPECT_EQ(c.Get("/api/v1/jobs/job-9999")->status, 404);
 
   // A job waiting for confirmation is cancelled by the e-stop; jobs are refused until release.
-  const json j = Post(c, "/api/v1/jobs", {{"object", kTarget}}, 201);
+  const json j = Post(c, "/api/v1/jobs", {{"perceived_object", can}}, 201);
   WaitJob(c, j["id"], {"awaiting_confirmation"});
   EXPECT_TRUE(Post(c, "/api/v1/estop", {{"reason", "operator test"}}, 200)["engaged"]);
   EXPECT_TRUE(Get(c, "/api/v1/state")["estop"]["engaged"]);
   const json cancelled = WaitJob(c, j["id"], {"cancelled"});
   EXPECT_EQ(cancelled["message"], "operator test");
-  ExpectError(c, "/api/v1/jobs", {{"object", kTarget}}, 409, "estop_engaged", "");
+  ExpectError(c, "/api/v1/jobs", {{"perceived_object", can}}, 409, "estop_engaged", "");
   EXPECT_FALSE(Post(c, "/api/v1/estop/release", json::object(), 200)["engaged"]);
-  const json again = Post(c, "/api/v1/jobs", {{"object", kTarget}, {"confirm_first", false}}, 201);
+  const json again =
+      Post(c, "/api/v1/jobs", {{"perceived_object", can}, {"confirm_first", false}}, 201);
   EXPECT_EQ(Post(c, "/api/v1/jobs/" + again["id"].get<std::string>() + "/cancel", json::object(),
                  200)["id"],
             again["id"]);
@@ -251,6 +279,8 @@ TEST(JobApi, BadRequestsAre4xxNamingTheFieldAndTheEStopRefusesJobsUntilReleased)
 TEST(JobApi, EveryPostToTheEStopEngagesItWhateverItsBody) {
   Served srv("estop_bodies", WithRobot());
   auto c = srv.Client();
+  const int can = PlaceByHand(c, kTarget);
+  ASSERT_GE(can, 0);
   struct Body {
     const char* what;
     std::string body, type;
@@ -268,7 +298,7 @@ TEST(JobApi, EveryPostToTheEStopEngagesItWhateverItsBody) {
       {"control characters", "{\"reason\": \"a\\u0000b\\nc\"}", "application/json"},
   };
   for (const Body& b : bodies) {
-    const json j = Post(c, "/api/v1/jobs", {{"object", kTarget}}, 201);
+    const json j = Post(c, "/api/v1/jobs", {{"perceived_object", can}}, 201);
     WaitJob(c, j["id"], {"awaiting_confirmation"});
     const auto r = c.Post("/api/v1/estop", b.body, b.type);
     ASSERT_TRUE(r) << b.what;
@@ -282,7 +312,7 @@ TEST(JobApi, EveryPostToTheEStopEngagesItWhateverItsBody) {
     EXPECT_FALSE(Post(c, "/api/v1/estop/release", json::object(), 200)["engaged"]) << b.what;
   }
   // A clean reason is kept, at most 200 characters.
-  const json j = Post(c, "/api/v1/jobs", {{"object", kTarget}}, 201);
+  const json j = Post(c, "/api/v1/jobs", {{"perceived_object", can}}, 201);
   WaitJob(c, j["id"], {"awaiting_confirmation"});
   EXPECT_TRUE(Post(c, "/api/v1/estop", {{"reason", std::string(300, 'x')}}, 200)["engaged"]);
   EXPECT_EQ(WaitJob(c, j["id"], {"cancelled"})["message"], std::string(200, 'x'));
@@ -295,7 +325,10 @@ TEST(JobApi, TheEStopFreezesARunningPick) {
   o.sim_speed = 1.0;  // real time: the pick is still moving when the stop comes
   Served srv("estop_running_pick", o);
   auto c = srv.Client();
-  const json j = Post(c, "/api/v1/jobs", {{"object", kTarget}, {"confirm_first", false}}, 201);
+  const int can = PlaceByHand(c, kTarget);
+  ASSERT_GE(can, 0);
+  const json j =
+      Post(c, "/api/v1/jobs", {{"perceived_object", can}, {"confirm_first", false}}, 201);
   json running = WaitJob(c, j["id"], {"running"});
   // Well into the motion: past the first stage.
   for (int i = 0; i < 400 && running["progress"].get<double>() < 0.15; ++i) {
@@ -322,7 +355,10 @@ void EStopAt(const std::string& object, const std::string& stage) {
   o.sim_speed = 1.0;  // real time: each stage lasts long enough to be caught
   Served srv("estop_at_" + stage, o);
   auto c = srv.Client();
-  const json j = Post(c, "/api/v1/jobs", {{"object", object}, {"confirm_first", false}}, 201);
+  const int perceived = PlaceByHand(c, object);
+  ASSERT_GE(perceived, 0);
+  const json j =
+      Post(c, "/api/v1/jobs", {{"perceived_object", perceived}, {"confirm_first", false}}, 201);
   const std::string id = j["id"];
   const json now = WaitRunningAt(c, id, stage);
   ASSERT_EQ(now["state"], "running") << "the pick never reached " << stage << ": " << now.dump();
@@ -337,7 +373,7 @@ void EStopAt(const std::string& object, const std::string& stage) {
   const json end = WaitJob(c, id, {"cancelled", "failed", "done"});
   EXPECT_EQ(end["state"], "cancelled") << end.dump();
   // A new job is refused while the e-stop is engaged, and nothing moves.
-  ExpectError(c, "/api/v1/jobs", {{"object", object}}, 409, "estop_engaged", "");
+  ExpectError(c, "/api/v1/jobs", {{"perceived_object", perceived}}, 409, "estop_engaged", "");
   ExpectFrozen(c, object + " after the refused job", &srv.executor());
 }
 

@@ -109,7 +109,20 @@ export function apiClient(server) {
   }
   /** @param {string} url @param {unknown} body */
   const post = (url, body) => call(url, { method: 'POST', body: JSON.stringify(body) });
-  return { call, get, post };
+  /**
+   * The operator, who sees where scene object `name` stands (the simulation's state), places
+   * its model in the world model by hand; resolves to the perceived object's id a job names.
+   * @param {string} name
+   */
+  async function placeByHand(name) {
+    const state = await get('/api/v1/state');
+    const o = state.scene.objects.find((/** @type {{ name: string }} */ x) => x.name === name);
+    assert.ok(o, `${name} is not in the scene`);
+    const r = await post('/api/v1/world/objects', { model: name, xyz_m: o.xyz_m, yaw_rad: o.yaw_rad });
+    assert.equal(r.status, 201, JSON.stringify(r.body));
+    return /** @type {number} */ (r.body.id);
+  }
+  return { call, get, post, placeByHand };
 }
 
 /**

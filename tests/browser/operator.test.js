@@ -362,7 +362,7 @@ describe('the e-stop from every overlay while the arm moves', () => {
     await page.waitForSelector('#orbit-panel[data-enlarged="true"]', { state: 'attached' });
     const big = await boxOf(page, '#orbit-canvas');
     assert.ok(big && big.w >= 600, `the enlarged 3D view is ${big?.w} px wide`);
-    const r = await c.post('/api/v1/jobs', { object: 'coffee_cup' });
+    const r = await c.post('/api/v1/jobs', { perceived_object: await c.placeByHand('coffee_cup') });
     assert.equal(r.status, 201, JSON.stringify(r.body));
     await page.waitForSelector(`#robot-panel[data-job="${r.body.id}"][data-job-state="awaiting_confirmation"]`, { timeout: LONG_MS, state: 'attached' });
     await page.waitForSelector(`#orbit-overlay[data-plan="${r.body.id}"]`, { timeout: 30000, state: 'attached' });

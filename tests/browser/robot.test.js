@@ -294,8 +294,9 @@ test('E-STOP by key during a running job cancels it; jobs are refused until Rele
   await page.waitForSelector('#help', { state: 'hidden' });
   assert.equal(await page.getAttribute('#estop-btn', 'data-engaged'), 'false', 'Esc closing the help engaged the e-stop');
 
-  // A job from elsewhere (by object name) shows in the page; Enter runs it.
-  const submitted = await call('/api/v1/jobs', { method: 'POST', body: JSON.stringify({ object: 'coffee_cup' }) });
+  // A job from elsewhere (of a model the operator placed by hand) shows in the page; Enter runs it.
+  const cup = await apiClient(server).placeByHand('coffee_cup');
+  const submitted = await call('/api/v1/jobs', { method: 'POST', body: JSON.stringify({ perceived_object: cup }) });
   assert.equal(submitted.status, 201, JSON.stringify(submitted.body));
   const id = submitted.body.id;
   await page.waitForSelector(`#robot-panel[data-job="${id}"][data-job-state="awaiting_confirmation"]`, { timeout: LONG_MS, state: 'attached' });
@@ -313,7 +314,7 @@ test('E-STOP by key during a running job cancels it; jobs are refused until Rele
   await screenshot(page, 'd_estop.png');
 
   // Refused while engaged: by the server, and the page's Pick is off.
-  const refused = await call('/api/v1/jobs', { method: 'POST', body: JSON.stringify({ object: 'coffee_cup' }) });
+  const refused = await call('/api/v1/jobs', { method: 'POST', body: JSON.stringify({ perceived_object: cup }) });
   assert.equal(refused.status, 409);
   assert.equal(refused.body.error.code, 'estop_engaged');
   assert.ok(await page.isDisabled('#pick-btn'));
@@ -323,7 +324,7 @@ test('E-STOP by key during a running job cancels it; jobs are refused until Rele
   await page.click('#estop-release');
   await page.waitForSelector('#estop-btn[data-engaged="false"]', { timeout: 10000 });
   assert.equal((await get('/api/v1/estop')).engaged, false);
-  const again = await call('/api/v1/jobs', { method: 'POST', body: JSON.stringify({ object: 'coffee_cup' }) });
+  const again = await call('/api/v1/jobs', { method: 'POST', body: JSON.stringify({ perceived_object: cup }) });
   assert.equal(again.status, 201, JSON.stringify(again.body));
   await page.waitForSelector(`#robot-panel[data-job="${again.body.id}"][data-job-state="awaiting_confirmation"]`, { timeout: LONG_MS, state: 'attached' });
   await page.keyboard.press('Backspace');

@@ -1,9 +1,8 @@
 // Issue 12, item 1: the simulator's truth enters only through sim/ground_truth.h, and only the
-// judge, the experiments' scoring, the simulated operator and the labelled truth overlay may
-// include it. The test reads every backend source's #include lines and fails naming the file
-// and line of any other includer. Files that still decide with the truth are listed below with
-// what replaces it; an entry whose file no longer includes the door fails as stale, so the
-// list can only shrink.
+// judge (sim/outcome_judge.h), the experiments' scoring, oracle and simulated operator
+// (experiment) may include it. The test reads every backend source's #include lines and fails
+// naming the file and line of any other includer. Task code senses and acts through the robot
+// interface (scene/robot_interface.h) and asks the judge only to score its outcomes.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -26,23 +25,13 @@ const std::set<std::string>& AllowedModules() {
   return modules;
 }
 
-// Files that read the truth today although they decide. Picks and drives of a perceived object
-// (PickRequest::perceived_object, the page's and the experiment's) no longer do; what is left
-// is the legacy pick by object name (tests, `tandem pick --object`) and the compliant actions,
-// each to move onto the world model.
-const std::map<std::string, std::string>& KnownTruthReaders() {
+// The sensor simulation's feed (sim/sensor_scene.h): the simulator renders its physics state
+// as the robot's camera, so the code that hands that state to the renderer includes it; nothing
+// else outside sim may.
+constexpr char kSensorFeed[] = "#include \"sim/sensor_scene.h\"";
+const std::map<std::string, std::string>& SensorFeedIncluders() {
   static const std::map<std::string, std::string> files = {
-      {"task/compliant_grasp.cc",
-       "compliant actions plan on the true scene; the drop check (judge)"},
-      {"task/compliant_push.cc",
-       "compliant actions plan on the true scene; the moved check (judge)"},
-      {"task/compliant_runner.cc", "compliant actions plan on the true scene; the acted-on object"},
-      {"task/pick_execution.cc",
-       "named-object picks plan on the truth; where the object is (judge)"},
-      {"task/pick_runner.cc",
-       "named-object picks believe the true pose (perceived_object does not)"},
-      {"task/pick_stages.cc", "named-object picks' lift check and place aim; the judge"},
-      {"task/robot_executor.cc", "the world state the page draws (the simulated world's view)"},
+      {"task/robot_executor.cc", "publishes the physics state to the simulated camera's renderer"},
   };
   return files;
 }
@@ -60,9 +49,15 @@ TEST(TruthDoor, OnlyTheJudgeTheExperimentsAndKnownReadersIncludeTheTruth) {
     std::ifstream in(e.path());
     std::string line;
     for (int n = 1; std::getline(in, line); ++n) {
+      if (line.rfind(kSensorFeed, 0) == 0 && !AllowedModules().contains(module) &&
+          !SensorFeedIncluders().contains(rel)) {
+        ADD_FAILURE() << "backend/" << rel << ":" << n << ": " << line
+                      << "\n  rule: only the robot executor hands the physics state to the "
+                         "simulated camera (sim/sensor_scene.h); decide from the world model";
+      }
       if (line.rfind(kDoor, 0) != 0) continue;
       seen.insert(rel);
-      if (AllowedModules().contains(module) || KnownTruthReaders().contains(rel)) continue;
+      if (AllowedModules().contains(module)) continue;
       ADD_FAILURE() << "backend/" << rel << ":" << n << ": " << line
                     << "\n  rule: only the judge (sim), the experiments' scoring and simulated "
                        "operator (experiment) and the page's labelled truth overlay read the "
@@ -71,12 +66,9 @@ TEST(TruthDoor, OnlyTheJudgeTheExperimentsAndKnownReadersIncludeTheTruth) {
     }
   }
   EXPECT_GT(files, 100) << "the sources were not found under " << backend;
-  for (const auto& [file, why] : KnownTruthReaders()) {
-    if (!seen.contains(file)) {
-      ADD_FAILURE() << "backend/" << file << " is listed as a known truth reader (" << why
-                    << ") but no longer includes sim/ground_truth.h: remove it from the list";
-    }
-  }
+  // The door is used: the judge and the experiments read it.
+  EXPECT_TRUE(seen.contains("sim/outcome_judge.cc"));
+  EXPECT_TRUE(seen.contains("experiment/oracle_world.cc"));
 }
 
 }  // namespace

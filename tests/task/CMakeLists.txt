@@ -4,10 +4,10 @@
 # (Links app for the outcomes' JSON, which app owns.)
 tandem_add_test(pick_runner_test LABELS integration slow
   SOURCES pick_runner_test.cc
-  LIBS tandem::task tandem::app)
+  LIBS tandem::task tandem::app tandem::experiment)
 tandem_add_test(robot_executor_test LABELS integration slow
   SOURCES robot_executor_test.cc
-  LIBS tandem::task)
+  LIBS tandem::task tandem::experiment)
 # Issue 9: recovery motions (home, gripper, jog), job state after failures, compliant previews.
 tandem_add_test(recovery_test LABELS integration slow
   SOURCES recovery_test.cc
@@ -16,7 +16,8 @@ tandem_add_test(recovery_test LABELS integration slow
 # Issue 10, item 2: every default-scene object picked under three seeds and judged as a whole
 # (placed, released, nothing disturbed), run as one process in shuffled order.
 add_executable(pick_outcome_test pick_outcome_test.cc)
-target_link_libraries(pick_outcome_test PRIVATE tandem::task GTest::gtest GTest::gtest_main)
+target_link_libraries(pick_outcome_test PRIVATE tandem::task tandem::experiment GTest::gtest
+                      GTest::gtest_main)
 tandem_target_warnings(pick_outcome_test)
 add_test(NAME pick_outcome_shuffled
   COMMAND pick_outcome_test --gtest_shuffle --gtest_random_seed=7)

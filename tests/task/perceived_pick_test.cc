@@ -11,6 +11,7 @@
 #include <cstdio>
 
 #include "../test_utilities/arm_world.h"
+#include "../test_utilities/default_world.h"
 #include "grasp/object_database.h"
 #include "perception/object_fitter.h"
 #include "perception/world_model.h"
@@ -189,6 +190,70 @@ TEST(PerceivedPick, DoesNotKnowOfAPostTheCameraCannotSeeAndTheJudgeReportsTheCol
     std::printf("  minor: %s - %s in %s\n", c.link.c_str(), c.body.c_str(), c.stage.c_str());
   }
   EXPECT_TRUE(hit_minor || hit_major) << "the robot cannot have avoided a post it never saw";
+}
+
+// Issue 12, item 2: the head looks where the arm will move before it moves when the world
+// model has not seen that region. tandem_mm's head first looks away (at the floor beside the
+// robot); the operator places the soup can's model by hand where it stands (as POST
+// /api/v1/world/objects does); the pick finds most of the region around the can unknown, turns
+// the head to it, takes a frame and plans on the new world model, and lifts the can.
+TEST(PerceivedPick, LooksAtTheUnknownRegionAroundTheTargetBeforeTheArmMoves) {
+  const auto w = testing::DefaultWorld::Load();
+  render::RenderThread render(render::RendererParams{});
+  scene::Scene can_only = w.scene;
+  std::erase_if(can_only.objects, [](const scene::SceneObject& o) { return o.name != "soup_can"; });
+  const grasp::ObjectDatabase db = grasp::ObjectDatabase::FromScene(can_only);
+  PickRunner runner(w.scene, *w.robot, w.q_home, PickRunnerParamsFor(*w.robot));
+  runner.Settle();
+  const HeadOutcome away = runner.PointHead({0.3, -1.6, 0.0});
+  ASSERT_TRUE(away.success()) << away.reason;
+
+  const sensor::HeadCamera camera(w.scene, *w.robot, render, sensor::RgbdCameraParams::Kinect());
+  perception::WorldModel model;
+  int frames = 0;
+  auto look = [&](const std::vector<double>& q) {
+    Snapshot snap = camera.Capture(q, sim::TrueObjectPoses(runner.world()), true, 5 + frames);
+    snap.id = "snap-" + std::to_string(++frames);
+    model.Update(snap, scene::RobotBodyBoxes(*w.robot, q, w.scene.robot.X_WB, 0.03));
+    return PlanningWorldFrom(model, db, w.scene.robot);
+  };
+  look(runner.world().joint_positions());
+  int can = -1;
+  for (size_t i = 0; i < w.scene.objects.size(); ++i) {
+    if (w.scene.objects[i].name == "soup_can") can = static_cast<int>(i);
+  }
+  ASSERT_GE(can, 0);
+  const int id = model.AddObject(PerceivedFit(
+      *db.Find("soup_can"), sim::TrueObjectPoses(runner.world())[can], 1.0, "operator"));
+  runner.SetPlanningWorld(PlanningWorldFrom(model, db, w.scene.robot));
+  LookHooks hooks;
+  hooks.unknown_fraction = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+    return model.UnknownFraction(lo, hi);
+  };
+  hooks.look = [&](const std::vector<double>& q) { return std::optional(look(q)); };
+  runner.SetLook(hooks);
+
+  PickRequest r;
+  r.perceived_object = id;
+  const PickOutcome o = runner.Run(r);
+  ASSERT_TRUE(o.look.has_value());
+  std::printf("look: unknown %.2f -> %.2f, head %s (pan %.2f, tilt %.2f); pick %s: %s\n",
+              o.look->unknown_before, o.look->unknown_after, StatusName(o.look->head.status),
+              o.look->head.pan_rad, o.look->head.tilt_rad, StatusName(o.status), o.reason.c_str());
+  EXPECT_GT(o.look->unknown_before, 0.5) << "the head looked away: the region was unknown";
+  EXPECT_TRUE(o.look->looked);
+  EXPECT_EQ(o.look->head.status, HeadStatus::kDone) << o.look->head.reason;
+  EXPECT_LT(o.look->unknown_after, 0.5);
+  EXPECT_LT(o.look->unknown_after, o.look->unknown_before - 0.3);
+  EXPECT_EQ(frames, 2) << "one frame before, one taken by the look";
+  EXPECT_TRUE(o.lifted) << o.reason;
+  EXPECT_EQ(o.object, "soup_can");
+  // A second pick of the same region finds it known and does not look again.
+  runner.SetPlanningWorld(PlanningWorldFrom(model, db, w.scene.robot));
+  const PickOutcome again = runner.Run(r);
+  ASSERT_TRUE(again.look.has_value());
+  EXPECT_FALSE(again.look->looked);
+  EXPECT_EQ(frames, 2);
 }
 
 }  // namespace

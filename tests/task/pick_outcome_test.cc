@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "../test_utilities/default_world.h"
+#include "experiment/oracle_world.h"
 #include "sim/ground_truth.h"
 #include "task/pick_runner.h"
 
@@ -37,10 +38,16 @@ struct Floor {
  */
 const std::map<std::string, Floor>& Floors() {
   static const std::map<std::string, Floor> kFloors = {
-      {"soup_can", {3, 3}},   {"white_bowl", {3, 3}}, {"coffee_creamer", {3, 3}},
+      {"soup_can", {3, 3}},
+      // Since the pick carries the object where the hand closed on it (the robot's belief, no
+      // longer physics' pose re-read on the way; issue 12), a slip in the hand is a place miss:
+      {"white_bowl", {3, 2}},      // seed 2 sets it down 12.9 cm off
+      {"coffee_creamer", {3, 2}},  // seed 1 sets it down 8.4 cm off
+      // seed 1: held by its edge the saucer swings in the hand; set down where the robot
+      // believes it hangs, it stays on the fingers.
+      {"saucer", {3, 2}},
       {"red_glass", {3, 2}},   // seed 1 sets it down 4.1 cm from where it stood
       {"coffee_cup", {3, 2}},  // seed 1: the cup hangs on a finger at the release
-      {"saucer", {2, 2}},      // seed 2: the edge grasp slips before the lift
       {"wood_bowl", {3, 1}},   // seeds 2, 3: no IK for the carry pose after the drive
       {"wine_glass", {3, 0}},  // stays wedged between the opened fingers at the release
   };
@@ -57,11 +64,11 @@ struct Judged {
 
 Judged PickAndJudge(const Loaded& w, const std::string& name, uint64_t seed) {
   PickRunner runner(w.scene, *w.robot, w.q_home);  // a fresh world per pick
-  const int target = runner.FindObject(name);
+  const int target = experiment::OracleObjectIndex(runner, name);
   EXPECT_GE(target, 0) << name;
   const auto before = sim::TrueObjectPoses(runner.world());
   PickRequest request;
-  request.object = name;
+  request.perceived_object = experiment::OraclePick(runner, name).value().perceived_object;
   request.drive_if_needed = true;  // the back row is beyond reach from where the base stands
   request.seed = seed;
   Judged j;

@@ -13,6 +13,7 @@
 
 #include "../test_utilities/default_world.h"
 #include "app/wire_outcomes.h"
+#include "experiment/oracle_world.h"
 #include "scene/kinematics.h"
 #include "scene/scene_robot.h"
 #include "sim/collision_checker.h"
@@ -54,7 +55,7 @@ TEST(PickRunnerTest, EachHouseholdObjectOfTheDefaultSceneIsLifted) {
     const bool back_row = object.X_WO.translation().x() > 0.75;
     PickRunner runner(w.scene, *w.robot, w.q_home);  // a fresh world per object
     PickRequest request;
-    request.object = object.name;
+    request.perceived_object = experiment::OraclePick(runner, object.name).value().perceived_object;
     request.drive_if_needed = true;
     const PickOutcome o = runner.Run(request);
     Print(o);
@@ -80,7 +81,8 @@ TEST(PickRunnerTest, EachHouseholdObjectOfTheDefaultSceneIsLifted) {
                        o.base.x_m);
     }
     if (o.grasp_index >= 0) {
-      const auto g = runner.Grasps(runner.FindObject(object.name))[o.grasp_index];
+      const auto g = experiment::OracleGrasps(
+          runner, experiment::OracleObjectIndex(runner, object.name))[o.grasp_index];
       std::printf(
           "    grasp %s at z_O %.3f m, width %.1f mm, approach_O (%.2f %.2f %.2f), score %.2f\n",
           g.kind.c_str(), g.X_OG.translation().z(), 1e3 * g.width_m, g.approach_O().x(),
@@ -131,6 +133,8 @@ double Joint(const Loaded& w, const std::vector<double>& q, const char* name) {
 TEST(PickRunnerTest, DriveIntoTheTableIsBlockedAndLeavesTheRobotWhereItStopped) {
   const Loaded w = LoadDefault();
   PickRunner runner(w.scene, *w.robot, w.q_home);
+  // The table known from the truth (the oracle): the drive's checks are the planning world's.
+  runner.SetPlanningWorld(experiment::OraclePlanningWorld(runner));
   DriveRequest request;
   request.base = planning::BasePose{0.9, 0.0, 0.0};  // the base origin under the table's middle
   int ticks = 0;
@@ -174,7 +178,7 @@ TEST(PickRunnerTest, CancelStopsTheBaseWithinOneTickAndTheNextDriveGoesOn) {
   PickRunner runner(w.scene, *w.robot, w.q_home);
   const CancelToken cancel = CancelToken::Make();
   DriveRequest request;
-  request.reach_object = "wood_bowl";
+  request.reach_perceived = experiment::OraclePick(runner, "wood_bowl").value().perceived_object;
   std::vector<double> q_at_cancel;
   int ticks = 0;
   const DriveOutcome d = runner.Drive(request, cancel, [&](const PickProgress& p) {
@@ -200,7 +204,7 @@ TEST(PickRunnerTest, CancelStopsTheBaseWithinOneTickAndTheNextDriveGoesOn) {
 TEST(PickRunnerTest, HeadLooksAtAnObjectInPhysics) {
   const Loaded w = LoadDefault();
   PickRunner runner(w.scene, *w.robot, w.q_home);
-  const int bowl = runner.FindObject("white_bowl");
+  const int bowl = experiment::OracleObjectIndex(runner, "white_bowl");
   const Eigen::Vector3d p_W = sim::TrueObjectPoses(runner.world())[bowl].translation();
   int ticks = 0;
   const HeadOutcome h = runner.PointHead(p_W, {}, [&](const PickProgress& p) {
@@ -227,7 +231,7 @@ TEST(PickRunnerTest, BadDriveRequestsAndNoDriveAreStatuses) {
   PickRunner runner(w.scene, *w.robot, w.q_home);
   DriveRequest both;
   both.base = planning::BasePose{0.1, 0, 0};
-  both.reach_object = "wood_bowl";
+  both.reach_perceived = 0;
   EXPECT_EQ(runner.Drive(both).status, task::DriveStatus::kInvalidRequest);
   EXPECT_EQ(runner.Drive(DriveRequest{}).status, task::DriveStatus::kInvalidRequest);
   DriveRequest nan;
@@ -236,27 +240,27 @@ TEST(PickRunnerTest, BadDriveRequestsAndNoDriveAreStatuses) {
   EXPECT_EQ(n.status, task::DriveStatus::kInvalidRequest);
   EXPECT_NE(n.reason.find("x_m"), std::string::npos) << n.reason;
   DriveRequest teapot;
-  teapot.reach_object = "teapot";
+  teapot.reach_perceived = 4711;
   const DriveOutcome t = runner.Drive(teapot);
   EXPECT_EQ(t.status, task::DriveStatus::kUnknownObject);
-  EXPECT_NE(t.reason.find("reach_object"), std::string::npos) << t.reason;
+  EXPECT_NE(t.reason.find("reach_perceived"), std::string::npos) << t.reason;
   EXPECT_DOUBLE_EQ(runner.base_pose().x_m, 0.0);
 }
 
 TEST(PickRunnerTest, GraspFiveCentimetresToTheSideReportsFailure) {
   const Loaded w = LoadDefault();
   PickRunner runner(w.scene, *w.robot, w.q_home);
-  const int can = runner.FindObject("soup_can");
+  const int can = experiment::OracleObjectIndex(runner, "soup_can");
   ASSERT_GE(can, 0);
   // The can's best grasp (from above, reachable: the other tests pick with it), moved 5 cm
   // along its closing axis: one finger comes down on the can's lid instead of beside it.
-  const auto grasps = runner.Grasps(can);
+  const auto grasps = experiment::OracleGrasps(runner, can);
   ASSERT_FALSE(grasps.empty());
   const grasp::GraspCandidate* side = &grasps[0];
   Eigen::Isometry3d X_WG = w.scene.objects[can].X_WO * side->X_OG;
   X_WG.translation() += 0.05 * X_WG.linear().col(1);
   PickRequest request;
-  request.object = "soup_can";
+  request.perceived_object = experiment::OraclePick(runner, "soup_can").value().perceived_object;
   request.X_WG = X_WG;
   request.opening_m = side->pregrasp_opening_m;
   const PickOutcome o = runner.Run(request);
@@ -272,7 +276,7 @@ TEST(PickRunnerTest, PlaceEndsWithinThreeCentimetresOfTheTarget) {
   const Loaded w = LoadDefault();
   PickRunner runner(w.scene, *w.robot, w.q_home);
   PickRequest request;
-  request.object = "soup_can";
+  request.perceived_object = experiment::OraclePick(runner, "soup_can").value().perceived_object;
   request.place_xy_W = Eigen::Vector2d(0.55, -0.20);  // a free spot nearer the robot
   const PickOutcome o = runner.Run(request);
   Print(o);
@@ -281,7 +285,8 @@ TEST(PickRunnerTest, PlaceEndsWithinThreeCentimetresOfTheTarget) {
   EXPECT_TRUE(o.upright);
   EXPECT_LE(o.place_error_m, 0.03);
   const Eigen::Vector3d p =
-      sim::TrueObjectPoses(runner.world())[runner.FindObject("soup_can")].translation();
+      sim::TrueObjectPoses(runner.world())[experiment::OracleObjectIndex(runner, "soup_can")]
+          .translation();
   EXPECT_LE((p.head<2>() - *request.place_xy_W).norm(), 0.03);
   // The outcome JSON carries what the CLI prints.
   const std::string json = app::PickOutcomeJson(o).dump(2);
@@ -294,13 +299,16 @@ TEST(PickRunnerTest, PlaceEndsWithinThreeCentimetresOfTheTarget) {
 TEST(PickRunnerTest, UnknownObjectAndGraspOutOfRangeAreStatusesNamingTheField) {
   const Loaded w = LoadDefault();
   PickRunner runner(w.scene, *w.robot, w.q_home);
-  PickRequest request;
-  request.object = "teapot";
+  PickRequest request;  // no object at all
   PickOutcome o = runner.Run(request);
   EXPECT_EQ(o.status, task::PickStatus::kUnknownObject);
-  EXPECT_NE(o.reason.find("object"), std::string::npos) << o.reason;
-  EXPECT_NE(o.reason.find("soup_can"), std::string::npos) << o.reason;  // lists what exists
-  request.object = "soup_can";
+  EXPECT_NE(o.reason.find("perceived_object"), std::string::npos) << o.reason;
+  request.perceived_object = 4711;  // not in the planning world
+  o = runner.Run(request);
+  EXPECT_EQ(o.status, task::PickStatus::kUnknownObject);
+  EXPECT_NE(o.reason.find("perceived_object: no object 4711"), std::string::npos) << o.reason;
+  EXPECT_FALSE(experiment::OraclePick(runner, "teapot").has_value());
+  request.perceived_object = experiment::OraclePick(runner, "soup_can").value().perceived_object;
   request.grasp_index = 100000;
   o = runner.Run(request);
   EXPECT_EQ(o.status, task::PickStatus::kNoGrasps);
@@ -315,7 +323,7 @@ TEST(PickRunnerTest, CancelStopsTheArmWithinOneTick) {
   int ticks = 0;
   std::vector<double> q_at_cancel;
   PickRequest request;
-  request.object = "soup_can";
+  request.perceived_object = experiment::OraclePick(runner, "soup_can").value().perceived_object;
   const PickOutcome o = runner.Run(request, cancel, [&](const PickProgress& p) {
     if (p.stage == planning::PickStage::kPregrasp && ++ticks == 20) {
       cancel.Cancel();

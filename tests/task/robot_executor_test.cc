@@ -12,6 +12,7 @@
 #include <set>
 
 #include "../test_utilities/default_world.h"
+#include "experiment/oracle_world.h"
 #include "scene/scene_robot.h"
 
 namespace tandem::task {
@@ -22,6 +23,15 @@ namespace {
 
 using Loaded = tandem::testing::DefaultWorld;
 Loaded LoadDefault() { return Loaded::Load(); }
+
+// A pick job of scene object `name` planned on the oracle (experiment/oracle_world.h): the
+// truth of a runner of the same scene, settled as the executor's.
+void OracleJob(const Loaded& w, JobRequest& r, const std::string& name) {
+  task::PickRunner runner(w.scene, *w.robot, w.q_home);
+  r.pick.perceived_object = experiment::OraclePick(runner, name).value().perceived_object;
+  r.planning = std::make_shared<const task::PlanningWorld>(runner.planning_world());
+  r.model = name;
+}
 
 /** Records what the executor reports, and lets a test wait for a condition on it. */
 struct Recorder {
@@ -77,7 +87,7 @@ TEST(RobotExecutorTest, PickRunsReportsStagesAndTheWorldShowsTheObjectMoved) {
   Recorder rec;
   RobotExecutor ex(w.scene, *w.robot, w.q_home, FastParams(), rec.JobFn(), rec.WorldFn());
   JobRequest r;
-  r.pick.object = "soup_can";
+  OracleJob(w, r, "soup_can");
   r.pick.place_xy_W = Eigen::Vector2d(0.55, -0.20);
   const JobInfo queued = ex.Submit(r);
   EXPECT_EQ(queued.state, JobState::kQueued);
@@ -116,7 +126,7 @@ TEST(RobotExecutorTest, ConfirmFirstPreviewsThenRunsThePreviewedGraspAndCancelLe
   Recorder rec;
   RobotExecutor ex(w.scene, *w.robot, w.q_home, FastParams(), rec.JobFn(), rec.WorldFn());
   JobRequest r;
-  r.pick.object = "coffee_cup";
+  OracleJob(w, r, "coffee_cup");
   r.confirm_first = true;
   // A preview that is cancelled: the robot never moves.
   const JobInfo a = ex.Submit(r);
@@ -168,7 +178,7 @@ TEST(RobotExecutorTest, EStopStopsWithinOneTickRefusesJobsAndCancelledRobotCanPi
   params.world_rate_hz = 1e6;  // every control tick publishes: the test counts ticks
   RobotExecutor ex(w.scene, *w.robot, w.q_home, params, rec.JobFn(), rec.WorldFn());
   JobRequest r;
-  r.pick.object = "soup_can";
+  OracleJob(w, r, "soup_can");
   const JobInfo a = ex.Submit(r);
   const JobInfo queued = ex.Submit(r);  // waits behind a
   ASSERT_TRUE(rec.WaitFor(
@@ -210,16 +220,23 @@ TEST(RobotExecutorTest, BadRequestsAreRefusedNamingTheField) {
   Recorder rec;
   RobotExecutor ex(w.scene, *w.robot, w.q_home, params, rec.JobFn());
   JobRequest r;
-  r.pick.object = "teapot";
   try {
-    ex.Submit(r);
-    ADD_FAILURE() << "unknown object accepted";
+    ex.Submit(r);  // names no object
+    ADD_FAILURE() << "a pick of no object accepted";
   } catch (const ServiceError& e) {
     EXPECT_EQ(e.code(), "invalid_field");
-    EXPECT_EQ(e.field(), "object");
-    EXPECT_NE(std::string(e.what()).find("soup_can"), std::string::npos) << e.what();
+    EXPECT_EQ(e.field(), "perceived_object");
   }
-  r.pick.object = "soup_can";
+  OracleJob(w, r, "soup_can");
+  r.pick.perceived_object = 4711;
+  try {
+    ex.Submit(r);
+    ADD_FAILURE() << "an object outside the job's planning world accepted";
+  } catch (const ServiceError& e) {
+    EXPECT_EQ(e.field(), "perceived_object");
+    EXPECT_NE(std::string(e.what()).find("4711"), std::string::npos) << e.what();
+  }
+  OracleJob(w, r, "soup_can");
   r.confirm_first = true;  // holds the robot while awaiting
   const JobInfo holding = ex.Submit(r);
   ASSERT_TRUE(rec.WaitFor(
