@@ -54,7 +54,7 @@ export function createConnectionActions(ctx, deps) {
       const last = list.snapshots.at(-1);
       if (last && !store.get().snapshot) dispatch({ type: 'snapshot/taken', snapshot: last });
       dispatch({ type: 'action', action: 'connected' });
-      log(`connected · ${w.scene.name}, ${w.scene.objects.length} objects, ${w.source} camera ${w.camera.width}×${w.camera.height}`, 'ok');
+      log(`connected · ${w.scene.name}, ${w.source} camera ${w.camera.width}×${w.camera.height}`, 'ok');
     } catch (e) {
       reportError(messageOf(e));
     }

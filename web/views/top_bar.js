@@ -38,7 +38,7 @@ export class TopBar {
     const w = s.workstation;
     this.sceneName.textContent = w ? w.scene.name : '—';
     this.sceneMeta.textContent = w
-      ? `${w.robot.name} · ${w.scene.objects.length} objects · table ${w.scene.table.height_m.toFixed(2)} m · ${w.source}`
+      ? `${w.robot.name} · ${w.source}`
       : '';
     const c = describeConnection(s.connection, nowMs);
     this.conn.dataset.tone = c.tone;
