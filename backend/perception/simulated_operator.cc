@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/distance_transform.h"
 #include "common/stopwatch.h"
 
 namespace tandem::perception {
@@ -21,40 +22,6 @@ void CheckSameSize(const Image<uint8_t>& mask, const Image<uint8_t>& truth) {
         std::to_string(mask.channels()) + " but truth is " + std::to_string(truth.width()) + "x" +
         std::to_string(truth.height()) + "x" + std::to_string(truth.channels()) +
         " (both must be 1-channel of one size)");
-  }
-}
-
-// Squared Euclidean distance transform of a sampled function in 1-D (Felzenszwalb and
-// Huttenlocher, "Distance Transforms of Sampled Functions", 2012): d[q] = min_p (q - p)^2 + f[p]
-// over the lower envelope of the parabolas rooted at every p. Integer inputs give exact
-// integer outputs; the envelope's breakpoints are doubles.
-void SquaredDistance1d(const int64_t* f, int n, int64_t stride_f, int64_t* d, int64_t stride_d,
-                       int* v, double* z) {
-  auto s_at = [&](int q, int p) {
-    return (static_cast<double>(f[q * stride_f] + int64_t{q} * q) -
-            static_cast<double>(f[p * stride_f] + int64_t{p} * p)) /
-           (2.0 * (q - p));
-  };
-  int k = 0;
-  v[0] = 0;
-  z[0] = -std::numeric_limits<double>::infinity();
-  z[1] = std::numeric_limits<double>::infinity();
-  for (int q = 1; q < n; ++q) {
-    double s = s_at(q, v[k]);
-    while (s <= z[k]) {
-      --k;
-      s = s_at(q, v[k]);
-    }
-    ++k;
-    v[k] = q;
-    z[k] = s;
-    z[k + 1] = std::numeric_limits<double>::infinity();
-  }
-  k = 0;
-  for (int q = 0; q < n; ++q) {
-    while (z[k + 1] < q) ++k;
-    const int64_t dq = q - v[k];
-    d[q * stride_d] = dq * dq + f[v[k] * stride_f];
   }
 }
 

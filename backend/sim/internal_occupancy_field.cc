@@ -4,40 +4,12 @@
 #include <cmath>
 #include <limits>
 
+#include "common/distance_transform.h"
+
 namespace tandem::sim::internal {
 namespace {
 
 constexpr double kFar = 1e20;  // "no voxel": large and finite, as the transform needs
-
-/**
- * Felzenszwalb & Huttenlocher's 1D squared distance transform: d[q] = min_p (q - p)^2 + f[p],
- * the lower envelope of the parabolas rooted at each sample.
- */
-void Transform1d(const double* f, int n, double* d, std::vector<int>& v, std::vector<double>& z) {
-  v.assign(n, 0);
-  z.assign(n + 1, 0);
-  int k = 0;
-  z[0] = -std::numeric_limits<double>::infinity();
-  z[1] = std::numeric_limits<double>::infinity();
-  for (int q = 1; q < n; ++q) {
-    auto meet = [&](int p) {
-      return ((f[q] + static_cast<double>(q) * q) - (f[p] + static_cast<double>(p) * p)) /
-             (2.0 * (q - p));
-    };
-    double s = meet(v[k]);
-    while (s <= z[k]) s = meet(v[--k]);
-    ++k;
-    v[k] = q;
-    z[k] = s;
-    z[k + 1] = std::numeric_limits<double>::infinity();
-  }
-  k = 0;
-  for (int q = 0; q < n; ++q) {
-    while (z[k + 1] < q) ++k;
-    const double dq = q - v[k];
-    d[q] = dq * dq + f[v[k]];
-  }
-}
 
 }  // namespace
 
@@ -62,24 +34,24 @@ OccupancyField::OccupancyField(const std::vector<Eigen::Vector3d>& centers_W, do
   }
   // Separable: along x, then y, then z (squared distances in cells).
   const int longest = n_.maxCoeff();
-  std::vector<double> line(longest), out(longest), zbuf;
-  std::vector<int> vbuf;
+  std::vector<double> line(longest), out(longest), zbuf(longest + 1);
+  std::vector<int> vbuf(longest);
   for (int z = 0; z < n_.z(); ++z)
     for (int y = 0; y < n_.y(); ++y) {
       double* row = &f[at(0, y, z)];
-      Transform1d(row, n_.x(), out.data(), vbuf, zbuf);
+      SquaredDistance1d(row, n_.x(), 1, out.data(), 1, vbuf.data(), zbuf.data());
       std::copy(out.begin(), out.begin() + n_.x(), row);
     }
   for (int z = 0; z < n_.z(); ++z)
     for (int x = 0; x < n_.x(); ++x) {
       for (int y = 0; y < n_.y(); ++y) line[y] = f[at(x, y, z)];
-      Transform1d(line.data(), n_.y(), out.data(), vbuf, zbuf);
+      SquaredDistance1d(line.data(), n_.y(), 1, out.data(), 1, vbuf.data(), zbuf.data());
       for (int y = 0; y < n_.y(); ++y) f[at(x, y, z)] = out[y];
     }
   for (int y = 0; y < n_.y(); ++y)
     for (int x = 0; x < n_.x(); ++x) {
       for (int z = 0; z < n_.z(); ++z) line[z] = f[at(x, y, z)];
-      Transform1d(line.data(), n_.z(), out.data(), vbuf, zbuf);
+      SquaredDistance1d(line.data(), n_.z(), 1, out.data(), 1, vbuf.data(), zbuf.data());
       for (int z = 0; z < n_.z(); ++z) f[at(x, y, z)] = out[z];
     }
   dist_m_.resize(total);
