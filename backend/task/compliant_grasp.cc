@@ -79,7 +79,7 @@ bool CompliantRun::Lift() {
   out_.lifted = held_ >= 0;
   // The robot's own check, as a pick's: the fingers stopped short of closing, or the wrist
   // carries a load.
-  if (!Holding()) {
+  if (!m_.Holding()) {
     return Fail(CompliantStatus::kGraspFailed,
                 "the fingers closed to " + Num(2e3 * m_.Now()[m_.finger_q]) + " mm and the " +
                     "wrist carries " + Num(m_.io->WristWrench().force_N.norm()) +
@@ -102,7 +102,7 @@ bool CompliantRun::Transport() {
     how = "planned: " + error;
     break;
   }
-  if (!Holding()) {
+  if (!m_.Holding()) {
     return Fail(CompliantStatus::kGraspFailed,
                 "the object slipped out of the hand during the transport (the fingers closed)");
   }

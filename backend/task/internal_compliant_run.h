@@ -96,14 +96,6 @@ class CompliantRun {
     ph.peak_force_N = std::max(ph.peak_force_N, m_.io->WristWrench().force_N.norm());
     out_.peak_support_force_N = std::max(out_.peak_support_force_N, m_.judge->support_force_N());
   }
-  /**
-   * The robot's own "something is in the hand": the fingers stopped short of closing (the
-   * finger encoder) or the wrist carries a load (the F/T sensor), as PickRunner's lift check.
-   */
-  bool Holding() const {
-    return m_.Now()[m_.finger_q] > m_.p.held_min_finger_m ||
-           m_.io->WristWrench().force_N.norm() > m_.p.held_min_load_N;
-  }
   /** Holds the desired pose for a tick (the fingers or the world move). */
   bool Hold() { return ServoTick(Eigen::Vector3d::Zero()); }
 

@@ -230,6 +230,15 @@ struct PickRunner::Impl {
                     const Eigen::Vector3d& p_W_target, bool& lifted);
   std::vector<double> Now() const { return io->joint_positions(); }
   /**
+   * The robot's own "something is in the hand", for a pick's lift and a compliant grasp's
+   * lift and transport: the fingers stopped short of closing (the finger encoder), or the
+   * wrist carries a load (the F/T sensor: a thin edge held between closed fingers).
+   */
+  bool Holding() const {
+    return Now()[finger_q] > p.held_min_finger_m ||
+           io->WristWrench().force_N.norm() > p.held_min_load_N;
+  }
+  /**
    * A state the planner takes no start in (folded onto itself, touching an object): the
    * joints go straight toward `home`, a little each tick, until `valid` accepts the state (at
    * most 2 s). Returns what it did ("" when the state was valid). motion_runner.cc.

@@ -91,14 +91,12 @@ bool PickRunner::Impl::LiftAndCheck() {
   const auto lift = planner->PlanLinear(PickStage::kLift, Now(), {0, 0, p.plan.lift_m},
                                         ContactMode::kTouchTarget, Validity(), cancel);
   if (PlanFailed(lift) || !Execute(lift)) return false;
-  // The robot's own checks: the fingers stopped short of closing (the finger encoder), or the
-  // wrist carries a load after the lift (the F/T sensor: a thin edge held between closed
-  // fingers). The judge's (physics: the object up and in both fingers) is the outcome's.
+  // The robot's own check decides (Holding); the judge's (physics: the object up and in both
+  // fingers) is the outcome's.
+  out->lifted = target >= 0 && judge->ObjectLifted(target, p.lift_success_m);
+  if (Holding()) return true;
   const double finger_m = Now()[finger_q];
   const double load_N = io->WristWrench().force_N.norm();
-  const bool held = finger_m > p.held_min_finger_m || load_N > p.held_min_load_N;
-  out->lifted = target >= 0 && judge->ObjectLifted(target, p.lift_success_m);
-  if (held) return true;
   Stage(PickStage::kLift).status = StageStatus::kGraspFailed;
   out->status = PickStatus::kGraspFailed;
   out->reason = "lift: the fingers closed to " + internal::Num(2e3 * finger_m) + " mm and the " +
