@@ -47,9 +47,10 @@ const std::vector<Command>& Commands() {
        "               --out MASK.png\n"
        "Graph cut on color and range (paper 000, sec. V). --strokes: a JSON list, possibly\n"
        "empty, of {\"label\": \"fg\"|\"bg\", \"radius_px\": R, \"points\": [[x, y], ...]}\n"
-       "(pixel centers at integers). --cloud: an organized PCD (gives color and depth; --color\n"
-       "then overrides its color). --snapshot: a folder `tandem snapshot` wrote. --mode\n"
-       "defaults to color+range with depth, else color.\n"
+       "(pixel centers at integers). IMG: PNG, JPEG, BMP, TIFF or PPM, told by content.\n"
+       "--cloud: an organized PCD (gives color and depth; --color then overrides its color).\n"
+       "--snapshot: a folder `tandem snapshot` wrote. --mode defaults to color+range with\n"
+       "depth, else color.\n"
        "Writes the mask (255 = object, 0 elsewhere) and prints a JSON summary with timings.\n"
        "Exit 1 when the rectangle leaves no background or a file is bad (message names it).",
        RunSegment},

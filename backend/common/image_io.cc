@@ -4,6 +4,7 @@
 #include <turbojpeg.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -222,6 +223,9 @@ ImageRgb8 ReadColorImage(const std::filesystem::path& path) {
   const std::vector<uint8_t> bytes = ReadFileBytes(path);
   try {
     if (bytes.size() >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8) return DecodeJpeg(bytes);
+    static constexpr uint8_t kPngMagic[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+    if (bytes.size() < 8 || !std::equal(kPngMagic, kPngMagic + 8, bytes.begin()))
+      return DecodeImageAnyFormat(bytes);
     Image<uint8_t> img = DecodePng(bytes);
     if (img.channels() == 3) return img;
     ImageRgb8 rgb(img.width(), img.height(), 3);

@@ -1,5 +1,8 @@
 #pragma once
-/** @file Image encoding and decoding: PNG (libpng) and JPEG (libturbojpeg). */
+/**
+ * @file Image encoding and decoding: PNG (libpng) and JPEG (libturbojpeg) on the live paths;
+ * every other format (BMP, TIFF, PPM, ...) through OpenCV's imgcodecs for files read once.
+ */
 
 #include <cstdint>
 #include <filesystem>
@@ -29,7 +32,17 @@ std::vector<uint8_t> EncodeJpeg(const Image<uint8_t>& image, int quality = 85);
 /** Decodes a JPEG to 3-channel RGB. */
 ImageRgb8 DecodeJpeg(const std::vector<uint8_t>& bytes);
 
-/** Reads a PNG or JPEG file (by content) to 3-channel RGB; gray is expanded, alpha dropped. */
+/**
+ * Decodes any format OpenCV's imgcodecs reads (BMP, TIFF, PPM/PGM, WebP, PNG, JPEG, ...) to
+ * 3-channel 8-bit RGB. Throws std::runtime_error if the bytes are not such an image.
+ */
+ImageRgb8 DecodeImageAnyFormat(const std::vector<uint8_t>& bytes);
+
+/**
+ * Reads an image file (format by content, not by name) to 3-channel RGB; gray is expanded,
+ * alpha dropped. PNG and JPEG by libpng / turbojpeg, anything else by DecodeImageAnyFormat.
+ * Throws std::runtime_error naming the path.
+ */
 ImageRgb8 ReadColorImage(const std::filesystem::path& path);
 
 /** Reads a whole file. Throws std::runtime_error naming the path if it cannot be read. */

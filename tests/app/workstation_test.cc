@@ -198,6 +198,41 @@ TEST(SnapshotCommand, WritesAllFilesAndFailsCleanlyOnBadInput) {
             1);
 }
 
+// Issue 13, item 4: `tandem segment` reads the GrabCut benchmark's BMP images (7 of its 34) and
+// segments them with the benchmark's rectangle: the mask matches the labelled banana.
+TEST(SegmentCommand, AcceptsABmpImageAndSegmentsIt) {
+  const fs::path data = fs::path(TANDEM_SHARED_DATA_DIR) / "grabcut-msrc";
+  if (!fs::exists(data / "images/banana2.bmp")) GTEST_SKIP() << "no GrabCut data";
+  const fs::path out = tandem::testing::UniqueTempDir("ws_segment_bmp");
+  const std::string bin = TANDEM_BIN;
+  const std::string cmd = bin + " segment --color " + (data / "images/banana2.bmp").string() +
+                          " --rect 20,53,581,396 --out " + (out / "mask.png").string() + " > " +
+                          (out / "stdout.txt").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const Image<uint8_t> mask = DecodePng(ReadFileBytes(out / "mask.png"));
+  const Image<uint8_t> truth = DecodePng(ReadFileBytes(data / "gt/banana2.png"));
+  ASSERT_EQ(mask.width(), truth.width());
+  ASSERT_EQ(mask.height(), truth.height());
+  size_t inter = 0, uni = 0;
+  for (size_t i = 0; i < truth.vector().size(); ++i) {
+    if (truth.vector()[i] != 0 && truth.vector()[i] != 255) continue;  // the unlabelled band
+    const bool p = mask.vector()[i] != 0, t = truth.vector()[i] == 255;
+    inter += p && t;
+    uni += p || t;
+  }
+  EXPECT_GT(static_cast<double>(inter) / uni, 0.8);
+  // A file that is no image: exit 1 with the file named.
+  WriteFileText(out / "bad.bmp", "BM not a bitmap");
+  const std::string bad = bin + " segment --color " + (out / "bad.bmp").string() +
+                          " --rect 1,1,5,5 --out " + (out / "m2.png").string() + " > " +
+                          (out / "err.txt").string() + " 2>&1";
+  EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 1);
+  std::ifstream err(out / "err.txt");
+  const std::string text((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("bad.bmp"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(out / "m2.png"));
+}
+
 }  // namespace
 }  // namespace tandem::app
 

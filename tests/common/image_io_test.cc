@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <string>
 
 #include "../test_utilities/temp_dir.h"
 
@@ -73,6 +74,75 @@ TEST(ImageIo, BadDataIsAnError) {
   }
   EXPECT_THROW(DecodeJpeg({0xFF, 0xD8, 0}), std::runtime_error);
   EXPECT_THROW(EncodePng(Image<uint8_t>(4, 4, 2)), std::invalid_argument);
+}
+
+// A binary PPM (P6) written by hand: the simplest of the formats libpng / turbojpeg do not read.
+std::vector<uint8_t> Ppm(const ImageRgb8& img) {
+  const std::string header =
+      "P6\n" + std::to_string(img.width()) + " " + std::to_string(img.height()) + "\n255\n";
+  std::vector<uint8_t> bytes(header.begin(), header.end());
+  bytes.insert(bytes.end(), img.vector().begin(), img.vector().end());
+  return bytes;
+}
+
+// A 24-bit BMP written by hand (BITMAPINFOHEADER, bottom-up rows of BGR padded to 4 bytes).
+std::vector<uint8_t> Bmp(const ImageRgb8& img) {
+  const int row = (3 * img.width() + 3) / 4 * 4;
+  const uint32_t data = static_cast<uint32_t>(row * img.height());
+  std::vector<uint8_t> b(54 + data, 0);
+  auto put32 = [&](size_t at, uint32_t v) {
+    for (int k = 0; k < 4; ++k) b[at + k] = static_cast<uint8_t>(v >> (8 * k));
+  };
+  b[0] = 'B', b[1] = 'M';
+  put32(2, 54 + data);
+  put32(10, 54);
+  put32(14, 40);
+  put32(18, static_cast<uint32_t>(img.width()));
+  put32(22, static_cast<uint32_t>(img.height()));
+  b[26] = 1;
+  b[28] = 24;
+  put32(34, data);
+  for (int v = 0; v < img.height(); ++v) {
+    uint8_t* out = &b[54 + static_cast<size_t>(img.height() - 1 - v) * row];
+    for (int u = 0; u < img.width(); ++u) {
+      for (int c = 0; c < 3; ++c) out[3 * u + c] = img.at(u, v, 2 - c);
+    }
+  }
+  return b;
+}
+
+TEST(ImageIo, BmpAndPpmAreReadByContentWithTheirColorsInRgbOrder) {
+  const auto dir = tandem::testing::UniqueTempDir("image_io_formats");
+  const ImageRgb8 img = Gradient(13, 7);  // 39 bytes a row: BMP pads it to 40
+  // The names lie about the format on purpose: the content decides.
+  WriteFileBytes(dir / "a.bmp", Bmp(img));
+  WriteFileBytes(dir / "b.png", Ppm(img));
+  EXPECT_EQ(ReadColorImage(dir / "a.bmp").vector(), img.vector());
+  EXPECT_EQ(ReadColorImage(dir / "b.png").vector(), img.vector());
+  EXPECT_EQ(DecodeImageAnyFormat(EncodePng(img)).vector(), img.vector());
+  // Not an image of any format: a clear error naming the file.
+  WriteFileText(dir / "c.bmp", "BM but not a bitmap");
+  try {
+    ReadColorImage(dir / "c.bmp");
+    FAIL() << "garbage decoded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("c.bmp"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(DecodeImageAnyFormat({}), std::runtime_error);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ImageIo, TheGrabCutBenchmarksBmpImagesRead) {
+  const std::filesystem::path path =
+      std::filesystem::path(TANDEM_SHARED_DATA_DIR) / "grabcut-msrc/images/banana2.bmp";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is not here";
+  const ImageRgb8 img = ReadColorImage(path);
+  EXPECT_EQ(img.width(), 640);
+  EXPECT_EQ(img.height(), 480);
+  // Not one flat color: the decode produced the photograph.
+  int lo = 255, hi = 0;
+  for (uint8_t c : img.vector()) lo = std::min<int>(lo, c), hi = std::max<int>(hi, c);
+  EXPECT_GT(hi - lo, 100);
 }
 
 TEST(ImageIo, FilesAreWrittenWholeAndReadBack) {
