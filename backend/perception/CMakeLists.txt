@@ -9,6 +9,7 @@ add_library(tandem_perception
   internal_grid_max_flow.cc
   internal_graph_level.cc
   internal_energy.cc
+  internal_depth_cues.cc
   internal_model_fit.cc
   internal_validate.cc
   internal_fit_points.cc

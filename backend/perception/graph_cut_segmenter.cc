@@ -44,6 +44,9 @@ struct SegmentationSession::State {
   DepthImage depth;
   SegmentationParams params;
   internal::DepthRange range;
+  // The support under the current rectangle (range modes), fitted when the rectangle changes.
+  internal::SupportPlane plane;
+  internal::CrossingMap crossing;
   // `fine` holds the complete solution of `last` (labels, models, residual graph).
   bool valid = false;
   SegmentationRequest last;
@@ -70,8 +73,9 @@ void SegmentationSession::State::PrepareLevel(const SegmentationRequest& request
   const auto t0 = Clock::now();
   internal::BuildLevel(color, depth, level_region, request, scale, level);
   internal::SampleOutside(color, depth, level_region.graph, params, level);
+  internal::ComputeDepthCues(plane, crossing, params, level);
   internal::BuildBoundaryTerms(level->use_range ? params.range_smoothness : params.smoothness,
-                               level);
+                               params.range_edge_sigmas, level);
   stats->prepare_ms += MsSince(t0);
 }
 
@@ -104,12 +108,12 @@ Outcome SegmentationSession::State::Iterate(GraphLevel* level, int iterations, F
     if (cancel.cancelled()) return Outcome::kCancelled;
     const auto t0 = Clock::now();
     if (it == 0 && first == FirstStep::kAssignAndLearn)
-      internal::ComputeRegional(models, params.color_mixture_cost, level);
+      internal::ComputeRegional(models, params, level);
     if ((it > 0 || first != FirstStep::kCut) &&
         !internal::LearnModels(params, range, *level, &models)) {
       return Outcome::kEmpty;
     }
-    internal::ComputeRegional(models, params.color_mixture_cost, level);
+    internal::ComputeRegional(models, params, level);
     stats->model_ms += MsSince(t0);
     size_t changed = 0;
     const Outcome o = Cut(level, cancel, &changed);
@@ -142,8 +146,33 @@ Outcome SegmentationSession::State::Initialise(const SegmentationRequest& reques
   const int fine_scale = ScaleFor(area, params.fine_max_px);
   const int scale = std::max(fine_scale, ScaleFor(area, params.coarse_target_px));
   region = internal::ComputeRegion(color, request, fine_scale);
+  const auto t_cues = Clock::now();
+  plane = request.mode != SegmentationMode::kColor && params.support_weight > 0.0
+              ? internal::FitSupportPlane(depth, request.rect)
+              : internal::SupportPlane{};
+  crossing = params.crossing_weight > 0.0
+                 ? internal::FindCrossingSurfaces(depth, plane, request.rect)
+                 : internal::CrossingMap{};
+  stats->prepare_ms += MsSince(t_cues);
   GraphLevel* first = scale > fine_scale ? &coarse : &fine;
   PrepareLevel(request, internal::ComputeRegion(color, request, scale), scale, first);
+  // With a support plane, the initial object is the rectangle less what lies on the support
+  // (GrabCut starts from the whole rectangle, table included).
+  // Not when (nearly) all of it lies on the support: a flat object keeps GrabCut's start.
+  if (plane.valid) {
+    size_t soft = 0, above = 0;
+    for (size_t i = 0; i < first->size(); ++i) {
+      if (first->hard[i] != internal::kSoft || !first->fg[i]) continue;
+      ++soft;
+      above += first->support_fg[i] <= first->support_bg[i];
+    }
+    if (above >= soft / 20) {
+      for (size_t i = 0; i < first->size(); ++i) {
+        if (first->hard[i] == internal::kSoft && first->support_fg[i] > first->support_bg[i])
+          first->fg[i] = 0;
+      }
+    }
+  }
   const auto t0 = Clock::now();
   internal::InitModels(params, range, first, &models);
   stats->model_ms += MsSince(t0);

@@ -47,16 +47,24 @@ void Contrast(const GraphLevel& level, double* beta_c, double* beta_d) {
 
 // B(z_i, z_j) of eqs. (5), (7), (8) for the level's mode; pairs without two valid depths
 // use the color term alone.
-float Boundary(const GraphLevel& level, size_t i, size_t j, float beta_c, float beta_d) {
+// With range_edge_sigmas k > 0 the range term is exp(-|dz| / (k sigma(z))) (sensor noise)
+// instead of eq. (8)'s exp(-beta_d |dz|).
+float Boundary(const GraphLevel& level, size_t i, size_t j, float beta_c, float beta_d,
+               float edge_sigmas) {
   const float bc = std::exp(-beta_c * ColorDistSq(level, i, j));
   if (!level.use_range || level.depth_m[i] <= 0.0f || level.depth_m[j] <= 0.0f) return bc;
-  const float bd = std::exp(-beta_d * std::fabs(level.depth_m[i] - level.depth_m[j]));
+  const float dz = std::fabs(level.depth_m[i] - level.depth_m[j]);
+  const float bd =
+      edge_sigmas > 0.0f
+          ? std::exp(-dz / (edge_sigmas * static_cast<float>(DepthSigma(
+                                              0.5 * (level.depth_m[i] + level.depth_m[j])))))
+          : std::exp(-beta_d * dz);
   return level.mode == SegmentationMode::kRange ? bd : std::sqrt(bc * bc + bd * bd);
 }
 
 }  // namespace
 
-void BuildBoundaryTerms(double smoothness, GraphLevel* level) {
+void BuildBoundaryTerms(double smoothness, double range_edge_sigmas, GraphLevel* level) {
   double beta_c = 0.0, beta_d = 0.0;
   Contrast(*level, &beta_c, &beta_d);
   // Coarse levels (scale > 1) weigh the boundary by 1/scale^2. Geometry says 1/scale (a level
@@ -75,7 +83,8 @@ void BuildBoundaryTerms(double smoothness, GraphLevel* level) {
         if (!InGrid(*level, qx, qy)) continue;
         const size_t j = static_cast<size_t>(qy) * level->width + qx;
         const float dist = (k == 0 || k == 2) ? 1.0f : static_cast<float>(M_SQRT2);
-        const float w = gamma * Boundary(*level, i, j, beta_c, beta_d) / dist;
+        const float w =
+            gamma * Boundary(*level, i, j, beta_c, beta_d, float(range_edge_sigmas)) / dist;
         level->nlink[4 * i + k] = w;
         level->graph.SetEdge(x, y, d, w, w);
       }
@@ -85,7 +94,10 @@ void BuildBoundaryTerms(double smoothness, GraphLevel* level) {
   level->hard_cap = 1.0f + gamma * static_cast<float>(M_SQRT2) * (4.0f + 4.0f / M_SQRT2);
 }
 
-void ComputeRegional(const Models& models, bool mixture, GraphLevel* level) {
+void ComputeRegional(const Models& models, const SegmentationParams& params, GraphLevel* level) {
+  const bool mixture = params.color_mixture_cost, sum = params.range_sum;
+  const float range_weight = static_cast<float>(params.range_weight);
+  const float color_weight = static_cast<float>(params.color_weight);
   const size_t n = level->size();
   level->cost_fg.resize(n);
   level->cost_bg.resize(n);
@@ -101,10 +113,25 @@ void ComputeRegional(const Models& models, bool mixture, GraphLevel* level) {
     rf = std::max(0.0f, rf);
     rb = std::max(0.0f, rb);
     if (level->use_range && level->depth_m[i] > 0.0f) {
-      const float df = models.fg_range.Cost(level->depth_m[i]);
-      const float db = models.bg_range.Cost(level->depth_m[i]);
-      rf = range_only ? df : std::sqrt(rf * rf + df * df);
-      rb = range_only ? db : std::sqrt(rb * rb + db * db);
+      // Eq. (4) with the range term weighted by the depth's reliability r (issue 13); in range
+      // mode an unreliable depth hands over to the color term rather than to nothing.
+      const float r = level->depth_weight.empty() ? 1.0f : level->depth_weight[i];
+      const float df = r * models.fg_range.Cost(level->depth_m[i]);
+      const float db = r * models.bg_range.Cost(level->depth_m[i]);
+      if (range_only) {
+        rf = df + (1.0f - r) * rf;
+        rb = db + (1.0f - r) * rb;
+      } else if (sum) {
+        rf = color_weight * rf + range_weight * df;
+        rb = color_weight * rb + range_weight * db;
+      } else {
+        rf = std::sqrt(rf * rf + df * df);
+        rb = std::sqrt(rb * rb + db * db);
+      }
+    }
+    if (!level->support_fg.empty()) {
+      rf += level->support_fg[i];
+      rb += level->support_bg[i];
     }
     level->cost_fg[i] = rf;
     level->cost_bg[i] = rb;

@@ -5,6 +5,7 @@
  * boundary weights, the models, and the max-flow graph kept for refinement.
  */
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -43,6 +44,9 @@ struct GraphLevel {
   // Background pixels outside the graph, sampled; sample j stands for outside_weight[j]
   // level pixels (times far_background_weight beyond the band).
   std::vector<float> outside_rgb, outside_depth_m, outside_weight;
+  // Depth cues (range modes; empty otherwise): reliability of each depth in [0, 1], and the
+  // support prior's extra cost of labelling the pixel object / background.
+  std::vector<float> depth_weight, support_fg, support_bg;
   float hard_cap = 0.0f;  // terminal capacity of a hard constraint
   GridMaxFlow graph;
   size_t size() const { return static_cast<size_t>(width) * height; }
@@ -71,12 +75,60 @@ std::vector<int> RasterizeHard(const GraphRegion& region, const std::vector<Stro
 void SampleOutside(const ImageRgb8& color, const DepthImage& depth, const PixelRect& graph,
                    const SegmentationParams& params, GraphLevel* level);
 
+// --- internal_depth_cues.cc ---
+/** Axial depth noise of a structured-light sensor at depth z, meters (Nguyen et al. 2012). */
+double DepthSigma(double z_m);
+/**
+ * The support under a rectangle, as a plane in inverse depth: 1 / z = a u + b v + c (a plane in
+ * the camera frame is linear in (u, v) there, so no intrinsics are needed).
+ */
+struct SupportPlane {
+  bool valid = false;
+  double a = 0.0, b = 0.0, c = 0.0;
+  int inliers = 0, points = 0;
+  /** Depth of the plane along pixel (u, v)'s ray; <= 0 where the ray misses it. */
+  double DepthAt(double u, double v) const {
+    const double w = a * u + b * v + c;
+    return w > 1e-6 ? 1.0 / w : 0.0;
+  }
+};
+/**
+ * RANSAC (fixed seed) over the valid depths of `rect` grown by half its size: the plane with
+ * most inliers less the points behind it (a support has little below it; an object's face has
+ * the table behind it), refined by least squares. Invalid if under 15 % of the points fit.
+ */
+SupportPlane FitSupportPlane(const DepthImage& depth, const PixelRect& rect);
+/**
+ * Surfaces above the support that lie mostly outside the rectangle (the rectangle encloses the
+ * object, so such a surface is another object, e.g. one in front of the target): 8-connected
+ * components of "above" pixels, neighbours joined where depth changes by less than the noise
+ * allows, over the rectangle grown by its size on every side (subsampled to ~300k pixels).
+ */
+struct CrossingMap {
+  PixelRect window;  // x, y: first full-resolution pixel; width, height: samples
+  int stride = 1;
+  std::vector<uint8_t> crossing;  // per sample; empty = none known
+  bool At(double u, double v) const {
+    if (crossing.empty()) return false;
+    const int x = static_cast<int>(std::lround((u - window.x) / stride));
+    const int y = static_cast<int>(std::lround((v - window.y) / stride));
+    if (x < 0 || y < 0 || x >= window.width || y >= window.height) return false;
+    return crossing[static_cast<size_t>(y) * window.width + x] != 0;
+  }
+};
+CrossingMap FindCrossingSurfaces(const DepthImage& depth, const SupportPlane& plane,
+                                 const PixelRect& rect);
+/** Fills level.depth_weight, support_fg, support_bg from level.depth_m (use_range only). */
+void ComputeDepthCues(const SupportPlane& plane, const CrossingMap& crossing,
+                      const SegmentationParams& params, GraphLevel* level);
+
 // --- internal_energy.cc ---
 /** Sets level.nlink and the max-flow graph's n-links (eqs. (5)-(8), 8-neighbourhood). */
-void BuildBoundaryTerms(double smoothness, GraphLevel* level);
+void BuildBoundaryTerms(double smoothness, double range_edge_sigmas, GraphLevel* level);
 /** Regional terms (eqs. (2)-(4)) and component assignments of every pixel under `models`;
- * `mixture`: the color term over the whole mixture instead of the assigned component. */
-void ComputeRegional(const Models& models, bool mixture, GraphLevel* level);
+ * params.color_mixture_cost: the color term over the whole mixture instead of the assigned
+ * component; params.range_sum: color + range summed instead of eq. (4)'s L2 norm. */
+void ComputeRegional(const Models& models, const SegmentationParams& params, GraphLevel* level);
 /** Terminal capacities of pixel i from its regional terms or hard constraint. */
 void SetTerminal(int i, GraphLevel* level);
 /** E(alpha) of eq. (1) over the graph's free pixels and all its pairs. */

@@ -45,6 +45,12 @@ void ValidateParams(const SegmentationParams& p) {
   RequireRange("max_background_samples", p.max_background_samples, 100, 1 << 30);
   RequireRange("background_band", p.background_band, 0.0, 100.0);
   RequireRange("far_background_weight", p.far_background_weight, 0.0, 1.0);
+  RequireRange("support_weight", p.support_weight, 0.0, 1e3);
+  RequireRange("above_support_weight", p.above_support_weight, 0.0, 1e3);
+  RequireRange("crossing_weight", p.crossing_weight, 0.0, 1e3);
+  RequireRange("color_weight", p.color_weight, 0.0, 1e3);
+  RequireRange("range_weight", p.range_weight, 0.0, 1e3);
+  RequireRange("range_edge_sigmas", p.range_edge_sigmas, 0.0, 1e3);
 }
 
 namespace internal {

@@ -70,6 +70,49 @@ struct SegmentationParams {
   double background_band = 0.1;
   /** Weight of an outside sample beyond the band relative to one inside it, [0, 1]. */
   double far_background_weight = 0.1;
+
+  // --- Depth on real sensors (issue 13; deviations from eqs. (3), (4), (8), README.md) ---
+  /**
+   * Weight each pixel's range terms by how far its depth can be trusted: 0 without depth,
+   * lower where it differs from its 3x3 neighbourhood's median by more than the sensor's noise
+   * at that distance (mixed pixels at depth edges). false = every valid depth counts fully.
+   */
+  bool depth_reliability = true;
+  /**
+   * The support plane prior (range modes): the plane under the rectangle (RANSAC on inverse
+   * depth around it) is background evidence. A pixel on or behind it costs this many nats
+   * (times its reliability) to label object; 0 = no plane prior. >= 0.
+   */
+  double support_weight = 4.0;
+  /**
+   * Color + range regional term: false = eq. (4), the L2 norm of the two costs; true = their sum
+   * with the range cost times `range_weight` (independent cues: the product of likelihoods).
+   * Eq. (4)'s norm hides the smaller term: sqrt(20^2 + 3^2) is 20.2, so a few nats of depth
+   * evidence hardly move a pixel whose color costs 20.
+   */
+  bool range_sum = true;
+  /** Weight of the range cost in the sum (range_sum). >= 0. */
+  double range_weight = 1.0;
+  /**
+   * Weight of the color cost in the sum (range_sum): a GMM fitted to the pixels it scores is
+   * overconfident, so its nats count for less than the depth's. >= 0.
+   */
+  double color_weight = 1.0;
+  /** A pixel clearly above the support costs this many nats to label background. >= 0. */
+  double above_support_weight = 1.0;
+  /**
+   * Objects crossing the rectangle (range modes, with a support plane): the rectangle encloses
+   * the object, so a surface above the support that continues smoothly in depth (no jump of
+   * more than the sensor's noise) into the known background outside the rectangle is another
+   * object, e.g. one in front of the target. Its pixels cost this many nats (times their
+   * reliability) to label object. 0 = off. >= 0.
+   */
+  double crossing_weight = 3.0;
+  /**
+   * The range boundary term of eq. (8) from the sensor's noise: exp(-|dz| / (k sigma(z)))
+   * with k this value, instead of eq. (8)'s global beta_d. 0 = eq. (8). >= 0.
+   */
+  double range_edge_sigmas = 0.0;
 };
 
 }  // namespace tandem::perception

@@ -87,6 +87,7 @@
 #include "perception/graph_cut_segmenter.h"
 #include "perception/internal_graph_level.h"
 #include "perception/simulated_operator.h"
+#include "segmentation_param_keys.h"
 
 namespace {
 
@@ -110,36 +111,9 @@ void SetParam(Options* o, const std::string& kv) {
   const size_t eq = kv.find('=');
   const std::string k = kv.substr(0, eq);
   const double v = std::stod(kv.substr(eq + 1));
-  tp::SegmentationParams& p = o->params;
-  if (k == "smoothness")
-    p.smoothness = v;
-  else if (k == "iterations")
-    p.iterations = static_cast<int>(v);
-  else if (k == "coarse_target_px")
-    p.coarse_target_px = static_cast<int>(v);
-  else if (k == "fine_max_px")
-    p.fine_max_px = static_cast<int>(v);
-  else if (k == "fine_iterations")
-    p.fine_iterations = static_cast<int>(v);
-  else if (k == "refine_model_iterations")
-    p.refine_model_iterations = static_cast<int>(v);
-  else if (k == "color_variance_floor")
-    p.color_variance_floor = v;
-  else if (k == "gmm_components")
-    p.gmm_components = static_cast<int>(v);
-  else if (k == "convergence_fraction")
-    p.convergence_fraction = v;
-  else if (k == "max_background_samples")
-    p.max_background_samples = static_cast<int>(v);
-  else if (k == "color_mixture_cost")
-    p.color_mixture_cost = v != 0;
-  else if (k == "background_band")
-    p.background_band = v;
-  else if (k == "far_background_weight")
-    p.far_background_weight = v;
-  else if (k == "click_radius_px")
+  if (k == "click_radius_px")
     o->click_radius_px = v;
-  else
+  else if (!tandem::bench::SetSegmentationParam(&o->params, k, v))
     std::fprintf(stderr, "unknown --set key %s\n", k.c_str());
 }
 
@@ -848,11 +822,11 @@ void MaxFlowTable(const std::vector<Sample>& samples, const Options& o) {
     ti::BuildLevel(rgb, {}, region, req, 1, &level);
     ti::SampleOutside(rgb, {}, region.graph, o.params, &level);
     auto t0 = Clock::now();
-    ti::BuildBoundaryTerms(o.params.smoothness, &level);
+    ti::BuildBoundaryTerms(o.params.smoothness, 0.0, &level);
     ti::InitModels(o.params, {}, &level, &models);
-    ti::ComputeRegional(models, o.params.color_mixture_cost, &level);
+    ti::ComputeRegional(models, o.params, &level);
     t0 = Clock::now();
-    ti::BuildBoundaryTerms(o.params.smoothness, &level);
+    ti::BuildBoundaryTerms(o.params.smoothness, 0.0, &level);
     for (size_t i = 0; i < level.size(); ++i) ti::SetTerminal(static_cast<int>(i), &level);
     const double grid_set = tandem::MsSince(t0);
     t0 = Clock::now();
@@ -892,7 +866,7 @@ void MaxFlowTable(const std::vector<Sample>& samples, const Options& o) {
     // Dynamic: relearn the models, change every terminal link, push only the new flow.
     for (size_t i = 0; i < level.size(); ++i) level.fg[i] = grid_label[i];
     ti::LearnModels(o.params, {}, level, &models);
-    ti::ComputeRegional(models, o.params.color_mixture_cost, &level);
+    ti::ComputeRegional(models, o.params, &level);
     for (size_t i = 0; i < level.size(); ++i) ti::SetTerminal(static_cast<int>(i), &level);
     t0 = Clock::now();
     level.graph.Solve({});

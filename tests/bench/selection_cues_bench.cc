@@ -7,8 +7,11 @@
 // standard click simulator's (a disc at the centre of the largest error region) run on the
 // color-only result, then replayed unchanged in every mode. Prints tables; asserts nothing.
 //
-//   build/tests/bench/selection_cues_bench [--mosd DIR] [--clicks N] [--margin PX]
-//       [--smoothness GAMMA] [--range-smoothness GAMMA]
+// (c) NoC@85 / NoC@90 per mode on mOSD with the shared simulated operator (--noc N strokes at
+//     most, 0 = skip).
+//
+//   build/tests/bench/selection_cues_bench [--mosd DIR] [--clicks N] [--margin PX] [--noc N]
+//       [--smoothness GAMMA] [--range-smoothness GAMMA] [--set key=value]... [--dump DIR]
 #include <malloc.h>
 
 #include <algorithm>
@@ -21,10 +24,13 @@
 
 #include "../test_utilities/shared_data.h"
 #include "common/camera.h"
+#include "common/image_io.h"
 #include "perception/graph_cut_segmenter.h"
+#include "perception/simulated_operator.h"
 #include "render/draw_list.h"
 #include "render/render_thread.h"
 #include "scene/world.h"
+#include "segmentation_param_keys.h"
 #include "sensor/internal_pcl.h"
 #include "sensor/simulated_camera.h"
 
@@ -38,6 +44,8 @@ struct Options {
   std::string mosd = TANDEM_SHARED_DATA_DIR "/mosd-tabletop";
   int clicks = 3;
   int margin_px = 10;
+  int noc_max = 20;  // --noc N: strokes allowed per object in the NoC table (0 = no table)
+  std::string dump;  // --dump DIR: one PNG per case, the three modes' first masks side by side
   tp::SegmentationParams params;
 };
 
@@ -121,6 +129,29 @@ struct Row {
   std::array<double, 3> rect_iou{}, stroke_iou{};
 };
 
+// The color image with `mask` tinted green, the truth's pixels tinted red where missed, and
+// the rectangle drawn, into `out` at column offset `x0`.
+void DrawPanel(const Case& c, const tandem::Image<uint8_t>& mask, const tp::PixelRect& r, int x0,
+               ImageRgb8* out) {
+  const int w = c.color.width(), h = c.color.height();
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const size_t i = static_cast<size_t>(v) * w + u;
+      const uint8_t* px = &c.color.at(u, v);
+      uint8_t* o = &out->at(x0 + u, v);
+      const bool p = mask.vector()[i] != 0, t = c.truth[i] != 0;
+      for (int k = 0; k < 3; ++k) o[k] = px[k];
+      if (p) o[1] = static_cast<uint8_t>(std::min(255, px[1] / 2 + 128));
+      if (p && !t) o[2] = 255;
+      if (t && !p) o[0] = 255;
+      if (c.depth_m.at(u, v) <= 0.0f) o[0] = o[1] = o[2] = static_cast<uint8_t>(o[0] / 3);
+      const bool edge = ((u == r.x || u == r.x + r.width - 1) && v >= r.y && v < r.y + r.height) ||
+                        ((v == r.y || v == r.y + r.height - 1) && u >= r.x && u < r.x + r.width);
+      if (edge) o[0] = o[1] = o[2] = 255;
+    }
+  }
+}
+
 Row RunCase(const Case& c, const Options& o) {
   const int w = c.color.width(), h = c.color.height();
   tp::SegmentationRequest req;
@@ -137,6 +168,7 @@ Row RunCase(const Case& c, const Options& o) {
     }
   }
   Row row;
+  ImageRgb8 panels;
   for (int m = 0; m < 3; ++m) {
     tp::SegmentationSession s(c.color, c.depth_m, o.params);
     tp::SegmentationRequest q = req;
@@ -144,12 +176,22 @@ Row RunCase(const Case& c, const Options& o) {
     q.strokes.clear();
     const tp::SegmentationResult first = s.Segment(q);
     row.rect_iou[m] = Iou(first.mask, c.truth);
+    if (!o.dump.empty()) {
+      if (m == 0) panels.Resize(3 * w, h, 3, 0);
+      DrawPanel(c, first.mask, q.rect, m * w, &panels);
+    }
     for (const tp::Stroke& st : req.strokes) {
       q.strokes.push_back(st);
       const tp::SegmentationResult r = s.Segment(q);
       if (q.strokes.size() == req.strokes.size()) row.stroke_iou[m] = Iou(r.mask, c.truth);
     }
     if (req.strokes.empty()) row.stroke_iou[m] = row.rect_iou[m];
+  }
+  if (!o.dump.empty()) {
+    std::string name = c.name;
+    std::replace(name.begin(), name.end(), '/', '_');
+    tandem::WriteFileBytes(std::filesystem::path(o.dump) / (name + ".png"),
+                           tandem::EncodePng(panels));
   }
   return row;
 }
@@ -176,6 +218,45 @@ void Table(const char* title, const std::vector<Case>& cases, const Options& o) 
   std::printf("%-28s | %6.3f %6.3f %6.3f | %6.3f %6.3f %6.3f\n", "MEAN", sum.rect_iou[0] / n,
               sum.rect_iou[1] / n, sum.rect_iou[2] / n, sum.stroke_iou[0] / n,
               sum.stroke_iou[1] / n, sum.stroke_iou[2] / n);
+}
+
+// NoC@85 / NoC@90 per mode with the shared simulated operator (perception/simulated_operator.h:
+// the rectangle = truth box + the margin, no jitter; a disc stroke at the interior-most pixel
+// of the larger error region, radius 6 px cut to the region). An object that does not reach
+// the IoU within `noc_max` strokes counts noc_max.
+void NocTable(const char* title, const std::vector<Case>& cases, const Options& o) {
+  std::printf("\n## %s: NoC@85 / NoC@90, simulated operator, rectangle = box + %d px, at most %d\n",
+              title, o.margin_px, o.noc_max);
+  std::printf("%-28s | %6s %6s %6s | %6s %6s %6s\n", "object", "color", "range", "c+r", "color",
+              "range", "c+r");
+  std::array<double, 3> sum85{}, sum90{};
+  for (const Case& c : cases) {
+    const int w = c.color.width(), h = c.color.height();
+    tandem::Image<uint8_t> truth(w, h, 1, 0);
+    for (size_t i = 0; i < c.truth.size(); ++i) truth.vector()[i] = c.truth[i] ? 255 : 0;
+    std::array<int, 3> n85{}, n90{};
+    for (int m = 0; m < 3; ++m) {
+      tp::SimulatedOperatorParams op;
+      op.box_margin_px = o.margin_px;
+      op.box_jitter_px = 0;
+      op.target_iou = 0.90;
+      op.max_strokes = o.noc_max;
+      tp::SegmentationSession session(c.color, c.depth_m, o.params);
+      const tp::SimulatedSelection sel = tp::SimulateSelection(session, truth, kModes[m], op, 1);
+      n85[m] = n90[m] = o.noc_max;
+      for (size_t k = 0; k < sel.iou_trace.size(); ++k) {
+        if (sel.iou_trace[k] >= 0.85 && n85[m] == o.noc_max) n85[m] = static_cast<int>(k);
+        if (sel.iou_trace[k] >= 0.90 && n90[m] == o.noc_max) n90[m] = static_cast<int>(k);
+      }
+      sum85[m] += n85[m];
+      sum90[m] += n90[m];
+    }
+    std::printf("%-28s | %6d %6d %6d | %6d %6d %6d\n", c.name.c_str(), n85[0], n85[1], n85[2],
+                n90[0], n90[1], n90[2]);
+  }
+  const double n = std::max<size_t>(1, cases.size());
+  std::printf("%-28s | %6.2f %6.2f %6.2f | %6.2f %6.2f %6.2f\n", "MEAN NoC@85 | NoC@90",
+              sum85[0] / n, sum85[1] / n, sum85[2] / n, sum90[0] / n, sum90[1] / n, sum90[2] / n);
 }
 
 // Tabletop scenes whose objects are painted in (nearly) the table's wood color.
@@ -302,6 +383,20 @@ int main(int argc, char** argv) {
       o.params.smoothness = std::stod(argv[++i]);
     } else if (a == "--range-smoothness" && i + 1 < argc) {
       o.params.range_smoothness = std::stod(argv[++i]);
+    } else if (a == "--noc" && i + 1 < argc) {
+      o.noc_max = std::stoi(argv[++i]);
+    } else if (a == "--dump" && i + 1 < argc) {
+      o.dump = argv[++i];
+      std::filesystem::create_directories(o.dump);
+    } else if (a == "--set" && i + 1 < argc) {
+      const std::string kv = argv[++i];
+      const size_t eq = kv.find('=');
+      if (eq == std::string::npos ||
+          !tandem::bench::SetSegmentationParam(&o.params, kv.substr(0, eq),
+                                               std::stod(kv.substr(eq + 1)))) {
+        std::fprintf(stderr, "--set %s: not key=value of a SegmentationParams field\n", kv.c_str());
+        return 2;
+      }
     } else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
@@ -311,6 +406,8 @@ int main(int argc, char** argv) {
   std::printf("# selection_cues_bench: color vs range vs color+range\n");
   Table("Rendered scenes, objects colored like the table (Kinect model, depth noise on)",
         RenderedCases(), o);
-  Table("mosd-tabletop (real Kinect clouds, per-point labels)", MosdCases(o), o);
+  const std::vector<Case> mosd = MosdCases(o);
+  Table("mosd-tabletop (real Kinect clouds, per-point labels)", mosd, o);
+  if (o.noc_max > 0) NocTable("mosd-tabletop", mosd, o);
   return 0;
 }

@@ -27,7 +27,7 @@ GraphLevel TinyLevel(int w, int h, std::vector<float> rgb, std::vector<float> de
 TEST(BoundaryTerm, ColorUsesBetaFromTheContrast) {
   // One pair, |dc|^2 = 100: beta_c = 1 / (2 * 100); B_c = exp(-0.5); weight gamma * B_c.
   GraphLevel l = TinyLevel(2, 1, {0, 0, 0, 10, 0, 0}, {}, SegmentationMode::kColor);
-  BuildBoundaryTerms(50.0, &l);
+  BuildBoundaryTerms(50.0, 0.0, &l);
   EXPECT_NEAR(l.nlink[0], 50.0 * std::exp(-0.5), 1e-4);
 }
 
@@ -35,21 +35,21 @@ TEST(BoundaryTerm, RangeAndTheL2Combination) {
   // |dd| = 0.5 m: beta_d = 1 / (2 * 0.5); B_d = exp(-0.5). Eq. (8): sqrt(B_c^2 + B_d^2).
   const std::vector<float> rgb = {0, 0, 0, 10, 0, 0};
   GraphLevel both = TinyLevel(2, 1, rgb, {1.0f, 1.5f}, SegmentationMode::kColorRange);
-  BuildBoundaryTerms(50.0, &both);
+  BuildBoundaryTerms(50.0, 0.0, &both);
   EXPECT_NEAR(both.nlink[0], 50.0 * std::sqrt(2.0) * std::exp(-0.5), 1e-4);
   GraphLevel range = TinyLevel(2, 1, rgb, {1.0f, 1.5f}, SegmentationMode::kRange);
-  BuildBoundaryTerms(50.0, &range);
+  BuildBoundaryTerms(50.0, 0.0, &range);
   EXPECT_NEAR(range.nlink[0], 50.0 * std::exp(-0.5), 1e-4);
   // A pixel without depth: the pair keeps the color term alone.
   GraphLevel missing = TinyLevel(2, 1, rgb, {1.0f, 0.0f}, SegmentationMode::kColorRange);
-  BuildBoundaryTerms(50.0, &missing);
+  BuildBoundaryTerms(50.0, 0.0, &missing);
   EXPECT_NEAR(missing.nlink[0], 50.0 * std::exp(-0.5), 1e-4);
 }
 
 TEST(BoundaryTerm, EightNeighbourhoodDiagonalsWeighOneOverSqrt2) {
   // Uniform 2x2: no contrast, beta 0, B = 1. Right and down gamma, diagonals gamma / sqrt 2.
   GraphLevel l = TinyLevel(2, 2, std::vector<float>(12, 7.0f), {}, SegmentationMode::kColor);
-  BuildBoundaryTerms(50.0, &l);
+  BuildBoundaryTerms(50.0, 0.0, &l);
   EXPECT_NEAR(l.nlink[4 * 0 + 0], 50.0, 1e-4);            // (0,0)-(1,0)
   EXPECT_NEAR(l.nlink[4 * 0 + 2], 50.0, 1e-4);            // (0,0)-(0,1)
   EXPECT_NEAR(l.nlink[4 * 0 + 3], 50.0 / M_SQRT2, 1e-4);  // (0,0)-(1,1)
@@ -87,24 +87,36 @@ TEST(RegionalTerm, ColorRangeAndTheirL2Norm) {
   const double rc_bg = rc_fg + 0.5 * 100.0 * 100.0 / 2.0;
   const double rd_fg = -std::log(4.0 / 7.0), rd_bg = -std::log(1.0 / 7.0);
   // Pixel 0 has depth 1.2 m, pixel 1 none.
+  SegmentationParams paper;  // eq. (4): the L2 norm
+  paper.range_sum = false;
   for (SegmentationMode mode : {SegmentationMode::kColorRange, SegmentationMode::kRange}) {
     GraphLevel l = TinyLevel(2, 1, {1, 0, 0, 1, 0, 0}, {1.2f, 0.0f}, mode);
-    ComputeRegional(m, false, &l);
+    ComputeRegional(m, paper, &l);
     const bool both = mode == SegmentationMode::kColorRange;
     EXPECT_NEAR(l.cost_fg[0], both ? std::hypot(rc_fg, rd_fg) : rd_fg, 1e-3);  // eq. (4) / (3)
     EXPECT_NEAR(l.cost_bg[0], both ? std::hypot(rc_bg, rd_bg) : rd_bg, 1e-2);
     EXPECT_NEAR(l.cost_fg[1], rc_fg, 1e-4) << "no depth: the color term (2) alone";
     EXPECT_NEAR(l.cost_bg[1], rc_bg, 1e-2);
   }
+  // The default (issue 13): the weighted sum, the depth's cost times its reliability.
+  SegmentationParams sum;
+  sum.color_weight = 0.5;
+  sum.range_weight = 2.0;
+  GraphLevel l = TinyLevel(2, 1, {1, 0, 0, 1, 0, 0}, {1.2f, 0.0f}, SegmentationMode::kColorRange);
+  l.depth_weight = {0.5f, 0.0f};
+  ComputeRegional(m, sum, &l);
+  EXPECT_NEAR(l.cost_fg[0], 0.5 * rc_fg + 2.0 * 0.5 * rd_fg, 1e-3);
+  EXPECT_NEAR(l.cost_bg[0], 0.5 * rc_bg + 2.0 * 0.5 * rd_bg, 1e-2);
+  EXPECT_NEAR(l.cost_fg[1], rc_fg, 1e-4) << "no depth: the color term alone";
   GraphLevel color = TinyLevel(2, 1, {1, 0, 0, 1, 0, 0}, {}, SegmentationMode::kColor);
-  ComputeRegional(m, false, &color);
+  ComputeRegional(m, SegmentationParams{}, &color);
   EXPECT_NEAR(color.cost_fg[0], rc_fg, 1e-4);
 }
 
 TEST(Energy, SumsRegionalTermsOfFreePixelsAndCutPairs) {
   // Eq. (1): E = R_fg(0) + R_bg(1) + gamma * B(0, 1) for labels (fg, bg).
   GraphLevel l = TinyLevel(2, 1, {0, 0, 0, 10, 0, 0}, {}, SegmentationMode::kColor);
-  BuildBoundaryTerms(50.0, &l);
+  BuildBoundaryTerms(50.0, 0.0, &l);
   l.cost_fg = {2.0f, 5.0f};
   l.cost_bg = {7.0f, 1.0f};
   l.fg = {1, 0};

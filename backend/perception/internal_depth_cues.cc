@@ -1,0 +1,247 @@
+// Depth cues for real sensors (issue 13, item 1): how far each depth can be trusted, and the
+// support plane under the rectangle as background evidence. Deviations from paper 000's
+// eqs. (3), (4) and (8); their measured effect is in README.md.
+#include <Eigen/Dense>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <random>
+
+#include "perception/internal_graph_level.h"
+
+namespace tandem::perception::internal {
+namespace {
+
+struct DepthPoint {
+  float u, v, z;
+};
+
+// Inlier tolerance of the plane test at depth z: three sigmas of the sensor's noise, at least
+// 6 mm (a table's own unevenness and the plane's error away from where it was fitted).
+double Tolerance(double z) { return std::max(0.006, 3.0 * DepthSigma(z)); }
+
+bool PlaneThrough(const DepthPoint& p, const DepthPoint& q, const DepthPoint& r,
+                  Eigen::Vector3d* x) {
+  Eigen::Matrix3d m;
+  m << p.u, p.v, 1.0, q.u, q.v, 1.0, r.u, r.v, 1.0;
+  const double det = m.determinant();
+  if (std::fabs(det) < 1e-3) return false;  // (nearly) collinear in the image
+  *x = m.inverse() * Eigen::Vector3d(1.0 / p.z, 1.0 / q.z, 1.0 / r.z);
+  return true;
+}
+
+struct PlaneScore {
+  int inliers = 0, behind = 0;
+};
+
+PlaneScore Score(const Eigen::Vector3d& x, const std::vector<DepthPoint>& pts, size_t step) {
+  PlaneScore s;
+  for (size_t i = 0; i < pts.size(); i += step) {
+    const DepthPoint& p = pts[i];
+    const double w = x[0] * p.u + x[1] * p.v + x[2];
+    if (w <= 1e-6) continue;
+    const double dz = p.z - 1.0 / w, tol = Tolerance(p.z);
+    if (std::fabs(dz) < tol) {
+      ++s.inliers;
+    } else if (dz > tol) {
+      ++s.behind;
+    }
+  }
+  return s;
+}
+
+// Least squares in inverse depth with weights z^4, so that residuals are in depth units
+// (dz ~ z^2 dw) over the inliers of x.
+Eigen::Vector3d Refine(const Eigen::Vector3d& x, const std::vector<DepthPoint>& pts) {
+  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (const DepthPoint& p : pts) {
+    const double w = x[0] * p.u + x[1] * p.v + x[2];
+    if (w <= 1e-6 || std::fabs(p.z - 1.0 / w) >= Tolerance(p.z)) continue;
+    const Eigen::Vector3d a(p.u, p.v, 1.0);
+    const double wt = std::pow(static_cast<double>(p.z), 4);
+    ata += wt * a * a.transpose();
+    atb += wt * a / p.z;
+    ++n;
+  }
+  if (n < 3) return x;
+  const Eigen::Vector3d y = ata.ldlt().solve(atb);
+  return y.allFinite() ? y : x;
+}
+
+int Find(std::vector<int>& parent, int i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+}  // namespace
+
+double DepthSigma(double z_m) {
+  const double d = z_m - 0.4;
+  return 0.0012 + 0.0019 * d * d;
+}
+
+SupportPlane FitSupportPlane(const DepthImage& depth, const PixelRect& rect) {
+  SupportPlane plane;
+  if (depth.empty()) return plane;
+  const int gx = rect.width / 2, gy = rect.height / 2;
+  const int u0 = std::max(0, rect.x - gx), v0 = std::max(0, rect.y - gy);
+  const int u1 = std::min(depth.width(), rect.x + rect.width + gx);
+  const int v1 = std::min(depth.height(), rect.y + rect.height + gy);
+  const double area = static_cast<double>(u1 - u0) * (v1 - v0);
+  const int stride = std::max(1, static_cast<int>(std::ceil(std::sqrt(area / 20000.0))));
+  std::vector<DepthPoint> pts;
+  for (int v = v0; v < v1; v += stride) {
+    for (int u = u0; u < u1; u += stride) {
+      const float z = depth.at(u, v);
+      if (z > 0.0f && std::isfinite(z)) pts.push_back({float(u), float(v), z});
+    }
+  }
+  plane.points = static_cast<int>(pts.size());
+  if (pts.size() < 50) return plane;
+  // Hypotheses are scored on about 2000 points, the best refined and scored on all.
+  const size_t step = std::max<size_t>(1, pts.size() / 2000);
+  std::mt19937 rng(1);
+  std::uniform_int_distribution<size_t> pick(0, pts.size() - 1);
+  Eigen::Vector3d best = Eigen::Vector3d::Zero();
+  int best_score = -1;
+  for (int it = 0; it < 300; ++it) {
+    Eigen::Vector3d x;
+    if (!PlaneThrough(pts[pick(rng)], pts[pick(rng)], pts[pick(rng)], &x)) continue;
+    const PlaneScore s = Score(x, pts, step);
+    const int score = s.inliers - s.behind;
+    if (score > best_score) best_score = score, best = x;
+  }
+  if (best_score <= 0) return plane;
+  best = Refine(Refine(best, pts), pts);
+  const PlaneScore s = Score(best, pts, 1);
+  plane.a = best[0], plane.b = best[1], plane.c = best[2];
+  plane.inliers = s.inliers;
+  plane.valid = s.inliers >= 0.15 * static_cast<double>(pts.size()) && s.behind < s.inliers;
+  return plane;
+}
+
+CrossingMap FindCrossingSurfaces(const DepthImage& depth, const SupportPlane& plane,
+                                 const PixelRect& rect) {
+  CrossingMap map;
+  if (!plane.valid || depth.empty()) return map;
+  const int u0 = std::max(0, rect.x - rect.width), v0 = std::max(0, rect.y - rect.height);
+  const int u1 = std::min(depth.width(), rect.x + 2 * rect.width);
+  const int v1 = std::min(depth.height(), rect.y + 2 * rect.height);
+  const double area = static_cast<double>(u1 - u0) * (v1 - v0);
+  map.stride = std::max(1, static_cast<int>(std::ceil(std::sqrt(area / 300000.0))));
+  map.window = {u0, v0, (u1 - u0 + map.stride - 1) / map.stride,
+                (v1 - v0 + map.stride - 1) / map.stride};
+  const int w = map.window.width, h = map.window.height;
+  const size_t n = static_cast<size_t>(w) * h;
+  std::vector<float> z(n, 0.0f);
+  std::vector<int> parent(n, -1);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const int u = u0 + x * map.stride, v = v0 + y * map.stride;
+      const float d = depth.at(u, v);
+      const double zp = plane.DepthAt(u, v);
+      if (!(d > 0.0f) || zp <= 0.0 || zp - d < 2.0 * Tolerance(d)) continue;  // not above
+      const size_t i = static_cast<size_t>(y) * w + x;
+      z[i] = d;
+      parent[i] = static_cast<int>(i);
+    }
+  }
+  constexpr int kDx[4] = {1, -1, 0, 1}, kDy[4] = {0, 1, 1, 1};
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      if (parent[i] < 0) continue;
+      const float tol = static_cast<float>(std::max(0.01, 4.0 * DepthSigma(z[i])) * map.stride);
+      for (int k = 0; k < 4; ++k) {
+        const int qx = x + kDx[k], qy = y + kDy[k];
+        if (qx < 0 || qx >= w || qy >= h) continue;
+        const size_t j = static_cast<size_t>(qy) * w + qx;
+        if (parent[j] < 0 || std::fabs(z[j] - z[i]) > tol) continue;
+        const int a = Find(parent, static_cast<int>(i)), b = Find(parent, static_cast<int>(j));
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+      }
+    }
+  }
+  // Pixels of each surface inside and outside the rectangle.
+  std::vector<int> inside(n, 0), outside(n, 0);
+  for (int y = 0; y < h; ++y) {
+    const int v = v0 + y * map.stride;
+    for (int x = 0; x < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      if (parent[i] < 0) continue;
+      const int u = u0 + x * map.stride;
+      const bool in =
+          u >= rect.x && v >= rect.y && u < rect.x + rect.width && v < rect.y + rect.height;
+      ++(in ? inside : outside)[Find(parent, static_cast<int>(i))];
+    }
+  }
+  // The surface with most pixels inside the rectangle is what the operator boxed, even where it
+  // continues outside (a box standing on a bigger one joins it in depth): never "crossing".
+  int largest = -1;
+  for (size_t i = 0; i < n; ++i) {
+    if (parent[i] == static_cast<int>(i) && (largest < 0 || inside[i] > inside[largest]))
+      largest = static_cast<int>(i);
+  }
+  map.crossing.assign(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    if (parent[i] < 0) continue;
+    const int root = Find(parent, static_cast<int>(i));
+    map.crossing[i] = root != largest && outside[root] > inside[root] ? 1 : 0;
+  }
+  return map;
+}
+
+void ComputeDepthCues(const SupportPlane& plane, const CrossingMap& crossing,
+                      const SegmentationParams& params, GraphLevel* level) {
+  const size_t n = level->size();
+  level->depth_weight.assign(level->use_range ? n : 0, 0.0f);
+  level->support_fg.assign(level->use_range ? n : 0, 0.0f);
+  level->support_bg.assign(level->use_range ? n : 0, 0.0f);
+  if (!level->use_range) return;
+  const bool prior =
+      plane.valid && (params.support_weight > 0.0 || params.above_support_weight > 0.0);
+  std::array<float, 9> nb{};
+  for (int y = 0; y < level->height; ++y) {
+    for (int x = 0; x < level->width; ++x) {
+      const size_t i = static_cast<size_t>(y) * level->width + x;
+      const float z = level->depth_m[i];
+      if (!(z > 0.0f)) continue;
+      const double sigma = DepthSigma(z);
+      float r = 1.0f;
+      if (params.depth_reliability) {
+        int k = 0;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int qx = x + dx, qy = y + dy;
+            if (qx < 0 || qy < 0 || qx >= level->width || qy >= level->height) continue;
+            const float q = level->depth_m[static_cast<size_t>(qy) * level->width + qx];
+            if (q > 0.0f) nb[k++] = q;
+          }
+        }
+        std::nth_element(nb.begin(), nb.begin() + k / 2, nb.begin() + k);
+        const double dev = (z - nb[k / 2]) / (3.0 * sigma * level->scale);
+        r = static_cast<float>(std::exp(-0.5 * dev * dev));
+        if (k < 5) r *= 0.5f;  // at the edge of a hole: depth there is often a mixed pixel
+      }
+      level->depth_weight[i] = r;
+      if (!prior) continue;
+      const double u = level->x0 + (x + 0.5) * level->scale - 0.5;
+      const double v = level->y0 + (y + 0.5) * level->scale - 0.5;
+      const double zp = plane.DepthAt(u, v);
+      if (zp <= 0.0) continue;
+      const double h = zp - z, tol = Tolerance(z);  // h > 0: in front of (above) the support
+      const double t = std::clamp((h - tol) / tol, 0.0, 1.0);
+      level->support_fg[i] = static_cast<float>(params.support_weight * r * (1.0 - t));
+      level->support_bg[i] = static_cast<float>(params.above_support_weight * r * t);
+      if (params.crossing_weight > 0.0 && crossing.At(u, v)) {
+        level->support_bg[i] = 0.0f;
+        level->support_fg[i] += static_cast<float>(params.crossing_weight * r);
+      }
+    }
+  }
+}
+
+}  // namespace tandem::perception::internal

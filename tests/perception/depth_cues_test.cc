@@ -1,0 +1,152 @@
+// Issue 13, item 1: the depth cues for real sensors (support plane, objects crossing the
+// rectangle, per-pixel reliability) on a synthetic tabletop whose objects are colored like the
+// table, so only depth can tell them apart.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "perception/graph_cut_segmenter.h"
+#include "perception/internal_graph_level.h"
+
+namespace tandem::perception {
+namespace {
+
+constexpr int kW = 320, kH = 240;
+
+struct Region {
+  int x0, y0, x1, y1;  // [x0, x1) x [y0, y1)
+  bool Contains(int u, int v) const { return u >= x0 && u < x1 && v >= y0 && v < y1; }
+};
+
+// A table seen from above at a slant: inverse depth linear in the row, 1.5 m at the top row,
+// 0.8 m at the bottom one (a plane in the camera frame is linear in (u, v) in 1/z).
+double TableDepth(int v) { return 1.0 / (1.0 / 1.5 + (1.0 / 0.8 - 1.0 / 1.5) * v / (kH - 1.0)); }
+
+// Boxes standing on the table: an upright face at the table's depth at its bottom row.
+struct Tabletop {
+  ImageRgb8 color;
+  DepthImage depth;
+  Region target, occluder;
+};
+
+Tabletop MakeTabletop(bool with_occluder, unsigned seed = 5) {
+  Tabletop t{
+      ImageRgb8(kW, kH, 3), DepthImage(kW, kH, 1, 0.0f), {130, 80, 190, 150}, {170, 130, 290, 210}};
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> color_noise(0.0, 6.0), unit(0.0, 1.0);
+  for (int v = 0; v < kH; ++v) {
+    for (int u = 0; u < kW; ++u) {
+      double z = TableDepth(v);
+      if (t.target.Contains(u, v)) z = TableDepth(t.target.y1 - 1);
+      if (with_occluder && t.occluder.Contains(u, v)) z = TableDepth(t.occluder.y1 - 1);
+      t.depth.at(u, v) = static_cast<float>(z + internal::DepthSigma(z) * unit(rng));
+      // Everything wood-colored: color alone cannot find the objects.
+      const int base[3] = {150, 110, 80};
+      for (int c = 0; c < 3; ++c) {
+        t.color.at(u, v, c) =
+            static_cast<uint8_t>(std::clamp(base[c] + color_noise(rng), 0.0, 255.0));
+      }
+    }
+  }
+  return t;
+}
+
+double IoU(const Image<uint8_t>& mask, const Region& truth, const Region* hidden = nullptr) {
+  int inter = 0, uni = 0;
+  for (int v = 0; v < kH; ++v) {
+    for (int u = 0; u < kW; ++u) {
+      const bool t = truth.Contains(u, v) && !(hidden && hidden->Contains(u, v));
+      const bool p = mask.at(u, v) != 0;
+      inter += p && t;
+      uni += p || t;
+    }
+  }
+  return uni ? static_cast<double>(inter) / uni : 1.0;
+}
+
+PixelRect Around(const Region& r, int margin) {
+  return {r.x0 - margin, r.y0 - margin, r.x1 - r.x0 + 2 * margin, r.y1 - r.y0 + 2 * margin};
+}
+
+TEST(SupportPlane, FindsTheTableUnderTheRectangleNotTheObjectsFace) {
+  const Tabletop t = MakeTabletop(false);
+  const internal::SupportPlane plane = internal::FitSupportPlane(t.depth, Around(t.target, 8));
+  ASSERT_TRUE(plane.valid);
+  // On the table the plane is within a millimetre of the truth; on the box it is far behind.
+  for (int v : {20, 60, 170, 230}) {
+    for (int u : {10, 100, 300}) {
+      EXPECT_NEAR(plane.DepthAt(u, v), TableDepth(v), 1e-3) << u << "," << v;
+    }
+  }
+  EXPECT_GT(plane.DepthAt(160, 90) - t.depth.at(160, 90), 0.1);
+  // No depth at all: no plane.
+  EXPECT_FALSE(internal::FitSupportPlane(DepthImage(kW, kH, 1, 0.0f), {100, 100, 20, 20}).valid);
+}
+
+TEST(DepthCues, TheTableCostsObjectTheBoxCostsBackgroundAndHolesCountForNothing) {
+  Tabletop t = MakeTabletop(false);
+  for (int u = 0; u < 12; ++u) t.depth.at(150 + u, 100) = 0.0f;  // a hole in the box
+  t.depth.at(140, 120) = 0.3f;  // a flying pixel far in front of its neighbours
+  SegmentationRequest request;
+  request.rect = Around(t.target, 8);
+  request.mode = SegmentationMode::kColorRange;
+  const internal::GraphRegion region = internal::ComputeRegion(t.color, request, 1);
+  internal::GraphLevel level;
+  internal::BuildLevel(t.color, t.depth, region, request, 1, &level);
+  const SegmentationParams params;
+  const internal::SupportPlane plane = internal::FitSupportPlane(t.depth, request.rect);
+  internal::ComputeDepthCues(plane, {}, params, &level);
+  auto at = [&](int u, int v) {
+    return static_cast<size_t>(v - level.y0) * level.width + (u - level.x0);
+  };
+  // A table pixel inside the rectangle (below the box) and a box pixel.
+  EXPECT_NEAR(level.support_fg[at(160, 154)], params.support_weight, 0.5);
+  EXPECT_EQ(level.support_bg[at(160, 154)], 0.0f);
+  EXPECT_NEAR(level.support_bg[at(170, 110)], params.above_support_weight, 0.1);
+  EXPECT_EQ(level.support_fg[at(170, 110)], 0.0f);
+  EXPECT_EQ(level.depth_weight[at(155, 100)], 0.0f);   // no depth
+  EXPECT_LT(level.depth_weight[at(140, 120)], 0.01f);  // mixed / flying pixel
+  EXPECT_GT(level.depth_weight[at(170, 120)], 0.5f);
+}
+
+TEST(DepthCues, AnObjectInFrontCrossingTheRectangleIsLeftOut) {
+  const Tabletop t = MakeTabletop(true);
+  SegmentationRequest request;
+  request.rect = Around(t.target, 8);
+  request.mode = SegmentationMode::kColorRange;
+  // The crossing surface is found: the occluder's part inside the rectangle, not the target.
+  const internal::SupportPlane plane = internal::FitSupportPlane(t.depth, request.rect);
+  const internal::CrossingMap crossing =
+      internal::FindCrossingSurfaces(t.depth, plane, request.rect);
+  EXPECT_TRUE(crossing.At(180, 140));
+  EXPECT_FALSE(crossing.At(150, 100));
+  EXPECT_FALSE(crossing.At(100, 200));  // the table is no surface above the support
+
+  // The target's visible part (the occluder hides its lower right corner).
+  const Image<uint8_t> mask = SegmentImage(t.color, t.depth, request).mask;
+  EXPECT_GT(IoU(mask, t.target, &t.occluder), 0.9);
+  // (Without the crossing prior the depth histograms separate this synthetic occluder too;
+  // on mOSD's real clutter the prior is what helps: README.md, "Depth on real sensors".)
+}
+
+TEST(DepthCues, WithoutTheSupportPriorATableColoredObjectIsNotFoundAsWell) {
+  const Tabletop t = MakeTabletop(false);
+  SegmentationRequest request;
+  request.rect = Around(t.target, 8);
+  request.mode = SegmentationMode::kColorRange;
+  const double with = IoU(SegmentImage(t.color, t.depth, request).mask, t.target);
+  EXPECT_GT(with, 0.9);
+  SegmentationParams paper;  // eqs. (1)-(8) as published
+  paper.support_weight = paper.above_support_weight = paper.crossing_weight = 0.0;
+  paper.depth_reliability = paper.range_sum = false;
+  const double without = IoU(SegmentImage(t.color, t.depth, request, paper).mask, t.target);
+  EXPECT_LE(without, with);
+  // Color alone sees one wooden surface.
+  request.mode = SegmentationMode::kColor;
+  EXPECT_LT(IoU(SegmentImage(t.color, t.depth, request).mask, t.target), 0.8);
+}
+
+}  // namespace
+}  // namespace tandem::perception
