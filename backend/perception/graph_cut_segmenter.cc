@@ -47,6 +47,8 @@ struct SegmentationSession::State {
   // The support under the current rectangle (range modes), fitted when the rectangle changes.
   internal::SupportPlane plane;
   internal::CrossingMap crossing;
+  // Multiplies gamma of eq. (1): 1, or less on a retry after an empty first mask.
+  double boundary_scale = 1.0;
   // `fine` holds the complete solution of `last` (labels, models, residual graph).
   bool valid = false;
   SegmentationRequest last;
@@ -65,6 +67,25 @@ struct SegmentationSession::State {
   Outcome Cut(GraphLevel* level, const CancelToken& cancel, size_t* changed);
   void UpsampleLabels(const GraphLevel& from, GraphLevel* to) const;
   void WriteMask();
+  // A rectangle over the whole frame (and no background stroke) is taken in from the frame's
+  // border by params.frame_border_fraction of its shorter side: that band is the background.
+  SegmentationRequest WithFrameBorder(const SegmentationRequest& request) const {
+    const PixelRect& r = request.rect;
+    const bool whole = r.x == 0 && r.y == 0 && r.width == color.width() &&
+                       r.height == color.height() && !AnyBackgroundStroke(request);
+    const int b = static_cast<int>(
+        std::lround(params.frame_border_fraction * std::min(color.width(), color.height())));
+    if (!whole || b < 1 || 2 * b >= std::min(color.width(), color.height())) return request;
+    SegmentationRequest inset = request;
+    inset.rect = {b, b, color.width() - 2 * b, color.height() - 2 * b};
+    return inset;
+  }
+  bool AnyForeground() const {
+    for (uint8_t f : fine.fg) {
+      if (f) return true;
+    }
+    return false;
+  }
 };
 
 void SegmentationSession::State::PrepareLevel(const SegmentationRequest& request,
@@ -74,8 +95,9 @@ void SegmentationSession::State::PrepareLevel(const SegmentationRequest& request
   internal::BuildLevel(color, depth, level_region, request, scale, level);
   internal::SampleOutside(color, depth, level_region.graph, params, level);
   internal::ComputeDepthCues(plane, crossing, params, level);
-  internal::BuildBoundaryTerms(level->use_range ? params.range_smoothness : params.smoothness,
-                               params.range_edge_sigmas, level);
+  internal::BuildBoundaryTerms(
+      boundary_scale * (level->use_range ? params.range_smoothness : params.smoothness),
+      params.range_edge_sigmas, level);
   stats->prepare_ms += MsSince(t0);
 }
 
@@ -228,12 +250,13 @@ void SegmentationSession::State::WriteMask() {
   }
 }
 
-SegmentationResult SegmentationSession::State::Segment(const SegmentationRequest& request,
+SegmentationResult SegmentationSession::State::Segment(const SegmentationRequest& asked,
                                                        const CancelToken& cancel) {
   const auto t0 = Clock::now();
-  internal::ValidateRequest(request, color.width(), color.height(), !depth.empty());
+  internal::ValidateRequest(asked, color.width(), color.height(), !depth.empty());
   SegmentationResult result;
   stats = &result.stats;
+  const SegmentationRequest request = WithFrameBorder(asked);
   const internal::GraphRegion new_region = internal::ComputeRegion(color, request, 1);
   const PixelRect& u = new_region.unknown;
   if (u.width == color.width() && u.height == color.height() && !AnyBackgroundStroke(request)) {
@@ -243,7 +266,20 @@ SegmentationResult SegmentationSession::State::Segment(const SegmentationRequest
   }
   const bool refine = valid && request.mode == last.mode && SameRect(request.rect, last.rect) &&
                       SameRect(new_region.unknown, region.unknown);
-  const Outcome o = refine ? Refine(request, cancel) : Initialise(request, cancel);
+  Outcome o = Outcome::kOk;
+  if (refine) {
+    o = Refine(request, cancel);
+  } else {
+    // The operator boxed something: an empty first mask (the boundary term outweighing a small
+    // object's regional evidence, GrabCut's shrinking bias) is retried with a weaker boundary.
+    boundary_scale = 1.0;
+    o = Initialise(request, cancel);
+    for (double scale : params.empty_retry_boundary_scales) {
+      if (o == Outcome::kCancelled || (o != Outcome::kEmpty && AnyForeground())) break;
+      boundary_scale = scale;
+      o = Initialise(request, cancel);
+    }
+  }
   if (o == Outcome::kCancelled) {
     result.status = SegmentationStatus::kCancelled;
     result.mask = mask.empty() ? Image<uint8_t>(color.width(), color.height(), 1, 0) : mask;

@@ -45,6 +45,9 @@ void ValidateParams(const SegmentationParams& p) {
   RequireRange("max_background_samples", p.max_background_samples, 100, 1 << 30);
   RequireRange("background_band", p.background_band, 0.0, 100.0);
   RequireRange("far_background_weight", p.far_background_weight, 0.0, 1.0);
+  RequireRange("frame_border_fraction", p.frame_border_fraction, 0.0, 0.49);
+  for (double scale : p.empty_retry_boundary_scales)
+    RequireRange("empty_retry_boundary_scales", scale, 1e-6, 1.0);
   RequireRange("support_weight", p.support_weight, 0.0, 1e3);
   RequireRange("above_support_weight", p.above_support_weight, 0.0, 1e3);
   RequireRange("crossing_weight", p.crossing_weight, 0.0, 1e3);

@@ -1,6 +1,8 @@
 #pragma once
 /** @file Tuning parameters of the graph-cut segmenter (paper 000, section V, eqs. (1)-(8)). */
 
+#include <vector>
+
 namespace tandem::perception {
 
 /**
@@ -70,6 +72,20 @@ struct SegmentationParams {
   double background_band = 0.1;
   /** Weight of an outside sample beyond the band relative to one inside it, [0, 1]. */
   double far_background_weight = 0.1;
+
+  /**
+   * A rectangle over the whole image with no background stroke: the band of this fraction of
+   * the image's shorter side along its border is taken as background (the object rarely
+   * reaches the frame's edge; GrabCut and cv::grabCut have no background to learn from). 0 =
+   * refuse such a request (status kNoBackground). [0, 0.5).
+   */
+  double frame_border_fraction = 0.02;
+  /**
+   * A new rectangle whose mask comes back empty is segmented again with gamma times each of
+   * these in turn until one is not (GrabCut's shrinking bias: on a small object the boundary
+   * term outweighs the regional one). Empty = no retry. Each in (0, 1).
+   */
+  std::vector<double> empty_retry_boundary_scales = {0.5, 0.25};
 
   // --- Depth on real sensors (issue 13; deviations from eqs. (3), (4), (8), README.md) ---
   /**

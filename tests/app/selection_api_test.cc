@@ -231,10 +231,14 @@ TEST(SelectionApi, BadInputGives4xxJsonNamingTheField) {
   ExpectError(post(start, {{"rect", {{"x", 10.5}, {"y", 10}, {"width", 50}, {"height", 50}}}}), 400,
               "invalid_field", "rect.x");
   ExpectError(post(start, json::object()), 400, "invalid_field", "rect");
-  // No background at all: the rectangle covers the whole image and no stroke marks any.
-  ExpectError(post(start, {{"rect", {{"x", 0}, {"y", 0}, {"width", 640}, {"height", 480}}}}), 422,
-              "no_background", "rect");
-  // ...which a background stroke fixes.
+  // A rectangle over the whole image is not refused (issue 13): the frame's border is the
+  // background (a session with frame_border_fraction 0 answers 422 no_background,
+  // GraphCutSegmenter.WholeImageRectangleHasNoBackgroundWhenTheBorderIsOff).
+  const auto whole_only =
+      post(start, {{"rect", {{"x", 0}, {"y", 0}, {"width", 640}, {"height", 480}}}});
+  ASSERT_TRUE(whole_only);
+  EXPECT_EQ(whole_only->status, 201) << whole_only->body;
+  // ...and a background stroke there is used as well.
   const json whole = {{"x", 0}, {"y", 0}, {"width", 640}, {"height", 480}};
   const auto fixed = post(start, {{"rect", whole}, {"strokes", {MarginStroke(whole, 2)}}});
   ASSERT_TRUE(fixed);

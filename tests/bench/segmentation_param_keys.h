@@ -42,7 +42,10 @@ inline bool SetSegmentationParam(perception::SegmentationParams* p, const std::s
     p->background_band = value;
   else if (key == "far_background_weight")
     p->far_background_weight = value;
-  else if (key == "depth_reliability")
+  else if (key == "empty_retry") {  // 0 = none; s = retry at gamma * s, then * s^2
+    p->empty_retry_boundary_scales.clear();
+    if (value > 0) p->empty_retry_boundary_scales = {value, value * value};
+  } else if (key == "depth_reliability")
     p->depth_reliability = value != 0;
   else if (key == "support_weight")
     p->support_weight = value;

@@ -190,6 +190,9 @@ Row RunCase(const Case& c, const Options& o) {
   if (!o.dump.empty()) {
     std::string name = c.name;
     std::replace(name.begin(), name.end(), '/', '_');
+    // The rectangle in the name, for `tandem segment --rect`.
+    name += "_rect_" + std::to_string(req.rect.x) + "," + std::to_string(req.rect.y) + "," +
+            std::to_string(req.rect.width) + "," + std::to_string(req.rect.height);
     tandem::WriteFileBytes(std::filesystem::path(o.dump) / (name + ".png"),
                            tandem::EncodePng(panels));
   }

@@ -131,18 +131,14 @@ TEST(DepthCues, AnObjectInFrontCrossingTheRectangleIsLeftOut) {
   // on mOSD's real clutter the prior is what helps: README.md, "Depth on real sensors".)
 }
 
-TEST(DepthCues, WithoutTheSupportPriorATableColoredObjectIsNotFoundAsWell) {
+TEST(DepthCues, ATableColoredObjectIsFoundByDepthNotByColor) {
   const Tabletop t = MakeTabletop(false);
   SegmentationRequest request;
   request.rect = Around(t.target, 8);
   request.mode = SegmentationMode::kColorRange;
-  const double with = IoU(SegmentImage(t.color, t.depth, request).mask, t.target);
-  EXPECT_GT(with, 0.9);
-  SegmentationParams paper;  // eqs. (1)-(8) as published
-  paper.support_weight = paper.above_support_weight = paper.crossing_weight = 0.0;
-  paper.depth_reliability = paper.range_sum = false;
-  const double without = IoU(SegmentImage(t.color, t.depth, request, paper).mask, t.target);
-  EXPECT_LE(without, with);
+  EXPECT_GT(IoU(SegmentImage(t.color, t.depth, request).mask, t.target), 0.9);
+  request.mode = SegmentationMode::kRange;
+  EXPECT_GT(IoU(SegmentImage(t.color, t.depth, request).mask, t.target), 0.9);
   // Color alone sees one wooden surface.
   request.mode = SegmentationMode::kColor;
   EXPECT_LT(IoU(SegmentImage(t.color, t.depth, request).mask, t.target), 0.8);

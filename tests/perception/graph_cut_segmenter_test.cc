@@ -182,8 +182,18 @@ TEST(GraphCutSegmenter, BadInputThrowsNamingTheField) {
   ExpectInvalid([&] { SegmentationSession(ImageRgb8(8, 8, 3), {}, p); }, "params.smoothness");
 }
 
-TEST(GraphCutSegmenter, WholeImageRectangleHasNoBackground) {
-  SegmentationSession s(Scene(32, 24, {{8, 8, 20, 16}}, kRed, kBlue));
+TEST(GraphCutSegmenter, WholeImageRectangleTakesTheFramesBorderAsBackground) {
+  const Box object{30, 20, 70, 60};
+  SegmentationSession s(Scene(100, 80, {object}, kRed, kBlue));
+  const SegmentationResult r = s.Segment({{0, 0, 100, 80}, {}, SegmentationMode::kColor});
+  EXPECT_EQ(r.status, SegmentationStatus::kOk);
+  EXPECT_GT(IoU(r.mask, object), 0.95);
+}
+
+TEST(GraphCutSegmenter, WholeImageRectangleHasNoBackgroundWhenTheBorderIsOff) {
+  SegmentationParams params;
+  params.frame_border_fraction = 0.0;
+  SegmentationSession s(Scene(32, 24, {{8, 8, 20, 16}}, kRed, kBlue), {}, params);
   SegmentationRequest req{{0, 0, 32, 24}, {}, SegmentationMode::kColor};
   const SegmentationResult r = s.Segment(req);
   EXPECT_EQ(r.status, SegmentationStatus::kNoBackground);
