@@ -24,15 +24,9 @@ ImageRgb8 DecodeImageAnyFormat(const std::vector<uint8_t>& bytes) {
         "WebP)");
   }
   ImageRgb8 rgb(bgr.cols, bgr.rows, 3);
-  for (int v = 0; v < bgr.rows; ++v) {
-    const uint8_t* in = bgr.ptr<uint8_t>(v);
-    uint8_t* out = &rgb.at(0, v);
-    for (int u = 0; u < bgr.cols; ++u) {
-      out[3 * u] = in[3 * u + 2];
-      out[3 * u + 1] = in[3 * u + 1];
-      out[3 * u + 2] = in[3 * u];
-    }
-  }
+  cv::Mat out(bgr.rows, bgr.cols, CV_8UC3, rgb.data());
+  const int bgr_to_rgb[] = {0, 2, 1, 1, 2, 0};
+  cv::mixChannels(&bgr, 1, &out, 1, bgr_to_rgb, 3);
   return rgb;
 }
 

@@ -47,8 +47,6 @@ struct SegmentationSession::State {
   // The support under the current rectangle (range modes), fitted when the rectangle changes.
   internal::SupportPlane plane;
   internal::CrossingMap crossing;
-  // Multiplies gamma of eq. (1): 1, or less on a retry after an empty first mask.
-  double boundary_scale = 1.0;
   // `fine` holds the complete solution of `last` (labels, models, residual graph).
   bool valid = false;
   SegmentationRequest last;
@@ -59,10 +57,13 @@ struct SegmentationSession::State {
   SegmentationStats* stats = nullptr;
 
   SegmentationResult Segment(const SegmentationRequest& request, const CancelToken& cancel);
-  Outcome Initialise(const SegmentationRequest& request, const CancelToken& cancel);
+  // boundary_scale multiplies gamma of eq. (1): 1, or less on a retry after an empty mask.
+  Outcome Initialise(const SegmentationRequest& request, double boundary_scale,
+                     const CancelToken& cancel);
+  void FitDepthCues(const SegmentationRequest& request);
   Outcome Refine(const SegmentationRequest& request, const CancelToken& cancel);
   void PrepareLevel(const SegmentationRequest& request, const internal::GraphRegion& region,
-                    int scale, GraphLevel* level);
+                    int scale, double boundary_scale, GraphLevel* level);
   Outcome Iterate(GraphLevel* level, int iterations, FirstStep first, const CancelToken& cancel);
   Outcome Cut(GraphLevel* level, const CancelToken& cancel, size_t* changed);
   void UpsampleLabels(const GraphLevel& from, GraphLevel* to) const;
@@ -90,14 +91,13 @@ struct SegmentationSession::State {
 
 void SegmentationSession::State::PrepareLevel(const SegmentationRequest& request,
                                               const internal::GraphRegion& level_region, int scale,
-                                              GraphLevel* level) {
+                                              double boundary_scale, GraphLevel* level) {
   const auto t0 = Clock::now();
   internal::BuildLevel(color, depth, level_region, request, scale, level);
   internal::SampleOutside(color, depth, level_region.graph, params, level);
   internal::ComputeDepthCues(plane, crossing, params, level);
   internal::BuildBoundaryTerms(
-      boundary_scale * (level->use_range ? params.range_smoothness : params.smoothness),
-      params.range_edge_sigmas, level);
+      boundary_scale * (level->use_range ? params.range_smoothness : params.smoothness), level);
   stats->prepare_ms += MsSince(t0);
 }
 
@@ -160,41 +160,30 @@ void SegmentationSession::State::UpsampleLabels(const GraphLevel& from, GraphLev
   }
 }
 
-Outcome SegmentationSession::State::Initialise(const SegmentationRequest& request,
-                                               const CancelToken& cancel) {
-  valid = false;
-  const PixelRect u = internal::ComputeRegion(color, request, 1).unknown;
-  const double area = static_cast<double>(u.width) * u.height;
-  const int fine_scale = ScaleFor(area, params.fine_max_px);
-  const int scale = std::max(fine_scale, ScaleFor(area, params.coarse_target_px));
-  region = internal::ComputeRegion(color, request, fine_scale);
-  const auto t_cues = Clock::now();
+// The support plane and the surfaces above it, for a new rectangle or mode (range modes).
+void SegmentationSession::State::FitDepthCues(const SegmentationRequest& request) {
+  const auto t0 = Clock::now();
   plane = request.mode != SegmentationMode::kColor && params.support_weight > 0.0
               ? internal::FitSupportPlane(depth, request.rect)
               : internal::SupportPlane{};
   crossing = params.crossing_weight > 0.0
                  ? internal::FindCrossingSurfaces(depth, plane, request.rect)
                  : internal::CrossingMap{};
-  stats->prepare_ms += MsSince(t_cues);
+  stats->prepare_ms += MsSince(t0);
+}
+
+Outcome SegmentationSession::State::Initialise(const SegmentationRequest& request,
+                                               double boundary_scale, const CancelToken& cancel) {
+  valid = false;
+  const PixelRect u = internal::ComputeRegion(color, request, 1).unknown;
+  const double area = static_cast<double>(u.width) * u.height;
+  const int fine_scale = ScaleFor(area, params.fine_max_px);
+  const int scale = std::max(fine_scale, ScaleFor(area, params.coarse_target_px));
+  region = internal::ComputeRegion(color, request, fine_scale);
   GraphLevel* first = scale > fine_scale ? &coarse : &fine;
-  PrepareLevel(request, internal::ComputeRegion(color, request, scale), scale, first);
-  // With a support plane, the initial object is the rectangle less what lies on the support
-  // (GrabCut starts from the whole rectangle, table included).
-  // Not when (nearly) all of it lies on the support: a flat object keeps GrabCut's start.
-  if (plane.valid) {
-    size_t soft = 0, above = 0;
-    for (size_t i = 0; i < first->size(); ++i) {
-      if (first->hard[i] != internal::kSoft || !first->fg[i]) continue;
-      ++soft;
-      above += first->support_fg[i] <= first->support_bg[i];
-    }
-    if (above >= soft / 20) {
-      for (size_t i = 0; i < first->size(); ++i) {
-        if (first->hard[i] == internal::kSoft && first->support_fg[i] > first->support_bg[i])
-          first->fg[i] = 0;
-      }
-    }
-  }
+  PrepareLevel(request, internal::ComputeRegion(color, request, scale), scale, boundary_scale,
+               first);
+  if (plane.valid) internal::StartWithoutSupport(first);
   const auto t0 = Clock::now();
   internal::InitModels(params, range, first, &models);
   stats->model_ms += MsSince(t0);
@@ -204,7 +193,7 @@ Outcome SegmentationSession::State::Initialise(const SegmentationRequest& reques
     valid = o == Outcome::kOk;
     return o;
   }
-  PrepareLevel(request, region, fine_scale, &fine);
+  PrepareLevel(request, region, fine_scale, boundary_scale, &fine);
   UpsampleLabels(coarse, &fine);
   o = Iterate(&fine, params.fine_iterations, FirstStep::kAssignAndLearn, cancel);
   if (o == Outcome::kOk) valid = true;
@@ -270,14 +259,13 @@ SegmentationResult SegmentationSession::State::Segment(const SegmentationRequest
   if (refine) {
     o = Refine(request, cancel);
   } else {
+    FitDepthCues(request);
     // The operator boxed something: an empty first mask (the boundary term outweighing a small
     // object's regional evidence, GrabCut's shrinking bias) is retried with a weaker boundary.
-    boundary_scale = 1.0;
-    o = Initialise(request, cancel);
+    o = Initialise(request, 1.0, cancel);
     for (double scale : params.empty_retry_boundary_scales) {
       if (o == Outcome::kCancelled || (o != Outcome::kEmpty && AnyForeground())) break;
-      boundary_scale = scale;
-      o = Initialise(request, cancel);
+      o = Initialise(request, scale, cancel);
     }
   }
   if (o == Outcome::kCancelled) {
@@ -292,10 +280,8 @@ SegmentationResult SegmentationSession::State::Segment(const SegmentationRequest
   result.stats.energy = internal::Energy(fine);
   result.stats.graph_width = fine.width;
   result.stats.graph_height = fine.height;
-  bool any = false;
-  for (uint8_t f : fine.fg) any = any || f;
-  result.status =
-      (o == Outcome::kEmpty || !any) ? SegmentationStatus::kEmpty : SegmentationStatus::kOk;
+  result.status = (o == Outcome::kEmpty || !AnyForeground()) ? SegmentationStatus::kEmpty
+                                                             : SegmentationStatus::kOk;
   result.stats.total_ms = MsSince(t0);
   stats = nullptr;
   return result;

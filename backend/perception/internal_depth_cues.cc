@@ -9,6 +9,7 @@
 #include <random>
 
 #include "perception/internal_graph_level.h"
+#include "perception/internal_union_find.h"
 
 namespace tandem::perception::internal {
 namespace {
@@ -71,9 +72,21 @@ Eigen::Vector3d Refine(const Eigen::Vector3d& x, const std::vector<DepthPoint>& 
   return y.allFinite() ? y : x;
 }
 
-int Find(std::vector<int>& parent, int i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
+// `rect` grown by fx times its width and fy times its height on each side, clipped to the
+// image: [u0, u1) x [v0, v1).
+struct Window {
+  int u0, v0, u1, v1;
+};
+Window Grown(const PixelRect& rect, double fx, double fy, int width, int height) {
+  const int gx = static_cast<int>(fx * rect.width), gy = static_cast<int>(fy * rect.height);
+  return {std::max(0, rect.x - gx), std::max(0, rect.y - gy),
+          std::min(width, rect.x + rect.width + gx), std::min(height, rect.y + rect.height + gy)};
+}
+
+// Sampling stride that brings the window to about `target` samples.
+int StrideFor(const Window& w, double target) {
+  const double area = static_cast<double>(w.u1 - w.u0) * (w.v1 - w.v0);
+  return std::max(1, static_cast<int>(std::ceil(std::sqrt(area / target))));
 }
 
 }  // namespace
@@ -86,20 +99,15 @@ double DepthSigma(double z_m) {
 SupportPlane FitSupportPlane(const DepthImage& depth, const PixelRect& rect) {
   SupportPlane plane;
   if (depth.empty()) return plane;
-  const int gx = rect.width / 2, gy = rect.height / 2;
-  const int u0 = std::max(0, rect.x - gx), v0 = std::max(0, rect.y - gy);
-  const int u1 = std::min(depth.width(), rect.x + rect.width + gx);
-  const int v1 = std::min(depth.height(), rect.y + rect.height + gy);
-  const double area = static_cast<double>(u1 - u0) * (v1 - v0);
-  const int stride = std::max(1, static_cast<int>(std::ceil(std::sqrt(area / 20000.0))));
+  const Window win = Grown(rect, 0.5, 0.5, depth.width(), depth.height());
+  const int stride = StrideFor(win, 20000.0);
   std::vector<DepthPoint> pts;
-  for (int v = v0; v < v1; v += stride) {
-    for (int u = u0; u < u1; u += stride) {
+  for (int v = win.v0; v < win.v1; v += stride) {
+    for (int u = win.u0; u < win.u1; u += stride) {
       const float z = depth.at(u, v);
       if (z > 0.0f && std::isfinite(z)) pts.push_back({float(u), float(v), z});
     }
   }
-  plane.points = static_cast<int>(pts.size());
   if (pts.size() < 50) return plane;
   // Hypotheses are scored on about 2000 points, the best refined and scored on all.
   const size_t step = std::max<size_t>(1, pts.size() / 2000);
@@ -118,7 +126,6 @@ SupportPlane FitSupportPlane(const DepthImage& depth, const PixelRect& rect) {
   best = Refine(Refine(best, pts), pts);
   const PlaneScore s = Score(best, pts, 1);
   plane.a = best[0], plane.b = best[1], plane.c = best[2];
-  plane.inliers = s.inliers;
   plane.valid = s.inliers >= 0.15 * static_cast<double>(pts.size()) && s.behind < s.inliers;
   return plane;
 }
@@ -127,17 +134,15 @@ CrossingMap FindCrossingSurfaces(const DepthImage& depth, const SupportPlane& pl
                                  const PixelRect& rect) {
   CrossingMap map;
   if (!plane.valid || depth.empty()) return map;
-  const int u0 = std::max(0, rect.x - rect.width), v0 = std::max(0, rect.y - rect.height);
-  const int u1 = std::min(depth.width(), rect.x + 2 * rect.width);
-  const int v1 = std::min(depth.height(), rect.y + 2 * rect.height);
-  const double area = static_cast<double>(u1 - u0) * (v1 - v0);
-  map.stride = std::max(1, static_cast<int>(std::ceil(std::sqrt(area / 300000.0))));
-  map.window = {u0, v0, (u1 - u0 + map.stride - 1) / map.stride,
-                (v1 - v0 + map.stride - 1) / map.stride};
+  const Window win = Grown(rect, 1.0, 1.0, depth.width(), depth.height());
+  const int u0 = win.u0, v0 = win.v0;
+  map.stride = StrideFor(win, 300000.0);
+  map.window = {u0, v0, (win.u1 - u0 + map.stride - 1) / map.stride,
+                (win.v1 - v0 + map.stride - 1) / map.stride};
   const int w = map.window.width, h = map.window.height;
   const size_t n = static_cast<size_t>(w) * h;
   std::vector<float> z(n, 0.0f);
-  std::vector<int> parent(n, -1);
+  std::vector<int32_t> parent(n, -1);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const int u = u0 + x * map.stride, v = v0 + y * map.stride;
@@ -146,7 +151,7 @@ CrossingMap FindCrossingSurfaces(const DepthImage& depth, const SupportPlane& pl
       if (!(d > 0.0f) || zp <= 0.0 || zp - d < 2.0 * Tolerance(d)) continue;  // not above
       const size_t i = static_cast<size_t>(y) * w + x;
       z[i] = d;
-      parent[i] = static_cast<int>(i);
+      parent[i] = static_cast<int32_t>(i);
     }
   }
   constexpr int kDx[4] = {1, -1, 0, 1}, kDy[4] = {0, 1, 1, 1};
@@ -159,9 +164,8 @@ CrossingMap FindCrossingSurfaces(const DepthImage& depth, const SupportPlane& pl
         const int qx = x + kDx[k], qy = y + kDy[k];
         if (qx < 0 || qx >= w || qy >= h) continue;
         const size_t j = static_cast<size_t>(qy) * w + qx;
-        if (parent[j] < 0 || std::fabs(z[j] - z[i]) > tol) continue;
-        const int a = Find(parent, static_cast<int>(i)), b = Find(parent, static_cast<int>(j));
-        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+        if (parent[j] >= 0 && std::fabs(z[j] - z[i]) <= tol)
+          JoinSets(parent, static_cast<int32_t>(i), static_cast<int32_t>(j));
       }
     }
   }
@@ -175,7 +179,7 @@ CrossingMap FindCrossingSurfaces(const DepthImage& depth, const SupportPlane& pl
       const int u = u0 + x * map.stride;
       const bool in =
           u >= rect.x && v >= rect.y && u < rect.x + rect.width && v < rect.y + rect.height;
-      ++(in ? inside : outside)[Find(parent, static_cast<int>(i))];
+      ++(in ? inside : outside)[FindRoot(parent, static_cast<int32_t>(i))];
     }
   }
   // The surface with most pixels inside the rectangle is what the operator boxed, even where it
@@ -188,7 +192,7 @@ CrossingMap FindCrossingSurfaces(const DepthImage& depth, const SupportPlane& pl
   map.crossing.assign(n, 0);
   for (size_t i = 0; i < n; ++i) {
     if (parent[i] < 0) continue;
-    const int root = Find(parent, static_cast<int>(i));
+    const int root = FindRoot(parent, static_cast<int32_t>(i));
     map.crossing[i] = root != largest && outside[root] > inside[root] ? 1 : 0;
   }
   return map;
@@ -241,6 +245,21 @@ void ComputeDepthCues(const SupportPlane& plane, const CrossingMap& crossing,
         level->support_fg[i] += static_cast<float>(params.crossing_weight * r);
       }
     }
+  }
+}
+
+void StartWithoutSupport(GraphLevel* level) {
+  if (level->support_fg.empty()) return;
+  const auto on_support = [&](size_t i) { return level->support_fg[i] > level->support_bg[i]; };
+  size_t soft = 0, above = 0;
+  for (size_t i = 0; i < level->size(); ++i) {
+    if (level->hard[i] != kSoft || !level->fg[i]) continue;
+    ++soft;
+    above += !on_support(i);
+  }
+  if (above < soft / 20) return;  // (nearly) all on the support: a flat object
+  for (size_t i = 0; i < level->size(); ++i) {
+    if (level->hard[i] == kSoft && on_support(i)) level->fg[i] = 0;
   }
 }
 

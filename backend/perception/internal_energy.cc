@@ -47,24 +47,16 @@ void Contrast(const GraphLevel& level, double* beta_c, double* beta_d) {
 
 // B(z_i, z_j) of eqs. (5), (7), (8) for the level's mode; pairs without two valid depths
 // use the color term alone.
-// With range_edge_sigmas k > 0 the range term is exp(-|dz| / (k sigma(z))) (sensor noise)
-// instead of eq. (8)'s exp(-beta_d |dz|).
-float Boundary(const GraphLevel& level, size_t i, size_t j, float beta_c, float beta_d,
-               float edge_sigmas) {
+float Boundary(const GraphLevel& level, size_t i, size_t j, float beta_c, float beta_d) {
   const float bc = std::exp(-beta_c * ColorDistSq(level, i, j));
   if (!level.use_range || level.depth_m[i] <= 0.0f || level.depth_m[j] <= 0.0f) return bc;
-  const float dz = std::fabs(level.depth_m[i] - level.depth_m[j]);
-  const float bd =
-      edge_sigmas > 0.0f
-          ? std::exp(-dz / (edge_sigmas * static_cast<float>(DepthSigma(
-                                              0.5 * (level.depth_m[i] + level.depth_m[j])))))
-          : std::exp(-beta_d * dz);
+  const float bd = std::exp(-beta_d * std::fabs(level.depth_m[i] - level.depth_m[j]));
   return level.mode == SegmentationMode::kRange ? bd : std::sqrt(bc * bc + bd * bd);
 }
 
 }  // namespace
 
-void BuildBoundaryTerms(double smoothness, double range_edge_sigmas, GraphLevel* level) {
+void BuildBoundaryTerms(double smoothness, GraphLevel* level) {
   double beta_c = 0.0, beta_d = 0.0;
   Contrast(*level, &beta_c, &beta_d);
   // Coarse levels (scale > 1) weigh the boundary by 1/scale^2. Geometry says 1/scale (a level
@@ -83,8 +75,7 @@ void BuildBoundaryTerms(double smoothness, double range_edge_sigmas, GraphLevel*
         if (!InGrid(*level, qx, qy)) continue;
         const size_t j = static_cast<size_t>(qy) * level->width + qx;
         const float dist = (k == 0 || k == 2) ? 1.0f : static_cast<float>(M_SQRT2);
-        const float w =
-            gamma * Boundary(*level, i, j, beta_c, beta_d, float(range_edge_sigmas)) / dist;
+        const float w = gamma * Boundary(*level, i, j, beta_c, beta_d) / dist;
         level->nlink[4 * i + k] = w;
         level->graph.SetEdge(x, y, d, w, w);
       }

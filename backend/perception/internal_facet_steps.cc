@@ -7,6 +7,8 @@
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
+#include "perception/internal_union_find.h"
+
 namespace tandem::perception::internal {
 namespace {
 
@@ -324,24 +326,6 @@ void MeanShift(const FacetParams& params, FacetImages& images) {
 
 namespace {
 
-int32_t Find(std::vector<int32_t>& parent, int32_t i) {
-  while (parent[i] != i) {
-    parent[i] = parent[parent[i]];
-    i = parent[i];
-  }
-  return i;
-}
-
-void Union(std::vector<int32_t>& parent, int32_t a, int32_t b) {
-  a = Find(parent, a);
-  b = Find(parent, b);
-  if (a == b) return;
-  if (a < b)
-    parent[b] = a;
-  else
-    parent[a] = b;
-}
-
 // Union-find of 4-neighbouring non-edge shrunk pixels whose filtered colors agree.
 void JoinSmallRegions(const FacetScratch& s, int tolerance, std::vector<int32_t>& parent) {
   const int ws = s.small_filtered.width(), hs = s.small_filtered.height();
@@ -358,8 +342,8 @@ void JoinSmallRegions(const FacetScratch& s, int tolerance, std::vector<int32_t>
     for (int u = 0; u < ws; ++u) {
       const int32_t i = v * ws + u;
       if (e[i]) continue;
-      if (u + 1 < ws && !e[i + 1] && similar(i, i + 1)) Union(parent, i, i + 1);
-      if (v + 1 < hs && !e[i + ws] && similar(i, i + ws)) Union(parent, i, i + ws);
+      if (u + 1 < ws && !e[i + 1] && similar(i, i + 1)) JoinSets(parent, i, i + 1);
+      if (v + 1 < hs && !e[i + ws] && similar(i, i + ws)) JoinSets(parent, i, i + ws);
     }
   }
 }

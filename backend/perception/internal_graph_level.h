@@ -85,7 +85,6 @@ double DepthSigma(double z_m);
 struct SupportPlane {
   bool valid = false;
   double a = 0.0, b = 0.0, c = 0.0;
-  int inliers = 0, points = 0;
   /** Depth of the plane along pixel (u, v)'s ray; <= 0 where the ray misses it. */
   double DepthAt(double u, double v) const {
     const double w = a * u + b * v + c;
@@ -118,13 +117,19 @@ struct CrossingMap {
 };
 CrossingMap FindCrossingSurfaces(const DepthImage& depth, const SupportPlane& plane,
                                  const PixelRect& rect);
+/**
+ * GrabCut's first labels less the support: soft foreground pixels that cost more as object
+ * than as background by the support prior (on or behind the plane) start as background, unless
+ * that leaves under 5 % of them (a flat object keeps GrabCut's start). Needs ComputeDepthCues.
+ */
+void StartWithoutSupport(GraphLevel* level);
 /** Fills level.depth_weight, support_fg, support_bg from level.depth_m (use_range only). */
 void ComputeDepthCues(const SupportPlane& plane, const CrossingMap& crossing,
                       const SegmentationParams& params, GraphLevel* level);
 
 // --- internal_energy.cc ---
 /** Sets level.nlink and the max-flow graph's n-links (eqs. (5)-(8), 8-neighbourhood). */
-void BuildBoundaryTerms(double smoothness, double range_edge_sigmas, GraphLevel* level);
+void BuildBoundaryTerms(double smoothness, GraphLevel* level);
 /** Regional terms (eqs. (2)-(4)) and component assignments of every pixel under `models`;
  * params.color_mixture_cost: the color term over the whole mixture instead of the assigned
  * component; params.range_sum: color + range summed instead of eq. (4)'s L2 norm. */

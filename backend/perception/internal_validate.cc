@@ -53,7 +53,6 @@ void ValidateParams(const SegmentationParams& p) {
   RequireRange("crossing_weight", p.crossing_weight, 0.0, 1e3);
   RequireRange("color_weight", p.color_weight, 0.0, 1e3);
   RequireRange("range_weight", p.range_weight, 0.0, 1e3);
-  RequireRange("range_edge_sigmas", p.range_edge_sigmas, 0.0, 1e3);
 }
 
 namespace internal {

@@ -124,11 +124,6 @@ struct SegmentationParams {
    * reliability) to label object. 0 = off. >= 0.
    */
   double crossing_weight = 3.0;
-  /**
-   * The range boundary term of eq. (8) from the sensor's noise: exp(-|dz| / (k sigma(z)))
-   * with k this value, instead of eq. (8)'s global beta_d. 0 = eq. (8). >= 0.
-   */
-  double range_edge_sigmas = 0.0;
 };
 
 }  // namespace tandem::perception

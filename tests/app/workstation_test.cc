@@ -11,6 +11,7 @@
 
 #include "../test_utilities/temp_dir.h"
 #include "common/image_io.h"
+#include "perception/simulated_operator.h"
 #include "scene/object_generator.h"
 #include "sensor/depth_model.h"
 #include "sensor/snapshot_io.h"
@@ -213,14 +214,7 @@ TEST(SegmentCommand, AcceptsABmpImageAndSegmentsIt) {
   const Image<uint8_t> truth = DecodePng(ReadFileBytes(data / "gt/banana2.png"));
   ASSERT_EQ(mask.width(), truth.width());
   ASSERT_EQ(mask.height(), truth.height());
-  size_t inter = 0, uni = 0;
-  for (size_t i = 0; i < truth.vector().size(); ++i) {
-    if (truth.vector()[i] != 0 && truth.vector()[i] != 255) continue;  // the unlabelled band
-    const bool p = mask.vector()[i] != 0, t = truth.vector()[i] == 255;
-    inter += p && t;
-    uni += p || t;
-  }
-  EXPECT_GT(static_cast<double>(inter) / uni, 0.8);
+  EXPECT_GT(perception::MaskIoU(mask, truth), 0.8);  // the 128 band unscored
   // A file that is no image: exit 1 with the file named.
   WriteFileText(out / "bad.bmp", "BM not a bitmap");
   const std::string bad = bin + " segment --color " + (out / "bad.bmp").string() +

@@ -59,8 +59,6 @@ inline bool SetSegmentationParam(perception::SegmentationParams* p, const std::s
     p->range_weight = value;
   else if (key == "crossing_weight")
     p->crossing_weight = value;
-  else if (key == "range_edge_sigmas")
-    p->range_edge_sigmas = value;
   else
     return false;
   return true;

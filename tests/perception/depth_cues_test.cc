@@ -9,6 +9,7 @@
 
 #include "perception/graph_cut_segmenter.h"
 #include "perception/internal_graph_level.h"
+#include "perception/simulated_operator.h"
 
 namespace tandem::perception {
 namespace {
@@ -53,17 +54,14 @@ Tabletop MakeTabletop(bool with_occluder, unsigned seed = 5) {
   return t;
 }
 
+// IoU against `truth` less `hidden` (scored with the simulated operator's MaskIoU).
 double IoU(const Image<uint8_t>& mask, const Region& truth, const Region* hidden = nullptr) {
-  int inter = 0, uni = 0;
+  Image<uint8_t> t(kW, kH, 1, 0);
   for (int v = 0; v < kH; ++v) {
-    for (int u = 0; u < kW; ++u) {
-      const bool t = truth.Contains(u, v) && !(hidden && hidden->Contains(u, v));
-      const bool p = mask.at(u, v) != 0;
-      inter += p && t;
-      uni += p || t;
-    }
+    for (int u = 0; u < kW; ++u)
+      t.at(u, v) = truth.Contains(u, v) && !(hidden && hidden->Contains(u, v)) ? 255 : 0;
   }
-  return uni ? static_cast<double>(inter) / uni : 1.0;
+  return MaskIoU(mask, t);
 }
 
 PixelRect Around(const Region& r, int margin) {
