@@ -2,31 +2,31 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "common/check.h"
+#include "perception/internal_lanes.h"
 
 namespace tandem::perception {
 
 void GmmAccumulator::Clear(int components) {
   TANDEM_DEMAND(components >= 1 && components <= 255);
-  weight_.assign(components, 0.0);
-  sum_.assign(components, Eigen::Vector3d::Zero());
-  outer_.assign(components, Eigen::Matrix3d::Zero());
+  sums_.assign(static_cast<size_t>(components) * kSums, 0.0);
 }
 
-void GmmAccumulator::Add(int k, const float* rgb, float weight) {
-  const Eigen::Vector3d c(rgb[0], rgb[1], rgb[2]);
-  weight_[k] += weight;
-  sum_[k] += weight * c;
-  outer_[k] += weight * c * c.transpose();
+Eigen::Vector3d GmmAccumulator::Mean(int k) const {
+  const double* s = &sums_[static_cast<size_t>(k) * kSums];
+  return Eigen::Vector3d(s[1], s[2], s[3]) / s[0];
 }
-
-Eigen::Vector3d GmmAccumulator::Mean(int k) const { return sum_[k] / weight_[k]; }
 
 Eigen::Matrix3d GmmAccumulator::Covariance(int k) const {
+  const double* s = &sums_[static_cast<size_t>(k) * kSums];
+  Eigen::Matrix3d outer;
+  outer << s[4], s[5], s[6], s[5], s[7], s[8], s[6], s[8], s[9];
   const Eigen::Vector3d mu = Mean(k);
-  return outer_[k] / weight_[k] - mu * mu.transpose();
+  return outer / s[0] - mu * mu.transpose();
 }
 
 ColorGmm ColorGmm::Fit(const GmmAccumulator& stats, double variance_floor) {
@@ -56,6 +56,57 @@ ColorGmm ColorGmm::Fit(const GmmAccumulator& stats, double variance_floor) {
 
 Eigen::Vector3d ColorGmm::mean(int k) const {
   return {comps_[k].mu[0], comps_[k].mu[1], comps_[k].mu[2]};
+}
+
+void ColorGmm::CostBatch(const float* rgb, int n, float* cost, uint8_t* best_k) const {
+  using internal::kLanes;
+  using internal::LaneMask;
+  using internal::Lanes;
+  TANDEM_DEMAND(n >= 0 && n <= kBatch);
+  static_assert(kBatch % kLanes == 0);
+  // Planar copies, then per component (its constants broadcast once) the same arithmetic as
+  // Cost() on four pixels at a time.
+  const int blocks = (n + kLanes - 1) / kLanes;
+  alignas(16) float r[kBatch], g[kBatch], b[kBatch];
+  for (int i = 0; i < n; ++i) {
+    r[i] = rgb[3 * i];
+    g[i] = rgb[3 * i + 1];
+    b[i] = rgb[3 * i + 2];
+  }
+  for (int i = n; i < blocks * kLanes; ++i) r[i] = g[i] = b[i] = 0.0f;
+  // As Cost(): start above any finite cost, so a NaN or infinite term never wins.
+  Lanes best[kBatch / kLanes];
+  LaneMask arg[kBatch / kLanes];
+  for (int j = 0; j < blocks; ++j) {
+    best[j] = Lanes{} + 3.4e38f;
+    arg[j] = LaneMask{};
+  }
+  for (size_t k = 0; k < comps_.size(); ++k) {
+    const Component& c = comps_[k];
+    const Lanes mr = Lanes{} + c.mu[0], mg = Lanes{} + c.mu[1], mb = Lanes{} + c.mu[2];
+    const Lanes a0 = Lanes{} + c.a[0], a1 = Lanes{} + c.a[1], a2 = Lanes{} + c.a[2];
+    const Lanes a3 = Lanes{} + c.a[3], a4 = Lanes{} + c.a[4], a5 = Lanes{} + c.a[5];
+    const Lanes c0 = Lanes{} + c.c0;
+    const LaneMask kk = LaneMask{} + static_cast<int32_t>(k);
+    for (int j = 0; j < blocks; ++j) {
+      Lanes dr, dg, db;
+      std::memcpy(&dr, r + kLanes * j, sizeof dr);
+      std::memcpy(&dg, g + kLanes * j, sizeof dg);
+      std::memcpy(&db, b + kLanes * j, sizeof db);
+      dr -= mr;
+      dg -= mg;
+      db -= mb;
+      const Lanes e =
+          c0 + dr * (a0 * dr + a1 * dg + a2 * db) + dg * (a3 * dg + a4 * db) + a5 * db * db;
+      const LaneMask lower = e < best[j];
+      best[j] = internal::Select(lower, e, best[j]);
+      arg[j] = (kk & lower) | (arg[j] & ~lower);
+    }
+  }
+  std::memcpy(cost, best, sizeof(float) * n);
+  if (best_k) {
+    for (int i = 0; i < n; ++i) best_k[i] = static_cast<uint8_t>(arg[i / kLanes][i % kLanes]);
+  }
 }
 
 float ColorGmm::MixtureCost(const float* rgb, uint8_t* best_k) const {

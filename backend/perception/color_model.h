@@ -17,19 +17,34 @@ class GmmAccumulator {
   explicit GmmAccumulator(int components = 5) { Clear(components); }
   /** Forgets all samples; `components` >= 1. */
   void Clear(int components);
-  /** Adds color `rgb` (3 values, 8-bit units) with `weight` > 0 to component k. */
-  void Add(int k, const float* rgb, float weight = 1.0f);
-  int components() const { return static_cast<int>(weight_.size()); }
-  double weight(int k) const { return weight_[k]; }
+  /** Adds color `rgb` (3 values, 8-bit units) with `weight` > 0 to component k. Inline: it
+   * runs once per graph pixel and GrabCut iteration. */
+  void Add(int k, const float* rgb, float weight = 1.0f) {
+    double* s = &sums_[static_cast<size_t>(k) * kSums];
+    const double w = weight, r = rgb[0], g = rgb[1], b = rgb[2];
+    const double wr = w * r, wg = w * g, wb = w * b;
+    s[0] += w;
+    s[1] += wr;
+    s[2] += wg;
+    s[3] += wb;
+    s[4] += wr * r;
+    s[5] += wr * g;
+    s[6] += wr * b;
+    s[7] += wg * g;
+    s[8] += wg * b;
+    s[9] += wb * b;
+  }
+  int components() const { return static_cast<int>(sums_.size() / kSums); }
+  double weight(int k) const { return sums_[static_cast<size_t>(k) * kSums]; }
   /** Mean of component k (undefined if its weight is 0). */
   Eigen::Vector3d Mean(int k) const;
   /** Maximum-likelihood covariance of component k. */
   Eigen::Matrix3d Covariance(int k) const;
 
  private:
-  std::vector<double> weight_;
-  std::vector<Eigen::Vector3d> sum_;
-  std::vector<Eigen::Matrix3d> outer_;
+  // Per component: weight, the weighted sums of r, g, b, and of rr rg rb gg gb bb.
+  static constexpr size_t kSums = 10;
+  std::vector<double> sums_;
 };
 
 /**
@@ -72,6 +87,10 @@ class ColorGmm {
     if (best_k) *best_k = arg;
     return best;
   }
+  /** Cost() of `n` <= kBatch interleaved colors at once (vectorised across pixels); writes
+   * cost[i] and, if `best_k` is not null, best_k[i]. Precondition: !empty(). */
+  static constexpr int kBatch = 64;
+  void CostBatch(const float* rgb, int n, float* cost, uint8_t* best_k) const;
   /** -log sum_k pi_k N(rgb | k), the whole mixture (what cv::grabCut uses); `best_k` as Cost().
    * Precondition: !empty(). */
   float MixtureCost(const float* rgb, uint8_t* best_k) const;

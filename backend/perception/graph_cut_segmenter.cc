@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "common/stopwatch.h"
 #include "perception/internal_graph_level.h"
@@ -53,6 +54,8 @@ struct SegmentationSession::State {
   internal::GraphRegion region;
   GraphLevel coarse, fine;
   internal::Models models;
+  // The strokes rasterised into fine.hard (also after a cancelled refinement).
+  std::vector<Stroke> painted;
   Image<uint8_t> mask;
   SegmentationStats* stats = nullptr;
 
@@ -180,6 +183,7 @@ Outcome SegmentationSession::State::Initialise(const SegmentationRequest& reques
   const int fine_scale = ScaleFor(area, params.fine_max_px);
   const int scale = std::max(fine_scale, ScaleFor(area, params.coarse_target_px));
   region = internal::ComputeRegion(color, request, fine_scale);
+  painted = request.strokes;
   GraphLevel* first = scale > fine_scale ? &coarse : &fine;
   PrepareLevel(request, internal::ComputeRegion(color, request, scale), scale, boundary_scale,
                first);
@@ -204,7 +208,11 @@ Outcome SegmentationSession::State::Refine(const SegmentationRequest& request,
                                            const CancelToken& cancel) {
   stats->refined = true;
   auto t0 = Clock::now();
-  const std::vector<int> changed_hard = internal::RasterizeHard(region, request.strokes, &fine);
+  std::optional<std::vector<int>> added =
+      internal::PaintAddedStrokes(painted, request.strokes, &fine);
+  const std::vector<int> changed_hard =
+      added ? std::move(*added) : internal::RasterizeHard(region, request.strokes, &fine);
+  painted = request.strokes;
   stats->prepare_ms += MsSince(t0);
   t0 = Clock::now();
   for (int i : changed_hard) internal::SetTerminal(i, &fine);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "perception/internal_graph_level.h"
+#include "perception/internal_lanes.h"
 
 namespace tandem::perception::internal {
 namespace {
@@ -20,67 +21,79 @@ float ColorDistSq(const GraphLevel& level, size_t i, size_t j) {
   return dr * dr + dg * dg + db * db;
 }
 
-// beta_c = 1 / (2 <|c_i - c_j|^2>) (GrabCut's contrast) and beta_d = 1 / (2 <|d_i - d_j|>)
-// over the graph's neighbour pairs (pairs with both depths valid for beta_d).
-void Contrast(const GraphLevel& level, double* beta_c, double* beta_d) {
+}  // namespace
+
+void BuildBoundaryTerms(double smoothness, GraphLevel* level) {
+  const int w = level->width, h = level->height;
+  const size_t n = level->size();
+  // Pass 1, per neighbour pair (4 forward directions per pixel): |c_i - c_j|^2 into nlink and
+  // |d_i - d_j| into `depth` (-1 where a depth is missing), with their means for
+  // beta_c = 1 / (2 <|c_i - c_j|^2>) (GrabCut's contrast) and beta_d = 1 / (2 <|d_i - d_j|>).
+  std::vector<float>& link = level->nlink;
+  link.assign(4 * n, 0.0f);
+  std::vector<float>& depth = level->edge_scratch;
+  const bool range = level->use_range;
+  if (range) depth.assign(4 * n, -1.0f);
   double color_sum = 0.0, depth_sum = 0.0;
   size_t color_n = 0, depth_n = 0;
-  for (int y = 0; y < level.height; ++y) {
-    for (int x = 0; x < level.width; ++x) {
-      const size_t i = static_cast<size_t>(y) * level.width + x;
-      for (int d : kForward) {
-        const int qx = x + GridMaxFlow::kDx[d], qy = y + GridMaxFlow::kDy[d];
-        if (!InGrid(level, qx, qy)) continue;
-        const size_t j = static_cast<size_t>(qy) * level.width + qx;
-        color_sum += ColorDistSq(level, i, j);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      for (int k = 0; k < 4; ++k) {
+        const int qx = x + GridMaxFlow::kDx[kForward[k]], qy = y + GridMaxFlow::kDy[kForward[k]];
+        if (!InGrid(*level, qx, qy)) continue;
+        const size_t j = static_cast<size_t>(qy) * w + qx;
+        const float d2 = ColorDistSq(*level, i, j);
+        link[4 * i + k] = d2;
+        color_sum += d2;
         ++color_n;
-        if (level.use_range && level.depth_m[i] > 0.0f && level.depth_m[j] > 0.0f) {
-          depth_sum += std::fabs(level.depth_m[i] - level.depth_m[j]);
+        if (range && level->depth_m[i] > 0.0f && level->depth_m[j] > 0.0f) {
+          const float diff = std::fabs(level->depth_m[i] - level->depth_m[j]);
+          depth[4 * i + k] = diff;
+          depth_sum += diff;
           ++depth_n;
         }
       }
     }
   }
-  *beta_c = color_sum > 0.0 ? 0.5 * color_n / color_sum : 0.0;
-  *beta_d = depth_sum > 0.0 ? 0.5 * depth_n / depth_sum : 0.0;
-}
-
-// B(z_i, z_j) of eqs. (5), (7), (8) for the level's mode; pairs without two valid depths
-// use the color term alone.
-float Boundary(const GraphLevel& level, size_t i, size_t j, float beta_c, float beta_d) {
-  const float bc = std::exp(-beta_c * ColorDistSq(level, i, j));
-  if (!level.use_range || level.depth_m[i] <= 0.0f || level.depth_m[j] <= 0.0f) return bc;
-  const float bd = std::exp(-beta_d * std::fabs(level.depth_m[i] - level.depth_m[j]));
-  return level.mode == SegmentationMode::kRange ? bd : std::sqrt(bc * bc + bd * bd);
-}
-
-}  // namespace
-
-void BuildBoundaryTerms(double smoothness, GraphLevel* level) {
-  double beta_c = 0.0, beta_d = 0.0;
-  Contrast(*level, &beta_c, &beta_d);
-  // Coarse levels (scale > 1) weigh the boundary by 1/scale^2. Geometry says 1/scale (a level
-  // pixel stands for scale^2 pixels, a level edge for scale pixel edges), but block means
-  // are less noisy and their regional terms sharper; on the GrabCut benchmark 1/scale^2 gave
-  // 9.3% error against 10.6% for 1/scale (README.md).
-  const float gamma = static_cast<float>(smoothness / (level->scale * level->scale));
-  level->graph.Reset(level->width, level->height);
-  level->nlink.assign(4 * level->size(), 0.0f);
-  for (int y = 0; y < level->height; ++y) {
-    for (int x = 0; x < level->width; ++x) {
-      const size_t i = static_cast<size_t>(y) * level->width + x;
-      for (int k = 0; k < 4; ++k) {
-        const int d = kForward[k];
-        const int qx = x + GridMaxFlow::kDx[d], qy = y + GridMaxFlow::kDy[d];
-        if (!InGrid(*level, qx, qy)) continue;
-        const size_t j = static_cast<size_t>(qy) * level->width + qx;
-        const float dist = (k == 0 || k == 2) ? 1.0f : static_cast<float>(M_SQRT2);
-        const float w = gamma * Boundary(*level, i, j, beta_c, beta_d) / dist;
-        level->nlink[4 * i + k] = w;
-        level->graph.SetEdge(x, y, d, w, w);
-      }
+  const float beta_c = color_sum > 0.0 ? static_cast<float>(0.5 * color_n / color_sum) : 0.0f;
+  const float beta_d = depth_sum > 0.0 ? static_cast<float>(0.5 * depth_n / depth_sum) : 0.0f;
+  // Pass 2: B(z_i, z_j) of eqs. (5), (7), (8) for the level's mode (pairs without two valid
+  // depths use the color term alone), times gamma over the pair's distance. Coarse levels
+  // (scale > 1) weigh the boundary by 1/scale^2. Geometry says 1/scale (a level pixel stands
+  // for scale^2 pixels, a level edge for scale pixel edges), but block means are less noisy
+  // and their regional terms sharper; on the GrabCut benchmark 1/scale^2 gave 9.3% error
+  // against 10.6% for 1/scale (README.md).
+  ExpNegativeScaled(beta_c, link.data(), link.size());
+  if (range) {
+    const bool range_only = level->mode == SegmentationMode::kRange;
+    for (size_t e = 0; e < link.size(); ++e) {
+      const float diff = depth[e];
+      if (diff < 0.0f) continue;
+      const float bd = std::exp(-beta_d * diff);
+      link[e] = range_only ? bd : std::sqrt(link[e] * link[e] + bd * bd);
     }
   }
+  const float gamma = static_cast<float>(smoothness / (level->scale * level->scale));
+  const float diagonal = gamma / static_cast<float>(M_SQRT2);
+  for (size_t i = 0; i < n; ++i) {
+    link[4 * i + 0] *= gamma;
+    link[4 * i + 1] *= diagonal;
+    link[4 * i + 2] *= gamma;
+    link[4 * i + 3] *= diagonal;
+  }
+  // Pairs leaving the grid: none. Directions (1,0) (-1,1) (0,1) (1,1) are k = 0..3.
+  for (int y = 0; y < h; ++y) {
+    const size_t left = 4 * (static_cast<size_t>(y) * w), right = left + 4 * (w - 1);
+    link[left + 1] = 0.0f;
+    link[right + 0] = link[right + 3] = 0.0f;
+  }
+  for (int x = 0; x < w; ++x) {
+    const size_t i = 4 * (static_cast<size_t>(h - 1) * w + x);
+    link[i + 1] = link[i + 2] = link[i + 3] = 0.0f;
+  }
+  level->graph.Reset(w, h);
+  level->graph.SetForwardEdges(link.data());
   // More than all n-links of a pixel together (each B <= sqrt(2)): never worth cutting.
   level->hard_cap = 1.0f + gamma * static_cast<float>(M_SQRT2) * (4.0f + 4.0f / M_SQRT2);
 }
@@ -95,14 +108,23 @@ void ComputeRegional(const Models& models, const SegmentationParams& params, Gra
   level->comp_fg.resize(n);
   level->comp_bg.resize(n);
   const bool range_only = level->mode == SegmentationMode::kRange;
+  constexpr size_t kBatch = ColorGmm::kBatch;
+  for (size_t i0 = 0; i0 < n; i0 += kBatch) {
+    const int m = static_cast<int>(std::min(kBatch, n - i0));
+    const float* c = &level->rgb[3 * i0];
+    if (mixture) {
+      for (int j = 0; j < m; ++j) {
+        level->cost_fg[i0 + j] = models.fg_color.MixtureCost(c + 3 * j, &level->comp_fg[i0 + j]);
+        level->cost_bg[i0 + j] = models.bg_color.MixtureCost(c + 3 * j, &level->comp_bg[i0 + j]);
+      }
+    } else {
+      models.fg_color.CostBatch(c, m, &level->cost_fg[i0], &level->comp_fg[i0]);
+      models.bg_color.CostBatch(c, m, &level->cost_bg[i0], &level->comp_bg[i0]);
+    }
+  }
   for (size_t i = 0; i < n; ++i) {
-    const float* c = &level->rgb[3 * i];
-    float rf = mixture ? models.fg_color.MixtureCost(c, &level->comp_fg[i])
-                       : models.fg_color.Cost(c, &level->comp_fg[i]);
-    float rb = mixture ? models.bg_color.MixtureCost(c, &level->comp_bg[i])
-                       : models.bg_color.Cost(c, &level->comp_bg[i]);
-    rf = std::max(0.0f, rf);
-    rb = std::max(0.0f, rb);
+    float rf = std::max(0.0f, level->cost_fg[i]);
+    float rb = std::max(0.0f, level->cost_bg[i]);
     if (level->use_range && level->depth_m[i] > 0.0f) {
       // Eq. (4) with the range term weighted by the depth's reliability r (issue 13); in range
       // mode an unreliable depth hands over to the color term rather than to nothing.
@@ -145,18 +167,24 @@ void SetTerminal(int i, GraphLevel* level) {
 }
 
 double Energy(const GraphLevel& level) {
+  const int w = level.width, h = level.height;
   double e = 0.0;
-  for (int y = 0; y < level.height; ++y) {
-    for (int x = 0; x < level.width; ++x) {
-      const size_t i = static_cast<size_t>(y) * level.width + x;
-      if (level.hard[i] == kSoft) e += level.fg[i] ? level.cost_fg[i] : level.cost_bg[i];
-      for (int k = 0; k < 4; ++k) {
-        const int qx = x + GridMaxFlow::kDx[kForward[k]], qy = y + GridMaxFlow::kDy[kForward[k]];
-        if (!InGrid(level, qx, qy)) continue;
-        if (level.fg[i] != level.fg[static_cast<size_t>(qy) * level.width + qx]) {
-          e += level.nlink[4 * i + k];
-        }
-      }
+  for (size_t i = 0; i < level.size(); ++i) {
+    if (level.hard[i] == kSoft) e += level.fg[i] ? level.cost_fg[i] : level.cost_bg[i];
+  }
+  // Pairs with different labels; the n-links of pairs leaving the grid are 0, so only the
+  // index of the neighbour must stay inside (k = 1 at x = 0 and k = 0, 3 at x = w - 1 skip).
+  for (int y = 0; y < h; ++y) {
+    const uint8_t* fg = &level.fg[static_cast<size_t>(y) * w];
+    const float* link = &level.nlink[4 * static_cast<size_t>(y) * w];
+    const bool below = y + 1 < h;
+    for (int x = 0; x < w; ++x) {
+      const uint8_t f = fg[x];
+      if (x + 1 < w && f != fg[x + 1]) e += link[4 * x + 0];
+      if (!below) continue;
+      if (x > 0 && f != fg[w + x - 1]) e += link[4 * x + 1];
+      if (f != fg[w + x]) e += link[4 * x + 2];
+      if (x + 1 < w && f != fg[w + x + 1]) e += link[4 * x + 3];
     }
   }
   return e;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace tandem::perception::internal {
 namespace {
@@ -33,7 +34,7 @@ double SegmentDistanceSq(double u, double v, const Eigen::Vector2d& a, const Eig
 
 // Paints one stroke segment (level coordinates) into `hard`.
 void PaintSegment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius, uint8_t value,
-                  GraphLevel* level) {
+                  GraphLevel* level, std::vector<int>* changed) {
   const int u0 = std::max(0, static_cast<int>(std::floor(std::min(a.x(), b.x()) - radius)));
   const int v0 = std::max(0, static_cast<int>(std::floor(std::min(a.y(), b.y()) - radius)));
   const int u1 =
@@ -43,12 +44,15 @@ void PaintSegment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double rad
   const double r_sq = radius * radius;
   for (int v = v0; v <= v1; ++v) {
     for (int u = u0; u <= u1; ++u) {
-      if (SegmentDistanceSq(u, v, a, b) <= r_sq) level->hard[v * level->width + u] = value;
+      if (SegmentDistanceSq(u, v, a, b) > r_sq) continue;
+      uint8_t& h = level->hard[v * level->width + u];
+      if (changed && h != value) changed->push_back(v * level->width + u);
+      h = value;
     }
   }
 }
 
-void PaintStroke(const Stroke& stroke, GraphLevel* level) {
+void PaintStroke(const Stroke& stroke, GraphLevel* level, std::vector<int>* changed) {
   const double s = level->scale;
   const double radius = std::max(stroke.radius_px / s, 0.5);
   const uint8_t value = stroke.label == StrokeLabel::kForeground ? kHardFg : kHardBg;
@@ -57,17 +61,30 @@ void PaintStroke(const Stroke& stroke, GraphLevel* level) {
                            (p.y() - level->y0 + 0.5) / s - 0.5);
   };
   const auto& pts = stroke.points_px;
-  if (pts.size() == 1) PaintSegment(to_level(pts[0]), to_level(pts[0]), radius, value, level);
+  if (pts.size() == 1) {
+    PaintSegment(to_level(pts[0]), to_level(pts[0]), radius, value, level, changed);
+  }
   for (size_t k = 0; k + 1 < pts.size(); ++k) {
-    PaintSegment(to_level(pts[k]), to_level(pts[k + 1]), radius, value, level);
+    PaintSegment(to_level(pts[k]), to_level(pts[k + 1]), radius, value, level, changed);
   }
 }
 
-// Full-resolution coordinates of the center of level pixel (x, y), clamped into its block.
-Eigen::Vector2d BlockCenter(const GraphLevel& level, const PixelRect& graph, int x, int y) {
-  const double u = std::min(level.x0 + (x + 0.5) * level.scale - 0.5, graph.x + graph.width - 1.0);
-  const double v = std::min(level.y0 + (y + 0.5) * level.scale - 0.5, graph.y + graph.height - 1.0);
-  return {std::floor(u), std::floor(v)};
+// Full-resolution coordinates of the centers of the level's columns (u) and rows (v), each
+// clamped into its block (the last block may be cut short by the graph's edge).
+void BlockCenters(const GraphLevel& level, const PixelRect& graph, std::vector<int>* u,
+                  std::vector<int>* v) {
+  u->resize(level.width);
+  v->resize(level.height);
+  auto center = [&](int origin, int i, int end) {
+    return static_cast<int>(
+        std::floor(std::min(origin + (i + 0.5) * level.scale - 0.5, end - 1.0)));
+  };
+  for (int x = 0; x < level.width; ++x) (*u)[x] = center(level.x0, x, graph.x + graph.width);
+  for (int y = 0; y < level.height; ++y) (*v)[y] = center(level.y0, y, graph.y + graph.height);
+}
+
+bool StrokesEqual(const Stroke& a, const Stroke& b) {
+  return a.label == b.label && a.radius_px == b.radius_px && a.points_px == b.points_px;
 }
 
 }  // namespace
@@ -95,18 +112,34 @@ std::vector<int> RasterizeHard(const GraphRegion& region, const std::vector<Stro
   std::vector<uint8_t> old;
   old.swap(level->hard);
   level->hard.assign(level->size(), kSoft);
+  std::vector<int> cu, cv;
+  BlockCenters(*level, region.graph, &cu, &cv);
+  const PixelRect& unknown = region.unknown;
   for (int y = 0; y < level->height; ++y) {
+    uint8_t* row = &level->hard[static_cast<size_t>(y) * level->width];
+    const bool row_inside = cv[y] >= unknown.y && cv[y] < unknown.y + unknown.height;
     for (int x = 0; x < level->width; ++x) {
-      const Eigen::Vector2d c = BlockCenter(*level, region.graph, x, y);
-      if (!Inside(region.unknown, c.x(), c.y())) level->hard[y * level->width + x] = kHardBg;
+      if (!row_inside || cu[x] < unknown.x || cu[x] >= unknown.x + unknown.width) row[x] = kHardBg;
     }
   }
-  for (const Stroke& stroke : strokes) PaintStroke(stroke, level);
+  for (const Stroke& stroke : strokes) PaintStroke(stroke, level, nullptr);
   std::vector<int> changed;
   for (size_t i = 0; i < level->size(); ++i) {
     if (old.size() != level->size() || old[i] != level->hard[i])
       changed.push_back(static_cast<int>(i));
   }
+  return changed;
+}
+
+std::optional<std::vector<int>> PaintAddedStrokes(const std::vector<Stroke>& before,
+                                                  const std::vector<Stroke>& now,
+                                                  GraphLevel* level) {
+  if (now.size() < before.size() || level->hard.size() != level->size()) return std::nullopt;
+  for (size_t k = 0; k < before.size(); ++k) {
+    if (!StrokesEqual(before[k], now[k])) return std::nullopt;
+  }
+  std::vector<int> changed;
+  for (size_t k = before.size(); k < now.size(); ++k) PaintStroke(now[k], level, &changed);
   return changed;
 }
 
@@ -124,6 +157,8 @@ void BuildLevel(const ImageRgb8& color, const DepthImage& depth, const GraphRegi
   level->rgb.assign(3 * n, 0.0f);
   level->depth_m.assign(level->use_range ? n : 0, 0.0f);
   level->fg.assign(n, 0);
+  std::vector<int> cu, cv;
+  BlockCenters(*level, g, &cu, &cv);
   for (int y = 0; y < level->height; ++y) {
     const int v0 = g.y + y * scale, v1 = std::min(v0 + scale, g.y + g.height);
     for (int x = 0; x < level->width; ++x) {
@@ -140,9 +175,8 @@ void BuildLevel(const ImageRgb8& color, const DepthImage& depth, const GraphRegi
       const float inv = 1.0f / static_cast<float>((v1 - v0) * (u1 - u0));
       const size_t i = static_cast<size_t>(y) * level->width + x;
       for (int c = 0; c < 3; ++c) level->rgb[3 * i + c] = sum[c] * inv;
-      const Eigen::Vector2d center = BlockCenter(*level, g, x, y);
-      if (level->use_range) level->depth_m[i] = depth.at(int(center.x()), int(center.y()));
-      level->fg[i] = Inside(region.unknown, center.x(), center.y()) ? 1 : 0;
+      if (level->use_range) level->depth_m[i] = depth.at(cu[x], cv[y]);
+      level->fg[i] = Inside(region.unknown, cu[x], cv[y]) ? 1 : 0;
     }
   }
   level->hard.clear();

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "common/image.h"
@@ -40,7 +41,8 @@ struct GraphLevel {
   std::vector<uint8_t> fg;                // current label, 1 = foreground
   std::vector<float> cost_fg, cost_bg;    // regional term R of eq. (4) per label
   std::vector<uint8_t> comp_fg, comp_bg;  // component assignment k_i per label
-  std::vector<float> nlink;  // 4 per pixel: weights to directions 4..7 (eq. (8) * gamma)
+  std::vector<float> nlink;         // 4 per pixel: weights to directions 4..7 (eq. (8) * gamma)
+  std::vector<float> edge_scratch;  // BuildBoundaryTerms' per-pair depth differences
   // Background pixels outside the graph, sampled; sample j stands for outside_weight[j]
   // level pixels (times far_background_weight beyond the band).
   std::vector<float> outside_rgb, outside_depth_m, outside_weight;
@@ -69,6 +71,14 @@ void BuildLevel(const ImageRgb8& color, const DepthImage& depth, const GraphRegi
 /** Writes level.hard from the ring and the strokes; returns the pixels whose value changed. */
 std::vector<int> RasterizeHard(const GraphRegion& region, const std::vector<Stroke>& strokes,
                                GraphLevel* level);
+/**
+ * When `now` is `before` with strokes appended (the usual next click), paints only those into
+ * level.hard and returns the pixels whose value changed; otherwise (a stroke removed or
+ * changed) nothing, and the caller rasterises all of them again.
+ */
+std::optional<std::vector<int>> PaintAddedStrokes(const std::vector<Stroke>& before,
+                                                  const std::vector<Stroke>& now,
+                                                  GraphLevel* level);
 /** Samples background pixels outside `graph` (about params.max_background_samples) into
  * level: those within the band (params.background_band) around `graph` weigh the pixels they stand
  * for, those beyond it that times params.far_background_weight. */

@@ -38,6 +38,22 @@ void GridMaxFlow::SetEdge(int x, int y, int d, float cap, float reverse_cap) {
   trees_valid_ = false;
 }
 
+void GridMaxFlow::SetForwardEdges(const float* weights) {
+  for (int y = 0; y < height_; ++y) {
+    const float* row = weights + static_cast<size_t>(y) * width_ * 4;
+    for (int x = 0; x < width_; ++x) {
+      const int p = Index(x, y);
+      for (int k = 0; k < 4; ++k) {
+        const int d = 4 + k;
+        const float w = row[4 * x + k];
+        cap_[static_cast<size_t>(p) * 8 + d] = w;
+        cap_[static_cast<size_t>(p + offset_[d]) * 8 + 7 - d] = w;
+      }
+    }
+  }
+  trees_valid_ = false;
+}
+
 void GridMaxFlow::SetTerminal(int x, int y, float source_cap, float sink_cap) {
   const int p = Index(x, y);
   const float net = source_cap - sink_cap;
@@ -80,6 +96,7 @@ void GridMaxFlow::InitTrees() {
   for (int p : changed_) marked_[p] = 0;
   changed_.clear();
   time_ = 0;
+  PushShortPaths();
   for (int y = 0; y < height_; ++y) {
     for (int x = 0; x < width_; ++x) {
       const int p = Index(x, y);
@@ -93,7 +110,51 @@ void GridMaxFlow::InitTrees() {
       }
       tree_[p] = tr_[p] > 0.0f ? kSourceTree : kSinkTree;
       parent_[p] = kTerminal;
-      Activate(p);
+    }
+  }
+  // Only the roots on their tree's frontier grow: one with a residual edge to a node outside
+  // its tree. A root surrounded by its own tree has nothing to find, and should a neighbour
+  // leave the tree later, adoption activates it then.
+  for (int y = 0; y < height_; ++y) {
+    for (int x = 0; x < width_; ++x) {
+      const int p = Index(x, y);
+      if (tree_[p] == kFree) continue;
+      const bool source = tree_[p] == kSourceTree;
+      const size_t p8 = static_cast<size_t>(p) * 8;
+      for (int d = 0; d < 8; ++d) {
+        const int q = p + offset_[d];
+        const float residual = source ? cap_[p8 + d] : cap_[static_cast<size_t>(q) * 8 + 7 - d];
+        if (residual > 0.0f && tree_[q] != tree_[p]) {
+          Activate(p);
+          break;
+        }
+      }
+    }
+  }
+}
+
+// Augments every path source -> p -> q -> sink of one n-link before the trees are grown: on
+// an image most of the flow crosses between neighbours of opposite terminal excess, and
+// pushing it here costs one pass instead of a tree search and adoption per path.
+void GridMaxFlow::PushShortPaths() {
+  for (int y = 0; y < height_; ++y) {
+    for (int x = 0; x < width_; ++x) {
+      const int p = Index(x, y);
+      float excess = tr_[p];
+      if (excess <= 0.0f) continue;
+      const size_t p8 = static_cast<size_t>(p) * 8;
+      for (int d = 0; d < 8 && excess > 0.0f; ++d) {
+        const int q = p + offset_[d];
+        const float cap = cap_[p8 + d];
+        if (tr_[q] >= 0.0f || cap <= 0.0f) continue;
+        const float b = std::min(excess, std::min(cap, -tr_[q]));
+        cap_[p8 + d] = cap - b;
+        cap_[static_cast<size_t>(q) * 8 + 7 - d] += b;
+        tr_[q] += b;
+        excess -= b;
+        flow_ += b;
+      }
+      tr_[p] = excess;
     }
   }
 }
@@ -144,6 +205,8 @@ void GridMaxFlow::ReuseTrees() {
 }
 
 bool GridMaxFlow::Solve(const CancelToken& cancel) {
+  // A token already cancelled stops before any work (the residual is left as it was).
+  if (cancel.cancelled()) return false;
   if (trees_valid_) {
     ReuseTrees();
   } else {

@@ -41,6 +41,12 @@ class GridMaxFlow {
    */
   void SetEdge(int x, int y, int d, float cap, float reverse_cap);
   /**
+   * Every n-link at once, symmetric: `weights` holds 4 per node in row-major order, the
+   * capacity both ways to its neighbours in directions 4..7; those leaving the grid must be 0.
+   * Only before the first Solve() after Reset().
+   */
+  void SetForwardEdges(const float* weights);
+  /**
    * Sets the terminal capacities of (x, y): source->node and node->sink, both >= 0. May be
    * called between Solve() calls; the residual is adjusted (Kohli-Torr), the flow kept.
    */
@@ -63,6 +69,7 @@ class GridMaxFlow {
 
   int Index(int x, int y) const { return (y + 1) * stride_ + x + 1; }
   void InitTrees();
+  void PushShortPaths();
   void ReuseTrees();
   void AttachToTerminal(int p, uint8_t tree);
   void Activate(int p);

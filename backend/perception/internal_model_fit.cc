@@ -1,4 +1,5 @@
 // GrabCut-style model learning for paper 000, eqs. (2) and (3).
+#include <algorithm>
 #include <cmath>
 
 #include "perception/internal_graph_level.h"
@@ -79,13 +80,20 @@ bool LearnModels(const SegmentationParams& params, const DepthRange& range, cons
       bg_total += 1.0;
     }
   }
-  for (size_t j = 0; j < level.outside_rgb.size() / 3; ++j) {
-    const float w = level.outside_weight[j];
-    if (w <= 0.0f) continue;
-    uint8_t k = 0;
-    models->bg_color.Cost(&level.outside_rgb[3 * j], &k);
-    bg.Add(k, &level.outside_rgb[3 * j], w);
-    bg_total += w;
+  // Outside samples take the component the current background model gives them.
+  const size_t outside = level.outside_rgb.size() / 3;
+  constexpr size_t kBatch = ColorGmm::kBatch;
+  float cost[kBatch];
+  uint8_t comp[kBatch];
+  for (size_t j0 = 0; j0 < outside && !models->bg_color.empty(); j0 += kBatch) {
+    const int m = static_cast<int>(std::min(kBatch, outside - j0));
+    models->bg_color.CostBatch(&level.outside_rgb[3 * j0], m, cost, comp);
+    for (int j = 0; j < m; ++j) {
+      const float w = level.outside_weight[j0 + j];
+      if (w <= 0.0f) continue;
+      bg.Add(comp[j], &level.outside_rgb[3 * (j0 + j)], w);
+      bg_total += w;
+    }
   }
   if (fg_total <= 0.0 || bg_total <= 0.0) return false;
   models->fg_color = ColorGmm::Fit(fg, params.color_variance_floor);

@@ -60,7 +60,8 @@
 // that differ), and the grid's re-solve after every terminal link changed.
 //
 //   build/tests/bench/segmentation_bench [--data DIR] [--images N] [--no-grabcut]
-//       [--no-accuracy] [--no-split] [--no-speed] [--no-clicks] [--no-maxflow] [--reps N]
+//       [--no-accuracy] [--no-split] [--no-speed] [--no-clicks] [--no-maxflow] [--no-variants]
+//       [--reps N]
 //       [--large DIR|PNG] [--large-object NAME] [--large-rect x,y,w,h] [--large-reps N]
 //       [--set key=value]...
 #include <malloc.h>
@@ -99,6 +100,7 @@ struct Options {
   std::string data = TANDEM_SHARED_DATA_DIR "/grabcut-msrc";
   int images = 1000;
   bool grabcut = true, accuracy = true, split = true, speed = true, clicks = true;
+  bool variants = true;  // the full-resolution rows of the speed table
   double click_radius_px = 5.0;
   int max_clicks = 20;
   int reps = 5, large_reps = 3;
@@ -768,10 +770,12 @@ void SpeedRows(const char* size, const Sample& s, int reps, const Options& o) {
   const Timing ours = TimeOurs(s, o.params, *click, radius_px, reps);
   const double f = Median(ours.first), r = Median(ours.refine);
   PrintTiming(size, "ours as given (coarse-to-fine)", ours, f, r);
-  PrintTiming(size, "ours, final cut at full res (fine_max_px 0)",
-              TimeOurs(s, full_final, *click, radius_px, reps), f, r);
-  PrintTiming(size, "ours, every iteration at full res",
-              TimeOurs(s, full_all, *click, radius_px, reps), f, r);
+  if (o.variants) {
+    PrintTiming(size, "ours, final cut at full res (fine_max_px 0)",
+                TimeOurs(s, full_final, *click, radius_px, reps), f, r);
+    PrintTiming(size, "ours, every iteration at full res",
+                TimeOurs(s, full_all, *click, radius_px, reps), f, r);
+  }
   if (!o.grabcut) return;
   PrintTiming(size, "cv::grabCut 5 it + 1 it, full res", TimeGrabCut(s, *click, radius_px, 1, reps),
               f, r);
@@ -909,6 +913,8 @@ int main(int argc, char** argv) {
         o.speed = false;
       else if (a == "--no-clicks")
         o.clicks = false;
+      else if (a == "--no-variants")
+        o.variants = false;
       else if (a == "--no-maxflow")
         maxflow = false;
       else if (a == "--reps" && has_value)

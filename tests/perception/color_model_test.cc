@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 namespace tandem::perception {
 namespace {
@@ -46,6 +48,31 @@ TEST(ColorGmm, ComponentWeightEntersAsMinusLogPi) {
 
 TEST(ColorGmm, EmptyStatisticsGiveAnEmptyModel) {
   EXPECT_TRUE(ColorGmm::Fit(GmmAccumulator(5), 1.0).empty());
+}
+
+TEST(ColorGmm, CostBatchAgreesWithCostPixelByPixel) {
+  // Five components fitted to pseudo-random colors; every batch length up to kBatch, so the
+  // lanes' padding and the last partial lane group are covered.
+  std::vector<float> rgb(3 * 200);
+  uint32_t state = 12345;
+  for (float& c : rgb) {
+    state = state * 1664525u + 1013904223u;
+    c = static_cast<float>(state >> 24);
+  }
+  GmmAccumulator acc(5);
+  for (size_t i = 0; i < rgb.size() / 3; ++i) acc.Add(static_cast<int>(i % 5), &rgb[3 * i]);
+  const ColorGmm gmm = ColorGmm::Fit(acc, 1.0);
+  ASSERT_EQ(gmm.components(), 5);
+  for (int n : {0, 1, 3, 4, 5, 17, ColorGmm::kBatch}) {
+    float cost[ColorGmm::kBatch];
+    uint8_t comp[ColorGmm::kBatch];
+    gmm.CostBatch(&rgb[3 * 7], n, cost, comp);
+    for (int i = 0; i < n; ++i) {
+      uint8_t k = 99;
+      EXPECT_EQ(cost[i], gmm.Cost(&rgb[3 * (7 + i)], &k)) << "n " << n << " pixel " << i;
+      EXPECT_EQ(comp[i], k) << "n " << n << " pixel " << i;
+    }
+  }
 }
 
 TEST(InitialComponents, SplitsSeparatedClustersAlongTheWidestAxis) {

@@ -2,8 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "perception/internal_graph_level.h"
+#include "perception/internal_lanes.h"
 
 namespace tandem::perception::internal {
 namespace {
@@ -22,6 +24,21 @@ GraphLevel TinyLevel(int w, int h, std::vector<float> rgb, std::vector<float> de
   l.hard.assign(l.size(), kSoft);
   l.fg.assign(l.size(), 0);
   return l;
+}
+
+TEST(Lanes, ExpMatchesStdExpToAboutTwoUlps) {
+  std::vector<float> v;
+  for (float x = 0.0f; x <= 100.0f; x += 0.0137f) v.push_back(x);
+  std::vector<float> e = v;
+  ExpNegativeScaled(1.0f, e.data(), e.size());
+  for (size_t i = 0; i < v.size(); ++i) {
+    const double want = std::exp(-static_cast<double>(v[i]));
+    if (v[i] > 87.0f) {
+      EXPECT_EQ(e[i], 0.0f) << v[i];
+    } else {
+      EXPECT_NEAR(e[i] / want, 1.0, 3e-7) << "exp(-" << v[i] << ")";
+    }
+  }
 }
 
 TEST(BoundaryTerm, ColorUsesBetaFromTheContrast) {

@@ -221,5 +221,25 @@ TEST(GraphCutSegmenter, CancelledRequestsReturnTheLastMaskAndTheSessionGoesOn) {
   EXPECT_EQ(after.mask.at(30, 20), 0);
 }
 
+TEST(GraphCutSegmenter, AStrokeOfACancelledRefinementDoesNotStayWhenTheNextRequestDropsIt) {
+  // Refinement paints only appended strokes; a cancelled one's strokes are painted already,
+  // so a next request that is not their continuation must be rasterised from scratch.
+  const Box object{22, 16, 42, 32};
+  SegmentationSession s(Scene(64, 48, {object}, kRed, kBlue));
+  SegmentationRequest req{{16, 10, 32, 28}, {}, SegmentationMode::kColor};
+  ASSERT_EQ(s.Segment(req).status, SegmentationStatus::kOk);
+  SegmentationRequest wrong = req;
+  wrong.strokes.push_back({StrokeLabel::kBackground, 3.0, {{30.0, 20.0}}});
+  const CancelToken cancelled = CancelToken::Make();
+  cancelled.Cancel();
+  EXPECT_EQ(s.Segment(wrong, cancelled).status, SegmentationStatus::kCancelled);
+  SegmentationRequest other = req;
+  other.strokes.push_back({StrokeLabel::kForeground, 2.0, {{36.0, 26.0}}});
+  const SegmentationResult r = s.Segment(other);
+  ASSERT_EQ(r.status, SegmentationStatus::kOk);
+  EXPECT_EQ(r.mask.at(30, 20), 255) << "the dropped background stroke still holds its pixels";
+  EXPECT_EQ(r.mask.at(36, 26), 255);
+}
+
 }  // namespace
 }  // namespace tandem::perception
