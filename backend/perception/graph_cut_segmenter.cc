@@ -107,7 +107,7 @@ void SegmentationSession::State::PrepareLevel(const SegmentationRequest& request
 Outcome SegmentationSession::State::Cut(GraphLevel* level, const CancelToken& cancel,
                                         size_t* changed) {
   auto t0 = Clock::now();
-  for (size_t i = 0; i < level->size(); ++i) internal::SetTerminal(static_cast<int>(i), level);
+  internal::SetTerminals(level);
   stats->model_ms += MsSince(t0);
   t0 = Clock::now();
   const bool done = level->graph.Solve(cancel);

@@ -151,8 +151,9 @@ void ComputeRegional(const Models& models, const SegmentationParams& params, Gra
   }
 }
 
-void SetTerminal(int i, GraphLevel* level) {
-  const int x = i % level->width, y = i / level->width;
+namespace {
+
+void SetTerminalAt(int x, int y, size_t i, GraphLevel* level) {
   switch (level->hard[i]) {
     case kHardFg:
       level->graph.SetTerminal(x, y, level->hard_cap, 0.0f);
@@ -163,6 +164,19 @@ void SetTerminal(int i, GraphLevel* level) {
     default:
       // Labelling i background cuts its source link, so that link carries R(background).
       level->graph.SetTerminal(x, y, level->cost_bg[i], level->cost_fg[i]);
+  }
+}
+
+}  // namespace
+
+void SetTerminal(int i, GraphLevel* level) {
+  SetTerminalAt(i % level->width, i / level->width, static_cast<size_t>(i), level);
+}
+
+void SetTerminals(GraphLevel* level) {
+  for (int y = 0; y < level->height; ++y) {
+    const size_t row = static_cast<size_t>(y) * level->width;
+    for (int x = 0; x < level->width; ++x) SetTerminalAt(x, y, row + x, level);
   }
 }
 

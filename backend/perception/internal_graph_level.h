@@ -146,6 +146,8 @@ void BuildBoundaryTerms(double smoothness, GraphLevel* level);
 void ComputeRegional(const Models& models, const SegmentationParams& params, GraphLevel* level);
 /** Terminal capacities of pixel i from its regional terms or hard constraint. */
 void SetTerminal(int i, GraphLevel* level);
+/** SetTerminal() of every pixel. */
+void SetTerminals(GraphLevel* level);
 /** E(alpha) of eq. (1) over the graph's free pixels and all its pairs. */
 double Energy(const GraphLevel& level);
 

@@ -54,22 +54,6 @@ void GridMaxFlow::SetForwardEdges(const float* weights) {
   trees_valid_ = false;
 }
 
-void GridMaxFlow::SetTerminal(int x, int y, float source_cap, float sink_cap) {
-  const int p = Index(x, y);
-  const float net = source_cap - sink_cap;
-  const float direct = std::min(source_cap, sink_cap);
-  // Kohli-Torr: changing both terminal capacities by the same amount shifts the energy by a
-  // constant, so only the net change touches the residual and the pushed flow stays valid.
-  tr_[p] += net - net_[p];
-  flow_ += direct - direct_[p];
-  if (trees_valid_ && net != net_[p] && !marked_[p]) {
-    marked_[p] = 1;
-    changed_.push_back(p);
-  }
-  net_[p] = net;
-  direct_[p] = direct;
-}
-
 void GridMaxFlow::Activate(int p) {
   if (active_[p]) return;
   active_[p] = 1;
@@ -234,88 +218,107 @@ bool GridMaxFlow::Solve(const CancelToken& cancel) {
   return true;
 }
 
+// The hot loops below read the arrays through local pointers: their uint8_t stores may alias
+// anything, so through the members every store would reload every vector's data pointer.
+
 // Grows the tree of p by one layer; on meeting the other tree returns the joining edge as
 // (source-tree node s, direction d from s to the sink-tree node).
 bool GridMaxFlow::Grow(int p, int* s, int* d_out) {
-  const bool source = tree_[p] == kSourceTree;
+  return tree_[p] == kSourceTree ? GrowTree<true>(p, s, d_out) : GrowTree<false>(p, s, d_out);
+}
+
+template <bool kSource>
+bool GridMaxFlow::GrowTree(int p, int* s, int* d_out) {
+  const float* const cap = cap_.data();
+  uint8_t* const tree = tree_.data();
+  int8_t* const parent = parent_.data();
+  int* const ts = ts_.data();
+  int* const dist = dist_.data();
+  const uint8_t mine = kSource ? kSourceTree : kSinkTree;
   const size_t p8 = static_cast<size_t>(p) * 8;
   for (int d = 0; d < 8; ++d) {
     const int q = p + offset_[d];
-    const float residual = source ? cap_[p8 + d] : cap_[static_cast<size_t>(q) * 8 + 7 - d];
+    const float residual = kSource ? cap[p8 + d] : cap[static_cast<size_t>(q) * 8 + 7 - d];
     if (residual <= 0.0f) continue;
-    if (tree_[q] == kFree) {
-      tree_[q] = tree_[p];
-      parent_[q] = static_cast<int8_t>(7 - d);
-      ts_[q] = ts_[p];
-      dist_[q] = dist_[p] + 1;
+    const uint8_t tq = tree[q];
+    if (tq == kFree) {
+      tree[q] = mine;
+      parent[q] = static_cast<int8_t>(7 - d);
+      ts[q] = ts[p];
+      dist[q] = dist[p] + 1;
       Activate(q);
-    } else if (tree_[q] != tree_[p]) {
-      *s = source ? p : q;
-      *d_out = source ? d : 7 - d;
+    } else if (tq != mine) {
+      *s = kSource ? p : q;
+      *d_out = kSource ? d : 7 - d;
       return true;
-    } else if (ts_[q] <= ts_[p] && dist_[q] > dist_[p]) {
-      parent_[q] = static_cast<int8_t>(7 - d);
-      ts_[q] = ts_[p];
-      dist_[q] = dist_[p] + 1;
+    } else if (ts[q] <= ts[p] && dist[q] > dist[p]) {
+      parent[q] = static_cast<int8_t>(7 - d);
+      ts[q] = ts[p];
+      dist[q] = dist[p] + 1;
     }
   }
   return false;
 }
 
 double GridMaxFlow::Bottleneck(int s, int d) const {
-  float b = cap_[static_cast<size_t>(s) * 8 + d];
+  const float* const cap = cap_.data();
+  const int8_t* const parent = parent_.data();
+  float b = cap[static_cast<size_t>(s) * 8 + d];
   int p = s;
-  for (int pd = parent_[p]; pd != kTerminal; pd = parent_[p]) {
+  for (int pd = parent[p]; pd != kTerminal; pd = parent[p]) {
     const int q = p + offset_[pd];
-    b = std::min(b, cap_[static_cast<size_t>(q) * 8 + 7 - pd]);
+    b = std::min(b, cap[static_cast<size_t>(q) * 8 + 7 - pd]);
     p = q;
   }
   b = std::min(b, tr_[p]);
   p = s + offset_[d];
-  for (int pd = parent_[p]; pd != kTerminal; pd = parent_[p]) {
-    b = std::min(b, cap_[static_cast<size_t>(p) * 8 + pd]);
+  for (int pd = parent[p]; pd != kTerminal; pd = parent[p]) {
+    b = std::min(b, cap[static_cast<size_t>(p) * 8 + pd]);
     p += offset_[pd];
   }
   return std::min(b, -tr_[p]);
 }
 
 void GridMaxFlow::Augment(int s, int d) {
+  float* const cap = cap_.data();
+  float* const tr = tr_.data();
+  int8_t* const parent = parent_.data();
   const float b = static_cast<float>(Bottleneck(s, d));
   const int t = s + offset_[d];
-  cap_[static_cast<size_t>(s) * 8 + d] -= b;
-  cap_[static_cast<size_t>(t) * 8 + 7 - d] += b;
+  cap[static_cast<size_t>(s) * 8 + d] -= b;
+  cap[static_cast<size_t>(t) * 8 + 7 - d] += b;
   int p = s;
-  for (int pd = parent_[p]; pd != kTerminal; pd = parent_[p]) {
+  for (int pd = parent[p]; pd != kTerminal; pd = parent[p]) {
     const int q = p + offset_[pd];
-    float& forward = cap_[static_cast<size_t>(q) * 8 + 7 - pd];
+    float& forward = cap[static_cast<size_t>(q) * 8 + 7 - pd];
     forward -= b;
-    cap_[static_cast<size_t>(p) * 8 + pd] += b;
+    cap[static_cast<size_t>(p) * 8 + pd] += b;
     if (forward == 0.0f) {
-      parent_[p] = kOrphan;
+      parent[p] = kOrphan;
       orphans_.push_back(p);
     }
     p = q;
   }
-  tr_[p] -= b;
-  if (tr_[p] == 0.0f) {
-    parent_[p] = kOrphan;
+  tr[p] -= b;
+  if (tr[p] == 0.0f) {
+    parent[p] = kOrphan;
     orphans_.push_back(p);
   }
   p = t;
-  for (int pd = parent_[p]; pd != kTerminal; pd = parent_[p]) {
+  for (int pd = parent[p]; pd != kTerminal; pd = parent[p]) {
     const int q = p + offset_[pd];
-    float& forward = cap_[static_cast<size_t>(p) * 8 + pd];
+    float& forward = cap[static_cast<size_t>(p) * 8 + pd];
     forward -= b;
-    cap_[static_cast<size_t>(q) * 8 + 7 - pd] += b;
+    cap[static_cast<size_t>(q) * 8 + 7 - pd] += b;
     if (forward == 0.0f) {
-      parent_[p] = kOrphan;
+      parent[p] = kOrphan;
       orphans_.push_back(p);
     }
     p = q;
   }
-  tr_[p] += b;
-  if (tr_[p] == 0.0f) {
-    parent_[p] = kOrphan;
+  tr[p] += b;
+  if (tr[p] == 0.0f) {
+    parent[p] = kOrphan;
     orphans_.push_back(p);
   }
   flow_ += b;
@@ -326,9 +329,9 @@ void GridMaxFlow::Adopt() {
     const int p = orphans_[k];
     if (parent_[p] != kOrphan) continue;  // re-attached to a terminal meanwhile
     if (tree_[p] == kSourceTree) {
-      AdoptSource(p);
+      AdoptOrphan<true>(p);
     } else {
-      AdoptSink(p);
+      AdoptOrphan<false>(p);
     }
   }
   orphans_.clear();
@@ -337,16 +340,20 @@ void GridMaxFlow::Adopt() {
 // Length of q's path to its terminal, or INT_MAX if it runs through an orphan. Caches the
 // distances found on the path under the current time stamp (BK's heuristic).
 int GridMaxFlow::OriginDistance(int q) {
+  const int8_t* const parent = parent_.data();
+  int* const ts = ts_.data();
+  int* const dist = dist_.data();
+  const int now = time_;
   int d = 0;
   for (int r = q;;) {
-    if (ts_[r] == time_) {
-      d += dist_[r];
+    if (ts[r] == now) {
+      d += dist[r];
       break;
     }
-    const int pd = parent_[r];
+    const int pd = parent[r];
     if (pd == kTerminal) {
-      ts_[r] = time_;
-      dist_[r] = 1;
+      ts[r] = now;
+      dist[r] = 1;
       d += 1;
       break;
     }
@@ -355,51 +362,29 @@ int GridMaxFlow::OriginDistance(int q) {
     r += offset_[pd];
   }
   int dd = d;
-  for (int r = q; ts_[r] != time_; r += offset_[parent_[r]]) {
-    ts_[r] = time_;
-    dist_[r] = dd--;
+  for (int r = q; ts[r] != now; r += offset_[parent[r]]) {
+    ts[r] = now;
+    dist[r] = dd--;
   }
   return d;
 }
 
-void GridMaxFlow::AdoptSource(int p) {
-  int best_d = kNone;
-  int best = INT_MAX;
-  for (int d = 0; d < 8; ++d) {
-    const int q = p + offset_[d];
-    if (tree_[q] != kSourceTree || cap_[static_cast<size_t>(q) * 8 + 7 - d] <= 0.0f) continue;
-    const int dist = OriginDistance(q);
-    if (dist < best) {
-      best = dist;
-      best_d = d;
-    }
-  }
-  if (best_d != kNone) {
-    parent_[p] = static_cast<int8_t>(best_d);
-    ts_[p] = time_;
-    dist_[p] = best + 1;
-    return;
-  }
-  for (int d = 0; d < 8; ++d) {
-    const int q = p + offset_[d];
-    if (tree_[q] != kSourceTree) continue;
-    if (cap_[static_cast<size_t>(q) * 8 + 7 - d] > 0.0f) Activate(q);
-    if (parent_[q] == 7 - d) {
-      parent_[q] = kOrphan;
-      orphans_.push_back(q);
-    }
-  }
-  tree_[p] = kFree;
-  parent_[p] = kNone;
-}
-
-void GridMaxFlow::AdoptSink(int p) {
-  int best_d = kNone;
-  int best = INT_MAX;
+// An orphan of the source (kSource) or sink tree: the neighbour in its tree, joined by a
+// residual edge towards p's side, nearest its terminal becomes its parent; without one, p is
+// freed, its children orphaned and its tree's neighbours that could reach it activated.
+template <bool kSource>
+void GridMaxFlow::AdoptOrphan(int p) {
+  const float* const cap = cap_.data();
+  uint8_t* const tree = tree_.data();
+  int8_t* const parent = parent_.data();
+  const uint8_t mine = kSource ? kSourceTree : kSinkTree;
   const size_t p8 = static_cast<size_t>(p) * 8;
+  int best_d = kNone;
+  int best = INT_MAX;
   for (int d = 0; d < 8; ++d) {
     const int q = p + offset_[d];
-    if (tree_[q] != kSinkTree || cap_[p8 + d] <= 0.0f) continue;
+    const float residual = kSource ? cap[static_cast<size_t>(q) * 8 + 7 - d] : cap[p8 + d];
+    if (tree[q] != mine || residual <= 0.0f) continue;
     const int dist = OriginDistance(q);
     if (dist < best) {
       best = dist;
@@ -407,22 +392,23 @@ void GridMaxFlow::AdoptSink(int p) {
     }
   }
   if (best_d != kNone) {
-    parent_[p] = static_cast<int8_t>(best_d);
+    parent[p] = static_cast<int8_t>(best_d);
     ts_[p] = time_;
     dist_[p] = best + 1;
     return;
   }
   for (int d = 0; d < 8; ++d) {
     const int q = p + offset_[d];
-    if (tree_[q] != kSinkTree) continue;
-    if (cap_[p8 + d] > 0.0f) Activate(q);
-    if (parent_[q] == 7 - d) {
-      parent_[q] = kOrphan;
+    if (tree[q] != mine) continue;
+    const float residual = kSource ? cap[static_cast<size_t>(q) * 8 + 7 - d] : cap[p8 + d];
+    if (residual > 0.0f) Activate(q);
+    if (parent[q] == 7 - d) {
+      parent[q] = kOrphan;
       orphans_.push_back(q);
     }
   }
-  tree_[p] = kFree;
-  parent_[p] = kNone;
+  tree[p] = kFree;
+  parent[p] = kNone;
 }
 
 }  // namespace tandem::perception::internal

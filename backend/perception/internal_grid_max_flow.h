@@ -4,6 +4,7 @@
  * when terminal capacities change (Kohli and Torr's dynamic graph cuts).
  */
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -50,7 +51,21 @@ class GridMaxFlow {
    * Sets the terminal capacities of (x, y): source->node and node->sink, both >= 0. May be
    * called between Solve() calls; the residual is adjusted (Kohli-Torr), the flow kept.
    */
-  void SetTerminal(int x, int y, float source_cap, float sink_cap);
+  void SetTerminal(int x, int y, float source_cap, float sink_cap) {
+    const int p = Index(x, y);
+    const float net = source_cap - sink_cap;
+    const float direct = std::min(source_cap, sink_cap);
+    // Kohli-Torr: changing both terminal capacities by the same amount shifts the energy by a
+    // constant, so only the net change touches the residual and the pushed flow stays valid.
+    tr_[p] += net - net_[p];
+    flow_ += direct - direct_[p];
+    if (trees_valid_ && net != net_[p] && !marked_[p]) {
+      marked_[p] = 1;
+      changed_.push_back(p);
+    }
+    net_[p] = net;
+    direct_[p] = direct;
+  }
 
   /** Pushes the max-flow. Returns false if `cancel` fired (the residual stays consistent). */
   bool Solve(const CancelToken& cancel);
@@ -75,11 +90,13 @@ class GridMaxFlow {
   void Activate(int p);
   int NextActive();
   bool Grow(int p, int* s, int* d_out);
+  template <bool kSource>
+  bool GrowTree(int p, int* s, int* d_out);
   void Augment(int s, int d);
   double Bottleneck(int s, int d) const;
   void Adopt();
-  void AdoptSource(int p);
-  void AdoptSink(int p);
+  template <bool kSource>
+  void AdoptOrphan(int p);
   int OriginDistance(int p);
 
   int width_ = 0, height_ = 0, stride_ = 0;

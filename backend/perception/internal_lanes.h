@@ -23,7 +23,8 @@ inline Lanes Select(LaneMask mask, Lanes a, Lanes b) {
 
 /**
  * exp(x) per lane for x <= 0 (0 below -87): x = n ln 2 + r with |r| <= ln 2 / 2, e^r by its
- * degree-6 Taylor polynomial (relative error < 3e-7, about two float ulps), 2^n put into the exponent bits.
+ * degree-6 Taylor polynomial (relative error < 3e-7, about two float ulps), 2^n put into the
+ * exponent bits.
  */
 inline Lanes ExpNonPositive(Lanes x) {
   const Lanes zero = {};

@@ -578,8 +578,12 @@ struct Timing {
 void PrintTiming(const char* size, const std::string& row, const Timing& t, double ours_first,
                  double ours_refine) {
   const double f = Median(t.first), r = Median(t.refine);
-  std::printf("%-9s %-44s | %9.1f %9.1f | %6.1fx %6.1fx | %5.3f | %zu | %s\n", size, row.c_str(), f,
-              r, f / ours_first, r / ours_refine, t.iou, t.first.size(), t.note.c_str());
+  // The minimum too: on a shared machine it is the steadier figure for comparing builds.
+  const double f_min = *std::min_element(t.first.begin(), t.first.end());
+  const double r_min = *std::min_element(t.refine.begin(), t.refine.end());
+  std::printf("%-9s %-44s | %9.1f %9.1f | %6.1fx %6.1fx | %5.3f | %zu | min %.1f / %.1f; %s\n",
+              size, row.c_str(), f, r, f / ours_first, r / ours_refine, t.iou, t.first.size(),
+              f_min, r_min, t.note.c_str());
   std::fflush(stdout);
 }
 
