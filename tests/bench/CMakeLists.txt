@@ -29,8 +29,10 @@ tandem_target_warnings(segmentation_bench)
 # Color vs range vs color+range selection (issue 3): rendered look-alike scenes and mOSD clouds.
 add_executable(selection_cues_bench selection_cues_bench.cc)
 target_link_libraries(selection_cues_bench PRIVATE
-  tandem::perception tandem::sensor tandem_sensor_pcl tandem::scene tandem::render)
+  tandem::perception tandem::sensor tandem_sensor_pcl tandem::scene tandem::render
+  nlohmann_json::nlohmann_json)
 target_compile_definitions(selection_cues_bench PRIVATE
+  TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TANDEM_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 tandem_target_warnings(selection_cues_bench)
 

@@ -9,9 +9,14 @@
 //
 // (c) NoC@85 / NoC@90 per mode on mOSD with the shared simulated operator (--noc N strokes at
 //     most, 0 = skip).
+// (d) The organized PCL recorded frames of shared/data/pcl-organized-rgbd (no labels ship with
+//     them): rectangles and object outlines drawn by hand in tests/bench/data/pcl_frames.json,
+//     the outline filled being the truth. --export-pcl DIR writes their color images with a
+//     coordinate grid to draw more on; --pcl-only runs this table alone.
 //
 //   build/tests/bench/selection_cues_bench [--mosd DIR] [--clicks N] [--margin PX] [--noc N]
 //       [--smoothness GAMMA] [--range-smoothness GAMMA] [--set key=value]... [--dump DIR]
+//       [--pcl DIR] [--pcl-spec JSON] [--pcl-only] [--export-pcl DIR]
 #include <malloc.h>
 
 #include <algorithm>
@@ -19,6 +24,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +53,9 @@ struct Options {
   int margin_px = 10;
   int noc_max = 20;  // --noc N: strokes allowed per object in the NoC table (0 = no table)
   std::string dump;  // --dump DIR: one PNG per case, the three modes' first masks side by side
+  std::string pcl = TANDEM_SHARED_DATA_DIR "/pcl-organized-rgbd";
+  std::string pcl_spec = TANDEM_SOURCE_DIR "/tests/bench/data/pcl_frames.json";
+  bool pcl_only = false;  // --pcl-only: only the PCL frames' table
   tp::SegmentationParams params;
 };
 
@@ -55,6 +65,8 @@ struct Case {
   ImageRgb8 color;
   DepthImage depth_m;
   std::vector<uint8_t> truth;
+  // A rectangle drawn by hand (PCL frames); without one, the truth's box plus the margin.
+  std::optional<tp::PixelRect> rect;
 };
 
 constexpr tp::SegmentationMode kModes[3] = {
@@ -155,7 +167,7 @@ void DrawPanel(const Case& c, const tandem::Image<uint8_t>& mask, const tp::Pixe
 Row RunCase(const Case& c, const Options& o) {
   const int w = c.color.width(), h = c.color.height();
   tp::SegmentationRequest req;
-  req.rect = Rect(c.truth, w, h, o.margin_px);
+  req.rect = c.rect ? *c.rect : Rect(c.truth, w, h, o.margin_px);
   // Strokes from the color-only session, then the same request in every mode.
   {
     tp::SegmentationSession s(c.color, c.depth_m, o.params);
@@ -200,10 +212,11 @@ Row RunCase(const Case& c, const Options& o) {
 }
 
 void Table(const char* title, const std::vector<Case>& cases, const Options& o) {
-  std::printf(
-      "\n## %s: IoU, rectangle = ground-truth box + %d px; then + %d clicks (same for "
-      "every mode)\n",
-      title, o.margin_px, o.clicks);
+  const bool by_hand = !cases.empty() && cases.front().rect.has_value();
+  const std::string rect =
+      by_hand ? "drawn by hand" : "ground-truth box + " + std::to_string(o.margin_px) + " px";
+  std::printf("\n## %s: IoU, rectangle %s; then + %d clicks (same for every mode)\n", title,
+              rect.c_str(), o.clicks);
   std::printf("%-28s | %6s %6s %6s | %6s %6s %6s\n", "object", "color", "range", "c+r", "color",
               "range", "c+r");
   Row sum;
@@ -312,7 +325,7 @@ std::vector<Case> RenderedCases() {
     const auto items = tandem::render::BuildSceneDrawList(scene, nullptr, nullptr);
     const tandem::Snapshot snap = camera.Capture(items, X_WC, translucent, names, true, seed++);
     for (const auto& obj : scene.objects) {
-      Case c{scene.name + "/" + obj.name, snap.color, snap.depth_m, {}};
+      Case c{scene.name + "/" + obj.name, snap.color, snap.depth_m, {}, std::nullopt};
       c.truth.resize(snap.labels->vector().size());
       for (size_t i = 0; i < c.truth.size(); ++i)
         c.truth[i] = snap.labels->vector()[i] == obj.label;
@@ -327,6 +340,105 @@ std::vector<Case> RenderedCases() {
 }
 
 // mOSD: labels 1-9 table, 10k..10k+9 parts of object k (k >= 2); organized clouds only.
+template <typename Cloud>
+void ColorAndDepth(const Cloud& cloud, ImageRgb8* color, DepthImage* depth) {
+  const int w = cloud.width, h = cloud.height;
+  color->Resize(w, h, 3, 0);
+  depth->Resize(w, h, 1, 0.0f);
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const auto& p = cloud.at(u, v);
+      uint8_t* px = &color->at(u, v);
+      px[0] = p.r, px[1] = p.g, px[2] = p.b;
+      if (p.valid() && p.z > 0.0f) depth->at(u, v) = p.z;
+    }
+  }
+}
+
+// Even-odd fill of a polygon at pixel centres into a w x h mask (1 inside).
+std::vector<uint8_t> FillPolygon(const std::vector<Eigen::Vector2d>& poly, int w, int h) {
+  std::vector<uint8_t> mask(static_cast<size_t>(w) * h, 0);
+  for (int v = 0; v < h; ++v) {
+    std::vector<double> xs;
+    for (size_t k = 0; k < poly.size(); ++k) {
+      const Eigen::Vector2d& a = poly[k];
+      const Eigen::Vector2d& b = poly[(k + 1) % poly.size()];
+      if ((a.y() <= v) == (b.y() <= v)) continue;
+      xs.push_back(a.x() + (v - a.y()) * (b.x() - a.x()) / (b.y() - a.y()));
+    }
+    std::sort(xs.begin(), xs.end());
+    for (size_t k = 0; k + 1 < xs.size(); k += 2) {
+      const int u0 = std::max(0, static_cast<int>(std::ceil(xs[k])));
+      const int u1 = std::min(w - 1, static_cast<int>(std::floor(xs[k + 1])));
+      for (int u = u0; u <= u1; ++u) mask[static_cast<size_t>(v) * w + u] = 1;
+    }
+  }
+  return mask;
+}
+
+// The PCL frames with the rectangles and outlines drawn by hand in tests/bench/data/
+// pcl_frames.json (no labels ship with them; the outline is the truth, README there).
+std::vector<Case> PclCases(const Options& o) {
+  const std::vector<uint8_t> text = tandem::ReadFileBytes(o.pcl_spec);
+  const nlohmann::json spec = nlohmann::json::parse(text.begin(), text.end());
+  std::vector<Case> cases;
+  for (const auto& f : spec.at("frames")) {
+    const std::filesystem::path file =
+        std::filesystem::path(o.pcl) / f.at("file").get<std::string>();
+    const auto frame = tandem::sensor::internal::ReadOrganizedPcd(file);
+    ImageRgb8 color;
+    DepthImage depth;
+    ColorAndDepth(frame.cloud, &color, &depth);
+    for (const auto& obj : f.at("objects")) {
+      Case c{file.stem().string() + "/" + obj.at("name").get<std::string>(),
+             color,
+             depth,
+             {},
+             std::nullopt};
+      const auto r = obj.at("rect");
+      c.rect = tp::PixelRect{r.at(0), r.at(1), r.at(2), r.at(3)};
+      std::vector<Eigen::Vector2d> poly;
+      for (const auto& p : obj.at("outline")) poly.emplace_back(p.at(0), p.at(1));
+      c.truth = FillPolygon(poly, color.width(), color.height());
+      for (const auto& hole : obj.value("holes", nlohmann::json::array())) {
+        std::vector<Eigen::Vector2d> h;
+        for (const auto& p : hole) h.emplace_back(p.at(0), p.at(1));
+        const std::vector<uint8_t> out = FillPolygon(h, color.width(), color.height());
+        for (size_t i = 0; i < out.size(); ++i) c.truth[i] &= !out[i];
+      }
+      cases.push_back(std::move(c));
+    }
+  }
+  return cases;
+}
+
+// --export-pcl DIR: each organized PCL frame's color as PNG with a grid every 20 px (every
+// 100 px brighter), to read coordinates off when drawing rectangles and outlines.
+void ExportPcl(const Options& o, const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  std::vector<std::filesystem::path> files = tandem::testing::FilesWithExtension(o.pcl, ".pcd");
+  for (const auto& f : tandem::testing::FilesWithExtension(
+           std::filesystem::path(o.pcl) / "grabber_sequences" / "pcd", ".pcd"))
+    files.push_back(f);
+  for (const auto& f : files) {
+    if (tandem::sensor::internal::ReadPcdHeader(f).height <= 1) continue;
+    ImageRgb8 color;
+    DepthImage depth;
+    ColorAndDepth(tandem::sensor::internal::ReadOrganizedPcd(f).cloud, &color, &depth);
+    for (int v = 0; v < color.height(); ++v) {
+      for (int u = 0; u < color.width(); ++u) {
+        if (u % 20 != 0 && v % 20 != 0) continue;
+        const uint8_t g = (u % 100 == 0 || v % 100 == 0) ? 255 : 160;
+        uint8_t* px = &color.at(u, v);
+        px[0] = g, px[1] = px[1] / 2, px[2] = g;
+      }
+    }
+    tandem::WriteFileBytes(std::filesystem::path(dir) / (f.stem().string() + ".png"),
+                           tandem::EncodePng(color));
+    std::printf("wrote %s\n", (std::filesystem::path(dir) / (f.stem().string() + ".png")).c_str());
+  }
+}
+
 std::vector<Case> MosdCases(const Options& o) {
   const std::vector<std::filesystem::path> files =
       tandem::testing::FilesWithExtension(o.mosd, ".pcd");
@@ -339,17 +451,9 @@ std::vector<Case> MosdCases(const Options& o) {
       continue;
     }
     const auto frame = tandem::sensor::internal::ReadOrganizedPcd(f);
-    const int w = frame.cloud.width, h = frame.cloud.height;
-    ImageRgb8 color(w, h, 3);
-    DepthImage depth(w, h, 1, 0.0f);
-    for (int v = 0; v < h; ++v) {
-      for (int u = 0; u < w; ++u) {
-        const auto& p = frame.cloud.at(u, v);
-        uint8_t* px = &color.at(u, v);
-        px[0] = p.r, px[1] = p.g, px[2] = p.b;
-        if (p.valid() && p.z > 0.0f) depth.at(u, v) = p.z;
-      }
-    }
+    ImageRgb8 color;
+    DepthImage depth;
+    ColorAndDepth(frame.cloud, &color, &depth);
     std::vector<int> objects;
     for (uint16_t l : frame.labels->vector()) {
       if (l >= 20 && std::find(objects.begin(), objects.end(), l / 10) == objects.end())
@@ -357,7 +461,7 @@ std::vector<Case> MosdCases(const Options& o) {
     }
     std::sort(objects.begin(), objects.end());
     for (int k : objects) {
-      Case c{f.stem().string() + "/object" + std::to_string(k - 1), color, depth, {}};
+      Case c{f.stem().string() + "/object" + std::to_string(k - 1), color, depth, {}, std::nullopt};
       c.truth.resize(frame.labels->vector().size());
       for (size_t i = 0; i < c.truth.size(); ++i) c.truth[i] = frame.labels->vector()[i] / 10 == k;
       if (std::count(c.truth.begin(), c.truth.end(), 1) < 50) continue;
@@ -388,6 +492,15 @@ int main(int argc, char** argv) {
       o.params.range_smoothness = std::stod(argv[++i]);
     } else if (a == "--noc" && i + 1 < argc) {
       o.noc_max = std::stoi(argv[++i]);
+    } else if (a == "--pcl" && i + 1 < argc) {
+      o.pcl = argv[++i];
+    } else if (a == "--pcl-spec" && i + 1 < argc) {
+      o.pcl_spec = argv[++i];
+    } else if (a == "--pcl-only") {
+      o.pcl_only = true;
+    } else if (a == "--export-pcl" && i + 1 < argc) {
+      ExportPcl(o, argv[++i]);
+      return 0;
     } else if (a == "--dump" && i + 1 < argc) {
       o.dump = argv[++i];
       std::filesystem::create_directories(o.dump);
@@ -407,10 +520,14 @@ int main(int argc, char** argv) {
   }
   setvbuf(stdout, nullptr, _IOLBF, 0);
   std::printf("# selection_cues_bench: color vs range vs color+range\n");
-  Table("Rendered scenes, objects colored like the table (Kinect model, depth noise on)",
-        RenderedCases(), o);
-  const std::vector<Case> mosd = MosdCases(o);
-  Table("mosd-tabletop (real Kinect clouds, per-point labels)", mosd, o);
-  if (o.noc_max > 0) NocTable("mosd-tabletop", mosd, o);
+  if (!o.pcl_only) {
+    Table("Rendered scenes, objects colored like the table (Kinect model, depth noise on)",
+          RenderedCases(), o);
+    const std::vector<Case> mosd = MosdCases(o);
+    Table("mosd-tabletop (real Kinect clouds, per-point labels)", mosd, o);
+    if (o.noc_max > 0) NocTable("mosd-tabletop", mosd, o);
+  }
+  Table("PCL recorded frames (outlines drawn by hand are the truth, tests/bench/data)", PclCases(o),
+        o);
   return 0;
 }
