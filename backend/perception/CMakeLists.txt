@@ -10,6 +10,7 @@ add_library(tandem_perception
   internal_graph_level.cc
   internal_energy.cc
   internal_depth_cues.cc
+  internal_seeds.cc
   internal_model_fit.cc
   internal_validate.cc
   internal_fit_points.cc

@@ -146,6 +146,10 @@ void ComputeRegional(const Models& models, const SegmentationParams& params, Gra
       rf += level->support_fg[i];
       rb += level->support_bg[i];
     }
+    if (!level->seed_fg.empty()) {
+      rf += level->seed_fg[i];
+      rb += level->seed_bg[i];
+    }
     level->cost_fg[i] = rf;
     level->cost_bg[i] = rb;
   }

@@ -49,6 +49,9 @@ struct GraphLevel {
   // Depth cues (range modes; empty otherwise): reliability of each depth in [0, 1], and the
   // support prior's extra cost of labelling the pixel object / background.
   std::vector<float> depth_weight, support_fg, support_bg;
+  // Geodesic reach of the strokes (ComputeSeedBias; empty = none): the extra cost of labelling
+  // the pixel object / background.
+  std::vector<float> seed_fg, seed_bg;
   float hard_cap = 0.0f;  // terminal capacity of a hard constraint
   GridMaxFlow graph;
   size_t size() const { return static_cast<size_t>(width) * height; }
@@ -136,6 +139,18 @@ void StartWithoutSupport(GraphLevel* level);
 /** Fills level.depth_weight, support_fg, support_bg from level.depth_m (use_range only). */
 void ComputeDepthCues(const SupportPlane& plane, const CrossingMap& crossing,
                       const SegmentationParams& params, GraphLevel* level);
+
+// --- internal_seeds.cc ---
+/**
+ * The geodesic reach of strokes[first..]: from each stroke's pixels, a Dijkstra over the
+ * level's 8-grid of soft pixels with step cost length + params.seed_color_cost * |color
+ * difference|, bounded by params.seed_radius_px; a pixel at distance d costs
+ * params.seed_weight * (1 - d / radius) more to label against the stroke, the largest over
+ * strokes kept in level.seed_fg / seed_bg (allocated on first use). Pixels whose bias rose are
+ * appended to `raised` (may be null). Nothing when seed_radius_px is 0.
+ */
+void AddSeedBias(const std::vector<Stroke>& strokes, size_t first, const SegmentationParams& params,
+                 GraphLevel* level, std::vector<int>* raised);
 
 // --- internal_energy.cc ---
 /** Sets level.nlink and the max-flow graph's n-links (eqs. (5)-(8), 8-neighbourhood). */

@@ -51,6 +51,10 @@ void ValidateParams(const SegmentationParams& p) {
   RequireRange("support_weight", p.support_weight, 0.0, 1e3);
   RequireRange("above_support_weight", p.above_support_weight, 0.0, 1e3);
   RequireRange("crossing_weight", p.crossing_weight, 0.0, 1e3);
+  RequireRange("seed_radius_px", p.seed_radius_px, 0.0, 1e4);
+  RequireRange("seed_weight", p.seed_weight, 0.0, 1e3);
+  RequireRange("seed_color_cost", p.seed_color_cost, 0.0, 1e3);
+  RequireRange("seed_depth_cost", p.seed_depth_cost, 0.0, 1e6);
   RequireRange("color_weight", p.color_weight, 0.0, 1e3);
   RequireRange("range_weight", p.range_weight, 0.0, 1e3);
 }

@@ -87,6 +87,27 @@ struct SegmentationParams {
    */
   std::vector<double> empty_retry_boundary_scales = {0.5, 0.25};
 
+  // --- Strokes with geodesic reach (issue 13, item 2) ---
+  /**
+   * A stroke also argues for the pixels a path of similar color joins to it: within this
+   * geodesic radius (full-resolution px; step length + seed_color_cost * color difference)
+   * labelling against the stroke costs up to seed_weight nats, falling linearly to 0 at the
+   * radius. 0 = strokes reach only their brush (the paper). 160 / 16 / 0.5 were chosen on the
+   * GrabCut set's tuning half (README.md). >= 0.
+   */
+  double seed_radius_px = 160.0;
+  /** Nats at the stroke itself (see seed_radius_px). >= 0. */
+  double seed_weight = 16.0;
+  /** Geodesic length added per 8-bit unit of color difference between neighbours (color and
+   * color + range modes). >= 0. */
+  double seed_color_cost = 0.5;
+  /**
+   * Range modes: geodesic length added per meter of depth difference between neighbours (a
+   * neighbour without depth ends the path); range mode uses depth alone, color + range both.
+   * >= 0.
+   */
+  double seed_depth_cost = 3000.0;
+
   // --- Depth on real sensors (issue 13; deviations from eqs. (3), (4), (8), README.md) ---
   /**
    * Weight each pixel's range terms by how far its depth can be trusted: 0 without depth,

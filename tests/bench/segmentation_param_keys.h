@@ -59,6 +59,14 @@ inline bool SetSegmentationParam(perception::SegmentationParams* p, const std::s
     p->range_weight = value;
   else if (key == "crossing_weight")
     p->crossing_weight = value;
+  else if (key == "seed_radius_px")
+    p->seed_radius_px = value;
+  else if (key == "seed_weight")
+    p->seed_weight = value;
+  else if (key == "seed_color_cost")
+    p->seed_color_cost = value;
+  else if (key == "seed_depth_cost")
+    p->seed_depth_cost = value;
   else
     return false;
   return true;

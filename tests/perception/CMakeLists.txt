@@ -1,6 +1,6 @@
 tandem_add_test(perception_test LABELS unit
   SOURCES grid_max_flow_test.cc color_model_test.cc range_model_test.cc energy_test.cc
-          graph_cut_segmenter_test.cc depth_cues_test.cc
+          graph_cut_segmenter_test.cc depth_cues_test.cc seeds_test.cc
   LIBS tandem::perception)
 # The candidate models come from grasp's object database (the test links upward; perception
 # itself does not).

@@ -23,11 +23,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Measured with the defaults (issue 10): mean error 7.56 %, NoC@85 2.26, NoC@90 3.41. The
-// bounds sit a little above, so a regression of a few tenths fails.
+// Measured with the defaults: mean error 7.56 %, NoC@85 1.06, NoC@90 1.88 (issue 13: strokes
+// with geodesic reach; 2.26 / 3.41 before). The bounds sit a little above, so a regression of
+// a few tenths fails.
 constexpr double kMeanErrorPctAtMost = 7.8;
-constexpr double kMeanNoc85AtMost = 2.5;
-constexpr double kMeanNoc90AtMost = 3.6;
+constexpr double kMeanNoc85AtMost = 1.3;
+constexpr double kMeanNoc90AtMost = 2.1;
 constexpr int kImages = 34;
 constexpr int kMaxClicks = 20;
 constexpr double kClickRadiusPx = 5.0;

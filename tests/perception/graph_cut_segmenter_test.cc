@@ -205,7 +205,11 @@ TEST(GraphCutSegmenter, WholeImageRectangleHasNoBackgroundWhenTheBorderIsOff) {
 
 TEST(GraphCutSegmenter, CancelledRequestsReturnTheLastMaskAndTheSessionGoesOn) {
   const Box object{22, 16, 42, 32};
-  SegmentationSession s(Scene(64, 48, {object}, kRed, kBlue));
+  // The brush alone: with its geodesic reach the background click below would claim the
+  // whole uniformly red object (as it should), and this test is about cancelling.
+  SegmentationParams params;
+  params.seed_radius_px = 0.0;
+  SegmentationSession s(Scene(64, 48, {object}, kRed, kBlue), {}, params);
   SegmentationRequest req{{16, 10, 32, 28}, {}, SegmentationMode::kColor};
   const CancelToken cancelled = CancelToken::Make();
   cancelled.Cancel();
