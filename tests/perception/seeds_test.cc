@@ -36,11 +36,18 @@ Stroke Click(GraphLevel* l, int x, int y, StrokeLabel label) {
   return {label, 0.5, {Eigen::Vector2d(x, y)}};
 }
 
-TEST(SeedBias, AClickReachesAlongItsColorAndStopsAtAnEdge) {
+// A reach of 20 px and 10 nats, the default color and depth costs (0.5, 3000).
+SegmentationParams Reach20() {
   SegmentationParams p;
   p.seed_radius_px = 20.0;
   p.seed_weight = 10.0;
   p.seed_color_cost = 0.5;
+  p.seed_depth_cost = 3000.0;
+  return p;
+}
+
+TEST(SeedBias, AClickReachesAlongItsColorAndStopsAtAnEdge) {
+  const SegmentationParams p = Reach20();
   GraphLevel l = TwoRegions(30, 5, 10, 200.0f, 1.0f, SegmentationMode::kColor);
   const std::vector<Stroke> strokes = {Click(&l, 2, 2, StrokeLabel::kForeground)};
   std::vector<int> raised;
@@ -59,10 +66,7 @@ TEST(SeedBias, AClickReachesAlongItsColorAndStopsAtAnEdge) {
 }
 
 TEST(SeedBias, RangeModeFollowsDepthNotColor) {
-  SegmentationParams p;
-  p.seed_radius_px = 20.0;
-  p.seed_weight = 10.0;
-  p.seed_depth_cost = 3000.0;
+  const SegmentationParams p = Reach20();
   // Same color both sides, a 5 cm depth step at column 10: range mode stops there (150).
   GraphLevel range = TwoRegions(30, 3, 10, 100.0f, 1.05f, SegmentationMode::kRange);
   AddSeedBias({Click(&range, 2, 1, StrokeLabel::kBackground)}, 0, p, &range, nullptr);
