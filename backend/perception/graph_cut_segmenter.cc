@@ -99,8 +99,7 @@ void SegmentationSession::State::PrepareLevel(const SegmentationRequest& request
   internal::BuildLevel(color, depth, level_region, request, scale, level);
   internal::SampleOutside(color, depth, level_region.graph, params, level);
   internal::ComputeDepthCues(plane, crossing, params, level);
-  level->seed_fg.clear();
-  level->seed_bg.clear();
+  internal::ClearSeedBias(level, nullptr);
   internal::AddSeedBias(request.strokes, 0, params, level, nullptr);
   internal::BuildBoundaryTerms(
       boundary_scale * (level->use_range ? params.range_smoothness : params.smoothness), level);
@@ -217,34 +216,10 @@ Outcome SegmentationSession::State::Refine(const SegmentationRequest& request,
   std::vector<int> changed =
       added ? std::move(*added) : internal::RasterizeHard(region, request.strokes, &fine);
   painted = request.strokes;
-  // The strokes' geodesic reach (seed_radius_px) changes the regional terms it covers: only
-  // the appended strokes' when the others stay, otherwise all of them again.
-  if (params.seed_radius_px > 0.0) {
-    std::vector<float> old_fg, old_bg;
-    if (added) {
-      old_fg = fine.seed_fg;
-      old_bg = fine.seed_bg;
-    } else {
-      old_fg.swap(fine.seed_fg);
-      old_bg.swap(fine.seed_bg);
-    }
-    std::vector<int> raised;
-    internal::AddSeedBias(request.strokes, added ? before : 0, params, &fine, &raised);
-    if (!added) {
-      raised.resize(fine.size());
-      for (size_t i = 0; i < fine.size(); ++i) raised[i] = static_cast<int>(i);
-    }
-    const auto at = [](std::vector<float>& v, int i) { return v.empty() ? 0.0f : v[i]; };
-    for (int i : raised) {
-      const float df = at(fine.seed_fg, i) - at(old_fg, i);
-      const float db = at(fine.seed_bg, i) - at(old_bg, i);
-      if (df == 0.0f && db == 0.0f) continue;
-      fine.cost_fg[i] += df;
-      fine.cost_bg[i] += db;
-      if (!old_fg.empty()) old_fg[i] += df, old_bg[i] += db;  // a pixel raised twice counts once
-      changed.push_back(i);
-    }
-  }
+  // The strokes' geodesic reach (seed_radius_px): only the appended strokes' when the others
+  // stay, otherwise all of them again.
+  if (!added) internal::ClearSeedBias(&fine, &changed);
+  internal::AddSeedBias(request.strokes, added ? before : 0, params, &fine, &changed);
   stats->prepare_ms += MsSince(t0);
   t0 = Clock::now();
   for (int i : changed) internal::SetTerminal(i, &fine);

@@ -146,11 +146,15 @@ void ComputeDepthCues(const SupportPlane& plane, const CrossingMap& crossing,
  * level's 8-grid of soft pixels with step cost length + params.seed_color_cost * |color
  * difference|, bounded by params.seed_radius_px; a pixel at distance d costs
  * params.seed_weight * (1 - d / radius) more to label against the stroke, the largest over
- * strokes kept in level.seed_fg / seed_bg (allocated on first use). Pixels whose bias rose are
- * appended to `raised` (may be null). Nothing when seed_radius_px is 0.
+ * strokes kept in level.seed_fg / seed_bg (allocated on first use) and, once the regional
+ * terms exist, added to cost_fg / cost_bg as well. Pixels whose bias rose are appended to
+ * `raised` (may be null). Nothing when seed_radius_px is 0.
  */
 void AddSeedBias(const std::vector<Stroke>& strokes, size_t first, const SegmentationParams& params,
                  GraphLevel* level, std::vector<int>* raised);
+/** Removes all strokes' reach, from the regional terms too; the pixels it covered are appended
+ * to `changed` (may be null). */
+void ClearSeedBias(GraphLevel* level, std::vector<int>* changed);
 
 // --- internal_energy.cc ---
 /** Sets level.nlink and the max-flow graph's n-links (eqs. (5)-(8), 8-neighbourhood). */

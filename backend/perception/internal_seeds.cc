@@ -8,6 +8,20 @@
 
 namespace tandem::perception::internal {
 
+void ClearSeedBias(GraphLevel* level, std::vector<int>* changed) {
+  const bool costs = level->cost_fg.size() == level->seed_fg.size();
+  for (size_t i = 0; i < level->seed_fg.size(); ++i) {
+    if (level->seed_fg[i] == 0.0f && level->seed_bg[i] == 0.0f) continue;
+    if (costs) {
+      level->cost_fg[i] -= level->seed_fg[i];
+      level->cost_bg[i] -= level->seed_bg[i];
+    }
+    if (changed) changed->push_back(static_cast<int>(i));
+  }
+  level->seed_fg.clear();
+  level->seed_bg.clear();
+}
+
 void AddSeedBias(const std::vector<Stroke>& strokes, size_t first, const SegmentationParams& params,
                  GraphLevel* level, std::vector<int>* raised) {
   if (params.seed_radius_px <= 0.0 || params.seed_weight <= 0.0 || first >= strokes.size()) return;
@@ -36,6 +50,9 @@ void AddSeedBias(const std::vector<Stroke>& strokes, size_t first, const Segment
     touched.clear();
     const uint8_t mine = stroke.label == StrokeLabel::kForeground ? kHardFg : kHardBg;
     std::vector<float>& bias = mine == kHardFg ? level->seed_bg : level->seed_fg;
+    // The regional terms include the bias once they exist (ComputeRegional adds it).
+    std::vector<float>& cost = mine == kHardFg ? level->cost_bg : level->cost_fg;
+    const bool costs = cost.size() == n;
     // Sources: the pixels of the stroke's label within its brush around its points.
     const double reach = std::max(stroke.radius_px / s, 0.5) + 1.0;
     for (const Eigen::Vector2d& p : stroke.points_px) {
@@ -62,6 +79,7 @@ void AddSeedBias(const std::vector<Stroke>& strokes, size_t first, const Segment
         if (static_cast<size_t>(d) != bucket) continue;  // moved to a nearer bucket since
         const float b = static_cast<float>(params.seed_weight) * (1.0f - d / radius);
         if (b > bias[i]) {
+          if (costs) cost[i] += b - bias[i];
           bias[i] = b;
           if (raised) raised->push_back(i);
         }
