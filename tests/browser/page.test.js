@@ -161,15 +161,25 @@ test('the perceived list shows the table and each fit, never the scene file; cli
     `${server.origin}/api/v1/snapshots/${snap.id}/labels16.png`, auth)).body()));
   const box = labelBoxes(labels).get(side.label);
   assert.ok(box, `${side.name} is not in the snapshot`);
-  const rect = { x: box.x - 8, y: box.y - 8, width: box.width + 16, height: box.height + 16 };
-  const sel = await (await page.request.post(`${server.origin}/api/v1/snapshots/${snap.id}/selections`,
-    { ...auth, data: { rect } })).json();
-  let fit = null;
-  for (let i = 0; i < 600 && (!fit || fit.status === 'pending'); i++) {
+  // The object's box plus 8 px, kept inside the image (an object near an edge would otherwise
+  // give a rectangle the server rightly refuses).
+  const x0 = Math.max(0, box.x - 8), y0 = Math.max(0, box.y - 8);
+  const x1 = Math.min(labels.width, box.x + box.width + 8), y1 = Math.min(labels.height, box.y + box.height + 8);
+  const rect = { x: x0, y: y0, width: x1 - x0, height: y1 - y0 };
+  const started = await page.request.post(`${server.origin}/api/v1/snapshots/${snap.id}/selections`,
+    { ...auth, data: { rect } });
+  const sel = await started.json();
+  assert.equal(started.status(), 201, `POST selections ${JSON.stringify(rect)}: ${JSON.stringify({ ...sel, outline: undefined })}`);
+  assert.equal(sel.status, 'ok', `segmentation of ${side.name} in ${JSON.stringify(rect)}: ${sel.status}`);
+  let fit = sel.fit;
+  for (let i = 0; i < 600 && fit?.status === 'pending'; i++) {
     await page.waitForTimeout(200);
-    fit = (await (await page.request.get(`${server.origin}/api/v1/selections/${sel.id}`, auth)).json()).fit;
+    const got = await page.request.get(`${server.origin}/api/v1/selections/${sel.id}`, auth);
+    const body = await got.json();
+    assert.equal(got.status(), 200, `GET selection ${sel.id}: ${JSON.stringify({ ...body, outline: undefined })}`);
+    fit = body.fit;
   }
-  assert.equal(fit?.status, 'ok', JSON.stringify(fit));
+  assert.equal(fit?.status, 'ok', `fit of ${side.name}: ${JSON.stringify(fit)}`);
   await page.keyboard.press('Space');  // the list reloads with the next snapshot
   const item = page.locator('#objects li.clickable', { hasText: fit.model.replaceAll('_', ' ') }).first();
   await item.waitFor({ timeout: 60000 });
