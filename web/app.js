@@ -76,6 +76,7 @@ const connection = createConnectionActions(ctx, {
   loadActivity: activityLog.load,
   onJob: robot.onJob,
   onClearing: clearing.onClearing,
+  onPolished: selection.onPolished,
 });
 const shortcuts = createShortcutActions(ctx, { snapshot, selection, robot, facets, clearing, head, orbit, connection });
 const events = new EventStream({

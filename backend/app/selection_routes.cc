@@ -36,6 +36,8 @@ json SelectionJson(const SelectionResult& r, bool with_strokes) {
               {"refined", r.stats.refined},
               {"iterations", r.stats.iterations},
               {"from_history", r.from_history},
+              {"polishing", r.polishing},
+              {"polished", r.polished},
               {"timing_ms", TimingJson(r.timing, r.stats)},
               {"fit", FitJson(r.fit)}};
   if (with_strokes) out["strokes"] = StrokesJson(r.strokes);
@@ -126,6 +128,10 @@ std::shared_ptr<SelectionService> RegisterSelectionRoutes(server::HttpServer& sr
           }
         }
         events.Publish("selection_fit", FitEventJson(e));
+      },
+      // A refinement's polish (its model iterations after the answer): the page redraws.
+      [&events](const SelectionResult& r) {
+        events.Publish("selection_polished", SelectionJson(r, false));
       });
   srv.Handle(Method::kPost, "/api/v1/snapshots/{id}/selections", [svc](const Request& req) {
     const json body = req.JsonBody();

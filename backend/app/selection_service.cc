@@ -56,6 +56,9 @@ void Measure(const Image<uint8_t>& mask, int64_t* area,
   if (*area > 0) *bbox = perception::PixelRect{x0, y0, x1 - x0 + 1, y1 - y0 + 1};
 }
 
+// Polishes and fits yield to the answers (and, on the same machine, to the browser).
+constexpr int kBackgroundNice = 10;
+
 void CheckParams(const SelectionServiceParams& p) {
   const auto require = [](bool ok, const std::string& what) {
     if (!ok) throw std::invalid_argument("SelectionServiceParams." + what);
@@ -81,6 +84,8 @@ struct SelectionService::Computed {
   std::shared_ptr<const Outline> outline;
   perception::SegmentationStats stats;
   SelectionTiming timing;
+  bool polish_pending = false;  // the session's model iterations follow (StartPolish)
+  bool polished = false;        // the answer after them
 };
 
 // One state of the document; `computed`, `fit_done` and `fit` are guarded by Selection::mu.
@@ -126,14 +131,16 @@ struct SelectionService::Selection {
 };
 
 SelectionService::SelectionService(SnapshotLookup lookup, SelectionServiceParams params,
-                                   FitHook fit, FitListener on_fit)
+                                   FitHook fit, FitListener on_fit, PolishListener on_polish)
     : lookup_(std::move(lookup)),
       params_((CheckParams(params), std::move(params))),
       fit_(std::move(fit)),
       on_fit_(std::move(on_fit)),
+      on_polish_(std::move(on_polish)),
       id_prefix_("sel-" + std::to_string(NowUnixMs()) + "-"),
       worker_(params_.worker_threads),
-      fit_worker_(params_.fit_threads) {
+      polish_worker_(1, kBackgroundNice),
+      fit_worker_(params_.fit_threads, kBackgroundNice) {
   if (!params_.record_dir.empty())
     recorder_ = std::make_unique<SelectionRecorder>(params_.record_dir);
 }
@@ -200,8 +207,10 @@ SelectionResult SelectionService::Start(const std::string& snapshot_id,
   const SegmentationMode mode =
       requested_mode.value_or(has_depth ? SegmentationMode::kColorRange : SegmentationMode::kColor);
   RequireDepthFor(mode, has_depth, snapshot_id);
+  perception::SegmentationParams seg = params_.segmentation;
+  if (params_.polish_after_answer) seg.defer_refine_model_iterations = true;
   perception::SegmentationSession session(snap->color, has_depth ? snap->depth_m : DepthImage{},
-                                          params_.segmentation);
+                                          seg);
   std::string id;
   {
     std::lock_guard<std::mutex> lock(mu_);
@@ -269,10 +278,13 @@ SelectionResult SelectionService::Run(const std::shared_ptr<Selection>& sel, con
     }
     result.timing.queue_ms = queue_ms;
     result.timing.total_ms = MsSince(t0);
+    result.polishing = computed->polish_pending && !from_history;
     sel->latest = result;
   }
   Record(result);
-  if (result.fit && result.fit->status == "pending") {
+  if (result.polishing) {
+    StartPolish(sel, entry, revision, std::move(token));
+  } else if (result.fit && result.fit->status == "pending") {
     StartFit(sel, entry, std::move(computed), revision, std::move(token));
   }
   return result;
@@ -305,6 +317,7 @@ std::shared_ptr<const SelectionService::Computed> SelectionService::Compute(
       perception::SegmentationResult segmented = sel->session.Segment(request, cancel);
       if (segmented.status == SegmentationStatus::kCancelled) throw superseded();
       auto computed = Finish(std::move(segmented));
+      computed->polish_pending = sel->session.polish_pending();
       if (cancel.cancelled()) throw superseded();
       {
         std::lock_guard<std::mutex> lock(sel->mu);
@@ -318,7 +331,7 @@ std::shared_ptr<const SelectionService::Computed> SelectionService::Compute(
   return future.get();
 }
 
-std::shared_ptr<const SelectionService::Computed> SelectionService::Finish(
+std::shared_ptr<SelectionService::Computed> SelectionService::Finish(
     perception::SegmentationResult segmented) {
   auto c = std::make_shared<Computed>();
   c->status = segmented.status;
@@ -331,6 +344,48 @@ std::shared_ptr<const SelectionService::Computed> SelectionService::Finish(
   c->mask = std::move(mask);
   c->timing.outline_ms = MsSince(t0);
   return c;
+}
+
+// Queues the polish of `entry` (answered at `revision` with `polishing`) on the worker: the
+// session's deferred model iterations. Their answer replaces the entry's and the latest one
+// only while `cancel` has not fired (checked under Selection::mu, as for the fit), then the
+// fit starts on the polished mask. Cancelled before it runs, the session keeps it pending and
+// runs it before the next cut.
+void SelectionService::StartPolish(const std::shared_ptr<Selection>& sel,
+                                   const std::shared_ptr<Entry>& entry, int revision,
+                                   CancelToken cancel) {
+  polish_worker_.Post([this, sel, entry, revision, cancel = std::move(cancel)] {
+    std::shared_ptr<Computed> computed;
+    {
+      std::lock_guard<std::mutex> session_lock(sel->session_mu);
+      if (cancel.cancelled()) return;
+      std::optional<perception::SegmentationResult> polished = sel->session.Polish(cancel);
+      if (!polished || polished->status == SegmentationStatus::kCancelled) return;
+      computed = Finish(std::move(*polished));
+    }
+    computed->polished = true;
+    SelectionResult result;
+    {
+      std::lock_guard<std::mutex> lock(sel->mu);
+      if (cancel.cancelled() || sel->revision != revision) return;
+      entry->computed = computed;
+      const std::string operation = sel->latest ? sel->latest->operation : "stroke";
+      result = Answer(*sel, *computed, operation.c_str());
+      result.revision = revision;
+      sel->latest = result;
+    }
+    Record(result, "polish");
+    if (on_polish_) {
+      try {
+        on_polish_(result);
+      } catch (const std::exception& e) {
+        TANDEM_LOG(kWarning, "selection " << sel->id << ": polish listener failed: " << e.what());
+      }
+    }
+    if (result.fit && result.fit->status == "pending") {
+      StartFit(sel, entry, std::move(computed), revision, cancel);
+    }
+  });
 }
 
 // Queues the fit of `entry` (answered at `revision` with fit "pending"). It stores its result
@@ -399,6 +454,7 @@ SelectionResult SelectionService::Answer(const Selection& sel, const Computed& c
   r.outline = c.outline;
   r.stats = c.stats;
   r.timing = c.timing;
+  r.polished = c.polished;
   const Entry& e = sel.current();
   if (!fit_ || c.status != SegmentationStatus::kOk) {
     r.fit = std::nullopt;
@@ -412,13 +468,13 @@ SelectionResult SelectionService::Answer(const Selection& sel, const Computed& c
   return r;
 }
 
-void SelectionService::Record(const SelectionResult& r) {
+void SelectionService::Record(const SelectionResult& r, const char* operation) {
   if (!recorder_) return;
   SelectionRecord rec;
   rec.selection_id = r.id;
   rec.snapshot_id = r.snapshot_id;
   rec.revision = r.revision;
-  rec.operation = r.operation;
+  rec.operation = operation != nullptr ? operation : r.operation;
   rec.time_unix_ms = NowUnixMs();
   rec.rect_json = RectJson(r.rect).dump();
   rec.strokes_json = StrokesJson(r.strokes).dump();

@@ -41,6 +41,13 @@ struct SelectionServiceParams {
    */
   int fit_threads = 1;
   perception::SegmentationParams segmentation;
+  /**
+   * A refinement answers after its cut with the new stroke, and its model iterations follow
+   * on the worker as a polish (perception::SegmentationSession::Polish): a second answer of
+   * the same revision, then the fit. false = each answer waits for them (as
+   * segmentation.defer_refine_model_iterations says).
+   */
+  bool polish_after_answer = true;
   /** Record each answer in <data_dir>/tandem.sqlite's `selections` table; empty = don't. */
   std::filesystem::path record_dir;
 };
@@ -64,6 +71,10 @@ struct SelectionResult {
   perception::SegmentationStats stats;
   /** True when undo/redo answered from the history without segmenting again. */
   bool from_history = false;
+  /** True when this answer's model iterations run after it: a polished answer follows. */
+  bool polishing = false;
+  /** True for that polished answer (same revision and operation, told to the listener). */
+  bool polished = false;
   /** Segmentation only: timing.fit_ms is the stored fit's time (0 while pending). */
   SelectionTiming timing;
   /**
@@ -83,6 +94,9 @@ struct SelectionFitEvent {
 
 /** Told about each finished fit, on a fit thread; must be thread-safe and not block long. */
 using FitListener = std::function<void(const SelectionFitEvent& event)>;
+
+/** Told about each polished answer, on a segmentation worker; thread-safe, quick. */
+using PolishListener = std::function<void(const SelectionResult& polished)>;
 
 /** Finds a snapshot by id; nullptr when unknown. Must be thread-safe. */
 using SnapshotLookup =
@@ -105,6 +119,12 @@ using SnapshotLookup =
  * entry whose fit was cancelled they answer "pending" and fit again), shows in Get(), and is
  * passed to the FitListener.
  *
+ * Polish (params.polish_after_answer): a refinement answers with `polishing` set after its cut
+ * with the new strokes; its model iterations then run on the worker, their mask becomes the
+ * history entry's and Get()'s answer (`polished`), goes to the PolishListener, and the fit
+ * starts on it. A newer operation cancels a polish not yet run; the session runs it before
+ * that operation's own cut, so the masks do not depend on whether it ran in between.
+ *
  * Errors: ServiceError with the field (kBadInput, kTooLarge, kNotFound, kConflict
  * "superseded" / "nothing_to_undo" / "nothing_to_redo", kInfeasible "no_background");
  * std::runtime_error for a broken environment. Threading: every method may be called from any
@@ -114,7 +134,7 @@ class SelectionService {
  public:
   /** Throws std::invalid_argument naming a params field out of range. */
   SelectionService(SnapshotLookup lookup, SelectionServiceParams params = {}, FitHook fit = {},
-                   FitListener on_fit = {});
+                   FitListener on_fit = {}, PolishListener on_polish = {});
   ~SelectionService();
   SelectionService(const SelectionService&) = delete;
   SelectionService& operator=(const SelectionService&) = delete;
@@ -157,21 +177,25 @@ class SelectionService {
   std::shared_ptr<const Computed> Compute(const std::shared_ptr<Selection>& selection,
                                           const std::shared_ptr<Entry>& entry, int revision,
                                           const CancelToken& cancel, double* queue_ms);
-  static std::shared_ptr<const Computed> Finish(perception::SegmentationResult segmented);
+  static std::shared_ptr<Computed> Finish(perception::SegmentationResult segmented);
   SelectionResult Answer(const Selection& selection, const Computed& computed,
                          const char* operation) const;
+  void StartPolish(const std::shared_ptr<Selection>& selection, const std::shared_ptr<Entry>& entry,
+                   int revision, CancelToken cancel);
   void StartFit(const std::shared_ptr<Selection>& selection, const std::shared_ptr<Entry>& entry,
                 std::shared_ptr<const Computed> computed, int revision, CancelToken cancel);
   std::optional<SelectionFit> RunFit(const Selection& selection, const Computed& computed,
                                      const CancelToken& cancel) const;
   std::shared_ptr<Selection> Find(const std::string& selection_id);
   void Keep(const std::shared_ptr<Selection>& selection);
-  void Record(const SelectionResult& result);
+  // A row for `result`; `operation` overrides its operation ("polish").
+  void Record(const SelectionResult& result, const char* operation = nullptr);
 
   SnapshotLookup lookup_;
   SelectionServiceParams params_;
   FitHook fit_;
   FitListener on_fit_;
+  PolishListener on_polish_;
   std::unique_ptr<SelectionRecorder> recorder_;
   std::string id_prefix_;
 
@@ -183,6 +207,7 @@ class SelectionService {
   // Last members: their destructors run the queued jobs (which use the members above) and
   // join; ~SelectionService cancels every selection first, so queued fits end at once.
   SelectionWorker worker_;
+  SelectionWorker polish_worker_;
   SelectionWorker fit_worker_;
 };
 

@@ -1,15 +1,31 @@
 #include "app/selection_worker.h"
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <stdexcept>
 #include <string>
 
 namespace tandem::app {
 
-SelectionWorker::SelectionWorker(int threads) {
+SelectionWorker::SelectionWorker(int threads, int nice) {
   if (threads < 1) {
     throw std::invalid_argument("worker_threads: " + std::to_string(threads) + " must be >= 1");
   }
-  for (int i = 0; i < threads; ++i) threads_.emplace_back([this] { Loop(); });
+  if (nice < 0 || nice > 19) {
+    throw std::invalid_argument("nice: " + std::to_string(nice) + " must be in [0, 19]");
+  }
+  for (int i = 0; i < threads; ++i) {
+    threads_.emplace_back([this, nice] {
+      // Linux schedules threads as tasks: this thread alone yields to normal-priority work.
+      // A refusal (a sandbox) only leaves it at normal priority.
+      if (nice > 0) {
+        (void)setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), nice);
+      }
+      Loop();
+    });
+  }
 }
 
 SelectionWorker::~SelectionWorker() {

@@ -1,8 +1,9 @@
 #pragma once
 /**
  * @file A small pool of threads that runs selection work off the HTTP threads. The
- * SelectionService keeps two: one for segmentations, one for model fits, so that a slow fit
- * never delays the next stroke's mask.
+ * SelectionService keeps three: one for the answers' segmentations, and at a lower priority
+ * one for polishes and one for model fits, so that background work never delays the next
+ * stroke's mask.
  */
 
 #include <condition_variable>
@@ -21,8 +22,11 @@ namespace tandem::app {
  */
 class SelectionWorker {
  public:
-  /** `threads` >= 1; throws std::invalid_argument otherwise. */
-  explicit SelectionWorker(int threads);
+  /**
+   * `threads` >= 1; `nice` in [0, 19] lowers the threads' priority (background work that
+   * must yield to the answers and the browser); throws std::invalid_argument otherwise.
+   */
+  explicit SelectionWorker(int threads, int nice = 0);
   ~SelectionWorker();
   SelectionWorker(const SelectionWorker&) = delete;
   SelectionWorker& operator=(const SelectionWorker&) = delete;

@@ -56,10 +56,20 @@ struct SegmentationSession::State {
   internal::Models models;
   // The strokes rasterised into fine.hard (also after a cancelled refinement).
   std::vector<Stroke> painted;
+  // A refinement answered before its model iterations (defer_refine_model_iterations).
+  bool polish_pending = false;
   Image<uint8_t> mask;
   SegmentationStats* stats = nullptr;
 
   SegmentationResult Segment(const SegmentationRequest& request, const CancelToken& cancel);
+  std::optional<SegmentationResult> Polish(const CancelToken& cancel);
+  // The model iterations a refinement left (polish_pending), on `fine`.
+  Outcome RunPolish(const CancelToken& cancel) {
+    polish_pending = false;
+    return Iterate(&fine, params.refine_model_iterations, FirstStep::kLearn, cancel);
+  }
+  // The answer's mask, energy and status after an uncancelled outcome `o`.
+  void Answer(Outcome o, SegmentationResult* result);
   // boundary_scale multiplies gamma of eq. (1): 1, or less on a retry after an empty mask.
   Outcome Initialise(const SegmentationRequest& request, double boundary_scale,
                      const CancelToken& cancel);
@@ -235,7 +245,9 @@ Outcome SegmentationSession::State::Refine(const SegmentationRequest& request,
   stats->flow = fine.graph.flow();
   if (params.refine_model_iterations == 0) return Outcome::kOk;
   // The component assignments of the last ComputeRegional are those of the current models.
-  return Iterate(&fine, params.refine_model_iterations, FirstStep::kLearn, cancel);
+  polish_pending = true;
+  if (params.defer_refine_model_iterations) return Outcome::kOk;
+  return RunPolish(cancel);
 }
 
 void SegmentationSession::State::WriteMask() {
@@ -272,8 +284,11 @@ SegmentationResult SegmentationSession::State::Segment(const SegmentationRequest
                       SameRect(new_region.unknown, region.unknown);
   Outcome o = Outcome::kOk;
   if (refine) {
-    o = Refine(request, cancel);
+    // The previous refinement's model iterations first, as if it had run them itself.
+    if (polish_pending) o = RunPolish(cancel);
+    if (o == Outcome::kOk) o = Refine(request, cancel);
   } else {
+    polish_pending = false;
     FitDepthCues(request);
     // The operator boxed something: an empty first mask (the boundary term outweighing a small
     // object's regional evidence, GrabCut's shrinking bias) is retried with a weaker boundary.
@@ -290,13 +305,35 @@ SegmentationResult SegmentationSession::State::Segment(const SegmentationRequest
     return result;
   }
   last = request;
+  Answer(o, &result);
+  result.stats.total_ms = MsSince(t0);
+  stats = nullptr;
+  return result;
+}
+
+void SegmentationSession::State::Answer(Outcome o, SegmentationResult* result) {
   WriteMask();
-  result.mask = mask;
-  result.stats.energy = internal::Energy(fine);
-  result.stats.graph_width = fine.width;
-  result.stats.graph_height = fine.height;
-  result.status = (o == Outcome::kEmpty || !AnyForeground()) ? SegmentationStatus::kEmpty
-                                                             : SegmentationStatus::kOk;
+  result->mask = mask;
+  result->stats.energy = internal::Energy(fine);
+  result->stats.graph_width = fine.width;
+  result->stats.graph_height = fine.height;
+  result->status = (o == Outcome::kEmpty || !AnyForeground()) ? SegmentationStatus::kEmpty
+                                                              : SegmentationStatus::kOk;
+}
+
+std::optional<SegmentationResult> SegmentationSession::State::Polish(const CancelToken& cancel) {
+  if (!polish_pending || !valid) return std::nullopt;
+  const auto t0 = Clock::now();
+  SegmentationResult result;
+  stats = &result.stats;
+  result.stats.refined = true;
+  const Outcome o = RunPolish(cancel);
+  if (o == Outcome::kCancelled) {
+    result.status = SegmentationStatus::kCancelled;
+    result.mask = mask;
+  } else {
+    Answer(o, &result);
+  }
   result.stats.total_ms = MsSince(t0);
   stats = nullptr;
   return result;
@@ -321,6 +358,12 @@ SegmentationResult SegmentationSession::Segment(const SegmentationRequest& reque
                                                 const CancelToken& cancel) {
   return state_->Segment(request, cancel);
 }
+
+std::optional<SegmentationResult> SegmentationSession::Polish(const CancelToken& cancel) {
+  return state_->Polish(cancel);
+}
+
+bool SegmentationSession::polish_pending() const { return state_->polish_pending && state_->valid; }
 
 const ImageRgb8& SegmentationSession::color() const { return state_->color; }
 const DepthImage& SegmentationSession::depth_m() const { return state_->depth; }

@@ -5,6 +5,7 @@
  */
 
 #include <memory>
+#include <optional>
 
 #include "common/cancel.h"
 #include "common/image.h"
@@ -45,6 +46,15 @@ class SegmentationSession {
    * kCancelled (mask = the previous complete mask, or all 0), kNoBackground, kEmpty.
    */
   SegmentationResult Segment(const SegmentationRequest& request, const CancelToken& cancel = {});
+  /**
+   * With params.defer_refine_model_iterations: the model iterations the last refinement left
+   * (re-learn the models from its labels, cut again), and the mask after them; nullopt when
+   * none is pending (no refinement since, or already polished). Segment() runs a pending one
+   * first, so a caller that never polishes gets the same masks one request later.
+   */
+  std::optional<SegmentationResult> Polish(const CancelToken& cancel = {});
+  /** True while a refinement's model iterations wait for Polish(). */
+  bool polish_pending() const;
 
   const ImageRgb8& color() const;
   const DepthImage& depth_m() const;

@@ -61,6 +61,14 @@ struct SegmentationParams {
    * top of the cut with the new hard constraints. 0 = keep the models, only re-cut.
    */
   int refine_model_iterations = 1;
+  /**
+   * A refinement answers after its cut with the new strokes and leaves its model iterations
+   * (refine_model_iterations) to SegmentationSession::Polish(), which a caller runs after
+   * showing that answer (the page's server does, on its worker); a later Segment() runs a
+   * pending Polish first, so the sequence of masks does not depend on whether it was called.
+   * false = Segment() runs them before answering.
+   */
+  bool defer_refine_model_iterations = false;
   /** Most background pixels outside the graph sampled for the background models. >= 100. */
   int max_background_samples = 40000;
   /**

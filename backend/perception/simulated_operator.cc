@@ -159,6 +159,11 @@ SimulatedSelection SimulateSelection(SegmentationSession& session, const Image<u
   for (;;) {
     const auto t0 = std::chrono::steady_clock::now();
     out.result = session.Segment(out.request, cancel);
+    // The operator looks at the settled mask: a deferred refinement's polish included.
+    if (std::optional<SegmentationResult> polished = session.Polish(cancel);
+        polished && polished->status != SegmentationStatus::kCancelled) {
+      out.result = std::move(*polished);
+    }
     out.segment_ms += MsSince(t0);
     out.iou_trace.push_back(MaskIoU(out.result.mask, truth));
     out.reached = out.iou() >= params.target_iou;

@@ -148,13 +148,28 @@ TEST(SelectionApi, StartStrokeUndoRedoClearModeRoundTrip) {
   EXPECT_GE(MaskIou(c, start, s), 0.9);
 
   const std::string base = "/api/v1/selections/" + id;
-  const json stroke = Post(c, base + "/strokes", MarginStroke(s.rect), 200);
+  const json answer = Post(c, base + "/strokes", MarginStroke(s.rect), 200);
+  EXPECT_EQ(answer["revision"], 2);
+  EXPECT_EQ(answer["operation"], "stroke");
+  EXPECT_EQ(answer["stroke_count"], 1);
+  EXPECT_TRUE(answer["can_undo"]);
+  EXPECT_FALSE(answer["can_redo"]);
+  EXPECT_TRUE(answer["refined"]);
+  // The refinement answers after its cut; its model iteration follows as the polish, whose
+  // answer (same revision) GET then gives, and mask.png with it.
+  EXPECT_TRUE(answer["polishing"]);
+  EXPECT_FALSE(answer["polished"]);
+  json stroke = json::object();
+  for (int i = 0; i < 500 && !stroke.value("polished", false); ++i) {
+    if (i > 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const auto got = c.Get(base);
+    ASSERT_TRUE(got && got->status == 200);
+    stroke = json::parse(got->body);
+  }
+  ASSERT_TRUE(stroke["polished"]) << "no polished answer within 5 s";
+  EXPECT_FALSE(stroke["polishing"]);
   EXPECT_EQ(stroke["revision"], 2);
   EXPECT_EQ(stroke["operation"], "stroke");
-  EXPECT_EQ(stroke["stroke_count"], 1);
-  EXPECT_TRUE(stroke["can_undo"]);
-  EXPECT_FALSE(stroke["can_redo"]);
-  EXPECT_TRUE(stroke["refined"]);
   EXPECT_GE(MaskIou(c, stroke, s), 0.9);
 
   const json undo = Post(c, base + "/undo", json::object(), 200);
@@ -193,8 +208,20 @@ TEST(SelectionApi, StartStrokeUndoRedoClearModeRoundTrip) {
   ASSERT_TRUE(mask);
   EXPECT_EQ(mask->get_header_value("Content-Type"), "image/png");
 
-  // Every answer is a row in <data_dir>/tandem.sqlite, in order.
-  const auto rows = SelectionRecorder(srv.dir()).List(id);
+  // Every answer is a row in <data_dir>/tandem.sqlite, in order, the polish of revision 2 among
+  // them (recorded by the worker, so its place among the next rows may vary).
+  std::vector<SelectionRecord> rows;
+  int polishes = 0;
+  for (const SelectionRecord& r : SelectionRecorder(srv.dir()).List(id)) {
+    if (r.operation != "polish") {
+      rows.push_back(r);
+      continue;
+    }
+    ++polishes;
+    EXPECT_EQ(r.revision, 2);
+    EXPECT_EQ(r.area_px, stroke["area_px"].get<int64_t>());
+  }
+  EXPECT_EQ(polishes, 1);
   ASSERT_EQ(rows.size(), 6u);
   const char* ops[] = {"start", "stroke", "undo", "redo", "clear", "mode"};
   for (size_t i = 0; i < rows.size(); ++i) {
@@ -203,7 +230,7 @@ TEST(SelectionApi, StartStrokeUndoRedoClearModeRoundTrip) {
     EXPECT_EQ(rows[i].snapshot_id, s.snapshot_id);
     EXPECT_EQ(json::parse(rows[i].rect_json), s.rect);
   }
-  EXPECT_EQ(rows[1].area_px, stroke["area_px"].get<int64_t>());
+  EXPECT_EQ(rows[1].area_px, answer["area_px"].get<int64_t>());
   EXPECT_EQ(json::parse(rows[1].strokes_json).size(), 1u);
   EXPECT_EQ(rows[5].mode, "color");
   EXPECT_TRUE(json::parse(rows[0].timings_json).contains("flow"));

@@ -40,7 +40,9 @@
 // coarse_target_px graph pixels, then the final cut, which is on 2x2 block means only when
 // the rectangle's graph exceeds fine_max_px = 2^20 px); ours with fine_max_px = 0 (final cut
 // at full resolution); ours with coarse_target_px = 0 as well (every iteration at full
-// resolution); cv::grabCut 5 it + 1 it GC_EVAL on the whole image at full resolution; and at
+// resolution); ours as the page's server runs it (defer_refine_model_iterations: the
+// refinement answers after its cut with the stroke, its model iteration follows as a polish,
+// timed apart); cv::grabCut 5 it + 1 it GC_EVAL on the whole image at full resolution; and at
 // 2448x2050 the same on the image's 2x2 block means (rectangle and click halved; the time
 // includes the averaging and the 2x upsampling of the mask). IoU: the first mask against the
 // truth at full resolution.
@@ -571,6 +573,7 @@ cv::Mat Upsample2(const cv::Mat& half, cv::Size size) {
 
 struct Timing {
   std::vector<double> first, refine;
+  std::vector<double> polish;  // a deferred refinement's polish (empty when none ran)
   double iou = 0;
   std::string note;
 };
@@ -609,6 +612,8 @@ Timing TimeOurs(const Sample& s, const tp::SegmentationParams& p, const Click& c
     t0 = Clock::now();
     const tp::SegmentationResult refined = session.Segment(with_stroke);
     t.refine.push_back(tandem::MsSince(t0));
+    t0 = Clock::now();
+    if (session.Polish()) t.polish.push_back(tandem::MsSince(t0));
     if (r > 0) continue;
     t.iou = IoU(ToMat(first.mask), s.gt);
     const tp::SegmentationStats& st = first.stats;
@@ -774,6 +779,17 @@ void SpeedRows(const char* size, const Sample& s, int reps, const Options& o) {
   const Timing ours = TimeOurs(s, o.params, *click, radius_px, reps);
   const double f = Median(ours.first), r = Median(ours.refine);
   PrintTiming(size, "ours as given (coarse-to-fine)", ours, f, r);
+  // The page's server answers a refinement after its cut with the stroke and polishes it with
+  // the model iteration while the operator looks (defer_refine_model_iterations).
+  tp::SegmentationParams deferred = o.params;
+  deferred.defer_refine_model_iterations = true;
+  Timing page = TimeOurs(s, deferred, *click, radius_px, reps);
+  if (!page.polish.empty()) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "; then its polish %.1f ms", Median(page.polish));
+    page.note += buf;
+  }
+  PrintTiming(size, "ours, the page's: answer, then polish", page, f, r);
   if (o.variants) {
     PrintTiming(size, "ours, final cut at full res (fine_max_px 0)",
                 TimeOurs(s, full_final, *click, radius_px, reps), f, r);
@@ -781,8 +797,10 @@ void SpeedRows(const char* size, const Sample& s, int reps, const Options& o) {
                 TimeOurs(s, full_all, *click, radius_px, reps), f, r);
   }
   if (!o.grabcut) return;
-  PrintTiming(size, "cv::grabCut 5 it + 1 it, full res", TimeGrabCut(s, *click, radius_px, 1, reps),
-              f, r);
+  const Timing gc = TimeGrabCut(s, *click, radius_px, 1, reps);
+  PrintTiming(size, "cv::grabCut 5 it + 1 it, full res", gc, f, r);
+  std::printf("%-9s cv::grabCut full res over the page's answers: first %.1fx, refine %.1fx\n",
+              size, Median(gc.first) / Median(page.first), Median(gc.refine) / Median(page.refine));
   if (s.bgr.cols * s.bgr.rows > 640 * 480) {
     PrintTiming(size, "cv::grabCut 5 it + 1 it, 2x2 block means",
                 TimeGrabCut(s, *click, radius_px, 2, reps), f, r);

@@ -15,7 +15,8 @@
 //     coordinate grid to draw more on; --pcl-only runs this table alone.
 //
 //   build/tests/bench/selection_cues_bench [--mosd DIR] [--clicks N] [--margin PX] [--noc N]
-//       [--smoothness GAMMA] [--range-smoothness GAMMA] [--set key=value]... [--dump DIR]
+//       [--smoothness GAMMA] [--range-smoothness GAMMA] [--set key=value]... [--dump DIR
+//       [--dump-zoom]]
 //       [--pcl DIR] [--pcl-spec JSON] [--pcl-only] [--export-pcl DIR]
 #include <malloc.h>
 
@@ -53,6 +54,7 @@ struct Options {
   int margin_px = 10;
   int noc_max = 20;  // --noc N: strokes allowed per object in the NoC table (0 = no table)
   std::string dump;  // --dump DIR: one PNG per case, the three modes' first masks side by side
+  bool dump_zoom = false;  // --dump-zoom: the dumped panels cropped around the rectangle
   std::string pcl = TANDEM_SHARED_DATA_DIR "/pcl-organized-rgbd";
   std::string pcl_spec = TANDEM_SOURCE_DIR "/tests/bench/data/pcl_frames.json";
   bool pcl_only = false;  // --pcl-only: only the PCL frames' table
@@ -164,6 +166,26 @@ void DrawPanel(const Case& c, const tandem::Image<uint8_t>& mask, const tp::Pixe
   }
 }
 
+// The three panels cropped to the rectangle and half its size around it, scaled up by a whole
+// factor to about 360 px high (--dump-zoom).
+ImageRgb8 ZoomPanels(const ImageRgb8& panels, const tp::PixelRect& r, int w, int h) {
+  const int x0 = std::max(0, r.x - r.width / 2), x1 = std::min(w, r.x + r.width + r.width / 2);
+  const int y0 = std::max(0, r.y - r.height / 2), y1 = std::min(h, r.y + r.height + r.height / 2);
+  const int cw = x1 - x0, ch = y1 - y0, s = std::max(1, 360 / std::max(1, ch));
+  ImageRgb8 out;
+  out.Resize(3 * cw * s, ch * s, 3, 0);
+  for (int m = 0; m < 3; ++m) {
+    for (int v = 0; v < ch * s; ++v) {
+      for (int u = 0; u < cw * s; ++u) {
+        const uint8_t* px = &panels.at(m * w + x0 + u / s, y0 + v / s);
+        uint8_t* q = &out.at(m * cw * s + u, v);
+        for (int k = 0; k < 3; ++k) q[k] = px[k];
+      }
+    }
+  }
+  return out;
+}
+
 Row RunCase(const Case& c, const Options& o) {
   const int w = c.color.width(), h = c.color.height();
   tp::SegmentationRequest req;
@@ -205,8 +227,9 @@ Row RunCase(const Case& c, const Options& o) {
     // The rectangle in the name, for `tandem segment --rect`.
     name += "_rect_" + std::to_string(req.rect.x) + "," + std::to_string(req.rect.y) + "," +
             std::to_string(req.rect.width) + "," + std::to_string(req.rect.height);
-    tandem::WriteFileBytes(std::filesystem::path(o.dump) / (name + ".png"),
-                           tandem::EncodePng(panels));
+    tandem::WriteFileBytes(
+        std::filesystem::path(o.dump) / (name + ".png"),
+        tandem::EncodePng(o.dump_zoom ? ZoomPanels(panels, req.rect, w, h) : panels));
   }
   return row;
 }
@@ -501,6 +524,8 @@ int main(int argc, char** argv) {
     } else if (a == "--export-pcl" && i + 1 < argc) {
       ExportPcl(o, argv[++i]);
       return 0;
+    } else if (a == "--dump-zoom") {
+      o.dump_zoom = true;
     } else if (a == "--dump" && i + 1 < argc) {
       o.dump = argv[++i];
       std::filesystem::create_directories(o.dump);

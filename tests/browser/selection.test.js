@@ -107,6 +107,17 @@ async function waitRevision(page, revision) {
 }
 
 /**
+ * waitRevision, then until that revision's answer is settled: a refinement answers first and
+ * its polish (the model iteration, SSE "selection_polished") redraws it.
+ * @param {import('playwright-core').Page} page @param {number} revision
+ */
+async function waitSettled(page, revision) {
+  await waitRevision(page, revision);
+  await page.waitForFunction(() => document.querySelector('#selection-canvas')?.getAttribute('data-polishing') === 'false', null, { timeout: 30000 });
+  return waitRevision(page, revision);
+}
+
+/**
  * Mask-colored pixels on the selection layer inside the image rectangle (u0, v0, u1, v1).
  * @param {import('playwright-core').Page} page @param {{ x: number, y: number, width: number, height: number }} r
  */
@@ -200,11 +211,13 @@ test('rectangle, background stroke, undo and redo; the mask matches the label im
   for (const [u, vv] of bgPoints) assert.notEqual(labels.data[Math.round(vv) * W + Math.round(u)], label, 'stroke would touch the object');
   await page.keyboard.press('b');
   await drag(page, bgPoints);
-  const stroked = await waitRevision(page, 2);
+  const stroked = await waitSettled(page, 2);
   assert.equal(stroked.strokes, 1);
   const afterStroke = await (await get(`/api/v1/selections/${first.id}`)).json();
   assert.equal(afterStroke.strokes.length, 1);
   assert.equal(afterStroke.strokes[0].label, 'bg');
+  assert.equal(afterStroke.polished, true, 'the stroke\'s answer was not polished');
+  assert.equal(afterStroke.area_px, stroked.area, 'the page does not show the polished mask');
   assert.ok(!(await page.isDisabled('#sel-undo')));
   await page.screenshot({ path: path.join(shots, '11-selection-bg-stroke.png') });
 

@@ -4,7 +4,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  INITIAL_SELECTION, canRedo, canUndo, currentDoc, fitPending, needsResync, percentile, reduceSelection as reduce,
+  INITIAL_SELECTION, canRedo, canUndo, currentDoc, fitPending, needsResync, percentile, polishIsEarly, reduceSelection as reduce,
 } from '../../web/state/selection.js';
 
 const RECT = { x: 10, y: 10, width: 50, height: 40 };
@@ -127,4 +127,35 @@ test('a fit that overtakes its answer waits for it; a newer answer drops an olde
   s = reduce(s, { type: 'selection/answer', answer: answer({ revision: 4, stroke_count: 2, can_undo: true, fit: PENDING, timing_ms: {} }) });
   assert.ok(fitPending(s));
   assert.equal(s.earlyFit, null);
+});
+
+test('a polishing answer is replaced by its revision\'s polish; older, other and unasked polishes are ignored', () => {
+  let s = started();
+  s = reduce(s, { type: 'selection/answer', answer: answer({ revision: 2, operation: 'stroke', stroke_count: 1, can_undo: true, fit: PENDING, polishing: true, area_px: 900 }) });
+  const fast = s;
+  assert.equal(reduce(s, { type: 'selection/polished', answer: answer({ revision: 1, polished: true, area_px: 1 }) }), fast, 'an older revision');
+  assert.equal(reduce(s, { type: 'selection/polished', answer: answer({ id: 'sel-0', revision: 2, polished: true }) }), fast, 'another selection');
+  s = reduce(s, { type: 'selection/polished', answer: answer({ revision: 2, operation: 'stroke', stroke_count: 1, can_undo: true, fit: PENDING, polished: true, area_px: 850 }) });
+  assert.equal(s.answer?.area_px, 850);
+  assert.equal(s.answer?.polished, true);
+  assert.equal(s.answer?.polishing, false);
+  assert.ok(fitPending(s), 'the fit of the polished mask is still to come');
+  assert.equal(reduce(s, { type: 'selection/polished', answer: answer({ revision: 2, polished: true, area_px: 3 }) }), s, 'polished once');
+  // An answer that polishes nothing (from the history) keeps its mask.
+  const undone = reduce(s, { type: 'selection/answer', answer: answer({ revision: 3, from_history: true, fit: PENDING }) });
+  assert.equal(reduce(undone, { type: 'selection/polished', answer: answer({ revision: 3, polished: true, area_px: 3 }) }), undone);
+});
+
+test('a polish that overtakes its answer comes with it and keeps a fit that came first', () => {
+  let s = started();
+  const p = answer({ revision: 2, stroke_count: 1, can_undo: true, fit: PENDING, polished: true, area_px: 850 });
+  assert.ok(polishIsEarly(s, p), 'its answer is not drawn yet');
+  assert.equal(reduce(s, { type: 'selection/polished', answer: p }), s, 'not applied to an older answer');
+  s = reduce(s, { type: 'selection/fit', event: fitEvent(2) });
+  s = reduce(s, { type: 'selection/answer', answer: answer({ revision: 2, stroke_count: 1, can_undo: true, fit: PENDING, polishing: true, area_px: 900 }), polish: p });
+  assert.equal(s.answer?.area_px, 850);
+  assert.equal(s.answer?.polishing, false);
+  assert.equal(s.answer?.fit?.status, 'ok');
+  assert.ok(!polishIsEarly(s, p), 'drawn now');
+  assert.ok(!polishIsEarly(s, answer({ id: 'sel-0', revision: 5 })), 'another selection');
 });

@@ -147,5 +147,42 @@ TEST(GrabCutFiguresTest, DefaultsKeepTheReadmeErrorRateAndClicks) {
   EXPECT_LE(noc90, kMeanNoc90AtMost);
 }
 
+// The page's server answers a refinement before its model iterations and polishes after
+// (defer_refine_model_iterations): polished, every click's mask is the undeferred one, bit for
+// bit, and on real images the answer before the polish does differ now and then.
+TEST(GrabCutFiguresTest, DeferredRefinementsPolishToTheUndeferredMasks) {
+  const fs::path dir = fs::path(TANDEM_SHARED_DATA_DIR) / "grabcut-msrc";
+  ASSERT_TRUE(fs::exists(dir / "manifest.csv")) << dir;
+  const std::vector<Sample> samples = LoadSamples(dir);
+  ASSERT_GE(samples.size(), 8u);
+  SegmentationParams deferred;
+  deferred.defer_refine_model_iterations = true;
+  int clicks = 0, differed = 0;
+  for (size_t k = 0; k < 8; ++k) {
+    const Sample& s = samples[k];
+    SegmentationSession now(s.color), later(s.color, {}, deferred);
+    SegmentationRequest req;
+    req.rect = s.rect;
+    Image<uint8_t> mask = now.Segment(req).mask;
+    ASSERT_EQ(later.Segment(req).mask.vector(), mask.vector()) << s.name;
+    ClickSimulator sim;
+    for (int c = 1; c <= 4; ++c) {
+      const std::optional<Correction> next = sim.Next(mask, s.truth);
+      if (!next) break;
+      req.strokes.push_back({next->label, kClickRadiusPx, {Eigen::Vector2d(next->u, next->v)}});
+      mask = now.Segment(req).mask;
+      const SegmentationResult answer = later.Segment(req);
+      const std::optional<SegmentationResult> polished = later.Polish();
+      ASSERT_TRUE(polished.has_value()) << s.name << " click " << c;
+      ASSERT_EQ(polished->mask.vector(), mask.vector()) << s.name << " click " << c;
+      ++clicks;
+      differed += answer.mask.vector() != mask.vector();
+    }
+  }
+  std::printf("%d of %d answers changed by their polish\n", differed, clicks);
+  EXPECT_GT(clicks, 10);
+  EXPECT_GT(differed, 0);
+}
+
 }  // namespace
 }  // namespace tandem::perception

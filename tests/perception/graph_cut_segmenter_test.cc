@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -243,6 +244,71 @@ TEST(GraphCutSegmenter, AStrokeOfACancelledRefinementDoesNotStayWhenTheNextReque
   ASSERT_EQ(r.status, SegmentationStatus::kOk);
   EXPECT_EQ(r.mask.at(30, 20), 255) << "the dropped background stroke still holds its pixels";
   EXPECT_EQ(r.mask.at(36, 26), 255);
+}
+
+// A red object and a green blob inside the rectangle, on blue (green is found only inside, so
+// the rectangle alone takes the blob in); a background click removes it.
+struct BlobScene {
+  Box object{30, 20, 50, 40}, blob{16, 12, 28, 24};
+  ImageRgb8 color;
+  SegmentationRequest request{{14, 10, 52, 44}, {}, SegmentationMode::kColor};
+  BlobScene() {
+    color = Scene(80, 60, {object}, kRed, kBlue);
+    for (int v = blob.y0; v < blob.y1; ++v)
+      for (int u = blob.x0; u < blob.x1; ++u)
+        color.at(u, v, 0) = 40, color.at(u, v, 1) = 200, color.at(u, v, 2) = 40;
+  }
+};
+
+TEST(GraphCutSegmenter, ADeferredRefinementAnswersFirstAndItsPolishIsTheUndeferredMask) {
+  BlobScene scene;
+  SegmentationParams deferred;
+  deferred.defer_refine_model_iterations = true;
+  SegmentationSession now(scene.color), later(scene.color, {}, deferred);
+  SegmentationRequest req = scene.request;
+  const SegmentationResult first = now.Segment(req);
+  ASSERT_EQ(first.status, SegmentationStatus::kOk);
+  ASSERT_EQ(first.mask.at(22, 18), 255) << "the rectangle alone takes the blob in";
+  EXPECT_EQ(later.Segment(req).mask.vector(), first.mask.vector());
+  EXPECT_FALSE(later.polish_pending()) << "a new rectangle leaves nothing to polish";
+  EXPECT_FALSE(later.Polish().has_value());
+  req.strokes.push_back({StrokeLabel::kBackground, 2.0, {{22.0, 18.0}}});
+  const SegmentationResult full = now.Segment(req);
+  const SegmentationResult answer = later.Segment(req);
+  ASSERT_EQ(answer.status, SegmentationStatus::kOk);
+  EXPECT_EQ(answer.mask.at(22, 18), 0);
+  EXPECT_LT(answer.stats.iterations, full.stats.iterations);
+  ASSERT_TRUE(later.polish_pending());
+  const std::optional<SegmentationResult> polished = later.Polish();
+  ASSERT_TRUE(polished.has_value());
+  EXPECT_EQ(polished->status, SegmentationStatus::kOk);
+  EXPECT_TRUE(polished->stats.refined);
+  EXPECT_EQ(polished->mask.vector(), full.mask.vector());
+  EXPECT_DOUBLE_EQ(polished->stats.energy, full.stats.energy);
+  EXPECT_FALSE(later.polish_pending());
+  EXPECT_FALSE(later.Polish().has_value());
+}
+
+TEST(GraphCutSegmenter, ANextRequestRunsAPendingPolishFirst) {
+  // A caller that never polishes gets the undeferred masks one request late: each refinement
+  // runs the previous one's model iterations before its own cut.
+  BlobScene scene;
+  SegmentationParams deferred;
+  deferred.defer_refine_model_iterations = true;
+  SegmentationSession now(scene.color), later(scene.color, {}, deferred);
+  SegmentationRequest req = scene.request;
+  SegmentationResult full = now.Segment(req);
+  later.Segment(req);
+  for (const Stroke& st : {Stroke{StrokeLabel::kBackground, 2.0, {{22.0, 18.0}}},
+                           Stroke{StrokeLabel::kForeground, 2.0, {{40.0, 30.0}}},
+                           Stroke{StrokeLabel::kBackground, 2.0, {{45.0, 12.0}}}}) {
+    req.strokes.push_back(st);
+    full = now.Segment(req);
+    later.Segment(req);
+  }
+  const std::optional<SegmentationResult> last = later.Polish();
+  ASSERT_TRUE(last.has_value());
+  EXPECT_EQ(last->mask.vector(), full.mask.vector());
 }
 
 }  // namespace

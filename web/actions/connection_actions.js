@@ -18,6 +18,7 @@ import { messageOf } from './context.js';
  * @property {() => void} openLive  Opens the live <img> on the stream again (views/live_view.js).
  * @property {() => Promise<void>} loadActivity  The server's activity log (actions/activity.js).
  * @property {(job: import('../protocol/wire.js').Job) => void} onJob  SSE "job" (actions/robot_actions.js).
+ * @property {(answer: import('../protocol/wire.js').SelectionAnswer) => void} onPolished  SSE "selection_polished" (actions/selection_actions.js).
  * @property {(doc: import('../protocol/wire.js').ClearingDoc) => void} onClearing  SSE "clearing" (actions/clearing_actions.js).
  */
 
@@ -84,6 +85,7 @@ export function createConnectionActions(ctx, deps) {
         if (!ours) log(`snapshot ${data.id} (another session)`, 'ok');
       }
       if (name === 'selection_fit') dispatch({ type: 'selection/fit', event: data });
+      if (name === 'selection_polished') deps.onPolished(data);
       if (name === 'job') deps.onJob(data);
       if (name === 'clearing') deps.onClearing(data);
       if (name === 'estop') {

@@ -5,7 +5,7 @@
  * which comes later (SSE "selection_fit"), is fetched if its event does not come.
  */
 import { ApiError } from '../transport/http.js';
-import { currentDoc, fitPending, MODES, needsResync, shownMode } from '../state/selection.js';
+import { currentDoc, fitPending, MODES, needsResync, polishIsEarly, shownMode } from '../state/selection.js';
 import { messageOf } from './context.js';
 
 /** @typedef {import('./context.js').Context} Context */
@@ -42,6 +42,8 @@ export function createSelectionActions(ctx) {
         const got = await api.selection(id);
         const fit = got.fit;
         if (got.revision !== revision) return;
+        // The polish's event was missed too: the stored answer is the settled one.
+        if (got.polished && store.get().selection.answer?.polishing) dispatch({ type: 'selection/polished', answer: got });
         if (fit === null || fit.status !== 'pending') {
           dispatch({ type: 'selection/fit', event: { id, snapshot_id: got.snapshot_id, revision, fit } });
         } else {
@@ -58,6 +60,20 @@ export function createSelectionActions(ctx) {
     if (a?.id !== b?.id || a?.revision !== b?.revision) watchFit();
   });
 
+  /**
+   * A polished answer (SSE "selection_polished") that overtook its own answer: kept here, not
+   * in the state, and drawn with that answer in one render.
+   * @type {SelectionAnswer | null}
+   */
+  let earlyPolish = null;
+  /** The early polish for answer `a`, taken. @param {SelectionAnswer} a */
+  function polishFor(a) {
+    const p = earlyPolish;
+    if (!p || p.id !== a.id || p.revision < a.revision) return undefined;
+    if (p.revision === a.revision) earlyPolish = null;
+    return p.revision === a.revision ? p : undefined;
+  }
+
   /** The start request in flight, so strokes drawn meanwhile wait for the selection's id. */
   /** @type {Promise<void> | null} */
   let starting = null;
@@ -68,8 +84,9 @@ export function createSelectionActions(ctx) {
    * @param {SelectionAnswer} a @param {number} releasedAt @param {number} revisionBefore
    */
   function drawAnswer(a, releasedAt, revisionBefore) {
+    // Drawn: this revision is on screen (as answered, or already settled by its polish).
     const drawn = store.get().selection.answer;
-    if (drawn !== a || a.revision === revisionBefore) return;
+    if (!drawn || drawn.id !== a.id || drawn.revision !== a.revision || a.revision === revisionBefore) return;
     const t = a.timing_ms;
     dispatch({ type: 'selection/latency', pageMs: performance.now() - releasedAt, serverMs: t.total, flowMs: t.flow });
   }
@@ -84,7 +101,7 @@ export function createSelectionActions(ctx) {
     const run = (async () => {
       try {
         const a = await api.startSelection(snap.id, mode ? { rect, mode } : { rect });
-        dispatch({ type: 'selection/started', answer: a, startSeq: seq });
+        dispatch({ type: 'selection/started', answer: a, startSeq: seq, polish: polishFor(a) });
         drawAnswer(a, releasedAt, 0);
         log(`selection ${a.id} · ${a.mode} · ${a.area_px} px · ${Math.round(a.timing_ms.total)} ms`, 'ok');
       } catch (e) {
@@ -119,7 +136,7 @@ export function createSelectionActions(ctx) {
       const a = op.op === 'stroke' ? await api.addStroke(id, op.stroke)
         : op.op === 'mode' ? await api.setSelectionMode(id, op.mode)
           : await api.editSelection(id, op.op);
-      dispatch({ type: 'selection/answer', answer: a });
+      dispatch({ type: 'selection/answer', answer: a, polish: polishFor(a) });
       drawAnswer(a, releasedAt, before);
     } catch (e) {
       const stale = e instanceof ApiError && e.status === 409;
@@ -153,6 +170,14 @@ export function createSelectionActions(ctx) {
   const setBrush = (brushPx) => dispatch({ type: 'selection/brush', brushPx });
 
   return {
+    /** SSE "selection_polished". @param {SelectionAnswer} p */
+    onPolished(p) {
+      if (polishIsEarly(store.get().selection, p)) {
+        earlyPolish = p;
+      } else {
+        dispatch({ type: 'selection/polished', answer: p });
+      }
+    },
     startSelection,
     sendSelectionOp,
     setSelectionMode,

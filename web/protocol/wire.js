@@ -207,6 +207,9 @@ export const API_PREFIX = '/api/v1';
  * @property {boolean} refined    Reused the previous models and flow.
  * @property {number} iterations
  * @property {boolean} from_history  Undo/redo answered without segmenting.
+ * @property {boolean} [polishing]  The refinement's model iteration follows: SSE
+ *   "selection_polished" brings this revision's settled mask.
+ * @property {boolean} [polished]   That settled answer.
  * @property {SelectionTiming} timing_ms
  * @property {SelectionFit | null} fit
  * @property {Stroke[]} [strokes]  Only from start and GET.
@@ -458,5 +461,11 @@ export const FACET_IMAGES = /** @type {const} */ (['facets.png', 'labels16.png',
  * @typedef {{ id: string, snapshot_id: string, revision: number, fit: FittedModel | null }} SelectionFitEvent
  */
 
+/**
+ * SSE "selection_polished": a refinement's model iteration finished after its answer; the
+ * selection's answer for that revision, settled (no strokes).
+ * @typedef {SelectionAnswer} SelectionPolishedEvent
+ */
+
 /** Names of the server-sent events. */
-export const EVENTS = /** @type {const} */ (['hello', 'state', 'snapshot', 'selection_fit', 'job', 'estop', 'clearing', 'dropped']);
+export const EVENTS = /** @type {const} */ (['hello', 'state', 'snapshot', 'selection_fit', 'selection_polished', 'job', 'estop', 'clearing', 'dropped']);

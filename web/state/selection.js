@@ -12,6 +12,11 @@
  * Model fit: answers come back with fit "pending"; the fit arrives later for that revision
  * (SSE "selection_fit", or the fallback GET) and replaces the answer's fit only while that
  * revision is the one drawn. A fit that overtakes its own answer waits in `earlyFit`.
+ *
+ * Polish: a refinement's answer may say `polishing` (its model iteration runs after it); the
+ * settled answer of that revision follows (SSE "selection_polished") and replaces the drawn
+ * one while that revision is drawn. One that overtakes its own answer comes with it (the
+ * actions keep it outside the state, so that it costs no render of its own).
  */
 import { add, axis, rigidFromPose, scale } from './camera.js';
 
@@ -80,9 +85,10 @@ export const INITIAL_SELECTION = {
 /**
  * @typedef {{ type: 'selection/starting', snapshotId: string, rect: PixelRect }
  *   | { type: 'selection/sent', op: SelectionOp }
- *   | { type: 'selection/started', answer: SelectionAnswer, startSeq: number }
- *   | { type: 'selection/answer', answer: SelectionAnswer, resync?: boolean }
+ *   | { type: 'selection/started', answer: SelectionAnswer, startSeq: number, polish?: SelectionAnswer }
+ *   | { type: 'selection/answer', answer: SelectionAnswer, resync?: boolean, polish?: SelectionAnswer }
  *   | { type: 'selection/fit', event: SelectionFitEvent }
+ *   | { type: 'selection/polished', answer: SelectionAnswer }
  *   | { type: 'selection/settled' }
  *   | { type: 'selection/failed', message: string }
  *   | { type: 'selection/latency', pageMs: number, serverMs: number, flowMs: number }
@@ -128,6 +134,37 @@ function takeFit(s, e) {
   return { ...s, earlyFit: e };
 }
 
+/**
+ * The settled answer of a polished refinement: drawn in place of its revision's answer while
+ * that one waits for it (keeping a fit that arrived meanwhile), ignored otherwise.
+ * @param {SelectionState} s @param {SelectionAnswer} p @returns {SelectionState}
+ */
+function takePolish(s, p) {
+  const a = s.answer;
+  if (!a || a.id !== p.id || a.revision !== p.revision || !a.polishing) return s;
+  return { ...s, answer: settle(a, p) };
+}
+
+/**
+ * True when the polished answer `p` is for a revision the page has not drawn yet (its answer
+ * is on its way): the actions keep it and hand it in with that answer.
+ * @param {SelectionState} s @param {SelectionAnswer} p
+ */
+export function polishIsEarly(s, p) {
+  const a = s.answer;
+  if (a && a.id === p.id) return p.revision > a.revision;
+  return s.id === null || s.id === p.id;
+}
+
+/**
+ * @param {SelectionAnswer} a the drawn answer @param {SelectionAnswer} p its polish
+ * @returns {SelectionAnswer} p with a's strokes and, if it came first, a's finished fit
+ */
+function settle(a, p) {
+  const fit = a.fit && a.fit.status !== 'pending' ? a.fit : p.fit;
+  return { ...p, strokes: a.strokes, fit, polishing: false };
+}
+
 /** The mode shown on the mode switch. @param {SelectionState} s @returns {SegmentationMode | null} */
 export const shownMode = (s) => currentDoc(s)?.mode ?? s.wantedMode;
 
@@ -152,15 +189,17 @@ function mirror(s, op) {
 
 /**
  * @param {SelectionState} s @param {SelectionAnswer} a @param {boolean} resync
+ * @param {SelectionAnswer} [polish] a's polished answer, when it came first
  * @returns {SelectionState}
  */
-function takeAnswer(s, a, resync) {
+function takeAnswer(s, a, resync, polish) {
   if (a.id !== s.id) return s;
   const drawn = s.answer && s.answer.id === a.id ? s.answer.revision : 0;
   if (a.revision < drawn || (a.revision === drawn && !resync)) return s;
   const early = s.earlyFit;
   if (early && early.id === a.id && early.revision === a.revision && a.fit?.status === 'pending') a = withFit(a, early);
   const keep = early && early.id === a.id && early.revision > a.revision ? early : null;
+  if (polish && polish.id === a.id && polish.revision === a.revision && a.polishing) a = settle(a, polish);
   let next = { ...s, id: a.id, rect: a.rect, answer: a, error: null, earlyFit: keep };
   if (a.strokes) {
     // Start and GET carry the strokes: the server's document replaces the mirror's.
@@ -204,10 +243,11 @@ export function reduceSelection(s, a) {
       };
     case 'selection/started':
       if (a.startSeq !== s.startSeq) return s;
-      return takeAnswer({ ...s, id: a.answer.id, tool: s.tool === 'rect' ? 'fg' : s.tool }, a.answer, false);
+      return takeAnswer({ ...s, id: a.answer.id, tool: s.tool === 'rect' ? 'fg' : s.tool }, a.answer, false, a.polish);
     case 'selection/sent': return { ...mirror(s, a.op), inFlight: s.inFlight + 1 };
-    case 'selection/answer': return takeAnswer(s, a.answer, a.resync === true);
+    case 'selection/answer': return takeAnswer(s, a.answer, a.resync === true, a.polish);
     case 'selection/fit': return takeFit(s, a.event);
+    case 'selection/polished': return takePolish(s, a.answer);
     case 'selection/settled': return { ...s, inFlight: Math.max(0, s.inFlight - 1) };
     case 'selection/failed': return { ...s, error: a.message };
     case 'selection/latency':

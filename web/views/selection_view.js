@@ -205,8 +205,9 @@ export class SelectionView {
     this.clear.disabled = !(currentDoc(sel)?.strokes.length);
     this.hint.hidden = !s.snapshot || sel.rect !== null;
     this.renderInfo(sel);
-    // Redraw only when something drawn changed: the answer, the strokes, the tools, the image.
-    const from = [sel, s.snapshot, s.robot.grasp];
+    // Redraw only when something drawn changed: the answer, the strokes, the tools, the image
+    // (not on bookkeeping such as requests in flight, latencies or a polish kept for later).
+    const from = [sel.answer, sel.overlay, sel.rect, sel.history, sel.cursor, sel.brushPx, sel.tool, s.snapshot, s.robot.grasp];
     if (from.some((v, i) => v !== this.drawnFrom[i])) {
       this.drawnFrom = from;
       this.draw();
@@ -298,6 +299,7 @@ export class SelectionView {
     c.dataset.revision = a ? String(a.revision) : '';
     c.dataset.selection = a ? a.id : '';
     c.dataset.area = a ? String(a.area_px) : '';
+    c.dataset.polishing = a?.polishing ? 'true' : 'false';
     c.dataset.strokes = doc ? String(doc.strokes.length) : '';
   }
 
