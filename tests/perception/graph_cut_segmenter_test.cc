@@ -260,12 +260,23 @@ struct BlobScene {
   }
 };
 
-TEST(GraphCutSegmenter, ADeferredRefinementAnswersFirstAndItsPolishIsTheUndeferredMask) {
+SegmentationParams Deferred() {
+  SegmentationParams p;
+  p.defer_refine_model_iterations = true;
+  return p;
+}
+
+// The blob scene in a session that refines in full (`now`) and one that defers (`later`).
+struct NowAndLater {
   BlobScene scene;
-  SegmentationParams deferred;
-  deferred.defer_refine_model_iterations = true;
-  SegmentationSession now(scene.color), later(scene.color, {}, deferred);
+  SegmentationSession now{scene.color}, later{scene.color, {}, Deferred()};
   SegmentationRequest req = scene.request;
+};
+
+TEST(GraphCutSegmenter, ADeferredRefinementAnswersFirstAndItsPolishIsTheUndeferredMask) {
+  NowAndLater t;
+  SegmentationSession &now = t.now, &later = t.later;
+  SegmentationRequest& req = t.req;
   const SegmentationResult first = now.Segment(req);
   ASSERT_EQ(first.status, SegmentationStatus::kOk);
   ASSERT_EQ(first.mask.at(22, 18), 255) << "the rectangle alone takes the blob in";
@@ -292,11 +303,9 @@ TEST(GraphCutSegmenter, ADeferredRefinementAnswersFirstAndItsPolishIsTheUndeferr
 TEST(GraphCutSegmenter, ANextRequestRunsAPendingPolishFirst) {
   // A caller that never polishes gets the undeferred masks one request late: each refinement
   // runs the previous one's model iterations before its own cut.
-  BlobScene scene;
-  SegmentationParams deferred;
-  deferred.defer_refine_model_iterations = true;
-  SegmentationSession now(scene.color), later(scene.color, {}, deferred);
-  SegmentationRequest req = scene.request;
+  NowAndLater t;
+  SegmentationSession &now = t.now, &later = t.later;
+  SegmentationRequest& req = t.req;
   SegmentationResult full = now.Segment(req);
   later.Segment(req);
   for (const Stroke& st : {Stroke{StrokeLabel::kBackground, 2.0, {{22.0, 18.0}}},
