@@ -59,6 +59,17 @@ void Measure(const Image<uint8_t>& mask, int64_t* area,
 // Polishes and fits yield to the answers (and, on the same machine, to the browser).
 constexpr int kBackgroundNice = 10;
 
+// Calls a listener if there is one; what it throws is logged, never passed to the worker.
+template <typename Listener, typename Event>
+void Tell(const Listener& listener, const Event& event, const std::string& id, const char* what) {
+  if (!listener) return;
+  try {
+    listener(event);
+  } catch (const std::exception& e) {
+    TANDEM_LOG(kWarning, "selection " << id << ": " << what << " listener failed: " << e.what());
+  }
+}
+
 void CheckParams(const SelectionServiceParams& p) {
   const auto require = [](bool ok, const std::string& what) {
     if (!ok) throw std::invalid_argument("SelectionServiceParams." + what);
@@ -375,13 +386,7 @@ void SelectionService::StartPolish(const std::shared_ptr<Selection>& sel,
       sel->latest = result;
     }
     Record(result, "polish");
-    if (on_polish_) {
-      try {
-        on_polish_(result);
-      } catch (const std::exception& e) {
-        TANDEM_LOG(kWarning, "selection " << sel->id << ": polish listener failed: " << e.what());
-      }
-    }
+    Tell(on_polish_, result, sel->id, "polish");
     if (result.fit && result.fit->status == "pending") {
       StartFit(sel, entry, std::move(computed), revision, cancel);
     }
@@ -410,12 +415,7 @@ void SelectionService::StartFit(const std::shared_ptr<Selection>& sel,
             sel->latest->timing.fit_ms = fit ? fit->fit_ms : 0;
           }
         }
-        if (!on_fit_) return;
-        try {
-          on_fit_(event);
-        } catch (const std::exception& e) {
-          TANDEM_LOG(kWarning, "selection " << sel->id << ": fit listener failed: " << e.what());
-        }
+        Tell(on_fit_, event, sel->id, "fit");
       });
 }
 
