@@ -182,7 +182,7 @@ void SegmentationSession::State::FitDepthCues(const SegmentationRequest& request
               ? internal::FitSupportPlane(depth, request.rect)
               : internal::SupportPlane{};
   crossing = params.crossing_weight > 0.0
-                 ? internal::FindCrossingSurfaces(depth, plane, request.rect)
+                 ? internal::FindCrossingSurfaces(depth, plane, request.rect, params)
                  : internal::CrossingMap{};
   stats->prepare_ms += MsSince(t0);
 }
@@ -197,7 +197,12 @@ Outcome SegmentationSession::State::Initialise(const SegmentationRequest& reques
   region = internal::ComputeRegion(color, request, fine_scale);
   painted = request.strokes;
   GraphLevel* first = scale > fine_scale ? &coarse : &fine;
-  PrepareLevel(request, internal::ComputeRegion(color, request, scale), scale, boundary_scale,
+  // Color + range starts from range's first labels (params.color_range_starts_with_range).
+  const bool rf =
+      params.color_range_starts_with_range && request.mode == SegmentationMode::kColorRange;
+  SegmentationRequest first_request = request;
+  if (rf) first_request.mode = SegmentationMode::kRange;
+  PrepareLevel(first_request, internal::ComputeRegion(color, request, scale), scale, boundary_scale,
                first);
   if (plane.valid) internal::StartWithoutSupport(first);
   const auto t0 = Clock::now();
@@ -205,6 +210,14 @@ Outcome SegmentationSession::State::Initialise(const SegmentationRequest& reques
   stats->model_ms += MsSince(t0);
   Outcome o = models.fg_color.empty() ? Outcome::kEmpty
                                       : Iterate(first, params.iterations, FirstStep::kCut, cancel);
+  if (rf && o == Outcome::kOk && first == &fine) {
+    // No coarse level: the same one again in color + range (only its boundary terms differ).
+    const auto t1 = Clock::now();
+    fine.mode = request.mode;
+    internal::BuildBoundaryTerms(boundary_scale * params.range_smoothness, &fine);
+    stats->prepare_ms += MsSince(t1);
+    o = Iterate(&fine, params.fine_iterations, FirstStep::kAssignAndLearn, cancel);
+  }
   if (o != Outcome::kOk || first == &fine) {
     valid = o == Outcome::kOk;
     return o;

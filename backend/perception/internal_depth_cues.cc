@@ -89,6 +89,72 @@ int StrideFor(const Window& w, double target) {
   return std::max(1, static_cast<int>(std::ceil(std::sqrt(area / target))));
 }
 
+// Concave creases (issue 13): samples of `map`'s grid (those with parent >= 0) where the
+// inverse depth, 3x3-averaged, has a second difference w(x + ke) + w(x - ke) - 2 w(x) above
+// `sigmas` times its noise along any of 4 directions get parent -1 (they join no surface). A
+// plane has w affine in (u, v); a concave 3D edge (an object on or against another) is a
+// valley of w, a convex one (a box's own edge) a ridge.
+void RemoveCreases(const DepthImage& depth, const CrossingMap& map, double sigmas,
+                   std::vector<int32_t>* parent) {
+  const int w = map.window.width, h = map.window.height;
+  const size_t n = static_cast<size_t>(w) * h;
+  std::vector<float> inv(n, 0.0f), mean(n, 0.0f);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const float d = depth.at(map.window.x + x * map.stride, map.window.y + y * map.stride);
+      if (d > 0.0f && std::isfinite(d)) inv[static_cast<size_t>(y) * w + x] = 1.0f / d;
+    }
+  }
+  // 3x3 means of the valid samples, separably: horizontal sums and counts, then vertical.
+  std::vector<float> row_sum(n, 0.0f);
+  std::vector<uint8_t> row_count(n, 0);
+  for (int y = 0; y < h; ++y) {
+    const size_t r = static_cast<size_t>(y) * w;
+    for (int x = 1; x + 1 < w; ++x) {
+      float sum = 0.0f;
+      uint8_t k = 0;
+      for (int dx = -1; dx <= 1; ++dx) {
+        const float q = inv[r + x + dx];
+        sum += q;
+        k += q > 0.0f;
+      }
+      row_sum[r + x] = sum, row_count[r + x] = k;
+    }
+  }
+  for (int y = 1; y + 1 < h; ++y) {
+    for (int x = 1; x + 1 < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      const int k = row_count[i - w] + row_count[i] + row_count[i + w];
+      if (k >= 5) mean[i] = (row_sum[i - w] + row_sum[i] + row_sum[i + w]) / static_cast<float>(k);
+    }
+  }
+  const int b = std::max(1, static_cast<int>(std::lround(4.0 / map.stride)));
+  constexpr int kDx[4] = {1, 0, 1, 1}, kDy[4] = {0, 1, 1, -1};
+  std::vector<size_t> crease;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      if ((*parent)[i] < 0 || !(mean[i] > 0.0f)) continue;
+      const double z = 1.0 / mean[i];
+      // Noise of w + w - 2 w of 3x3 means: sqrt(6) / 3 of one pixel's sigma(z) / z^2.
+      const double limit = sigmas * 0.82 * DepthSigma(z) / (z * z);
+      for (int k = 0; k < 4; ++k) {
+        const int ax = x + b * kDx[k], ay = y + b * kDy[k], cx = x - b * kDx[k],
+                  cy = y - b * kDy[k];
+        if (ax < 0 || ay < 0 || ax >= w || ay >= h || cx < 0 || cy < 0 || cx >= w || cy >= h)
+          continue;
+        const float wa = mean[static_cast<size_t>(ay) * w + ax];
+        const float wc = mean[static_cast<size_t>(cy) * w + cx];
+        if (wa > 0.0f && wc > 0.0f && wa + wc - 2.0 * mean[i] > limit) {
+          crease.push_back(i);
+          break;
+        }
+      }
+    }
+  }
+  for (size_t i : crease) (*parent)[i] = -1;
+}
+
 }  // namespace
 
 double DepthSigma(double z_m) {
@@ -131,7 +197,7 @@ SupportPlane FitSupportPlane(const DepthImage& depth, const PixelRect& rect) {
 }
 
 CrossingMap FindCrossingSurfaces(const DepthImage& depth, const SupportPlane& plane,
-                                 const PixelRect& rect) {
+                                 const PixelRect& rect, const SegmentationParams& params) {
   CrossingMap map;
   if (!plane.valid || depth.empty()) return map;
   const Window win = Grown(rect, 1.0, 1.0, depth.width(), depth.height());
@@ -154,6 +220,7 @@ CrossingMap FindCrossingSurfaces(const DepthImage& depth, const SupportPlane& pl
       parent[i] = static_cast<int32_t>(i);
     }
   }
+  if (params.crease_sigmas > 0.0) RemoveCreases(depth, map, params.crease_sigmas, &parent);
   constexpr int kDx[4] = {1, -1, 0, 1}, kDy[4] = {0, 1, 1, 1};
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
@@ -182,18 +249,19 @@ CrossingMap FindCrossingSurfaces(const DepthImage& depth, const SupportPlane& pl
       ++(in ? inside : outside)[FindRoot(parent, static_cast<int32_t>(i))];
     }
   }
-  // The surface with most pixels inside the rectangle is what the operator boxed, even where it
-  // continues outside (a box standing on a bigger one joins it in depth): never "crossing".
-  int largest = -1;
-  for (size_t i = 0; i < n; ++i) {
-    if (parent[i] == static_cast<int>(i) && (largest < 0 || inside[i] > inside[largest]))
-      largest = static_cast<int>(i);
+  // Without the crease split a box standing on a bigger one joins it in depth, so the surface
+  // with most pixels inside the rectangle is spared: taken to be what the operator boxed.
+  int spared = -1;
+  for (size_t i = 0; params.crease_sigmas <= 0.0 && i < n; ++i) {
+    if (parent[i] == static_cast<int>(i) && (spared < 0 || inside[i] > inside[spared]))
+      spared = static_cast<int>(i);
   }
   map.crossing.assign(n, 0);
   for (size_t i = 0; i < n; ++i) {
     if (parent[i] < 0) continue;
     const int root = FindRoot(parent, static_cast<int32_t>(i));
-    map.crossing[i] = root != largest && outside[root] > inside[root] ? 1 : 0;
+    map.crossing[i] =
+        root != spared && outside[root] > params.crossing_outside_fraction * inside[root] ? 1 : 0;
   }
   return map;
 }

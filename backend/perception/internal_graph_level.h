@@ -111,10 +111,13 @@ struct SupportPlane {
  */
 SupportPlane FitSupportPlane(const DepthImage& depth, const PixelRect& rect);
 /**
- * Surfaces above the support that lie mostly outside the rectangle (the rectangle encloses the
- * object, so such a surface is another object, e.g. one in front of the target): 8-connected
+ * Surfaces above the support that reach outside the rectangle (more than
+ * params.crossing_outside_fraction of their pixels inside; the rectangle encloses the object,
+ * so such a surface is another object, e.g. one in front of the target): 8-connected
  * components of "above" pixels, neighbours joined where depth changes by less than the noise
- * allows, over the rectangle grown by its size on every side (subsampled to ~300k pixels).
+ * allows, concave creases (params.crease_sigmas) joining nothing, over the rectangle grown by
+ * its size on every side (subsampled to ~300k pixels). Without the crease split the surface
+ * with most pixels inside is never crossing.
  */
 struct CrossingMap {
   PixelRect window;  // x, y: first full-resolution pixel; width, height: samples
@@ -129,7 +132,7 @@ struct CrossingMap {
   }
 };
 CrossingMap FindCrossingSurfaces(const DepthImage& depth, const SupportPlane& plane,
-                                 const PixelRect& rect);
+                                 const PixelRect& rect, const SegmentationParams& params);
 /**
  * GrabCut's first labels less the support: soft foreground pixels that cost more as object
  * than as background by the support prior (on or behind the plane) start as background, unless

@@ -51,6 +51,8 @@ void ValidateParams(const SegmentationParams& p) {
   RequireRange("support_weight", p.support_weight, 0.0, 1e3);
   RequireRange("above_support_weight", p.above_support_weight, 0.0, 1e3);
   RequireRange("crossing_weight", p.crossing_weight, 0.0, 1e3);
+  RequireRange("crease_sigmas", p.crease_sigmas, 0.0, 1e3);
+  RequireRange("crossing_outside_fraction", p.crossing_outside_fraction, 1e-6, 100.0);
   RequireRange("seed_radius_px", p.seed_radius_px, 0.0, 1e4);
   RequireRange("seed_weight", p.seed_weight, 0.0, 1e3);
   RequireRange("seed_color_cost", p.seed_color_cost, 0.0, 1e3);

@@ -143,6 +143,14 @@ struct SegmentationParams {
    * overconfident, so its nats count for less than the depth's. >= 0.
    */
   double color_weight = 1.0;
+  /**
+   * Color + range: the first GrabCut iterations (the coarse level, or the only level of a small
+   * rectangle) run in range mode, and color joins from the labels they leave. GrabCut's color
+   * models start from the whole rectangle, so an occluder or a table patch inside it seeds the
+   * object's GMM; depth, with the support and crossing priors, starts much closer (README.md).
+   * false = color + range from the start (eq. (4) throughout).
+   */
+  bool color_range_starts_with_range = true;
   /** A pixel clearly above the support costs this many nats to label background. >= 0. */
   double above_support_weight = 1.0;
   /**
@@ -152,7 +160,21 @@ struct SegmentationParams {
    * object, e.g. one in front of the target. Its pixels cost this many nats (times their
    * reliability) to label object. 0 = off. >= 0.
    */
-  double crossing_weight = 3.0;
+  double crossing_weight = 6.0;
+  /**
+   * Crossing surfaces are split at concave creases (where one object stands on, leans on or is
+   * seen against another without a depth jump: a box lying on a book, a small box on a
+   * bigger one): a pixel whose inverse depth has a second difference (baseline ~4 px, any of 4
+   * directions) above this many sigmas of the sensor's noise joins no surface. In inverse depth
+   * a plane is affine in (u, v), and a concave 3D edge is a valley, so no intrinsics are needed.
+   * 0 = no split. >= 0.
+   */
+  double crease_sigmas = 3.0;
+  /**
+   * A surface is crossing when its pixels outside the rectangle are more than this fraction of
+   * those inside (the operator's rectangle encloses the target). (0, 100].
+   */
+  double crossing_outside_fraction = 0.1;
 };
 
 }  // namespace tandem::perception

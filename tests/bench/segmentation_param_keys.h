@@ -59,6 +59,12 @@ inline bool SetSegmentationParam(perception::SegmentationParams* p, const std::s
     p->range_weight = value;
   else if (key == "crossing_weight")
     p->crossing_weight = value;
+  else if (key == "color_range_starts_with_range")
+    p->color_range_starts_with_range = value != 0;
+  else if (key == "crease_sigmas")
+    p->crease_sigmas = value;
+  else if (key == "crossing_outside_fraction")
+    p->crossing_outside_fraction = value;
   else if (key == "seed_radius_px")
     p->seed_radius_px = value;
   else if (key == "seed_weight")

@@ -141,6 +141,7 @@ tp::Stroke NextClick(const tandem::Image<uint8_t>& mask, const std::vector<uint8
 
 struct Row {
   std::array<double, 3> rect_iou{}, stroke_iou{};
+  std::array<double, 3> first_ms{};  // the first mask's SegmentationStats::total_ms
 };
 
 // The color image with `mask` tinted green, the truth's pixels tinted red where missed, and
@@ -210,6 +211,7 @@ Row RunCase(const Case& c, const Options& o) {
     q.strokes.clear();
     const tp::SegmentationResult first = s.Segment(q);
     row.rect_iou[m] = Iou(first.mask, c.truth);
+    row.first_ms[m] = first.stats.total_ms;
     if (!o.dump.empty()) {
       if (m == 0) panels.Resize(3 * w, h, 3, 0);
       DrawPanel(c, first.mask, q.rect, m * w, &panels);
@@ -250,6 +252,7 @@ void Table(const char* title, const std::vector<Case>& cases, const Options& o) 
     for (int m = 0; m < 3; ++m) {
       sum.rect_iou[m] += r.rect_iou[m];
       sum.stroke_iou[m] += r.stroke_iou[m];
+      sum.first_ms[m] += r.first_ms[m];
     }
     std::fflush(stdout);
   }
@@ -257,6 +260,8 @@ void Table(const char* title, const std::vector<Case>& cases, const Options& o) 
   std::printf("%-28s | %6.3f %6.3f %6.3f | %6.3f %6.3f %6.3f\n", "MEAN", sum.rect_iou[0] / n,
               sum.rect_iou[1] / n, sum.rect_iou[2] / n, sum.stroke_iou[0] / n,
               sum.stroke_iou[1] / n, sum.stroke_iou[2] / n);
+  std::printf("%-28s | %6.1f %6.1f %6.1f |\n", "mean first mask ms", sum.first_ms[0] / n,
+              sum.first_ms[1] / n, sum.first_ms[2] / n);
 }
 
 // NoC@85 / NoC@90 per mode with the shared simulated operator (perception/simulated_operator.h:

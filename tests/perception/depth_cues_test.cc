@@ -117,7 +117,7 @@ TEST(DepthCues, AnObjectInFrontCrossingTheRectangleIsLeftOut) {
   // The crossing surface is found: the occluder's part inside the rectangle, not the target.
   const internal::SupportPlane plane = internal::FitSupportPlane(t.depth, request.rect);
   const internal::CrossingMap crossing =
-      internal::FindCrossingSurfaces(t.depth, plane, request.rect);
+      internal::FindCrossingSurfaces(t.depth, plane, request.rect, SegmentationParams{});
   EXPECT_TRUE(crossing.At(180, 140));
   EXPECT_FALSE(crossing.At(150, 100));
   EXPECT_FALSE(crossing.At(100, 200));  // the table is no surface above the support
@@ -127,6 +127,54 @@ TEST(DepthCues, AnObjectInFrontCrossingTheRectangleIsLeftOut) {
   EXPECT_GT(IoU(mask, t.target, &t.occluder), 0.9);
   // (Without the crossing prior the depth histograms separate this synthetic occluder too;
   // on mOSD's real clutter the prior is what helps: README.md, "Depth on real sensors".)
+}
+
+// The occluder leans on the target: its top face recedes from its front edge to the target's
+// face without a depth jump, so depth continuity alone joins the two; they meet at a concave
+// crease (a valley of inverse depth along the rows).
+Tabletop MakeLeaningOccluder() {
+  Tabletop t = MakeTabletop(true);
+  std::mt19937 rng(9);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const double w_target = 1.0 / TableDepth(t.target.y1 - 1);
+  const double w_front = 1.0 / TableDepth(t.occluder.y1 - 1);
+  constexpr int kTop = 20;  // rows of the occluder's top face
+  for (int v = t.occluder.y0; v < t.occluder.y1; ++v) {
+    const double f = std::min(1.0, (v - t.occluder.y0) / static_cast<double>(kTop));
+    const double z = 1.0 / (w_target + f * (w_front - w_target));
+    for (int u = t.occluder.x0; u < t.occluder.x1; ++u)
+      t.depth.at(u, v) = static_cast<float>(z + internal::DepthSigma(z) * unit(rng));
+  }
+  return t;
+}
+
+TEST(DepthCues, AnOccluderJoinedToTheTargetInDepthIsSplitAtTheConcaveCrease) {
+  const Tabletop t = MakeLeaningOccluder();
+  SegmentationRequest request;
+  request.rect = Around(t.target, 8);
+  request.mode = SegmentationMode::kColorRange;
+  const internal::SupportPlane plane = internal::FitSupportPlane(t.depth, request.rect);
+  ASSERT_TRUE(plane.valid);
+  SegmentationParams no_split;
+  no_split.crease_sigmas = 0.0;
+  no_split.crossing_outside_fraction = 1.0;
+  // Without the split the two are one surface, mostly inside: nothing is crossing.
+  const internal::CrossingMap joined =
+      internal::FindCrossingSurfaces(t.depth, plane, request.rect, no_split);
+  EXPECT_FALSE(joined.At(180, 160));
+  EXPECT_FALSE(joined.At(150, 100));
+  // Split at the crease, the occluder (front face and top face) crosses, the target does not.
+  const internal::CrossingMap split =
+      internal::FindCrossingSurfaces(t.depth, plane, request.rect, SegmentationParams{});
+  EXPECT_TRUE(split.At(180, 160));
+  EXPECT_TRUE(split.At(180, 140));
+  EXPECT_FALSE(split.At(150, 100));
+  EXPECT_FALSE(split.At(150, 140));
+  // And the selection is the target's visible part.
+  const double iou = IoU(SegmentImage(t.color, t.depth, request).mask, t.target, &t.occluder);
+  EXPECT_GT(iou, 0.9);
+  request.mode = SegmentationMode::kRange;
+  EXPECT_GT(IoU(SegmentImage(t.color, t.depth, request).mask, t.target, &t.occluder), 0.9);
 }
 
 TEST(DepthCues, ATableColoredObjectIsFoundByDepthNotByColor) {
