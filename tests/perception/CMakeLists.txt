@@ -32,3 +32,8 @@ tandem_add_test(world_model_test LABELS integration
 tandem_add_test(silhouette_fit_test LABELS integration
   SOURCES silhouette_fit_test.cc
   LIBS tandem::perception tandem::sensor tandem::scene tandem::grasp)
+# Issue 13: the README's mOSD figures (rectangle-only IoU per cue on the organized clouds,
+# selection_cues_bench's protocol).
+tandem_add_test(mosd_figures_test LABELS integration
+  SOURCES mosd_figures_test.cc
+  LIBS tandem::perception tandem::sensor)
