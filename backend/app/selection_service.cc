@@ -219,7 +219,10 @@ SelectionResult SelectionService::Start(const std::string& snapshot_id,
       requested_mode.value_or(has_depth ? SegmentationMode::kColorRange : SegmentationMode::kColor);
   RequireDepthFor(mode, has_depth, snapshot_id);
   perception::SegmentationParams seg = params_.segmentation;
-  if (params_.polish_after_answer) seg.defer_refine_model_iterations = true;
+  if (params_.polish_after_answer) {
+    seg.defer_refine_model_iterations = true;
+    seg.defer_fine_level = true;
+  }
   perception::SegmentationSession session(snap->color, has_depth ? snap->depth_m : DepthImage{},
                                           seg);
   std::string id;

@@ -44,8 +44,9 @@ struct SelectionServiceParams {
   /**
    * A refinement answers after its cut with the new stroke, and its model iterations follow
    * on the worker as a polish (perception::SegmentationSession::Polish): a second answer of
-   * the same revision, then the fit. false = each answer waits for them (as
-   * segmentation.defer_refine_model_iterations says).
+   * the same revision, then the fit. A new rectangle likewise answers from its coarse level
+   * and polishes at full resolution. false = each answer waits for them (as
+   * segmentation.defer_refine_model_iterations and defer_fine_level say).
    */
   bool polish_after_answer = true;
   /** Record each answer in <data_dir>/tandem.sqlite's `selections` table; empty = don't. */
@@ -120,7 +121,8 @@ using SnapshotLookup =
  * passed to the FitListener.
  *
  * Polish (params.polish_after_answer): a refinement answers with `polishing` set after its cut
- * with the new strokes; its model iterations then run on the worker, their mask becomes the
+ * with the new strokes (a new rectangle after its coarse level); its model iterations (the
+ * full-resolution level) then run on the worker, their mask becomes the
  * history entry's and Get()'s answer (`polished`), goes to the PolishListener, and the fit
  * starts on it. A newer operation cancels a polish not yet run; the session runs it before
  * that operation's own cut, so the masks do not depend on whether it ran in between.

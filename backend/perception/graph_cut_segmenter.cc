@@ -56,8 +56,15 @@ struct SegmentationSession::State {
   internal::Models models;
   // The strokes rasterised into fine.hard (also after a cancelled refinement).
   std::vector<Stroke> painted;
-  // A refinement answered before its model iterations (defer_refine_model_iterations).
+  // A refinement answered before its model iterations (defer_refine_model_iterations), or a
+  // first mask before its full-resolution level (defer_fine_level: fine_pending, with what
+  // that level needs).
   bool polish_pending = false;
+  bool fine_pending = false;
+  SegmentationRequest fine_request;
+  double fine_boundary_scale = 1.0;
+  int fine_scale = 1;
+  PixelRect coarse_graph;  // the coarse level's graph rectangle (full-resolution pixels)
   Image<uint8_t> mask;
   SegmentationStats* stats = nullptr;
 
@@ -65,9 +72,24 @@ struct SegmentationSession::State {
   std::optional<SegmentationResult> Polish(const CancelToken& cancel);
   // The model iterations a refinement left (polish_pending), on `fine`.
   Outcome RunPolish(const CancelToken& cancel) {
+    if (fine_pending) {
+      const Outcome o = FineLevel(fine_request, fine_boundary_scale, cancel);
+      if (o != Outcome::kCancelled) polish_pending = fine_pending = false;
+      if (o != Outcome::kOk) valid = false;
+      return o;
+    }
     polish_pending = false;
     return Iterate(&fine, params.refine_model_iterations, FirstStep::kLearn, cancel);
   }
+  // The full-resolution level of a first mask, from the coarse level's labels and models.
+  Outcome FineLevel(const SegmentationRequest& request, double boundary_scale,
+                    const CancelToken& cancel) {
+    PrepareLevel(request, region, fine_scale, boundary_scale, &fine);
+    UpsampleLabels(coarse, &fine);
+    return Iterate(&fine, params.fine_iterations, FirstStep::kAssignAndLearn, cancel);
+  }
+  // The level the answer comes from: the coarse one while the fine one is pending.
+  const GraphLevel& answering() const { return fine_pending ? coarse : fine; }
   // The answer's mask, energy and status after an uncancelled outcome `o`.
   void Answer(Outcome o, SegmentationResult* result);
   // boundary_scale multiplies gamma of eq. (1): 1, or less on a retry after an empty mask.
@@ -95,7 +117,7 @@ struct SegmentationSession::State {
     return inset;
   }
   bool AnyForeground() const {
-    for (uint8_t f : fine.fg) {
+    for (uint8_t f : answering().fg) {
       if (f) return true;
     }
     return false;
@@ -192,11 +214,13 @@ Outcome SegmentationSession::State::Initialise(const SegmentationRequest& reques
   valid = false;
   const PixelRect u = internal::ComputeRegion(color, request, 1).unknown;
   const double area = static_cast<double>(u.width) * u.height;
-  const int fine_scale = ScaleFor(area, params.fine_max_px);
+  fine_pending = false;
+  fine_scale = ScaleFor(area, params.fine_max_px);
   const int scale = std::max(fine_scale, ScaleFor(area, params.coarse_target_px));
   region = internal::ComputeRegion(color, request, fine_scale);
   painted = request.strokes;
   GraphLevel* first = scale > fine_scale ? &coarse : &fine;
+  coarse_graph = internal::ComputeRegion(color, request, scale).graph;
   // Color + range starts from range's first labels (params.color_range_starts_with_range).
   const bool rf =
       params.color_range_starts_with_range && request.mode == SegmentationMode::kColorRange;
@@ -222,9 +246,13 @@ Outcome SegmentationSession::State::Initialise(const SegmentationRequest& reques
     valid = o == Outcome::kOk;
     return o;
   }
-  PrepareLevel(request, region, fine_scale, boundary_scale, &fine);
-  UpsampleLabels(coarse, &fine);
-  o = Iterate(&fine, params.fine_iterations, FirstStep::kAssignAndLearn, cancel);
+  if (params.defer_fine_level) {
+    fine_pending = polish_pending = valid = true;
+    fine_request = request;
+    fine_boundary_scale = boundary_scale;
+    return o;
+  }
+  o = FineLevel(request, boundary_scale, cancel);
   if (o == Outcome::kOk) valid = true;
   return o;
 }
@@ -265,13 +293,15 @@ Outcome SegmentationSession::State::Refine(const SegmentationRequest& request,
 
 void SegmentationSession::State::WriteMask() {
   mask.Resize(color.width(), color.height(), 1, 0);
-  const int s = fine.scale;
-  const int u_end = std::min(color.width(), region.graph.x + region.graph.width);
-  const int v_end = std::min(color.height(), region.graph.y + region.graph.height);
-  for (int y = 0; y < fine.height; ++y) {
-    for (int x = 0; x < fine.width; ++x) {
-      if (!fine.fg[static_cast<size_t>(y) * fine.width + x]) continue;
-      const int u0 = fine.x0 + x * s, v0 = fine.y0 + y * s;
+  const GraphLevel& level = answering();
+  const PixelRect& graph = fine_pending ? coarse_graph : region.graph;
+  const int s = level.scale;
+  const int u_end = std::min(color.width(), graph.x + graph.width);
+  const int v_end = std::min(color.height(), graph.y + graph.height);
+  for (int y = 0; y < level.height; ++y) {
+    for (int x = 0; x < level.width; ++x) {
+      if (!level.fg[static_cast<size_t>(y) * level.width + x]) continue;
+      const int u0 = level.x0 + x * s, v0 = level.y0 + y * s;
       for (int v = v0; v < std::min(v0 + s, v_end); ++v) {
         for (int u = u0; u < std::min(u0 + s, u_end); ++u) mask.at(u, v) = 255;
       }
@@ -301,7 +331,7 @@ SegmentationResult SegmentationSession::State::Segment(const SegmentationRequest
     if (polish_pending) o = RunPolish(cancel);
     if (o == Outcome::kOk) o = Refine(request, cancel);
   } else {
-    polish_pending = false;
+    polish_pending = fine_pending = false;
     FitDepthCues(request);
     // The operator boxed something: an empty first mask (the boundary term outweighing a small
     // object's regional evidence, GrabCut's shrinking bias) is retried with a weaker boundary.
@@ -327,9 +357,10 @@ SegmentationResult SegmentationSession::State::Segment(const SegmentationRequest
 void SegmentationSession::State::Answer(Outcome o, SegmentationResult* result) {
   WriteMask();
   result->mask = mask;
-  result->stats.energy = internal::Energy(fine);
-  result->stats.graph_width = fine.width;
-  result->stats.graph_height = fine.height;
+  const GraphLevel& level = answering();
+  result->stats.energy = internal::Energy(level);
+  result->stats.graph_width = level.width;
+  result->stats.graph_height = level.height;
   result->status = (o == Outcome::kEmpty || !AnyForeground()) ? SegmentationStatus::kEmpty
                                                               : SegmentationStatus::kOk;
 }
@@ -339,7 +370,7 @@ std::optional<SegmentationResult> SegmentationSession::State::Polish(const Cance
   const auto t0 = Clock::now();
   SegmentationResult result;
   stats = &result.stats;
-  result.stats.refined = true;
+  result.stats.refined = !fine_pending;  // a first mask's full-resolution level is no refinement
   const Outcome o = RunPolish(cancel);
   if (o == Outcome::kCancelled) {
     result.status = SegmentationStatus::kCancelled;

@@ -69,6 +69,13 @@ struct SegmentationParams {
    * false = Segment() runs them before answering.
    */
   bool defer_refine_model_iterations = false;
+  /**
+   * A first mask with a coarse level answers from it (blocks of the coarse scale, upsampled)
+   * and leaves the full-resolution level (`fine_iterations`) for SegmentationSession::Polish();
+   * a later Segment() runs it first, so the masks of refinements never depend on whether the
+   * caller polished. false = Segment() answers at full resolution.
+   */
+  bool defer_fine_level = false;
   /** Most background pixels outside the graph sampled for the background models. >= 100. */
   int max_background_samples = 40000;
   /**

@@ -40,13 +40,14 @@
 // coarse_target_px graph pixels, then the final cut, which is on 2x2 block means only when
 // the rectangle's graph exceeds fine_max_px = 2^20 px); ours with fine_max_px = 0 (final cut
 // at full resolution); ours with coarse_target_px = 0 as well (every iteration at full
-// resolution); ours as the page's server runs it (defer_refine_model_iterations: the
-// refinement answers after its cut with the stroke, its model iteration follows as a polish,
-// timed apart); cv::grabCut 5 it + 1 it GC_EVAL on the whole image at full resolution; and at
-// 2448x2050 the same on the image's 2x2 block means (rectangle and click halved; the time
-// includes the averaging and the 2x upsampling of the mask). IoU: the first mask against the
-// truth at full resolution.
-// The 2448x2050 image: --large DIR (or a PNG with labels16.png beside it) written by
+// resolution); ours as the page's server runs it (defer_fine_level: a new rectangle answers
+// from the coarse level, the full-resolution level follows as its polish;
+// defer_refine_model_iterations: the refinement answers after its cut with the stroke, its
+// model iteration follows as a polish; each polish timed apart); cv::grabCut 5 it + 1 it GC_EVAL on
+// the whole image at full resolution; and at 2448x2050 the same on the image's 2x2 block means
+// (rectangle and click halved; the time includes the averaging and the 2x upsampling of the mask).
+// IoU: the first mask against the truth at full resolution. The 2448x2050 image: --large DIR (or a
+// PNG with labels16.png beside it) written by
 //     build/backend/app/tandem snapshot --prosilica --out /tmp/seg_large
 // (the default scene through paper 000's 5 MP camera, RgbdCameraParams::Prosilica5Mp:
 // 2448x2050, 45 deg horizontal FOV; the color is rendered without noise. `--width 2448
@@ -573,7 +574,8 @@ cv::Mat Upsample2(const cv::Mat& half, cv::Size size) {
 
 struct Timing {
   std::vector<double> first, refine;
-  std::vector<double> polish;  // a deferred refinement's polish (empty when none ran)
+  std::vector<double> polish;        // a deferred refinement's polish (empty when none ran)
+  std::vector<double> first_polish;  // a deferred first mask's full-resolution level
   double iou = 0;
   std::string note;
 };
@@ -609,6 +611,9 @@ Timing TimeOurs(const Sample& s, const tp::SegmentationParams& p, const Click& c
     tp::SegmentationSession session(rgb, {}, p);
     const tp::SegmentationResult first = session.Segment(req);
     t.first.push_back(tandem::MsSince(t0));
+    // defer_fine_level: the full-resolution level follows as the first mask's polish.
+    t0 = Clock::now();
+    if (session.Polish()) t.first_polish.push_back(tandem::MsSince(t0));
     t0 = Clock::now();
     const tp::SegmentationResult refined = session.Segment(with_stroke);
     t.refine.push_back(tandem::MsSince(t0));
@@ -781,12 +786,20 @@ void SpeedRows(const char* size, const Sample& s, int reps, const Options& o) {
   PrintTiming(size, "ours as given (coarse-to-fine)", ours, f, r);
   // The page's server answers a refinement after its cut with the stroke and polishes it with
   // the model iteration while the operator looks (defer_refine_model_iterations).
+  // A new rectangle likewise answers from the coarse level, the full-resolution level its
+  // polish (defer_fine_level); IoU is then the coarse answer's.
   tp::SegmentationParams deferred = o.params;
   deferred.defer_refine_model_iterations = true;
+  deferred.defer_fine_level = true;
   Timing page = TimeOurs(s, deferred, *click, radius_px, reps);
+  if (!page.first_polish.empty()) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "; first's polish %.1f ms", Median(page.first_polish));
+    page.note += buf;
+  }
   if (!page.polish.empty()) {
     char buf[96];
-    std::snprintf(buf, sizeof buf, "; then its polish %.1f ms", Median(page.polish));
+    std::snprintf(buf, sizeof buf, "; refine's polish %.1f ms", Median(page.polish));
     page.note += buf;
   }
   PrintTiming(size, "ours, the page's: answer, then polish", page, f, r);

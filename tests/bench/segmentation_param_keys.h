@@ -36,6 +36,8 @@ inline bool SetSegmentationParam(perception::SegmentationParams* p, const std::s
     p->fine_iterations = i;
   else if (key == "refine_model_iterations")
     p->refine_model_iterations = i;
+  else if (key == "defer_fine_level")
+    p->defer_fine_level = value != 0;
   else if (key == "max_background_samples")
     p->max_background_samples = i;
   else if (key == "background_band")

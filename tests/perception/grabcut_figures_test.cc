@@ -184,5 +184,58 @@ TEST(GrabCutFiguresTest, DeferredRefinementsPolishToTheUndeferredMasks) {
   EXPECT_GT(differed, 0);
 }
 
+// The page's server also answers a new rectangle from the coarse level and polishes at full
+// resolution after (defer_fine_level): polished, the first mask is the undeferred one bit for
+// bit; a caller that never polishes gets the same refinements one request later (the next
+// Segment() runs the pending level first); the early answer is blocky, so it differs.
+TEST(GrabCutFiguresTest, ADeferredFirstMaskPolishesToTheUndeferredOne) {
+  const fs::path dir = fs::path(TANDEM_SHARED_DATA_DIR) / "grabcut-msrc";
+  ASSERT_TRUE(fs::exists(dir / "manifest.csv")) << dir;
+  const std::vector<Sample> samples = LoadSamples(dir);
+  ASSERT_GE(samples.size(), 8u);
+  SegmentationParams deferred;
+  deferred.defer_refine_model_iterations = true;
+  deferred.defer_fine_level = true;
+  SegmentationParams refine_deferred;
+  refine_deferred.defer_refine_model_iterations = true;
+  int coarse = 0, differed = 0;
+  for (size_t k = 0; k < 8; ++k) {
+    const Sample& s = samples[k];
+    SegmentationSession now(s.color, {}, refine_deferred), later(s.color, {}, deferred),
+        never(s.color, {}, deferred);
+    SegmentationRequest req;
+    req.rect = s.rect;
+    const SegmentationResult full = now.Segment(req);
+    const SegmentationResult answer = later.Segment(req);
+    never.Segment(req);
+    ASSERT_EQ(answer.status, SegmentationStatus::kOk) << s.name;
+    if (!later.polish_pending()) {  // a rectangle small enough for one level: nothing deferred
+      EXPECT_EQ(answer.mask.vector(), full.mask.vector()) << s.name;
+      continue;
+    }
+    ++coarse;
+    EXPECT_LT(answer.stats.graph_width, full.stats.graph_width) << s.name;
+    differed += answer.mask.vector() != full.mask.vector();
+    const std::optional<SegmentationResult> polished = later.Polish();
+    ASSERT_TRUE(polished.has_value()) << s.name;
+    EXPECT_FALSE(polished->stats.refined) << s.name;
+    ASSERT_EQ(polished->mask.vector(), full.mask.vector()) << s.name;
+    EXPECT_DOUBLE_EQ(polished->stats.energy, full.stats.energy) << s.name;
+    EXPECT_FALSE(later.polish_pending()) << s.name;
+    // The first click: the same answer whether the first mask was polished or not.
+    ClickSimulator sim;
+    const std::optional<Correction> next = sim.Next(full.mask, s.truth);
+    if (!next) continue;
+    req.strokes.push_back({next->label, kClickRadiusPx, {Eigen::Vector2d(next->u, next->v)}});
+    const SegmentationResult a = now.Segment(req), b = later.Segment(req), c = never.Segment(req);
+    EXPECT_EQ(b.mask.vector(), a.mask.vector()) << s.name;
+    EXPECT_EQ(c.mask.vector(), a.mask.vector()) << s.name;
+  }
+  std::printf("%d of 8 first masks deferred, %d of them changed by their polish\n", coarse,
+              differed);
+  EXPECT_GE(coarse, 6);
+  EXPECT_GT(differed, 0);
+}
+
 }  // namespace
 }  // namespace tandem::perception
