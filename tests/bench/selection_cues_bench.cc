@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "../test_utilities/shared_data.h"
+#include "../test_utilities/truth_masks.h"
 #include "common/camera.h"
 #include "common/image_io.h"
 #include "perception/graph_cut_segmenter.h"
@@ -47,6 +48,7 @@ namespace {
 namespace tp = tandem::perception;
 using tandem::DepthImage;
 using tandem::ImageRgb8;
+using tandem::testing::TruthIou;
 
 struct Options {
   std::string mosd = TANDEM_SHARED_DATA_DIR "/mosd-tabletop";
@@ -73,30 +75,6 @@ struct Case {
 
 constexpr tp::SegmentationMode kModes[3] = {
     tp::SegmentationMode::kColor, tp::SegmentationMode::kRange, tp::SegmentationMode::kColorRange};
-
-double Iou(const tandem::Image<uint8_t>& mask, const std::vector<uint8_t>& truth) {
-  size_t inter = 0, uni = 0;
-  for (size_t i = 0; i < truth.size(); ++i) {
-    const bool p = mask.vector()[i] != 0, t = truth[i] != 0;
-    inter += p && t;
-    uni += p || t;
-  }
-  return uni ? static_cast<double>(inter) / uni : 1.0;
-}
-
-// Ground-truth bounding box grown by `margin`, clipped to the image.
-tp::PixelRect Rect(const std::vector<uint8_t>& truth, int w, int h, int margin) {
-  int x0 = w, y0 = h, x1 = -1, y1 = -1;
-  for (int v = 0; v < h; ++v) {
-    for (int u = 0; u < w; ++u) {
-      if (!truth[static_cast<size_t>(v) * w + u]) continue;
-      x0 = std::min(x0, u), y0 = std::min(y0, v), x1 = std::max(x1, u), y1 = std::max(y1, v);
-    }
-  }
-  x0 = std::max(0, x0 - margin), y0 = std::max(0, y0 - margin);
-  x1 = std::min(w - 1, x1 + margin), y1 = std::min(h - 1, y1 + margin);
-  return {x0, y0, x1 - x0 + 1, y1 - y0 + 1};
-}
 
 // The click simulator: the pixel farthest (chamfer distance) inside the larger of the false
 // negative and false positive regions; a foreground stroke for a missed object pixel.
@@ -190,7 +168,7 @@ ImageRgb8 ZoomPanels(const ImageRgb8& panels, const tp::PixelRect& r, int w, int
 Row RunCase(const Case& c, const Options& o) {
   const int w = c.color.width(), h = c.color.height();
   tp::SegmentationRequest req;
-  req.rect = c.rect ? *c.rect : Rect(c.truth, w, h, o.margin_px);
+  req.rect = c.rect ? *c.rect : tandem::testing::TruthBoxPlus(c.truth, w, h, o.margin_px);
   // Strokes from the color-only session, then the same request in every mode.
   {
     tp::SegmentationSession s(c.color, c.depth_m, o.params);
@@ -210,7 +188,7 @@ Row RunCase(const Case& c, const Options& o) {
     q.mode = kModes[m];
     q.strokes.clear();
     const tp::SegmentationResult first = s.Segment(q);
-    row.rect_iou[m] = Iou(first.mask, c.truth);
+    row.rect_iou[m] = TruthIou(first.mask, c.truth);
     row.first_ms[m] = first.stats.total_ms;
     if (!o.dump.empty()) {
       if (m == 0) panels.Resize(3 * w, h, 3, 0);
@@ -219,7 +197,7 @@ Row RunCase(const Case& c, const Options& o) {
     for (const tp::Stroke& st : req.strokes) {
       q.strokes.push_back(st);
       const tp::SegmentationResult r = s.Segment(q);
-      if (q.strokes.size() == req.strokes.size()) row.stroke_iou[m] = Iou(r.mask, c.truth);
+      if (q.strokes.size() == req.strokes.size()) row.stroke_iou[m] = TruthIou(r.mask, c.truth);
     }
     if (req.strokes.empty()) row.stroke_iou[m] = row.rect_iou[m];
   }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "../test_utilities/shared_data.h"
+#include "../test_utilities/truth_masks.h"
 #include "perception/graph_cut_segmenter.h"
 #include "sensor/internal_pcl.h"
 
@@ -55,29 +56,6 @@ std::vector<Frame> OrganizedFrames() {
   return frames;
 }
 
-double Iou(const Image<uint8_t>& mask, const std::vector<uint8_t>& truth) {
-  size_t inter = 0, uni = 0;
-  for (size_t i = 0; i < truth.size(); ++i) {
-    const bool p = mask.vector()[i] != 0, t = truth[i] != 0;
-    inter += p && t;
-    uni += p || t;
-  }
-  return uni ? static_cast<double>(inter) / static_cast<double>(uni) : 1.0;
-}
-
-PixelRect BoxPlus(const std::vector<uint8_t>& truth, int w, int h, int margin) {
-  int x0 = w, y0 = h, x1 = -1, y1 = -1;
-  for (int v = 0; v < h; ++v) {
-    for (int u = 0; u < w; ++u) {
-      if (!truth[static_cast<size_t>(v) * w + u]) continue;
-      x0 = std::min(x0, u), y0 = std::min(y0, v), x1 = std::max(x1, u), y1 = std::max(y1, v);
-    }
-  }
-  x0 = std::max(0, x0 - margin), y0 = std::max(0, y0 - margin);
-  x1 = std::min(w - 1, x1 + margin), y1 = std::min(h - 1, y1 + margin);
-  return {x0, y0, x1 - x0 + 1, y1 - y0 + 1};
-}
-
 TEST(MosdFiguresTest, RectangleOnlyIouPerCueMatchesTheReadme) {
   const std::vector<Frame> frames = OrganizedFrames();
   ASSERT_EQ(frames.size(), 12u) << "../shared/data/mosd-tabletop: 12 organized clouds expected";
@@ -97,12 +75,12 @@ TEST(MosdFiguresTest, RectangleOnlyIouPerCueMatchesTheReadme) {
       for (size_t i = 0; i < truth.size(); ++i) truth[i] = f.labels[i] / 10 == k ? 1 : 0;
       if (std::count(truth.begin(), truth.end(), 1) < 50) continue;
       SegmentationRequest request;
-      request.rect = BoxPlus(truth, w, h, 8);
+      request.rect = testing::TruthBoxPlus(truth, w, h, 8);
       double iou[3];
       for (int m = 0; m < 3; ++m) {
         request.mode = kModes[m];
         SegmentationSession session(f.color, f.depth);
-        iou[m] = Iou(session.Segment(request).mask, truth);
+        iou[m] = testing::TruthIou(session.Segment(request).mask, truth);
         sum[m] += iou[m];
       }
       ++objects;
