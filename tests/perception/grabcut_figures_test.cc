@@ -6,6 +6,7 @@
 // makes the defaults worse than the bounds fails here instead of leaving the README wrong.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -147,14 +148,21 @@ TEST(GrabCutFiguresTest, DefaultsKeepTheReadmeErrorRateAndClicks) {
   EXPECT_LE(noc90, kMeanNoc90AtMost);
 }
 
+// The deferral tests' images: the manifest's first eight (none when the data is missing).
+std::vector<Sample> FirstEight() {
+  const fs::path dir = fs::path(TANDEM_SHARED_DATA_DIR) / "grabcut-msrc";
+  if (!fs::exists(dir / "manifest.csv")) return {};
+  std::vector<Sample> samples = LoadSamples(dir);
+  samples.resize(std::min<size_t>(samples.size(), 8));
+  return samples;
+}
+
 // The page's server answers a refinement before its model iterations and polishes after
 // (defer_refine_model_iterations): polished, every click's mask is the undeferred one, bit for
 // bit, and on real images the answer before the polish does differ now and then.
 TEST(GrabCutFiguresTest, DeferredRefinementsPolishToTheUndeferredMasks) {
-  const fs::path dir = fs::path(TANDEM_SHARED_DATA_DIR) / "grabcut-msrc";
-  ASSERT_TRUE(fs::exists(dir / "manifest.csv")) << dir;
-  const std::vector<Sample> samples = LoadSamples(dir);
-  ASSERT_GE(samples.size(), 8u);
+  const std::vector<Sample> samples = FirstEight();
+  ASSERT_EQ(samples.size(), 8u);
   SegmentationParams deferred;
   deferred.defer_refine_model_iterations = true;
   int clicks = 0, differed = 0;
@@ -189,10 +197,8 @@ TEST(GrabCutFiguresTest, DeferredRefinementsPolishToTheUndeferredMasks) {
 // bit; a caller that never polishes gets the same refinements one request later (the next
 // Segment() runs the pending level first); the early answer is blocky, so it differs.
 TEST(GrabCutFiguresTest, ADeferredFirstMaskPolishesToTheUndeferredOne) {
-  const fs::path dir = fs::path(TANDEM_SHARED_DATA_DIR) / "grabcut-msrc";
-  ASSERT_TRUE(fs::exists(dir / "manifest.csv")) << dir;
-  const std::vector<Sample> samples = LoadSamples(dir);
-  ASSERT_GE(samples.size(), 8u);
+  const std::vector<Sample> samples = FirstEight();
+  ASSERT_EQ(samples.size(), 8u);
   SegmentationParams deferred;
   deferred.defer_refine_model_iterations = true;
   deferred.defer_fine_level = true;
