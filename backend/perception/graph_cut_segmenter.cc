@@ -57,11 +57,10 @@ struct SegmentationSession::State {
   // The strokes rasterised into fine.hard (also after a cancelled refinement).
   std::vector<Stroke> painted;
   // A refinement answered before its model iterations (defer_refine_model_iterations), or a
-  // first mask before its full-resolution level (defer_fine_level: fine_pending, with what
-  // that level needs).
+  // first mask before its full-resolution level (defer_fine_level: fine_pending; that level
+  // is `last`'s, at fine_scale and fine_boundary_scale).
   bool polish_pending = false;
   bool fine_pending = false;
-  SegmentationRequest fine_request;
   double fine_boundary_scale = 1.0;
   int fine_scale = 1;
   PixelRect coarse_graph;  // the coarse level's graph rectangle (full-resolution pixels)
@@ -73,7 +72,7 @@ struct SegmentationSession::State {
   // The model iterations a refinement left (polish_pending), on `fine`.
   Outcome RunPolish(const CancelToken& cancel) {
     if (fine_pending) {
-      const Outcome o = FineLevel(fine_request, fine_boundary_scale, cancel);
+      const Outcome o = FineLevel(last, fine_boundary_scale, cancel);
       if (o != Outcome::kCancelled) polish_pending = fine_pending = false;
       if (o != Outcome::kOk) valid = false;
       return o;
@@ -247,8 +246,7 @@ Outcome SegmentationSession::State::Initialise(const SegmentationRequest& reques
     return o;
   }
   if (params.defer_fine_level) {
-    fine_pending = polish_pending = valid = true;
-    fine_request = request;
+    fine_pending = polish_pending = valid = true;  // `last` becomes `request` when answered
     fine_boundary_scale = boundary_scale;
     return o;
   }
