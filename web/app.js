@@ -128,8 +128,9 @@ const accessNotice = new AccessNotice();
 const views = [
   topBar, accessNotice, live, snapshotView, selectionView, facetView, facetMenu, placeView, robotPanel, jogDialog,
   clearingPanel, estop, orbitView, headControls, status, help, objects, historyView, activity,
-  new ScrollCue('sidebar'), new ScrollCue('main-column'),
 ];
+new ScrollCue('sidebar');
+new ScrollCue('main-column');
 /** @param {AppState} s */
 const render = (s) => { for (const v of views) v.render(s); };
 store.subscribe(render);

@@ -65,7 +65,7 @@ int RunServe(const std::vector<std::string>& argv) {
   sp.web_root = args.GetOr("web-root", "");
   server::HttpServer http(sp);
   server::EventHub events;
-  LiveCameraSource live(workstation, 20.0);
+  LiveCameraSource live(workstation, LiveCameraParams{});
   // The robot: its physics world and job queue (none when replaying recordings, or asked).
   std::unique_ptr<RobotExecutor> executor;
   if (!workstation.replaying() && !args.Has("no-robot")) {

@@ -50,6 +50,10 @@ void ValidateParams(const ServerParams& p) {
     throw std::invalid_argument("ServerParams.port must be in [0, 65535], got " +
                                 std::to_string(p.port));
   }
+  if (p.keep_alive_max_count < 1) {
+    throw std::invalid_argument("ServerParams.keep_alive_max_count must be >= 1, got " +
+                                std::to_string(p.keep_alive_max_count));
+  }
   if (p.max_streams < 1 || p.threads < p.max_streams + 2) {
     throw std::invalid_argument(
         "ServerParams.threads must be >= max_streams + 2 (streams each hold a thread), got "
@@ -380,6 +384,7 @@ void HttpServer::Impl::Configure() {
   svr.set_read_timeout(sec(params.read_timeout), usec(params.read_timeout));
   svr.set_write_timeout(sec(params.write_timeout), usec(params.write_timeout));
   svr.set_keep_alive_timeout(static_cast<time_t>(params.keep_alive_timeout.count()));
+  svr.set_keep_alive_max_count(static_cast<size_t>(params.keep_alive_max_count));
   // One catch-all per method: routing, 404 and 405 are ours, so every answer has our shape.
   const auto route = [this](Method method) {
     return [this, method](const httplib::Request& req, httplib::Response& res) {

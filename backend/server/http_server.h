@@ -34,6 +34,12 @@ struct ServerParams {
   /** Idle keep-alive connections are closed after this long (also bounds Stop()). */
   std::chrono::seconds keep_alive_timeout{2};
   /**
+   * Requests one keep-alive connection may carry before the server closes it. httplib's
+   * default of 5 made every fifth stroke of the page open a new connection (Chromium's socket
+   * pool then adds its own wait); a page sends hundreds in a session.
+   */
+  int keep_alive_max_count = 1000;
+  /**
    * Worker threads. Each open SSE or MJPEG stream holds one, so this must exceed
    * `max_streams` by the number of concurrent ordinary requests wanted.
    */

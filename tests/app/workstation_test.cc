@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "../test_utilities/temp_dir.h"
+#include "app/live_camera_source.h"
 #include "common/image_io.h"
 #include "perception/simulated_operator.h"
 #include "scene/object_generator.h"
@@ -122,6 +123,32 @@ TEST(Workstation, NoisyDepthErrorsMatchTheSensorModel) {
   EXPECT_NEAR(sd, expected, 0.15 * expected) << "measured sd " << sd << " model " << expected;
   EXPECT_LT(std::abs(mean), 0.2 * expected);
   EXPECT_LT(missing, n / 50);  // only speckle dropouts inside a flat face
+}
+
+// The live stream takes at most max_busy_fraction of a core: after a frame that took t, the
+// next one starts no sooner than t * (1 / fraction - 1) later (here 3 t), whatever max_fps.
+TEST(LiveCamera, PacesFramesToItsShareOfACore) {
+  WorkstationParams p;
+  Workstation ws(p);
+  LiveCameraSource live(ws, {.max_fps = 1000.0, .max_busy_fraction = 0.25});
+  using Clock = std::chrono::steady_clock;
+  std::string jpeg;
+  int64_t seq = -1;
+  auto t0 = Clock::now();
+  ASSERT_TRUE(live.NextJpeg(jpeg, seq, std::chrono::milliseconds(60000)));
+  const auto first = Clock::now() - t0;  // the render alone (nothing to wait for)
+  EXPECT_EQ(jpeg.substr(0, 2), "\xff\xd8");
+  t0 = Clock::now();
+  ASSERT_TRUE(live.NextJpeg(jpeg, seq, std::chrono::milliseconds(60000)));
+  const auto second = Clock::now() - t0;  // 3 renders' wait, then a render
+  EXPECT_GE(second, 3 * first) << "first " << first.count() << " ns, second " << second.count();
+  EXPECT_EQ(seq, 1);
+  // A caller that cannot wait that long gets no frame instead of one out of pace.
+  EXPECT_FALSE(live.NextJpeg(jpeg, seq, std::chrono::milliseconds(0)));
+
+  EXPECT_THROW(LiveCameraSource(ws, {.max_busy_fraction = 0.0}), std::invalid_argument);
+  EXPECT_THROW(LiveCameraSource(ws, {.max_busy_fraction = 1.5}), std::invalid_argument);
+  EXPECT_THROW(LiveCameraSource(ws, {.max_fps = 0.0}), std::invalid_argument);
 }
 
 TEST(Workstation, DefaultSceneSnapshotSeesEveryObject) {

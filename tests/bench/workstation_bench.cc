@@ -103,7 +103,8 @@ void ViewRow(int iterations) {
 
 void LiveRow(double seconds) {
   Workstation ws(tandem::app::WorkstationParams{});
-  tandem::app::LiveCameraSource live(ws, 1000.0);  // uncapped: what the stream can sustain
+  tandem::app::LiveCameraSource live(
+      ws, {.max_fps = 1000.0, .max_busy_fraction = 1.0});  // uncapped: what the stream can sustain
   std::string jpeg;
   int64_t seq = -1;
   live.NextJpeg(jpeg, seq, std::chrono::milliseconds(5000));

@@ -107,6 +107,28 @@ async function waitRevision(page, revision) {
 }
 
 /**
+ * As waitRevision, but observed by a MutationObserver on the canvas instead of polling every
+ * animation frame: rAF polling makes the page produce a frame per vsync (2-7 ms of the main
+ * thread each here) and so slows the very latency the 20-stroke test reads.
+ * @param {import('playwright-core').Page} page @param {number} revision
+ */
+async function waitRevisionQuietly(page, revision) {
+  return page.evaluate((r) => new Promise((resolve, reject) => {
+    const c = /** @type {HTMLElement} */ (document.querySelector('#selection-canvas'));
+    const timer = setTimeout(() => { mo.disconnect(); reject(new Error(`revision ${r} not drawn in 30 s`)); }, 30000);
+    const check = () => {
+      if (Number(c.dataset.revision || 0) < r || c.dataset.busy !== 'false') return;
+      mo.disconnect();
+      clearTimeout(timer);
+      resolve({ revision: Number(c.dataset.revision), strokes: Number(c.dataset.strokes), area: Number(c.dataset.area), id: c.dataset.selection ?? '' });
+    };
+    const mo = new MutationObserver(check);
+    mo.observe(c, { attributes: true, attributeFilter: ['data-revision', 'data-busy'] });
+    check();
+  }), revision);
+}
+
+/**
  * waitRevision, then until that revision's answer is settled: a refinement answers first and
  * its polish (the model iteration, SSE "selection_polished") redraws it.
  * @param {import('playwright-core').Page} page @param {number} revision
@@ -269,6 +291,10 @@ test('stroke release to overlay drawn over 20 strokes; fast strokes supersede qu
   const pageMs = [];
   /** @type {number[]} */
   const serverMs = [];
+  /** @type {number[]} */
+  const waitMs = [];
+  /** @type {number[]} */
+  const requestMs = [];
   for (let i = 0; i < 20; i++) {
     const fg = i % 2 === 0;
     await page.keyboard.press(fg ? 'f' : 'b');
@@ -276,17 +302,34 @@ test('stroke release to overlay drawn over 20 strokes; fast strokes supersede qu
     const pts = /** @type {[number, number][]} */ (fg
       ? [[cx - box.width * 0.25, cy - box.height * (0.3 - 0.1 * t)], [cx + box.width * 0.25, cy - box.height * (0.3 - 0.1 * t)]]
       : [[rect.x + 3, rect.y + rect.height * (0.2 + 0.6 * t)], [rect.x + 3, rect.y + rect.height * (0.3 + 0.6 * t)]]);
+    // The waiter is in the page before the gesture, so no test command runs while it is timed.
+    const drawn = waitRevisionQuietly(page, rev + 1);
     await drag(page, pts, { steps: 4 });
-    rev = (await waitRevision(page, rev + 1)).revision;
-    const m = await page.evaluate(() => ({
-      page: Number(document.querySelector('#selection-latency')?.getAttribute('data-ms')),
-      server: Number(document.querySelector('#selection-latency')?.getAttribute('data-server-ms')),
-    }));
+    rev = (await drawn).revision;
+    const m = await page.evaluate(() => {
+      const at = (/** @type {string} */ k) => Number(document.querySelector('#selection-latency')?.getAttribute(k));
+      return { page: at('data-ms'), server: at('data-server-ms'), wait: at('data-wait-ms'), request: at('data-request-ms') };
+    });
     pageMs.push(m.page);
     serverMs.push(m.server);
+    waitMs.push(m.wait);
+    requestMs.push(m.request);
   }
   const fmt = (/** @type {number[]} */ v) => `p50 ${percentile(v, 50).toFixed(1)} ms, p95 ${percentile(v, 95).toFixed(1)} ms, max ${Math.max(...v).toFixed(1)} ms`;
+  // Baseline in the same run: the page's own fetch of the smallest route, idle (what the
+  // browser and the HTTP server add on this machine before any segmentation).
+  const floorMs = await page.evaluate(async () => {
+    const t = [];
+    for (let i = 0; i < 20; i++) {
+      const t0 = performance.now();
+      await (await fetch('/api/v1/version', { credentials: 'same-origin' })).json();
+      t.push(performance.now() - t0);
+    }
+    return t;
+  });
+  console.log(`# baseline, the page's idle fetch of GET /api/v1/version (20): ${fmt(floorMs)}`);
   console.log(`# stroke release -> overlay drawn (${pageMs.length} strokes, 640x480): ${fmt(pageMs)}`);
+  console.log(`# of which waiting to send: ${fmt(waitMs)}; request round trip: ${fmt(requestMs)}`);
   console.log(`# server time of those answers: ${fmt(serverMs)}`);
   assert.ok(pageMs.every((x) => Number.isFinite(x) && x > 0), `latency readout missing: ${pageMs}`);
   await page.screenshot({ path: path.join(shots, '13-selection-20-strokes.png') });

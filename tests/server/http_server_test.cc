@@ -195,20 +195,29 @@ TEST_F(ServerTest, MalformedJsonIs400WithFieldBody) {
 }
 
 // `curl -X POST` without -d sends no Content-Length: the answer says what to send.
-TEST_F(ServerTest, PostWithoutContentLengthIs411SayingWhatToSend) {
+// A TCP connection to 127.0.0.1:port, or -1.
+int Connect(int port) {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  ASSERT_GE(fd, 0);
+  if (fd < 0) return -1;
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<uint16_t>(port_));
+  addr.sin_port = htons(static_cast<uint16_t>(port));
   addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
-  const std::string req = std::string("POST /api/v1/head HTTP/1.1\r\nHost: x\r\n") +
-                          "Authorization: Bearer " + kToken + "\r\nConnection: close\r\n\r\n";
-  ASSERT_EQ(::send(fd, req.data(), req.size(), 0), static_cast<ssize_t>(req.size()));
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+// Sends `request` and reads one answer: its head and the body it announces (the server may
+// keep the connection open). Empty when the connection closed first.
+std::string Exchange(int fd, const std::string& request) {
+  if (::send(fd, request.data(), request.size(), MSG_NOSIGNAL) !=
+      static_cast<ssize_t>(request.size()))
+    return "";
   std::string answer;
   char buf[4096];
-  // Read the head and the body it announces (the server may keep the connection open).
   for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) {
     answer.append(buf, n);
     const size_t head = answer.find("\r\n\r\n");
@@ -216,10 +225,37 @@ TEST_F(ServerTest, PostWithoutContentLengthIs411SayingWhatToSend) {
     if (head == std::string::npos || cl == std::string::npos) continue;
     if (answer.size() >= head + 4 + std::stoul(answer.substr(cl + 16))) break;
   }
+  return answer;
+}
+
+TEST_F(ServerTest, PostWithoutContentLengthIs411SayingWhatToSend) {
+  const int fd = Connect(port_);
+  ASSERT_GE(fd, 0);
+  const std::string answer =
+      Exchange(fd, std::string("POST /api/v1/head HTTP/1.1\r\nHost: x\r\n") +
+                       "Authorization: Bearer " + kToken + "\r\nConnection: close\r\n\r\n");
   ::close(fd);
   EXPECT_EQ(answer.rfind("HTTP/1.1 411", 0), 0u) << answer;
   EXPECT_NE(answer.find("\"length_required\""), std::string::npos) << answer;
   EXPECT_NE(answer.find("\"Content-Length\""), std::string::npos) << answer;
+}
+
+// httplib closes a keep-alive connection after 5 requests by default; a page's strokes then
+// paid a new connection every fifth one. One connection carries a session's worth.
+TEST_F(ServerTest, OneKeepAliveConnectionCarriesManyRequests) {
+  const int fd = Connect(port_);
+  ASSERT_GE(fd, 0);
+  for (int i = 0; i < 20; ++i) {
+    const std::string answer =
+        Exchange(fd, std::string("GET /api/v1/version HTTP/1.1\r\nHost: x\r\n") +
+                         "Authorization: Bearer " + kToken + "\r\n\r\n");
+    ASSERT_EQ(answer.rfind("HTTP/1.1 200", 0), 0u) << "request " << i << ": " << answer;
+    EXPECT_EQ(answer.find("Connection: close"), std::string::npos) << "request " << i;
+  }
+  ::close(fd);
+  ServerParams p = TestParams();
+  p.keep_alive_max_count = 0;
+  EXPECT_THROW(HttpServer{p}, std::invalid_argument);
 }
 
 TEST_F(ServerTest, FieldErrorsNameFieldValueAndRange) {

@@ -75,7 +75,7 @@ class ServedWorkstation {
     server::ServerParams sp;
     sp.token = kToken;
     http_ = std::make_unique<server::HttpServer>(sp);
-    live_ = std::make_unique<LiveCameraSource>(*ws_, 20.0);
+    live_ = std::make_unique<LiveCameraSource>(*ws_, LiveCameraParams{});
     services_ = RegisterApiRoutes(*http_, *ws_, events_, *live_, executor_.get());
     // As `tandem serve` wires it: the activity log and every request recorded.
     RegisterActivityRoutes(*http_, *db_);

@@ -82,13 +82,17 @@ export function createSelectionActions(ctx) {
    * Draws an answer and, for the operator's own gesture, records release -> overlay drawn
    * (render() runs synchronously inside dispatch, so the overlay is drawn when it returns).
    * @param {SelectionAnswer} a @param {number} releasedAt @param {number} revisionBefore
+   * @param {number} sentAt  When its request left. @param {number} answeredAt  When its JSON was read.
    */
-  function drawAnswer(a, releasedAt, revisionBefore) {
+  function drawAnswer(a, releasedAt, revisionBefore, sentAt, answeredAt) {
     // Drawn: this revision is on screen (as answered, or already settled by its polish).
     const drawn = store.get().selection.answer;
     if (!drawn || drawn.id !== a.id || drawn.revision !== a.revision || a.revision === revisionBefore) return;
     const t = a.timing_ms;
-    dispatch({ type: 'selection/latency', pageMs: performance.now() - releasedAt, serverMs: t.total, flowMs: t.flow });
+    dispatch({
+      type: 'selection/latency', pageMs: performance.now() - releasedAt, waitMs: sentAt - releasedAt,
+      requestMs: answeredAt - sentAt, serverMs: t.total, flowMs: t.flow,
+    });
   }
 
   /** @param {import('../protocol/wire.js').PixelRect} rect @param {number} releasedAt */
@@ -100,9 +104,11 @@ export function createSelectionActions(ctx) {
     const mode = store.get().selection.wantedMode;
     const run = (async () => {
       try {
+        const sentAt = performance.now();
         const a = await api.startSelection(snap.id, mode ? { rect, mode } : { rect });
+        const answeredAt = performance.now();
         dispatch({ type: 'selection/started', answer: a, startSeq: seq, polish: polishFor(a) });
-        drawAnswer(a, releasedAt, 0);
+        drawAnswer(a, releasedAt, 0, sentAt, answeredAt);
         log(`selection ${a.id} · ${a.mode} · ${a.area_px} px · ${Math.round(a.timing_ms.total)} ms`, 'ok');
       } catch (e) {
         if (store.get().selection.startSeq === seq) dispatch({ type: 'selection/failed', message: messageOf(e) });
@@ -133,11 +139,13 @@ export function createSelectionActions(ctx) {
     const before = sel.answer?.revision ?? 0;
     dispatch({ type: 'selection/sent', op });
     try {
+      const sentAt = performance.now();
       const a = op.op === 'stroke' ? await api.addStroke(id, op.stroke)
         : op.op === 'mode' ? await api.setSelectionMode(id, op.mode)
           : await api.editSelection(id, op.op);
+      const answeredAt = performance.now();
       dispatch({ type: 'selection/answer', answer: a, polish: polishFor(a) });
-      drawAnswer(a, releasedAt, before);
+      drawAnswer(a, releasedAt, before, sentAt, answeredAt);
     } catch (e) {
       const stale = e instanceof ApiError && e.status === 409;
       if (!stale) {

@@ -30,6 +30,14 @@ import { add, axis, rigidFromPose, scale } from './camera.js';
 
 /** @typedef {'rect' | 'fg' | 'bg'} SelectionTool */
 
+/**
+ * Where the time of one answer went, ms: `pageMs` from the gesture's release to its overlay
+ * drawn, of which `waitMs` before the request left (an earlier request in flight) and
+ * `requestMs` the request's round trip (network, server, JSON); `serverMs` and `flowMs` are
+ * the server's own figures.
+ * @typedef {{ pageMs: number, waitMs: number, requestMs: number, serverMs: number, flowMs: number }} SelectionLatency
+ */
+
 /** One document of the selection: the strokes in effect and the mode. @typedef {{ strokes: Stroke[], mode: SegmentationMode }} SelectionDoc */
 
 /**
@@ -46,7 +54,7 @@ import { add, axis, rigidFromPose, scale } from './camera.js';
  * @property {SegmentationMode | null} wantedMode  The operator's choice before a selection (null: server default).
  * @property {boolean} overlay             Whether mask and fit are drawn.
  * @property {number[]} latencies          Stroke release -> overlay drawn, ms, newest last.
- * @property {{ pageMs: number, serverMs: number, flowMs: number } | null} last  Of the newest answer drawn.
+ * @property {SelectionLatency | null} last  Of the newest answer drawn.
  * @property {string | null} error
  * @property {number} startSeq             Counts rectangles, so a slow older start is ignored.
  * @property {SelectionFitEvent | null} earlyFit  A fit for a revision not answered yet.
@@ -91,7 +99,7 @@ export const INITIAL_SELECTION = {
  *   | { type: 'selection/polished', answer: SelectionAnswer }
  *   | { type: 'selection/settled' }
  *   | { type: 'selection/failed', message: string }
- *   | { type: 'selection/latency', pageMs: number, serverMs: number, flowMs: number }
+ *   | ({ type: 'selection/latency' } & SelectionLatency)
  *   | { type: 'selection/tool', tool: SelectionTool }
  *   | { type: 'selection/brush', brushPx: number }
  *   | { type: 'selection/wanted-mode', mode: SegmentationMode }
@@ -252,7 +260,7 @@ export function reduceSelection(s, a) {
     case 'selection/failed': return { ...s, error: a.message };
     case 'selection/latency':
       return {
-        ...s, last: { pageMs: a.pageMs, serverMs: a.serverMs, flowMs: a.flowMs },
+        ...s, last: { pageMs: a.pageMs, waitMs: a.waitMs, requestMs: a.requestMs, serverMs: a.serverMs, flowMs: a.flowMs },
         latencies: [...s.latencies, a.pageMs].slice(-LATENCY_SAMPLES),
       };
     case 'selection/tool': return { ...s, tool: a.tool };

@@ -31,6 +31,31 @@ export function formatDeg(rad) {
   return `${d >= 0 ? '+' : '−'}${Math.abs(d).toFixed(1)}°`;
 }
 
+/** Client sizes kept by one ResizeObserver (created before any view's, so it runs first). */
+/** @type {WeakMap<Element, { width: number, height: number }>} */
+const sizes = new WeakMap();
+const sizeObserver = new ResizeObserver((entries) => {
+  // Layout is clean inside the callback: these reads cost nothing.
+  for (const e of entries) sizes.set(e.target, { width: e.target.clientWidth, height: e.target.clientHeight });
+});
+
+/**
+ * An element's clientWidth and clientHeight, CSS px, without forcing a layout: only the first
+ * call measures, a ResizeObserver keeps it current after that. Views draw after other views
+ * have written to the DOM, where reading clientWidth would lay the page out again (about
+ * 1-4 ms each, several times per stroke).
+ * @param {Element} el
+ */
+export function clientSize(el) {
+  let s = sizes.get(el);
+  if (!s) {
+    s = { width: el.clientWidth, height: el.clientHeight };
+    sizes.set(el, s);
+    sizeObserver.observe(el);
+  }
+  return s;
+}
+
 /**
  * Sizes an overlay canvas to its box at the device pixel ratio (at most 2), resets its
  * transform and clears it. Returns null when it has no 2D context.
@@ -39,7 +64,8 @@ export function formatDeg(rad) {
  */
 export function clearOverlay(c) {
   const dpr = Math.min(2, window.devicePixelRatio || 1);
-  const w = Math.round(c.clientWidth * dpr), h = Math.round(c.clientHeight * dpr);
+  const box = clientSize(c);
+  const w = Math.round(box.width * dpr), h = Math.round(box.height * dpr);
   if (c.width !== w || c.height !== h) { c.width = w; c.height = h; }
   const ctx = c.getContext('2d');
   if (!ctx) return null;

@@ -10,7 +10,7 @@
  */
 import { containFit } from '../state/camera.js';
 import { LONG_PRESS_MS, LONG_PRESS_SLOP_PX, actionable, facetAtPixel, facetById, facetLine, isShown, labelsFromRgba, setFor } from '../state/facets.js';
-import { byId, clearOverlay } from './dom.js';
+import { byId, clearOverlay, clientSize } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 /** @typedef {import('../protocol/wire.js').FacetSet} FacetSet */
@@ -286,7 +286,7 @@ export class FacetView {
     c.dataset.facetsId = set?.id ?? '';
     c.dataset.drawn = '';
     if (!s || !s.facets.on || !s.snapshot) return;
-    const f = containFit(c.clientWidth, c.clientHeight, s.snapshot.width, s.snapshot.height);
+    const f = containFit(clientSize(c).width, clientSize(c).height, s.snapshot.width, s.snapshot.height);
     const k = f.scale * dpr;
     ctx.setTransform(k, 0, 0, k, f.x * dpr, f.y * dpr);
     const px = 1 / f.scale;

@@ -14,7 +14,7 @@ import { fitMarkers } from '../state/selection.js';
 import { focusJob, isTerminal, shownPlace } from '../state/robot.js';
 import { setFor } from '../state/facets.js';
 import { parsePcd } from '../state/pcd.js';
-import { byId } from './dom.js';
+import { byId, clientSize } from './dom.js';
 import { drawMarkers } from './selection_view.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
@@ -185,9 +185,8 @@ export class OrbitView {
 
   /** Pixel size to request: the canvas's CSS size times the device pixel ratio (max 2). */
   requestSize() {
-    const r = this.area.getBoundingClientRect();
     const dpr = Math.min(2, window.devicePixelRatio || 1);
-    const w = Math.max(160, Math.min(1280, Math.round(r.width * dpr)));
+    const w = Math.max(160, Math.min(1280, Math.round(clientSize(this.area).width * dpr)));
     return { w, h: Math.round((w * 3) / 4) };
   }
 
@@ -228,7 +227,7 @@ export class OrbitView {
     c.dataset.cloud = '0';
     if (!this.painted || !this.target) return;
     const cam = orbitCamera(this.painted.target_m ?? this.target, this.painted, w, h);
-    const cssPx = w / Math.max(1, this.canvas.clientWidth);
+    const cssPx = w / Math.max(1, clientSize(this.canvas).width);
     /** @param {Vec3} p @returns {[number, number] | null} */
     const toCanvas = (p) => {
       const uv = orbitProject(cam, p);

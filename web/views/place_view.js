@@ -7,7 +7,7 @@
  */
 import { containFit, project, rigidFromPose } from '../state/camera.js';
 import { awaitingJob, shownPlace } from '../state/robot.js';
-import { byId, clearOverlay } from './dom.js';
+import { byId, clearOverlay, clientSize } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 /** @typedef {import('../state/camera.js').Vec3} Vec3 */
@@ -59,7 +59,7 @@ export class PlaceView {
     c.dataset.marks = '0';
     if (!s || !snap || !snap.intrinsics || !snap.X_WC || !table?.center_m) return;
     const cam = { K: { width: snap.width, height: snap.height, ...snap.intrinsics }, X_WC: rigidFromPose(snap.X_WC) };
-    const f = containFit(c.clientWidth, c.clientHeight, snap.width, snap.height);
+    const f = containFit(clientSize(c).width, clientSize(c).height, snap.width, snap.height);
     const k = f.scale * dpr;
     ctx.setTransform(k, 0, 0, k, f.x * dpr, f.y * dpr);
     const px = 1 / f.scale;

@@ -2,7 +2,8 @@
 /**
  * @file A cue at the bottom of a scrolling column (issue 9, item 3): while panels lie below
  * the visible part it says which ("▾ Head, Objects"); a click or tap scrolls to the first.
- * Hidden when everything is in view or the column does not scroll.
+ * Hidden when everything is in view or the column does not scroll. Drives itself (scroll and
+ * resize observers), so it is not one of the views rendered per state change.
  */
 import { byId } from './dom.js';
 
@@ -15,13 +16,13 @@ export class ScrollCue {
     this.first = null;
     this.cue.addEventListener('click', () => this.first?.scrollIntoView({ block: 'start', behavior: 'smooth' }));
     this.box.addEventListener('scroll', () => this.update(), { passive: true });
-    window.addEventListener('resize', () => this.update());
-    new ResizeObserver(() => this.update()).observe(this.box);
-  }
-
-  /** After every state change: panels may have appeared or grown. */
-  render() {
-    this.update();
+    // Panels appear, hide and grow with the state: each such change resizes a panel or the
+    // column, and a ResizeObserver reports it after layout, where reading boxes is free.
+    // (Measuring on every render instead forced a layout per state change: ~1-2 ms, several
+    // times per stroke.)
+    const observer = new ResizeObserver(() => this.update());
+    observer.observe(this.box);
+    for (const el of this.box.querySelectorAll(':scope > section.panel')) observer.observe(el);
   }
 
   /** Recomputes what lies below the fold (cheap: a few bounding boxes). */

@@ -9,7 +9,7 @@
  */
 import { containFit, project, rigidFromPose } from '../state/camera.js';
 import { BRUSH_LIMITS_PX, currentDoc, canRedo, canUndo, fitMarkers, percentile, shownMode } from '../state/selection.js';
-import { byId, clearOverlay } from './dom.js';
+import { byId, clearOverlay, clientSize } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 /** @typedef {import('../state/selection.js').SelectionState} SelectionState */
@@ -174,7 +174,8 @@ export class SelectionView {
       } else if (!cancelled && d.kind === 'stroke') {
         this.cb.onStroke(d.stroke, releasedAt);
       }
-      this.draw();
+      // The drag's preview goes in the next frame (a gesture's dispatch has drawn already).
+      this.scheduleDraw();
     };
     c.addEventListener('pointerup', (e) => finish(e, false));
     c.addEventListener('pointercancel', (e) => finish(e, true));
@@ -236,7 +237,11 @@ export class SelectionView {
         (n >= 5 ? ` · p95 ${Math.round(p95)} ms` : '');
       this.latency.dataset.ms = last.pageMs.toFixed(1);
       this.latency.dataset.serverMs = last.serverMs.toFixed(1);
-      this.latency.title = `Release of the last stroke to its overlay drawn: ${last.pageMs.toFixed(1)} ms; ` +
+      this.latency.dataset.waitMs = last.waitMs.toFixed(1);
+      this.latency.dataset.requestMs = last.requestMs.toFixed(1);
+      this.latency.title = `Release of the last stroke to its overlay drawn: ${last.pageMs.toFixed(1)} ms ` +
+        `(waiting to send ${last.waitMs.toFixed(1)} ms, request ${last.requestMs.toFixed(1)} ms, ` +
+        `drawing ${(last.pageMs - last.waitMs - last.requestMs).toFixed(1)} ms); ` +
         `the server's own time ${last.serverMs.toFixed(1)} ms (max-flow ${last.flowMs.toFixed(1)} ms)` +
         (n ? `; 95th percentile of the last ${n}: ${p95.toFixed(1)} ms` : '');
     } else {
@@ -272,8 +277,9 @@ export class SelectionView {
     if (!layer) return;
     const { ctx, dpr } = layer;
     const s = this.state;
-    const p = this.placement();
-    if (!s || !p || !s.snapshot) return;
+    if (!s || !s.snapshot) return;
+    const box = clientSize(c);
+    const p = containFit(box.width, box.height, s.snapshot.width, s.snapshot.height);
     const k = p.scale * dpr;
     // Image pixel-edge coordinates from here on; `px` is one CSS pixel in them.
     ctx.setTransform(k, 0, 0, k, p.x * dpr, p.y * dpr);
