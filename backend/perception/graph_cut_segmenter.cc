@@ -219,14 +219,15 @@ Outcome SegmentationSession::State::Initialise(const SegmentationRequest& reques
   region = internal::ComputeRegion(color, request, fine_scale);
   painted = request.strokes;
   GraphLevel* first = scale > fine_scale ? &coarse : &fine;
-  coarse_graph = internal::ComputeRegion(color, request, scale).graph;
+  const internal::GraphRegion first_region =
+      scale > fine_scale ? internal::ComputeRegion(color, request, scale) : region;
+  coarse_graph = first_region.graph;
   // Color + range starts from range's first labels (params.color_range_starts_with_range).
   const bool rf =
       params.color_range_starts_with_range && request.mode == SegmentationMode::kColorRange;
   SegmentationRequest first_request = request;
   if (rf) first_request.mode = SegmentationMode::kRange;
-  PrepareLevel(first_request, internal::ComputeRegion(color, request, scale), scale, boundary_scale,
-               first);
+  PrepareLevel(first_request, first_region, scale, boundary_scale, first);
   if (plane.valid) internal::StartWithoutSupport(first);
   const auto t0 = Clock::now();
   internal::InitModels(params, range, first, &models);
