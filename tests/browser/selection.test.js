@@ -96,23 +96,15 @@ async function drag(page, points, o = {}) {
   await page.mouse.up({ button: o.button ?? 'left' });
 }
 
-/** @param {import('playwright-core').Page} page @param {number} revision */
-async function waitRevision(page, revision) {
-  await page.waitForFunction((r) => Number(document.querySelector('#selection-canvas')?.getAttribute('data-revision') || 0) >= r &&
-    document.querySelector('#selection-canvas')?.getAttribute('data-busy') === 'false', revision, { timeout: 30000 });
-  return page.evaluate(() => {
-    const c = /** @type {HTMLElement} */ (document.querySelector('#selection-canvas'));
-    return { revision: Number(c.dataset.revision), strokes: Number(c.dataset.strokes), area: Number(c.dataset.area), id: c.dataset.selection ?? '' };
-  });
-}
-
 /**
- * As waitRevision, but observed by a MutationObserver on the canvas instead of polling every
- * animation frame: rAF polling makes the page produce a frame per vsync (2-7 ms of the main
- * thread each here) and so slows the very latency the 20-stroke test reads.
+ * Waits until the selection layer shows `revision` (or a newer one) and nothing is in flight;
+ * answers its data attributes. Observed by a MutationObserver on the canvas, not by polling
+ * every animation frame: rAF polling makes the page produce a frame per vsync (2-7 ms of the
+ * main thread each here) and so slowed the very latency the 20-stroke test reads. Call it
+ * before a gesture to have the waiter in the page while the gesture is timed.
  * @param {import('playwright-core').Page} page @param {number} revision
  */
-async function waitRevisionQuietly(page, revision) {
+async function waitRevision(page, revision) {
   return page.evaluate((r) => new Promise((resolve, reject) => {
     const c = /** @type {HTMLElement} */ (document.querySelector('#selection-canvas'));
     const timer = setTimeout(() => { mo.disconnect(); reject(new Error(`revision ${r} not drawn in 30 s`)); }, 30000);
@@ -303,7 +295,7 @@ test('stroke release to overlay drawn over 20 strokes; fast strokes supersede qu
       ? [[cx - box.width * 0.25, cy - box.height * (0.3 - 0.1 * t)], [cx + box.width * 0.25, cy - box.height * (0.3 - 0.1 * t)]]
       : [[rect.x + 3, rect.y + rect.height * (0.2 + 0.6 * t)], [rect.x + 3, rect.y + rect.height * (0.3 + 0.6 * t)]]);
     // The waiter is in the page before the gesture, so no test command runs while it is timed.
-    const drawn = waitRevisionQuietly(page, rev + 1);
+    const drawn = waitRevision(page, rev + 1);
     await drag(page, pts, { steps: 4 });
     rev = (await drawn).revision;
     const m = await page.evaluate(() => {

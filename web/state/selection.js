@@ -258,11 +258,10 @@ export function reduceSelection(s, a) {
     case 'selection/polished': return takePolish(s, a.answer);
     case 'selection/settled': return { ...s, inFlight: Math.max(0, s.inFlight - 1) };
     case 'selection/failed': return { ...s, error: a.message };
-    case 'selection/latency':
-      return {
-        ...s, last: { pageMs: a.pageMs, waitMs: a.waitMs, requestMs: a.requestMs, serverMs: a.serverMs, flowMs: a.flowMs },
-        latencies: [...s.latencies, a.pageMs].slice(-LATENCY_SAMPLES),
-      };
+    case 'selection/latency': {
+      const { type: _, ...last } = a;
+      return { ...s, last, latencies: [...s.latencies, a.pageMs].slice(-LATENCY_SAMPLES) };
+    }
     case 'selection/tool': return { ...s, tool: a.tool };
     case 'selection/brush': {
       const [lo, hi] = BRUSH_LIMITS_PX;
