@@ -4,7 +4,7 @@
  * token, or with one the server rejects. Instead of broken images and buttons that do
  * nothing, it says what to do; `body[data-access]` hides the workspace meanwhile.
  */
-import { byId } from './dom.js';
+import { byId, assign } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 
@@ -17,7 +17,7 @@ export class AccessNotice {
   render(s) {
     const denied = s.connection.kind === 'unauthorized';
     const state = denied ? 'denied' : s.connection.kind === 'connected' ? 'ok' : 'pending';
-    if (document.body.dataset.access !== state) document.body.dataset.access = state;
-    this.root.hidden = !denied;
+    if (document.body.dataset.access !== state) assign(document.body.dataset, 'access', state);
+    assign(this.root, 'hidden', !denied);
   }
 }

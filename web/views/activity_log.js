@@ -1,6 +1,6 @@
 // @ts-check
 /** @file The activity log: what happened, newest at the bottom, kept scrolled to the end. */
-import { byId, make } from './dom.js';
+import { byId, make, assign } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 
@@ -18,7 +18,7 @@ export class ActivityLog {
     const stick = this.root.scrollTop + this.root.clientHeight >= this.root.scrollHeight - 4;
     this.root.replaceChildren(...s.log.map((e) => {
       const li = make('li');
-      li.dataset.tone = e.tone;
+      assign(li.dataset, 'tone', e.tone);
       li.append(make('time', '', new Date(e.time_ms).toLocaleTimeString([], { hour12: false })), make('span', '', e.text));
       return li;
     }));

@@ -5,7 +5,7 @@
  * each action's row (facet, action, object, status, time) as the server reports it.
  */
 import { clearingRunning, clearingSummary } from '../state/clearing.js';
-import { byId, make } from './dom.js';
+import { byId, make, assign } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 /** @typedef {import('../protocol/wire.js').ClearingRecord} ClearingRecord */
@@ -32,24 +32,24 @@ export class ClearingPanel {
     const doc = c.doc;
     const running = clearingRunning(c);
     const state = doc?.state ?? 'idle';
-    this.root.dataset.state = state;
-    this.badge.dataset.state = state === 'running' ? 'running' : state === 'done' ? 'idle' : 'off';
-    this.badge.textContent = state;
+    assign(this.root.dataset, 'state', state);
+    assign(this.badge.dataset, 'state', state === 'running' ? 'running' : state === 'done' ? 'idle' : 'off');
+    assign(this.badge, 'textContent', state);
     const off = !s.robot.available ? 'This server runs no robot jobs'
       : s.robot.estop.engaged ? 'The e-stop is engaged: release it first (Ctrl Shift E)' : '';
-    this.start.disabled = running || c.busy || off !== '';
-    this.start.title = off || 'Clear the table: the robot takes snapshots, finds facets and acts until none remain (Q)';
-    this.stop.disabled = !running || c.busy;
+    assign(this.start, 'disabled', running || c.busy || off !== '');
+    assign(this.start, 'title', off || 'Clear the table: the robot takes snapshots, finds facets and acts until none remain (Q)');
+    assign(this.stop, 'disabled', !running || c.busy);
     const actions = doc?.actions ?? [];
     const sum = clearingSummary(actions);
     const left = doc && doc.remaining_facets >= 0 ? ` · ${doc.remaining_facets} facet${doc.remaining_facets === 1 ? '' : 's'} left` : '';
     const why = doc?.message && state !== 'running' ? ` · ${doc.message}` : '';
-    this.summary.textContent = doc && (doc.state !== 'idle' || actions.length)
+    assign(this.summary, 'textContent', doc && (doc.state !== 'idle' || actions.length)
       ? `${sum.count} action${sum.count === 1 ? '' : 's'} · ${sum.ok} succeeded${sum.count ? ` · mean ${sum.meanS.toFixed(1)} s` : ''}${left}${why}`
-      : 'The robot clears the table by itself: snapshot, facets, the best action, again.';
-    this.summary.title = this.summary.textContent;
-    this.error.hidden = !c.error;
-    this.error.textContent = c.error ?? '';
+      : 'The robot clears the table by itself: snapshot, facets, the best action, again.');
+    assign(this.summary, 'title', this.summary.textContent);
+    assign(this.error, 'hidden', !c.error);
+    assign(this.error, 'textContent', c.error ?? '');
     this.renderRows(actions);
   }
 
@@ -67,11 +67,11 @@ export class ClearingPanel {
     }
     this.rows.replaceChildren(...[...actions].reverse().map((a) => {
       const tr = make('tr');
-      tr.dataset.n = String(a.n);
-      tr.dataset.status = a.status;
+      assign(tr.dataset, 'n', String(a.n));
+      assign(tr.dataset, 'status', a.status);
       const cells = [String(a.n), `${a.facet}`, a.action, (a.object || '—').replaceAll('_', ' '), a.status.replaceAll('_', ' '), `${a.time_s.toFixed(1)} s`];
       tr.append(...cells.map((t, i) => make('td', i === 4 ? 'st-cell' : i === 0 || i === 5 ? 'mono' : '', t)));
-      tr.title = `${a.facets_id} facet ${a.facet}${a.job_id ? ` · ${a.job_id}` : ''}${a.reason ? ` · ${a.reason}` : ''}`;
+      assign(tr, 'title', `${a.facets_id} facet ${a.facet}${a.job_id ? ` · ${a.job_id}` : ''}${a.reason ? ` · ${a.reason}` : ''}`);
       return tr;
     }));
   }

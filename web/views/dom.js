@@ -73,3 +73,20 @@ export function clearOverlay(c) {
   ctx.clearRect(0, 0, w, h);
   return { ctx, w, h, dpr };
 }
+
+/**
+ * `target[key] = value`, only when it differs. Chromium invalidates style (and, for text,
+ * layout) on every write, even of the value already there, and every view renders on every
+ * state change: a render that changes nothing must leave the DOM untouched, or each one costs
+ * the next frame a full style recalculation and layout.
+ * @template {object} T @template {keyof T} K
+ * @param {T} target @param {K} key @param {T[K]} value
+ */
+export function assign(target, key, value) {
+  if (target[key] !== value) target[key] = value;
+}
+
+/** `el.setAttribute(name, value)`, only when it differs (see `assign`). @param {Element} el @param {string} name @param {string} value */
+export function setAttr(el, name, value) {
+  if (el.getAttribute(name) !== value) el.setAttribute(name, value);
+}

@@ -3,7 +3,7 @@
  * @file The E-STOP in the top bar: always visible, red, bound to Pause and Esc; shows the
  * engaged state as the server reports it (SSE "estop") and offers Release while engaged.
  */
-import { byId } from './dom.js';
+import { byId, assign } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 
@@ -23,12 +23,12 @@ export class EStopButton {
   render(s) {
     const r = s.robot;
     const engaged = r.estop.engaged;
-    this.button.dataset.engaged = String(engaged);
-    this.button.disabled = !r.available;
-    this.label.textContent = engaged ? 'E-STOPPED' : 'E-STOP';
-    this.button.title = !r.available ? 'This server runs no robot jobs'
+    assign(this.button.dataset, 'engaged', String(engaged));
+    assign(this.button, 'disabled', !r.available);
+    assign(this.label, 'textContent', engaged ? 'E-STOPPED' : 'E-STOP');
+    assign(this.button, 'title', !r.available ? 'This server runs no robot jobs'
       : engaged ? `Engaged${r.estop.reason ? `: ${r.estop.reason}` : ''}. New jobs are refused until you release it.`
-        : 'Stop the robot now (Pause or Esc)';
-    this.release.hidden = !engaged;
+        : 'Stop the robot now (Pause or Esc)');
+    assign(this.release, 'hidden', !engaged);
   }
 }

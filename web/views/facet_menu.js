@@ -9,7 +9,7 @@
  */
 import { containFit } from '../state/camera.js';
 import { ACTION_KINDS, facetById, facetLine, facetMenuItems, setFor } from '../state/facets.js';
-import { byId, make } from './dom.js';
+import { byId, make, assign } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 /** @typedef {import('../state/facets.js').FacetMenu} FacetMenu */
@@ -77,9 +77,9 @@ export class FacetMenuView {
     if (!m || !s.snapshot || s.snapshot.id !== m.snapshotId) {
       // Focus inside the closing menu goes back to the facet layer (the keys keep working).
       const hadFocus = wasOpen && this.root.contains(document.activeElement);
-      this.root.hidden = true;
+      assign(this.root, 'hidden', true);
       this.root.replaceChildren();
-      this.root.dataset.facet = '';
+      assign(this.root.dataset, 'facet', '');
       if (hadFocus) this.canvas.focus();
       return;
     }
@@ -101,9 +101,9 @@ export class FacetMenuView {
     children.push(make('div', 'menu-sep', `Act here · pixel ${u}, ${v}`));
     for (const kind of ACTION_KINDS) children.push(this.item('pixel', kind, `Act here: ${kind}`, blocked, false));
     this.root.replaceChildren(...children);
-    this.root.dataset.facet = facet ? String(facet.id) : '';
-    this.root.dataset.pixel = `${u},${v}`;
-    this.root.hidden = false;
+    assign(this.root.dataset, 'facet', facet ? String(facet.id) : '');
+    assign(this.root.dataset, 'pixel', `${u},${v}`);
+    assign(this.root, 'hidden', false);
     this.place(s, m);
     if (!wasOpen) {
       const first = this.items()[0];
@@ -121,16 +121,16 @@ export class FacetMenuView {
     const b = make('button', 'menu-item');
     b.type = 'button';
     b.setAttribute('role', 'menuitem');
-    b.dataset.target = target;
-    b.dataset.action = kind;
-    b.dataset.feasible = String(!infeasible);
-    b.disabled = reason !== '';
+    assign(b.dataset, 'target', target);
+    assign(b.dataset, 'action', kind);
+    assign(b.dataset, 'feasible', String(!infeasible));
+    assign(b, 'disabled', reason !== '');
     b.append(make('span', 'menu-label', label));
     if (reason) {
       const why = make('span', 'menu-why', reason);
       b.append(why);
-      b.dataset.reason = reason;
-      b.title = reason;
+      assign(b.dataset, 'reason', reason);
+      assign(b, 'title', reason);
     }
     b.addEventListener('click', () => this.cb.onChoose(target, kind));
     return b;
@@ -146,7 +146,7 @@ export class FacetMenuView {
     const w = this.root.offsetWidth, h = this.root.offsetHeight;
     const left = x + 6 + w > area.width ? Math.max(0, x - 6 - w) : x + 6;
     const top = Math.max(0, Math.min(area.height - h, y + 6));
-    this.root.style.left = `${left}px`;
-    this.root.style.top = `${top}px`;
+    assign(this.root.style, 'left', `${left}px`);
+    assign(this.root.style, 'top', `${top}px`);
   }
 }

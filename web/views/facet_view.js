@@ -10,7 +10,7 @@
  */
 import { containFit } from '../state/camera.js';
 import { LONG_PRESS_MS, LONG_PRESS_SLOP_PX, actionable, facetAtPixel, facetById, facetLine, isShown, labelsFromRgba, setFor } from '../state/facets.js';
-import { byId, clearOverlay, clientSize } from './dom.js';
+import { byId, clearOverlay, clientSize, assign, setAttr } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 /** @typedef {import('../protocol/wire.js').FacetSet} FacetSet */
@@ -168,13 +168,13 @@ export class FacetView {
     this.state = s;
     const f = s.facets;
     const set = this.set();
-    this.area.dataset.facets = f.on ? 'on' : 'off';
+    assign(this.area.dataset, 'facets', f.on ? 'on' : 'off');
     this.canvas.classList.toggle('active', f.on);
-    this.canvas.hidden = !f.on;
-    this.button.setAttribute('aria-pressed', String(f.on));
-    this.button.disabled = !s.snapshot;
-    this.tools.hidden = !f.on;
-    this.selTools.hidden = f.on;
+    assign(this.canvas, 'hidden', !f.on);
+    setAttr(this.button, 'aria-pressed', String(f.on));
+    assign(this.button, 'disabled', !s.snapshot);
+    assign(this.tools, 'hidden', !f.on);
+    assign(this.selTools, 'hidden', f.on);
     this.renderTools(s, set);
     if (set && this.image.id !== set.id) void this.load(set);
     const from = [f.on, set, f.hover, f.selected, f.supportPoints, s.snapshot, this.image, f.showAll];
@@ -189,27 +189,27 @@ export class FacetView {
     const f = s.facets;
     const list = actionable(set, f.showAll);
     const hidden = actionable(set).length - actionable(set, false).length;
-    this.count.textContent = set ? `${list.length} facet${list.length === 1 ? '' : 's'}${hidden && !f.showAll ? ` (+${hidden} hidden)` : ''} · ${Math.round(set.timings_ms.total ?? 0)} ms · support ${set.support.source}` : '';
-    this.allBtn.setAttribute('aria-pressed', String(f.showAll));
-    this.allBtn.disabled = !set || hidden === 0;
-    this.allBtn.title = hidden ? `${f.showAll ? 'Hide' : 'Show'} the ${hidden} facet${hidden === 1 ? '' : 's'} off the support or out of reach (wall, floor, table edge) (Y)` : 'Every facet lies in the work area (Y)';
-    this.actNow.checked = s.actNow;
-    this.count.title = set ? `${set.id}: ${Object.entries(set.timings_ms).map(([k, v]) => `${k} ${v.toFixed(1)} ms`).join(', ')}` : '';
+    assign(this.count, 'textContent', set ? `${list.length} facet${list.length === 1 ? '' : 's'}${hidden && !f.showAll ? ` (+${hidden} hidden)` : ''} · ${Math.round(set.timings_ms.total ?? 0)} ms · support ${set.support.source}` : '');
+    setAttr(this.allBtn, 'aria-pressed', String(f.showAll));
+    assign(this.allBtn, 'disabled', !set || hidden === 0);
+    assign(this.allBtn, 'title', hidden ? `${f.showAll ? 'Hide' : 'Show'} the ${hidden} facet${hidden === 1 ? '' : 's'} off the support or out of reach (wall, floor, table edge) (Y)` : 'Every facet lies in the work area (Y)');
+    assign(this.actNow, 'checked', s.actNow);
+    assign(this.count, 'title', set ? `${set.id}: ${Object.entries(set.timings_ms).map(([k, v]) => `${k} ${v.toFixed(1)} ms`).join(', ')}` : '');
     const shown = facetById(set, f.hover ?? f.selected);
     const busy = f.computing !== null && f.computing === s.snapshot?.id;
-    this.info.dataset.tone = f.error ? 'bad' : '';
-    this.info.textContent = f.error ? f.error
+    assign(this.info.dataset, 'tone', f.error ? 'bad' : '');
+    assign(this.info, 'textContent', f.error ? f.error
       : busy ? 'computing facets…'
         : f.acting ? `${f.acting}…`
           : shown ? `${facetLine(shown)} · ${shown.actions.filter((a) => a.feasible).map((a) => a.kind).join(', ') || 'no action'}`
             : set ? (list.length ? 'right-click (long-press) a facet or any pixel for actions' : 'no facets found: right-click to act here')
-              : s.snapshot ? '' : 'take a snapshot first';
+              : s.snapshot ? '' : 'take a snapshot first');
     const n = f.supportSnapshotId === s.snapshot?.id ? f.supportPoints.length : 0;
-    this.supportBtn.setAttribute('aria-pressed', String(f.markingSupport));
-    this.supportBtn.disabled = !s.snapshot;
-    this.supportOut.textContent = f.markingSupport ? `click point ${n + 1} of 3` : n === 3 ? 'operator plane' : n ? `${n}/3` : set ? set.support.source : '';
-    this.supportClear.disabled = n === 0 && set?.support.source !== 'operator';
-    this.canvas.dataset.support = String(n);
+    setAttr(this.supportBtn, 'aria-pressed', String(f.markingSupport));
+    assign(this.supportBtn, 'disabled', !s.snapshot);
+    assign(this.supportOut, 'textContent', f.markingSupport ? `click point ${n + 1} of 3` : n === 3 ? 'operator plane' : n ? `${n}/3` : set ? set.support.source : '');
+    assign(this.supportClear, 'disabled', n === 0 && set?.support.source !== 'operator');
+    assign(this.canvas.dataset, 'support', String(n));
   }
 
   /**
@@ -283,8 +283,8 @@ export class FacetView {
     const { ctx, dpr } = layer;
     const s = this.state;
     const set = this.set();
-    c.dataset.facetsId = set?.id ?? '';
-    c.dataset.drawn = '';
+    assign(c.dataset, 'facetsId', set?.id ?? '');
+    assign(c.dataset, 'drawn', '');
     if (!s || !s.facets.on || !s.snapshot) return;
     const f = containFit(clientSize(c).width, clientSize(c).height, s.snapshot.width, s.snapshot.height);
     const k = f.scale * dpr;
@@ -298,10 +298,10 @@ export class FacetView {
       if (selected !== null) this.drawHighlight(ctx, set, selected, 'selected', px);
       if (hover !== null && hover !== selected) this.drawHighlight(ctx, set, hover, 'hover', px);
       for (const facet of actionable(set, s.facets.showAll)) this.drawMarks(ctx, facet, px, facet.id === selected || facet.id === hover);
-      c.dataset.drawn = this.image.id === set.id && (this.image.bitmap || this.image.failed) ? set.id : '';
+      assign(c.dataset, 'drawn', this.image.id === set.id && (this.image.bitmap || this.image.failed) ? set.id : '');
     }
-    c.dataset.hover = String(s.facets.hover ?? '');
-    c.dataset.selected = String(s.facets.selected ?? '');
+    assign(c.dataset, 'hover', String(s.facets.hover ?? ''));
+    assign(c.dataset, 'selected', String(s.facets.selected ?? ''));
     if (s.facets.supportSnapshotId === s.snapshot.id) this.drawSupport(ctx, s.facets.supportPoints, px);
   }
 

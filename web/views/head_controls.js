@@ -4,7 +4,7 @@
  * follows the finger); the command goes to the server through a latest-wins queue and the
  * confirmed state comes back in its answer and on the event stream.
  */
-import { byId, formatDeg } from './dom.js';
+import { byId, formatDeg, assign } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 
@@ -33,23 +33,23 @@ export class HeadControls {
   render(s) {
     const h = s.head;
     const disabled = h === null;
-    this.pan.disabled = disabled;
-    this.tilt.disabled = disabled;
-    this.error.hidden = !s.headError;
-    this.error.textContent = s.headError ?? '';
+    assign(this.pan, 'disabled', disabled);
+    assign(this.tilt, 'disabled', disabled);
+    assign(this.error, 'hidden', !s.headError);
+    assign(this.error, 'textContent', s.headError ?? '');
     if (!h) return;
     const t = s.headTarget ?? h;
     this.sync(this.pan, h.pan_limits_rad, t.pan_rad);
     this.sync(this.tilt, h.tilt_limits_rad, t.tilt_rad);
     const pending = s.headTarget ? ' …' : '';
-    this.panOut.value = formatDeg(t.pan_rad) + pending;
-    this.tiltOut.value = formatDeg(t.tilt_rad) + pending;
+    assign(this.panOut, 'value', formatDeg(t.pan_rad) + pending);
+    assign(this.tiltOut, 'value', formatDeg(t.tilt_rad) + pending);
   }
 
   /** @param {HTMLInputElement} slider @param {[number, number]} limits @param {number} value */
   sync(slider, limits, value) {
-    slider.min = String(limits[0]);
-    slider.max = String(limits[1]);
-    if (Math.abs(Number(slider.value) - value) > 1e-4) slider.value = String(value);
+    assign(slider, 'min', String(limits[0]));
+    assign(slider, 'max', String(limits[1]));
+    if (Math.abs(Number(slider.value) - value) > 1e-4) assign(slider, 'value', String(value));
   }
 }

@@ -1,6 +1,6 @@
 // @ts-check
 /** @file The '?' overlay listing every shortcut (from views/shortcuts.js). */
-import { byId, make } from './dom.js';
+import { byId, make, assign } from './dom.js';
 import { SHORTCUTS } from './shortcuts.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
@@ -31,6 +31,6 @@ export class HelpOverlay {
 
   /** @param {AppState} s */
   render(s) {
-    this.root.hidden = !s.helpOpen;
+    assign(this.root, 'hidden', !s.helpOpen);
   }
 }

@@ -1,6 +1,6 @@
 // @ts-check
 /** @file Thumbnails of this session's snapshots; clicking (or tapping) one shows it. */
-import { byId, make } from './dom.js';
+import { byId, make, assign, setAttr } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 
@@ -21,25 +21,25 @@ export class HistoryView {
   render(s) {
     if (this.shownList !== s.snapshots) {
       this.shownList = s.snapshots;
-      this.count.textContent = s.snapshots.length ? String(s.snapshots.length) : '';
+      assign(this.count, 'textContent', s.snapshots.length ? String(s.snapshots.length) : '');
       if (s.snapshots.length) {
         // Newest first: the one just taken is where the eye is.
         this.root.replaceChildren(...[...s.snapshots].reverse().map((snap) => {
           const b = make('button', 'thumb');
           b.type = 'button';
-          b.dataset.id = snap.id;
-          b.title = `Show ${snap.id}`;
+          assign(b.dataset, 'id', snap.id);
+          assign(b, 'title', `Show ${snap.id}`);
           const img = make('img');
           img.loading = 'lazy';
-          img.alt = snap.id;
-          img.src = snap.urls.color;
+          assign(img, 'alt', snap.id);
+          assign(img, 'src', snap.urls.color);
           b.append(img, make('span', '', `${snap.id} · ${new Date(snap.time_unix_ms).toLocaleTimeString()}`));
           return b;
         }));
       }
     }
     for (const b of this.root.querySelectorAll('button.thumb')) {
-      b.setAttribute('aria-current', String(/** @type {HTMLElement} */ (b).dataset.id === s.snapshot?.id));
+      setAttr(b, 'aria-current', String(/** @type {HTMLElement} */ (b).dataset.id === s.snapshot?.id));
     }
   }
 }

@@ -5,7 +5,7 @@
  * send one slow step each (the server checks limits and collisions, and runs it as a job).
  * A floating panel below the top bar: it never covers the E-STOP.
  */
-import { byId, make } from './dom.js';
+import { byId, make, assign } from './dom.js';
 import { robotMoving } from '../state/robot.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
@@ -30,7 +30,7 @@ export class JogDialog {
 
   /** @param {AppState} s */
   render(s) {
-    this.root.hidden = !s.jogOpen;
+    assign(this.root, 'hidden', !s.jogOpen);
     if (!s.jogOpen) return;
     const joints = (s.workstation?.robot.joints ?? []).filter((j) => j.jog);
     if (joints.length !== this.cells.size || this.drawnJoints !== s.workstation) this.build(joints);
@@ -39,15 +39,15 @@ export class JogDialog {
     const off = !r.available ? 'this server runs no robot jobs'
       : r.estop.engaged ? 'the e-stop is engaged: release it first (Ctrl Shift E)'
         : robotMoving(r) ? 'a job moves the robot: each step waits its turn' : '';
-    this.note.textContent = off || 'Each click moves one joint 5° (Shift: 1°), slowly; the server checks limits and collisions.';
-    this.note.dataset.tone = off ? 'warn' : 'info';
+    assign(this.note, 'textContent', off || 'Each click moves one joint 5° (Shift: 1°), slowly; the server checks limits and collisions.');
+    assign(this.note.dataset, 'tone', off ? 'warn' : 'info');
     for (const j of joints) {
       const c = this.cells.get(j.name);
       if (!c) continue;
       const deg = (j.position * 180) / Math.PI;
-      c.out.textContent = `${deg >= 0 ? '+' : '−'}${Math.abs(deg).toFixed(1)}°`;
+      assign(c.out, 'textContent', `${deg >= 0 ? '+' : '−'}${Math.abs(deg).toFixed(1)}°`);
       const f = j.upper > j.lower ? (j.position - j.lower) / (j.upper - j.lower) : 0.5;
-      c.fill.style.left = `${(100 * Math.min(1, Math.max(0, f))).toFixed(1)}%`;
+      assign(c.fill.style, 'left', `${(100 * Math.min(1, Math.max(0, f))).toFixed(1)}%`);
       for (const b of c.buttons) b.disabled = !r.available || r.estop.engaged;
     }
   }
@@ -61,15 +61,15 @@ export class JogDialog {
     }
     this.rows.replaceChildren(...joints.map((j) => {
       const row = make('div', 'jog-row');
-      row.dataset.joint = j.name;
+      assign(row.dataset, 'joint', j.name);
       const name = make('span', 'jog-name mono', j.name.replace(/_joint$/, '').replaceAll('_', ' '));
-      name.title = `${j.name}: ${fmt(j.lower)} … ${fmt(j.upper)}`;
+      assign(name, 'title', `${j.name}: ${fmt(j.lower)} … ${fmt(j.upper)}`);
       const minus = make('button', 'ghost jog-btn', '−');
       const plus = make('button', 'ghost jog-btn', '+');
       for (const [b, sign] of /** @type {const} */ ([[minus, -1], [plus, 1]])) {
         b.type = 'button';
-        b.dataset.sign = String(sign);
-        b.title = `${j.name} ${sign > 0 ? '+' : '−'}5° (Shift: 1°)`;
+        assign(b.dataset, 'sign', String(sign));
+        assign(b, 'title', `${j.name} ${sign > 0 ? '+' : '−'}5° (Shift: 1°)`);
         b.addEventListener('click', (e) => this.cb.onJog(j.name, sign * JOG_STEP_RAD * (e.shiftKey ? 0.2 : 1)));
       }
       const range = make('span', 'jog-range');

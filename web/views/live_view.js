@@ -5,7 +5,7 @@
  * (actions/connection_actions.js) open it again: with a backoff after a failure, at once on
  * every reconnect.
  */
-import { byId, formatDeg } from './dom.js';
+import { byId, formatDeg, assign } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 
@@ -37,7 +37,7 @@ export class LiveView {
   /** (Re)opens the stream now. */
   open() {
     // A fresh URL makes the browser open a new connection instead of reusing a dead one.
-    this.img.src = `${this.url}?t=${Date.now()}`;
+    assign(this.img, 'src', `${this.url}?t=${Date.now()}`);
     // Not every browser fires 'load' for a multipart stream: also watch for the first frame.
     if (this.watch) clearInterval(this.watch);
     this.watch = setInterval(() => { if (this.img.naturalWidth > 0) this.onFrame(); }, 250);
@@ -46,21 +46,21 @@ export class LiveView {
   onFrame() {
     if (this.watch) clearInterval(this.watch);
     this.watch = null;
-    this.meta.textContent = `${this.img.naturalWidth}×${this.img.naturalHeight} · MJPEG`;
+    assign(this.meta, 'textContent', `${this.img.naturalWidth}×${this.img.naturalHeight} · MJPEG`);
     this.cb.onFrame();
   }
 
   /** @param {AppState} s */
   render(s) {
-    this.badge.dataset.state = s.live;
-    this.badge.textContent = s.live === 'lost' ? 'NO SIGNAL' : 'LIVE';
-    this.msg.hidden = s.live === 'live';
-    this.msg.textContent = s.live === 'lost' ? 'Camera stream lost · retrying…' : 'Connecting to the camera…';
+    assign(this.badge.dataset, 'state', s.live);
+    assign(this.badge, 'textContent', s.live === 'lost' ? 'NO SIGNAL' : 'LIVE');
+    assign(this.msg, 'hidden', s.live === 'live');
+    assign(this.msg, 'textContent', s.live === 'lost' ? 'Camera stream lost · retrying…' : 'Connecting to the camera…');
     const c = s.workstation?.camera;
     const h = s.head;
     if (c && h) {
-      this.foot.textContent = `pan ${formatDeg(h.pan_rad)} · tilt ${formatDeg(h.tilt_rad)} · ` +
-        `f ${c.fx_px.toFixed(0)} px · c ${c.cx_px.toFixed(0)}, ${c.cy_px.toFixed(0)} px`;
+      assign(this.foot, 'textContent', `pan ${formatDeg(h.pan_rad)} · tilt ${formatDeg(h.tilt_rad)} · ` +
+        `f ${c.fx_px.toFixed(0)} px · c ${c.cx_px.toFixed(0)}, ${c.cy_px.toFixed(0)} px`);
     }
   }
 }

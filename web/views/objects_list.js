@@ -5,7 +5,7 @@
  * the scene file: the robot knows only what its sensors told it. Reloaded after every snapshot
  * and every finished job; a wrong fit can be removed (×).
  */
-import { byId, make } from './dom.js';
+import { byId, make, assign } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 /** @typedef {import('../protocol/wire.js').PerceivedWorld} PerceivedWorld */
@@ -44,7 +44,7 @@ export class ObjectsList {
 
   /** @param {PerceivedWorld} w */
   show(w) {
-    this.count.textContent = `${w.objects.length} fitted`;
+    assign(this.count, 'textContent', `${w.objects.length} fitted`);
     const items = [];
     for (const sup of w.supports) {
       const li = make('li', 'support');
@@ -58,7 +58,7 @@ export class ObjectsList {
       const name = make('span', '', `${o.model.replaceAll('_', ' ')} #${o.id}`);
       const pos = make('span', 'pos mono', `${o.xyz_m.map((v) => v.toFixed(2)).join(', ')} m · fit ${o.fitness.toFixed(2)}`);
       const forget = make('button', 'icon forget', '×');
-      forget.title = `Forget this fit of the ${o.model.replaceAll('_', ' ')} (a wrong one)`;
+      assign(forget, 'title', `Forget this fit of the ${o.model.replaceAll('_', ' ')} (a wrong one)`);
       forget.setAttribute('aria-label', forget.title);
       forget.addEventListener('click', (e) => {
         e.stopPropagation();
@@ -68,7 +68,7 @@ export class ObjectsList {
       const look = this.deps.onLook;
       if (look) {
         li.tabIndex = 0;
-        li.title = `Point the head at the ${o.model.replaceAll('_', ' ')} (click or Enter)`;
+        assign(li, 'title', `Point the head at the ${o.model.replaceAll('_', ' ')} (click or Enter)`);
         li.classList.add('clickable');
         li.addEventListener('click', () => look(o.model, o.xyz_m));
         li.addEventListener('keydown', (e) => {
@@ -82,9 +82,9 @@ export class ObjectsList {
       items.push(li);
     }
     const rest = make('li', 'muted');
-    rest.textContent = w.snapshots === 0
+    assign(rest, 'textContent', w.snapshots === 0
       ? 'Nothing perceived yet: take a snapshot (Space).'
-      : `${w.occupancy.occupied_voxels} occupied voxels (${(100 * w.occupancy.voxel_m).toFixed(1)} cm) from ${w.snapshots} snapshot${w.snapshots === 1 ? '' : 's'}; select an object to fit it.`;
+      : `${w.occupancy.occupied_voxels} occupied voxels (${(100 * w.occupancy.voxel_m).toFixed(1)} cm) from ${w.snapshots} snapshot${w.snapshots === 1 ? '' : 's'}; select an object to fit it.`);
     items.push(rest);
     this.list.replaceChildren(...items);
   }

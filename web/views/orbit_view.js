@@ -14,7 +14,7 @@ import { fitMarkers } from '../state/selection.js';
 import { focusJob, isTerminal, shownPlace } from '../state/robot.js';
 import { setFor } from '../state/facets.js';
 import { parsePcd } from '../state/pcd.js';
-import { byId, clientSize } from './dom.js';
+import { byId, clientSize, assign, setAttr } from './dom.js';
 import { drawMarkers } from './selection_view.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
@@ -194,8 +194,8 @@ export class OrbitView {
   show(bitmap, req) {
     const { facet, frames } = req;
     this.paint(bitmap, req.orbit);
-    this.canvas.dataset.facet = facet ? `${facet.facets_id}:${facet.id}` : '';
-    this.canvas.dataset.axes = String(frames);
+    assign(this.canvas.dataset, 'facet', facet ? `${facet.facets_id}:${facet.id}` : '');
+    assign(this.canvas.dataset, 'axes', String(frames));
   }
 
   /** @param {ImageBitmap} bitmap @param {Orbit} orbit */
@@ -207,9 +207,9 @@ export class OrbitView {
     this.painted = orbit;
     this.drawOverlay();
     this.painted_count += 1;
-    this.canvas.dataset.frames = String(this.painted_count);
-    this.canvas.dataset.orbit = orbitKey(orbit);
-    this.msg.hidden = true;
+    assign(this.canvas.dataset, 'frames', String(this.painted_count));
+    assign(this.canvas.dataset, 'orbit', orbitKey(orbit));
+    assign(this.msg, 'hidden', true);
   }
 
   /** The fitted model and its grasps over the image, with the camera that rendered it. */
@@ -221,10 +221,10 @@ export class OrbitView {
     if (!ctx) return;
     ctx.clearRect(0, 0, w, h);
     const m = this.fit ? fitMarkers(this.fit, { only: this.grasp }) : null;
-    c.dataset.markers = String(m ? m.grasps.length + 1 : 0);
-    c.dataset.plan = '';
-    c.dataset.planCover = '0';
-    c.dataset.cloud = '0';
+    assign(c.dataset, 'markers', String(m ? m.grasps.length + 1 : 0));
+    assign(c.dataset, 'plan', '');
+    assign(c.dataset, 'planCover', '0');
+    assign(c.dataset, 'cloud', '0');
     if (!this.painted || !this.target) return;
     const cam = orbitCamera(this.painted.target_m ?? this.target, this.painted, w, h);
     const cssPx = w / Math.max(1, clientSize(this.canvas).width);
@@ -233,13 +233,13 @@ export class OrbitView {
       const uv = orbitProject(cam, p);
       return uv ? [uv[0] + 0.5, uv[1] + 0.5] : null;
     };
-    if (this.cloudOn && this.cloud) c.dataset.cloud = String(drawCloud(ctx, this.cloud, toCanvas, w, h));
+    if (this.cloudOn && this.cloud) assign(c.dataset, 'cloud', String(drawCloud(ctx, this.cloud, toCanvas, w, h)));
     if (m) drawMarkers(ctx, m, toCanvas, cssPx);
     if (this.place) drawPlaceRing(ctx, this.place, this.target[2], toCanvas, cssPx);
     if (this.plan) {
       const cover = drawPlan(ctx, this.plan, toCanvas, cssPx, w, h);
-      c.dataset.plan = this.plan.id;
-      c.dataset.planCover = cover.toFixed(3);
+      assign(c.dataset, 'plan', this.plan.id);
+      assign(c.dataset, 'planCover', cover.toFixed(3));
     }
   }
 
@@ -252,10 +252,10 @@ export class OrbitView {
     this.enlarged = on;
     if (on) this.snapshotPanel.after(this.panel);
     else this.home.after(this.panel);
-    this.snapshotPanel.hidden = on;
+    assign(this.snapshotPanel, 'hidden', on);
     this.panel.classList.toggle('enlarged', on);
-    this.panel.dataset.enlarged = String(on);
-    this.enlargeBtn.setAttribute('aria-pressed', String(on));
+    assign(this.panel.dataset, 'enlarged', String(on));
+    setAttr(this.enlargeBtn, 'aria-pressed', String(on));
     this.enlargeBtn.firstChild && (this.enlargeBtn.firstChild.textContent = on ? 'Back ' : 'Enlarge ');
     // A new size: fetch an image that fits it.
     this.refresh();
@@ -353,11 +353,11 @@ export class OrbitView {
       this.setOrbit(frameOrbit(s.orbit, planPoints(plan), 0.8, this.canvas.width || 480, this.canvas.height || 360));
       return;
     }
-    this.cloudBtn.setAttribute('aria-pressed', String(s.orbitLayers.cloud));
-    this.framesBtn.setAttribute('aria-pressed', String(s.orbitLayers.frames));
+    setAttr(this.cloudBtn, 'aria-pressed', String(s.orbitLayers.cloud));
+    setAttr(this.framesBtn, 'aria-pressed', String(s.orbitLayers.frames));
     const o = s.orbit;
-    this.readout.textContent =
-      `az ${o.azimuth_deg.toFixed(0)}°  el ${o.elevation_deg.toFixed(0)}°  ${o.distance_m.toFixed(2)} m${o.target_m ? ' · framed' : ''}`;
+    assign(this.readout, 'textContent',
+      `az ${o.azimuth_deg.toFixed(0)}°  el ${o.elevation_deg.toFixed(0)}°  ${o.distance_m.toFixed(2)} m${o.target_m ? ' · framed' : ''}`);
     const facet = shownFacet(s);
     const key = facet ? `${facet.facets_id}:${facet.id}` : '';
     if (this.shown !== o || key !== this.facetKey || s.orbitLayers.frames !== this.frames) {
@@ -367,7 +367,7 @@ export class OrbitView {
       this.frames = s.orbitLayers.frames;
       this.opt.requestView({ orbit: o, facet, frames: this.frames }, this);
       // The newest orbit asked for, written like data-orbit: equal once the view has caught up.
-      this.canvas.dataset.wanted = orbitKey(o);
+      assign(this.canvas.dataset, 'wanted', orbitKey(o));
     }
     if (facet) this.readout.textContent += `  · facet ${facet.id} axes`;
   }

@@ -7,7 +7,7 @@
  */
 import { containFit, project, rigidFromPose } from '../state/camera.js';
 import { awaitingJob, shownPlace } from '../state/robot.js';
-import { byId, clearOverlay, clientSize } from './dom.js';
+import { byId, clearOverlay, clientSize, assign } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 /** @typedef {import('../state/camera.js').Vec3} Vec3 */
@@ -56,7 +56,7 @@ export class PlaceView {
     const s = this.state;
     const snap = s?.snapshot;
     const table = s?.workstation?.scene.table;
-    c.dataset.marks = '0';
+    assign(c.dataset, 'marks', '0');
     if (!s || !snap || !snap.intrinsics || !snap.X_WC || !table?.center_m) return;
     const cam = { K: { width: snap.width, height: snap.height, ...snap.intrinsics }, X_WC: rigidFromPose(snap.X_WC) };
     const f = containFit(clientSize(c).width, clientSize(c).height, snap.width, snap.height);
@@ -118,6 +118,6 @@ export class PlaceView {
       ctx.restore();
       marks++;
     }
-    c.dataset.marks = String(marks);
+    assign(c.dataset, 'marks', String(marks));
   }
 }

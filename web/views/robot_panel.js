@@ -6,7 +6,7 @@
  * Draws from AppState and reports clicks; never calls the API.
  */
 import { focusJob, isTerminal, jobSucceeded, jobTitle, jobsAhead, outcomeLine, pathLengthM, progressText } from '../state/robot.js';
-import { byId, make } from './dom.js';
+import { byId, make, assign, setAttr } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 /** @typedef {import('../protocol/wire.js').Job} Job */
@@ -95,23 +95,23 @@ export class RobotPanel {
   render(s) {
     const r = s.robot;
     const fit = pickableFit(s);
-    this.root.dataset.available = String(r.available);
+    assign(this.root.dataset, 'available', String(r.available));
     const focus = focusJob(r);
     const busy = focus !== null && !isTerminal(focus.state);
-    this.badge.dataset.state = r.estop.engaged ? 'estop' : !r.available ? 'off' : busy ? focus.state : 'idle';
-    this.badge.textContent = r.estop.engaged ? 'E-STOP' : !r.available ? 'no robot' : busy ? focus.state.replace('_', ' ') : 'idle';
-    this.pick.disabled = !r.available || !fit || r.submitting || r.estop.engaged;
-    this.pick.title = !r.available ? 'This server runs no robot jobs'
+    assign(this.badge.dataset, 'state', r.estop.engaged ? 'estop' : !r.available ? 'off' : busy ? focus.state : 'idle');
+    assign(this.badge, 'textContent', r.estop.engaged ? 'E-STOP' : !r.available ? 'no robot' : busy ? focus.state.replace('_', ' ') : 'idle');
+    assign(this.pick, 'disabled', !r.available || !fit || r.submitting || r.estop.engaged);
+    assign(this.pick, 'title', !r.available ? 'This server runs no robot jobs'
       : r.estop.engaged ? 'The e-stop is engaged: release it first (Ctrl Shift E)'
         : !fit ? 'Select an object on the snapshot and wait for its fit'
-          : 'Pick the selected object: plan, preview, then confirm (P)';
+          : 'Pick the selected object: plan, preview, then confirm (P)');
     this.renderTarget(s, fit);
     this.renderGrasps(fit, r.grasp);
     this.renderPlace(s);
     this.renderCard(focus, focus ? jobsAhead(r, focus) : 0);
     this.renderRecovery(s);
-    this.error.hidden = !r.error;
-    this.error.textContent = r.error ?? '';
+    assign(this.error, 'hidden', !r.error);
+    assign(this.error, 'textContent', r.error ?? '');
     this.renderList(r);
   }
 
@@ -119,23 +119,23 @@ export class RobotPanel {
   renderTarget(s, fit) {
     const a = s.selection.answer;
     if (!s.robot.available) {
-      this.target.textContent = 'This server runs no robot jobs.';
+      assign(this.target, 'textContent', 'This server runs no robot jobs.');
     } else if (fit) {
-      this.target.textContent = `${fit.model.replaceAll('_', ' ')} · fit ${fit.fitness.toFixed(2)} · ${a?.id ?? ''}`;
+      assign(this.target, 'textContent', `${fit.model.replaceAll('_', ' ')} · fit ${fit.fitness.toFixed(2)} · ${a?.id ?? ''}`);
     } else if (a?.fit?.status === 'pending') {
-      this.target.textContent = 'fitting the selected object…';
+      assign(this.target, 'textContent', 'fitting the selected object…');
     } else if (a?.fit && a.fit.status !== 'ok') {
       // The server says why: a mask that is too small, or a clean mask of an object the
       // database has no model of (then refining does not help).
       const why = a.fit.message ? `: ${a.fit.message}` : '';
-      this.target.textContent = a.fit.status === 'error' ? `the fit failed${why}` : `no model fits the selection${why}`;
-      this.target.title = this.target.textContent;
+      assign(this.target, 'textContent', a.fit.status === 'error' ? `the fit failed${why}` : `no model fits the selection${why}`);
+      assign(this.target, 'title', this.target.textContent);
     } else if (a) {
-      this.target.textContent = 'the selection has no 3D points to fit: draw the rectangle again';
+      assign(this.target, 'textContent', 'the selection has no 3D points to fit: draw the rectangle again');
     } else {
-      this.target.textContent = 'Select an object on the snapshot (drag a rectangle).';
+      assign(this.target, 'textContent', 'Select an object on the snapshot (drag a rectangle).');
     }
-    this.target.dataset.ready = String(fit !== null);
+    assign(this.target.dataset, 'ready', String(fit !== null));
   }
 
   /** @param {FittedModel | null} fit @param {number | null} chosen */
@@ -158,17 +158,17 @@ export class RobotPanel {
       const b = make('button', '', it.text);
       b.type = 'button';
       b.setAttribute('role', 'radio');
-      b.setAttribute('aria-checked', String(it.index === chosen));
-      b.dataset.grasp = it.index === null ? 'auto' : String(it.index);
-      b.title = it.title;
-      b.disabled = !fit;
+      setAttr(b, 'aria-checked', String(it.index === chosen));
+      assign(b.dataset, 'grasp', it.index === null ? 'auto' : String(it.index));
+      assign(b, 'title', it.title);
+      assign(b, 'disabled', !fit);
       b.addEventListener('click', () => this.cb.onGrasp(it.index));
       return b;
     });
     if (shown < all.length) {
       const more = make('button', 'more', `+${all.length - shown} more`);
       more.type = 'button';
-      more.title = 'Show every grasp (G steps through all of them)';
+      assign(more, 'title', 'Show every grasp (G steps through all of them)');
       more.addEventListener('click', () => {
         this.allGrasps = true;
         this.drawnGrasps = [];
@@ -185,65 +185,65 @@ export class RobotPanel {
     const why = !r.available ? 'This server runs no robot jobs'
       : r.estop.engaged ? 'The e-stop is engaged: release it first (Ctrl Shift E)' : '';
     for (const b of [this.home, this.open, this.close, this.jog]) {
-      b.disabled = why !== '';
-      if (why) b.title = why;
+      assign(b, 'disabled', why !== '');
+      if (why) assign(b, 'title', why);
     }
     if (!why) {
-      this.home.title = 'Home the arm: a planned, collision-checked motion (H)';
-      this.open.title = 'Open the gripper (,)';
-      this.close.title = 'Close the gripper (.)';
-      this.jog.title = 'Jog one joint at a time (E)';
+      assign(this.home, 'title', 'Home the arm: a planned, collision-checked motion (H)');
+      assign(this.open, 'title', 'Open the gripper (,)');
+      assign(this.close, 'title', 'Close the gripper (.)');
+      assign(this.jog, 'title', 'Jog one joint at a time (E)');
     }
-    this.jog.setAttribute('aria-pressed', String(s.jogOpen));
+    setAttr(this.jog, 'aria-pressed', String(s.jogOpen));
   }
 
   /** @param {AppState} s */
   renderPlace(s) {
     const r = s.robot;
-    this.placeBtn.setAttribute('aria-pressed', String(r.choosingPlace));
-    this.placeBtn.disabled = !r.available || !s.snapshot;
-    this.placeBtn.textContent = r.choosingPlace ? 'Click the table…' : 'Place at…';
-    this.placeOut.textContent = r.place ? `${r.place[0].toFixed(3)}, ${r.place[1].toFixed(3)} m` : 'put back';
-    this.placeOut.title = r.place ? `Place target on the table: x ${r.place[0].toFixed(3)} m, y ${r.place[1].toFixed(3)} m (world)` : 'No place target: the object goes back where it was';
-    this.placeOut.dataset.place = r.place ? r.place.map((v) => v.toFixed(4)).join(',') : '';
-    this.placeClear.disabled = r.place === null;
+    setAttr(this.placeBtn, 'aria-pressed', String(r.choosingPlace));
+    assign(this.placeBtn, 'disabled', !r.available || !s.snapshot);
+    assign(this.placeBtn, 'textContent', r.choosingPlace ? 'Click the table…' : 'Place at…');
+    assign(this.placeOut, 'textContent', r.place ? `${r.place[0].toFixed(3)}, ${r.place[1].toFixed(3)} m` : 'put back');
+    assign(this.placeOut, 'title', r.place ? `Place target on the table: x ${r.place[0].toFixed(3)} m, y ${r.place[1].toFixed(3)} m (world)` : 'No place target: the object goes back where it was');
+    assign(this.placeOut.dataset, 'place', r.place ? r.place.map((v) => v.toFixed(4)).join(',') : '');
+    assign(this.placeClear, 'disabled', r.place === null);
   }
 
   /** @param {Job | null} j @param {number} ahead  Jobs before it in the queue. */
   renderCard(j, ahead) {
-    this.card.hidden = j === null;
-    this.root.dataset.job = j?.id ?? '';
-    this.root.dataset.jobState = j?.state ?? '';
+    assign(this.card, 'hidden', j === null);
+    assign(this.root.dataset, 'job', j?.id ?? '');
+    assign(this.root.dataset, 'jobState', j?.state ?? '');
     if (!j) return;
-    this.cardTitle.textContent = `${j.id} · ${jobTitle(j)}`;
-    this.cardState.textContent = j.state === 'queued' && ahead > 0 ? `queued: ${ahead} job${ahead === 1 ? '' : 's'} ahead` : STATE_TEXT[j.state];
-    this.cardState.dataset.state = j.state;
+    assign(this.cardTitle, 'textContent', `${j.id} · ${jobTitle(j)}`);
+    assign(this.cardState, 'textContent', j.state === 'queued' && ahead > 0 ? `queued: ${ahead} job${ahead === 1 ? '' : 's'} ahead` : STATE_TEXT[j.state]);
+    assign(this.cardState.dataset, 'state', j.state);
     const p = j.preview;
     if (p) {
       const ok = p.status === 'planned';
-      this.preview.hidden = false;
-      this.preview.dataset.status = p.status;
+      assign(this.preview, 'hidden', false);
+      assign(this.preview.dataset, 'status', p.status);
       const what = j.kind === 'compliant' ? `${j.action ?? p.grasp_kind}: launch and approach`
         : `grasp ${p.grasp_index + 1} (${p.grasp_kind || '—'})`;
       const tried = j.kind === 'compliant' ? '' : ` · ${p.grasps_tried} tried`;
-      this.preview.textContent = ok && p.drive_first
+      assign(this.preview, 'textContent', ok && p.drive_first
         ? `out of reach from here: the base drives near it first, then plans the grasp${awaitingHint(j)}`
         : ok
         ? `${what} · plan ${Math.round(p.plan_ms)} ms · path ${pathLengthM(p.tool_path_m).toFixed(2)} m${tried}${awaitingHint(j)}`
-        : `no plan: ${p.status}${p.reason ? ` · ${p.reason}` : ''}`;
+        : `no plan: ${p.status}${p.reason ? ` · ${p.reason}` : ''}`);
     } else {
-      this.preview.hidden = true;
+      assign(this.preview, 'hidden', true);
     }
     const showBar = j.state === 'running' || isTerminal(j.state);
-    this.bar.hidden = !showBar;
+    assign(this.bar, 'hidden', !showBar);
     if (showBar) this.drawBar(this.bar, this.barFill, this.barText, j, ahead);
-    this.outcome.hidden = !isTerminal(j.state);
-    this.outcome.textContent = outcomeLine(j);
-    this.outcome.dataset.success = String(jobSucceeded(j));
+    assign(this.outcome, 'hidden', !isTerminal(j.state));
+    assign(this.outcome, 'textContent', outcomeLine(j));
+    assign(this.outcome.dataset, 'success', String(jobSucceeded(j)));
     const awaiting = j.state === 'awaiting_confirmation';
-    this.confirm.hidden = !awaiting;
-    this.confirm.disabled = !awaiting || !(p && p.status === 'planned');
-    this.cancel.hidden = isTerminal(j.state);
+    assign(this.confirm, 'hidden', !awaiting);
+    assign(this.confirm, 'disabled', !awaiting || !(p && p.status === 'planned'));
+    assign(this.cancel, 'hidden', isTerminal(j.state));
   }
 
   /**
@@ -252,11 +252,11 @@ export class RobotPanel {
    */
   drawBar(bar, fill, text, j, ahead) {
     const f = j.state === 'done' ? 1 : Math.min(1, Math.max(0, j.progress));
-    fill.style.width = `${(100 * f).toFixed(1)}%`;
-    bar.dataset.state = j.state;
-    bar.dataset.progress = f.toFixed(3);
-    bar.dataset.recovering = String(j.state === 'running' && !!j.failed_stage);
-    text.textContent = progressText(j, ahead);
+    assign(fill.style, 'width', `${(100 * f).toFixed(1)}%`);
+    assign(bar.dataset, 'state', j.state);
+    assign(bar.dataset, 'progress', f.toFixed(3));
+    assign(bar.dataset, 'recovering', String(j.state === 'running' && !!j.failed_stage));
+    assign(text, 'textContent', progressText(j, ahead));
   }
 
   /** @param {import('../state/robot.js').RobotState} r */
@@ -264,15 +264,15 @@ export class RobotPanel {
     const jobs = r.jobs;
     if (this.drawnJobs === jobs) return;
     this.drawnJobs = jobs;
-    this.count.textContent = jobs.length ? String(jobs.length) : '';
+    assign(this.count, 'textContent', jobs.length ? String(jobs.length) : '');
     if (jobs.length === 0) {
       this.list.replaceChildren(make('li', 'empty muted', 'Jobs you start appear here.'));
       return;
     }
     this.list.replaceChildren(...[...jobs].reverse().map((j) => {
       const li = make('li');
-      li.dataset.job = j.id;
-      li.dataset.state = j.state;
+      assign(li.dataset, 'job', j.id);
+      assign(li.dataset, 'state', j.state);
       const head = make('div', 'job-head');
       head.append(make('span', 'mono', j.id), make('span', 'job-obj', jobTitle(j)),
         make('span', 'spacer'), make('span', 'job-st', j.state.replaceAll('_', ' ')));
@@ -285,7 +285,7 @@ export class RobotPanel {
       const line = outcomeLine(j);
       if (isTerminal(j.state) && line) {
         const o = make('div', 'job-outcome', line);
-        o.dataset.success = String(jobSucceeded(j));
+        assign(o.dataset, 'success', String(jobSucceeded(j)));
         li.append(o);
       }
       return li;

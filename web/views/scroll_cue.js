@@ -5,7 +5,7 @@
  * Hidden when everything is in view or the column does not scroll. Drives itself (scroll and
  * resize observers), so it is not one of the views rendered per state change.
  */
-import { byId } from './dom.js';
+import { byId, assign } from './dom.js';
 
 export class ScrollCue {
   /** @param {string} containerId */
@@ -40,10 +40,10 @@ export class ScrollCue {
     }
     this.first = below[0] ?? null;
     const names = below.map((el) => el.getAttribute('aria-label') ?? el.id).join(', ');
-    this.cue.hidden = below.length === 0;
-    this.cue.dataset.below = below.map((el) => el.id).join(' ');
+    assign(this.cue, 'hidden', below.length === 0);
+    assign(this.cue.dataset, 'below', below.map((el) => el.id).join(' '));
     const text = `▾ ${names}`;
-    if (this.cue.textContent !== text) this.cue.textContent = text;
-    this.cue.title = below.length ? `More below: ${names} (scroll, or click to go there)` : '';
+    if (this.cue.textContent !== text) assign(this.cue, 'textContent', text);
+    assign(this.cue, 'title', below.length ? `More below: ${names} (scroll, or click to go there)` : '');
   }
 }

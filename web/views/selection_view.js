@@ -9,7 +9,7 @@
  */
 import { containFit, project, rigidFromPose } from '../state/camera.js';
 import { BRUSH_LIMITS_PX, currentDoc, canRedo, canUndo, fitMarkers, percentile, shownMode } from '../state/selection.js';
-import { byId, clearOverlay, clientSize } from './dom.js';
+import { byId, clearOverlay, clientSize, assign, setAttr } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 /** @typedef {import('../state/selection.js').SelectionState} SelectionState */
@@ -85,8 +85,8 @@ export class SelectionView {
       const mode = /** @type {SegmentationMode} */ (/** @type {HTMLElement} */ (b).dataset.segMode);
       b.addEventListener('click', () => this.cb.onMode(mode));
     }
-    this.brush.min = String(BRUSH_LIMITS_PX[0]);
-    this.brush.max = String(BRUSH_LIMITS_PX[1]);
+    assign(this.brush, 'min', String(BRUSH_LIMITS_PX[0]));
+    assign(this.brush, 'max', String(BRUSH_LIMITS_PX[1]));
     this.brush.addEventListener('input', () => this.cb.onBrush(Number(this.brush.value)));
     this.undo.addEventListener('click', () => this.cb.onEdit('undo'));
     this.redo.addEventListener('click', () => this.cb.onEdit('redo'));
@@ -193,18 +193,18 @@ export class SelectionView {
     const sel = s.selection;
     for (const b of this.tools.querySelectorAll('button[data-tool]')) {
       const tool = /** @type {HTMLElement} */ (b).dataset.tool;
-      b.setAttribute('aria-checked', String(sel.rect === null ? tool === 'rect' : tool === sel.tool));
+      setAttr(b, 'aria-checked', String(sel.rect === null ? tool === 'rect' : tool === sel.tool));
     }
     const mode = shownMode(sel);
     for (const b of this.modes.querySelectorAll('button[data-seg-mode]')) {
-      b.setAttribute('aria-checked', String(/** @type {HTMLElement} */ (b).dataset.segMode === mode));
+      setAttr(b, 'aria-checked', String(/** @type {HTMLElement} */ (b).dataset.segMode === mode));
     }
-    if (this.brush.value !== String(sel.brushPx)) this.brush.value = String(sel.brushPx);
-    this.brushOut.textContent = `${sel.brushPx} px`;
-    this.undo.disabled = !canUndo(sel);
-    this.redo.disabled = !canRedo(sel);
-    this.clear.disabled = !(currentDoc(sel)?.strokes.length);
-    this.hint.hidden = !s.snapshot || sel.rect !== null;
+    if (this.brush.value !== String(sel.brushPx)) assign(this.brush, 'value', String(sel.brushPx));
+    assign(this.brushOut, 'textContent', `${sel.brushPx} px`);
+    assign(this.undo, 'disabled', !canUndo(sel));
+    assign(this.redo, 'disabled', !canRedo(sel));
+    assign(this.clear, 'disabled', !(currentDoc(sel)?.strokes.length));
+    assign(this.hint, 'hidden', !s.snapshot || sel.rect !== null);
     this.renderInfo(sel);
     // Redraw only when something drawn changed: the answer, the strokes, the tools, the image
     // (not on bookkeeping such as requests in flight, latencies or a polish kept for later).
@@ -219,54 +219,54 @@ export class SelectionView {
   renderInfo(sel) {
     const a = sel.answer;
     const busy = sel.inFlight > 0;
-    this.canvas.dataset.busy = String(busy);
+    assign(this.canvas.dataset, 'busy', String(busy));
     if (!a) {
-      this.info.textContent = sel.rect ? 'segmenting…' : '';
+      assign(this.info, 'textContent', sel.rect ? 'segmenting…' : '');
     } else {
       const px = a.area_px.toLocaleString('en-US');
       const status = a.status === 'ok' ? '' : ` · ${a.status.replace('_', ' ')}`;
       const strokes = `${a.stroke_count} stroke${a.stroke_count === 1 ? '' : 's'}`;
-      this.info.textContent = `${MODE_NAMES[a.mode]} · ${px} px · ${strokes}${status}${busy ? ' · segmenting…' : ''}`;
-      this.info.title = `${a.id} revision ${a.revision}: ${a.operation}${a.from_history ? ' (from the history)' : ''}`;
+      assign(this.info, 'textContent', `${MODE_NAMES[a.mode]} · ${px} px · ${strokes}${status}${busy ? ' · segmenting…' : ''}`);
+      assign(this.info, 'title', `${a.id} revision ${a.revision}: ${a.operation}${a.from_history ? ' (from the history)' : ''}`);
     }
     const last = sel.last;
     if (last) {
       const p95 = percentile(sel.latencies, 95);
       const n = sel.latencies.length;
-      this.latency.textContent = `latency ${Math.round(last.pageMs)} ms · server ${Math.round(last.serverMs)} ms` +
-        (n >= 5 ? ` · p95 ${Math.round(p95)} ms` : '');
-      this.latency.dataset.ms = last.pageMs.toFixed(1);
-      this.latency.dataset.serverMs = last.serverMs.toFixed(1);
-      this.latency.dataset.waitMs = last.waitMs.toFixed(1);
-      this.latency.dataset.requestMs = last.requestMs.toFixed(1);
-      this.latency.title = `Release of the last stroke to its overlay drawn: ${last.pageMs.toFixed(1)} ms ` +
+      assign(this.latency, 'textContent', `latency ${Math.round(last.pageMs)} ms · server ${Math.round(last.serverMs)} ms` +
+        (n >= 5 ? ` · p95 ${Math.round(p95)} ms` : ''));
+      assign(this.latency.dataset, 'ms', last.pageMs.toFixed(1));
+      assign(this.latency.dataset, 'serverMs', last.serverMs.toFixed(1));
+      assign(this.latency.dataset, 'waitMs', last.waitMs.toFixed(1));
+      assign(this.latency.dataset, 'requestMs', last.requestMs.toFixed(1));
+      assign(this.latency, 'title', `Release of the last stroke to its overlay drawn: ${last.pageMs.toFixed(1)} ms ` +
         `(waiting to send ${last.waitMs.toFixed(1)} ms, request ${last.requestMs.toFixed(1)} ms, ` +
         `drawing ${(last.pageMs - last.waitMs - last.requestMs).toFixed(1)} ms); ` +
         `the server's own time ${last.serverMs.toFixed(1)} ms (max-flow ${last.flowMs.toFixed(1)} ms)` +
-        (n ? `; 95th percentile of the last ${n}: ${p95.toFixed(1)} ms` : '');
+        (n ? `; 95th percentile of the last ${n}: ${p95.toFixed(1)} ms` : ''));
     } else {
-      this.latency.textContent = '';
+      assign(this.latency, 'textContent', '');
     }
     this.renderChip(a);
-    if (sel.error) this.info.textContent = sel.error;
-    this.info.dataset.tone = sel.error ? 'bad' : '';
+    if (sel.error) assign(this.info, 'textContent', sel.error);
+    assign(this.info.dataset, 'tone', sel.error ? 'bad' : '');
   }
 
   /** @param {SelectionAnswer | null} a */
   renderChip(a) {
     const fit = a?.fit;
     if (!fit) {
-      this.chip.hidden = true;
+      assign(this.chip, 'hidden', true);
       return;
     }
-    this.chip.hidden = false;
-    this.chip.dataset.status = fit.status;
+    assign(this.chip, 'hidden', false);
+    assign(this.chip.dataset, 'status', fit.status);
     if (fit.status === 'pending') {
-      this.chip.textContent = 'fitting…';
+      assign(this.chip, 'textContent', 'fitting…');
     } else if (fit.status === 'ok') {
-      this.chip.textContent = `${fit.model.replaceAll('_', ' ')} · fit ${fit.fitness.toFixed(2)} · ${fit.grasps.length} grasp${fit.grasps.length === 1 ? '' : 's'}`;
+      assign(this.chip, 'textContent', `${fit.model.replaceAll('_', ' ')} · fit ${fit.fitness.toFixed(2)} · ${fit.grasps.length} grasp${fit.grasps.length === 1 ? '' : 's'}`);
     } else {
-      this.chip.textContent = fit.status === 'no_fit' ? 'no model fits' : `fit failed${fit.message ? `: ${fit.message}` : ''}`;
+      assign(this.chip, 'textContent', fit.status === 'no_fit' ? 'no model fits' : `fit failed${fit.message ? `: ${fit.message}` : ''}`);
     }
   }
 
@@ -302,11 +302,11 @@ export class SelectionView {
     }
     if (a?.fit && sel.overlay) this.drawFit(ctx, s.snapshot, a, px, s.robot.grasp);
     if (this.hover && sel.rect && !d) this.drawCursor(ctx, this.hover, sel.brushPx, sel.tool === 'bg' ? 'bg' : 'fg', px);
-    c.dataset.revision = a ? String(a.revision) : '';
-    c.dataset.selection = a ? a.id : '';
-    c.dataset.area = a ? String(a.area_px) : '';
-    c.dataset.polishing = a?.polishing ? 'true' : 'false';
-    c.dataset.strokes = doc ? String(doc.strokes.length) : '';
+    assign(c.dataset, 'revision', a ? String(a.revision) : '');
+    assign(c.dataset, 'selection', a ? a.id : '');
+    assign(c.dataset, 'area', a ? String(a.area_px) : '');
+    assign(c.dataset, 'polishing', a?.polishing ? 'true' : 'false');
+    assign(c.dataset, 'strokes', doc ? String(doc.strokes.length) : '');
   }
 
   /**

@@ -8,7 +8,7 @@
  */
 import { containFit } from '../state/camera.js';
 import { setFor } from '../state/facets.js';
-import { byId } from './dom.js';
+import { byId, assign, setAttr } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 /** @typedef {import('../state/update.js').SnapshotMode} SnapshotMode */
@@ -61,14 +61,14 @@ export class SnapshotView {
 
   /** @param {AppState} s */
   render(s) {
-    this.button.disabled = s.snapshotBusy;
+    assign(this.button, 'disabled', s.snapshotBusy);
     const set = setFor(s.facets, s.snapshot?.id);
     for (const b of this.modes.querySelectorAll('button[data-mode]')) {
       const el = /** @type {HTMLButtonElement} */ (b);
-      el.setAttribute('aria-checked', String(el.dataset.mode === s.snapshotMode));
+      setAttr(el, 'aria-checked', String(el.dataset.mode === s.snapshotMode));
       if (el.dataset.mode === 'normals') {
-        el.disabled = !set;
-        el.title = set ? `Surface normals of ${set.id} (4)` : 'Surface normals: compute the facets first (Shift F)';
+        assign(el, 'disabled', !set);
+        assign(el, 'title', set ? `Surface normals of ${set.id} (4)` : 'Surface normals: compute the facets first (Shift F)');
       }
     }
     const snap = s.snapshot;
@@ -76,10 +76,10 @@ export class SnapshotView {
     this.watchLive(liveMode && snap !== null);
     if (!snap) return;
     const t = new Date(snap.time_unix_ms);
-    this.meta.textContent = liveMode
+    assign(this.meta, 'textContent', liveMode
       ? `LIVE image · facets and marks of ${snap.id} (${t.toLocaleTimeString()}) · 1 shows the snapshot`
-      : `${snap.id} · ${snap.width}×${snap.height} · ${snap.source} · ${t.toLocaleTimeString()}`;
-    this.meta.dataset.live = String(liveMode);
+      : `${snap.id} · ${snap.width}×${snap.height} · ${snap.source} · ${t.toLocaleTimeString()}`);
+    assign(this.meta.dataset, 'live', String(liveMode));
     // Normals without a facet set show the color image until the set arrives.
     const mode = s.snapshotMode === 'normals' && !set ? 'color' : s.snapshotMode;
     const key = `${snap.id}:${mode}${mode === 'normals' && set ? `:${set.id}` : ''}`;
@@ -114,8 +114,8 @@ export class SnapshotView {
     }
     if (this.drawn !== key) {
       this.drawn = key;
-      this.canvas.dataset.drawn = key;
-      this.msg.hidden = true;
+      assign(this.canvas.dataset, 'drawn', key);
+      assign(this.msg, 'hidden', true);
     }
   }
 
@@ -143,8 +143,8 @@ export class SnapshotView {
       if (!ctx) return;
       ctx.drawImage(bitmap, 0, 0);
       this.drawn = key;
-      this.canvas.dataset.drawn = key;
-      this.msg.hidden = true;
+      assign(this.canvas.dataset, 'drawn', key);
+      assign(this.msg, 'hidden', true);
     } catch (e) {
       this.onError(`could not load the ${mode} image of ${snap.id}: ${e instanceof Error ? e.message : e}`);
     }
@@ -158,7 +158,7 @@ export class SnapshotView {
     const u = Math.floor((e.clientX - r.left - f.x) / f.scale);
     const v = Math.floor((e.clientY - r.top - f.y) / f.scale);
     if (u < 0 || v < 0 || u >= this.canvas.width || v >= this.canvas.height) { this.readout.hidden = true; return; }
-    this.readout.hidden = false;
-    this.readout.textContent = `u ${u}  v ${v}`;
+    assign(this.readout, 'hidden', false);
+    assign(this.readout, 'textContent', `u ${u}  v ${v}`);
   }
 }

@@ -1,6 +1,6 @@
 // @ts-check
 /** @file The bottom status bar: last action, last error, latency, snapshot, server. */
-import { byId } from './dom.js';
+import { byId, assign } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 
@@ -15,14 +15,14 @@ export class StatusBar {
 
   /** @param {AppState} s */
   render(s) {
-    this.action.textContent = s.status.action;
-    this.error.hidden = !s.status.error;
-    this.error.textContent = s.status.error ?? '';
-    this.error.title = s.status.error ?? '';
+    assign(this.action, 'textContent', s.status.action);
+    assign(this.error, 'hidden', !s.status.error);
+    assign(this.error, 'textContent', s.status.error ?? '');
+    assign(this.error, 'title', s.status.error ?? '');
     const ms = s.status.latencyMs;
-    this.latency.textContent = ms === null ? '— ms' : `${ms < 10 ? ms.toFixed(1) : Math.round(ms)} ms`;
-    this.snapshot.textContent = s.snapshot ? `snapshot ${s.snapshot.id}` : 'no snapshot';
+    assign(this.latency, 'textContent', ms === null ? '— ms' : `${ms < 10 ? ms.toFixed(1) : Math.round(ms)} ms`);
+    assign(this.snapshot, 'textContent', s.snapshot ? `snapshot ${s.snapshot.id}` : 'no snapshot');
     const session = s.hello.session ? ` · session ${s.hello.session.slice(0, 8)}` : '';
-    this.server.textContent = (s.hello.server ?? '') + session;
+    assign(this.server, 'textContent', (s.hello.server ?? '') + session);
   }
 }

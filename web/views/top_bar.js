@@ -1,6 +1,6 @@
 // @ts-check
 /** @file The top bar: scene name and the connection indicator. */
-import { byId } from './dom.js';
+import { byId, assign } from './dom.js';
 
 /** @typedef {import('../state/update.js').AppState} AppState */
 
@@ -36,12 +36,12 @@ export class TopBar {
   /** @param {AppState} s @param {number} [nowMs]  For the reconnect countdown. */
   render(s, nowMs = performance.now()) {
     const w = s.workstation;
-    this.sceneName.textContent = w ? w.scene.name : '—';
-    this.sceneMeta.textContent = w
+    assign(this.sceneName, 'textContent', w ? w.scene.name : '—');
+    assign(this.sceneMeta, 'textContent', w
       ? `${w.robot.name} · ${w.source}`
-      : '';
+      : '');
     const c = describeConnection(s.connection, nowMs);
-    this.conn.dataset.tone = c.tone;
-    if (this.connText.textContent !== c.text) this.connText.textContent = c.text;
+    assign(this.conn.dataset, 'tone', c.tone);
+    if (this.connText.textContent !== c.text) assign(this.connText, 'textContent', c.text);
   }
 }
