@@ -133,7 +133,8 @@ void SegmentationSession::State::PrepareLevel(const SegmentationRequest& request
   internal::ClearSeedBias(level, nullptr);
   internal::AddSeedBias(request.strokes, 0, params, level, nullptr);
   internal::BuildBoundaryTerms(
-      boundary_scale * (level->use_range ? params.range_smoothness : params.smoothness), level);
+      boundary_scale * (level->use_range ? params.range_smoothness : params.smoothness),
+      params.depth_led_boundary, level);
   stats->prepare_ms += MsSince(t0);
 }
 
@@ -238,7 +239,8 @@ Outcome SegmentationSession::State::Initialise(const SegmentationRequest& reques
     // No coarse level: the same one again in color + range (only its boundary terms differ).
     const auto t1 = Clock::now();
     fine.mode = request.mode;
-    internal::BuildBoundaryTerms(boundary_scale * params.range_smoothness, &fine);
+    internal::BuildBoundaryTerms(boundary_scale * params.range_smoothness,
+                                 params.depth_led_boundary, &fine);
     stats->prepare_ms += MsSince(t1);
     o = Iterate(&fine, params.fine_iterations, FirstStep::kAssignAndLearn, cancel);
   }

@@ -23,7 +23,7 @@ float ColorDistSq(const GraphLevel& level, size_t i, size_t j) {
 
 }  // namespace
 
-void BuildBoundaryTerms(double smoothness, GraphLevel* level) {
+void BuildBoundaryTerms(double smoothness, bool depth_led, GraphLevel* level) {
   const int w = level->width, h = level->height;
   const size_t n = level->size();
   // Pass 1, per neighbour pair (4 forward directions per pixel): |c_i - c_j|^2 into nlink and
@@ -67,11 +67,29 @@ void BuildBoundaryTerms(double smoothness, GraphLevel* level) {
   ExpNegativeScaled(beta_c, link.data(), link.size());
   if (range) {
     const bool range_only = level->mode == SegmentationMode::kRange;
+    const bool weighted = depth_led && !range_only && !level->depth_weight.empty();
     for (size_t e = 0; e < link.size(); ++e) {
       const float diff = depth[e];
       if (diff < 0.0f) continue;
       const float bd = std::exp(-beta_d * diff);
-      link[e] = range_only ? bd : std::sqrt(link[e] * link[e] + bd * bd);
+      if (range_only || (depth_led && !weighted)) {
+        link[e] = bd;
+        continue;
+      }
+      const float both = std::sqrt(link[e] * link[e] + bd * bd);
+      if (!weighted) {
+        link[e] = both;
+        continue;
+      }
+      // Depth-led (params.depth_led_boundary): eq. (7) alone as far as both depths are
+      // reliable, eq. (8) for the rest.
+      const size_t i = e / 4;
+      const int k = static_cast<int>(e % 4);
+      const size_t j =
+          static_cast<size_t>(static_cast<int>(i / w) + GridMaxFlow::kDy[kForward[k]]) * w +
+          static_cast<size_t>(static_cast<int>(i % w) + GridMaxFlow::kDx[kForward[k]]);
+      const float r = std::min(level->depth_weight[i], level->depth_weight[j]);
+      link[e] = r * bd + (1.0f - r) * both;
     }
   }
   const float gamma = static_cast<float>(smoothness / (level->scale * level->scale));

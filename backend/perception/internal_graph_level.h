@@ -160,8 +160,11 @@ void AddSeedBias(const std::vector<Stroke>& strokes, size_t first, const Segment
 void ClearSeedBias(GraphLevel* level, std::vector<int>* changed);
 
 // --- internal_energy.cc ---
-/** Sets level.nlink and the max-flow graph's n-links (eqs. (5)-(8), 8-neighbourhood). */
-void BuildBoundaryTerms(double smoothness, GraphLevel* level);
+/** Sets level.nlink and the max-flow graph's n-links (eqs. (5)-(8), 8-neighbourhood).
+ * `depth_led` (color + range): a pair whose depths are reliable (level.depth_weight) takes
+ * eq. (7)'s depth term alone, eq. (8) only in proportion to the smaller unreliability (see
+ * SegmentationParams::depth_led_boundary). */
+void BuildBoundaryTerms(double smoothness, bool depth_led, GraphLevel* level);
 /** Regional terms (eqs. (2)-(4)) and component assignments of every pixel under `models`;
  * params.color_mixture_cost: the color term over the whole mixture instead of the assigned
  * component; params.range_sum: color + range summed instead of eq. (4)'s L2 norm. */

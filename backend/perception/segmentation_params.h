@@ -158,6 +158,17 @@ struct SegmentationParams {
    * false = color + range from the start (eq. (4) throughout).
    */
   bool color_range_starts_with_range = true;
+  /**
+   * Color + range boundary term: a neighbour pair whose two depths are reliable (reliability r,
+   * the smaller of the two, see depth_reliability) takes eq. (7)'s depth term alone, and eq.
+   * (8)'s combination with the color term only in proportion to 1 - r. Eq. (8) is never weaker
+   * than its color term, so print, texture and highlights inside an object whose depth is
+   * smooth still offer the cut a path; depth edges are where objects end, and color takes
+   * over where depth is missing or mixed. On mOSD (box + 8 px) c+r IoU 0.875 -> 0.879 and
+   * NoC@90 1.49 -> 1.39; on the 7 PCL frames 0.894 -> 0.891, on the rendered scenes
+   * 0.975 -> 0.970 (README.md). false = eq. (8) everywhere.
+   */
+  bool depth_led_boundary = true;
   /** A pixel clearly above the support costs this many nats to label background. >= 0. */
   double above_support_weight = 1.0;
   /**

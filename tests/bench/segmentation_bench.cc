@@ -861,11 +861,11 @@ void MaxFlowTable(const std::vector<Sample>& samples, const Options& o) {
     ti::BuildLevel(rgb, {}, region, req, 1, &level);
     ti::SampleOutside(rgb, {}, region.graph, o.params, &level);
     auto t0 = Clock::now();
-    ti::BuildBoundaryTerms(o.params.smoothness, &level);
+    ti::BuildBoundaryTerms(o.params.smoothness, o.params.depth_led_boundary, &level);
     ti::InitModels(o.params, {}, &level, &models);
     ti::ComputeRegional(models, o.params, &level);
     t0 = Clock::now();
-    ti::BuildBoundaryTerms(o.params.smoothness, &level);
+    ti::BuildBoundaryTerms(o.params.smoothness, o.params.depth_led_boundary, &level);
     for (size_t i = 0; i < level.size(); ++i) ti::SetTerminal(static_cast<int>(i), &level);
     const double grid_set = tandem::MsSince(t0);
     t0 = Clock::now();

@@ -55,6 +55,8 @@ inline bool SetSegmentationParam(perception::SegmentationParams* p, const std::s
     p->above_support_weight = value;
   else if (key == "range_sum")
     p->range_sum = value != 0;
+  else if (key == "depth_led_boundary")
+    p->depth_led_boundary = value != 0;
   else if (key == "color_weight")
     p->color_weight = value;
   else if (key == "range_weight")

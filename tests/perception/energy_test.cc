@@ -44,7 +44,7 @@ TEST(Lanes, ExpMatchesStdExpToAboutTwoUlps) {
 TEST(BoundaryTerm, ColorUsesBetaFromTheContrast) {
   // One pair, |dc|^2 = 100: beta_c = 1 / (2 * 100); B_c = exp(-0.5); weight gamma * B_c.
   GraphLevel l = TinyLevel(2, 1, {0, 0, 0, 10, 0, 0}, {}, SegmentationMode::kColor);
-  BuildBoundaryTerms(50.0, &l);
+  BuildBoundaryTerms(50.0, false, &l);
   EXPECT_NEAR(l.nlink[0], 50.0 * std::exp(-0.5), 1e-4);
 }
 
@@ -52,21 +52,46 @@ TEST(BoundaryTerm, RangeAndTheL2Combination) {
   // |dd| = 0.5 m: beta_d = 1 / (2 * 0.5); B_d = exp(-0.5). Eq. (8): sqrt(B_c^2 + B_d^2).
   const std::vector<float> rgb = {0, 0, 0, 10, 0, 0};
   GraphLevel both = TinyLevel(2, 1, rgb, {1.0f, 1.5f}, SegmentationMode::kColorRange);
-  BuildBoundaryTerms(50.0, &both);
+  BuildBoundaryTerms(50.0, false, &both);
   EXPECT_NEAR(both.nlink[0], 50.0 * std::sqrt(2.0) * std::exp(-0.5), 1e-4);
   GraphLevel range = TinyLevel(2, 1, rgb, {1.0f, 1.5f}, SegmentationMode::kRange);
-  BuildBoundaryTerms(50.0, &range);
+  BuildBoundaryTerms(50.0, false, &range);
   EXPECT_NEAR(range.nlink[0], 50.0 * std::exp(-0.5), 1e-4);
   // A pixel without depth: the pair keeps the color term alone.
   GraphLevel missing = TinyLevel(2, 1, rgb, {1.0f, 0.0f}, SegmentationMode::kColorRange);
-  BuildBoundaryTerms(50.0, &missing);
+  BuildBoundaryTerms(50.0, false, &missing);
   EXPECT_NEAR(missing.nlink[0], 50.0 * std::exp(-0.5), 1e-4);
+}
+
+TEST(BoundaryTerm, DepthLedTakesTheDepthTermAsFarAsBothDepthsAreReliable) {
+  // B_c = B_d = exp(-0.5) as above. Reliable depths: B_d alone; reliability 0.25 (the smaller
+  // of the pair): 0.25 B_d + 0.75 eq. (8).
+  const std::vector<float> rgb = {0, 0, 0, 10, 0, 0};
+  const double b = std::exp(-0.5);
+  GraphLevel led = TinyLevel(2, 1, rgb, {1.0f, 1.5f}, SegmentationMode::kColorRange);
+  led.depth_weight = {1.0f, 1.0f};
+  BuildBoundaryTerms(50.0, true, &led);
+  EXPECT_NEAR(led.nlink[0], 50.0 * b, 1e-4);
+  GraphLevel mixed = TinyLevel(2, 1, rgb, {1.0f, 1.5f}, SegmentationMode::kColorRange);
+  mixed.depth_weight = {1.0f, 0.25f};
+  BuildBoundaryTerms(50.0, true, &mixed);
+  EXPECT_NEAR(mixed.nlink[0], 50.0 * (0.25 * b + 0.75 * std::sqrt(2.0) * b), 1e-4);
+  // Off: eq. (8) whatever the reliability.
+  GraphLevel off = TinyLevel(2, 1, rgb, {1.0f, 1.5f}, SegmentationMode::kColorRange);
+  off.depth_weight = {1.0f, 1.0f};
+  BuildBoundaryTerms(50.0, false, &off);
+  EXPECT_NEAR(off.nlink[0], 50.0 * std::sqrt(2.0) * b, 1e-4);
+  // A missing depth keeps the color term alone either way.
+  GraphLevel missing = TinyLevel(2, 1, rgb, {1.0f, 0.0f}, SegmentationMode::kColorRange);
+  missing.depth_weight = {1.0f, 0.0f};
+  BuildBoundaryTerms(50.0, true, &missing);
+  EXPECT_NEAR(missing.nlink[0], 50.0 * b, 1e-4);
 }
 
 TEST(BoundaryTerm, EightNeighbourhoodDiagonalsWeighOneOverSqrt2) {
   // Uniform 2x2: no contrast, beta 0, B = 1. Right and down gamma, diagonals gamma / sqrt 2.
   GraphLevel l = TinyLevel(2, 2, std::vector<float>(12, 7.0f), {}, SegmentationMode::kColor);
-  BuildBoundaryTerms(50.0, &l);
+  BuildBoundaryTerms(50.0, false, &l);
   EXPECT_NEAR(l.nlink[4 * 0 + 0], 50.0, 1e-4);            // (0,0)-(1,0)
   EXPECT_NEAR(l.nlink[4 * 0 + 2], 50.0, 1e-4);            // (0,0)-(0,1)
   EXPECT_NEAR(l.nlink[4 * 0 + 3], 50.0 / M_SQRT2, 1e-4);  // (0,0)-(1,1)
@@ -133,7 +158,7 @@ TEST(RegionalTerm, ColorRangeAndTheirL2Norm) {
 TEST(Energy, SumsRegionalTermsOfFreePixelsAndCutPairs) {
   // Eq. (1): E = R_fg(0) + R_bg(1) + gamma * B(0, 1) for labels (fg, bg).
   GraphLevel l = TinyLevel(2, 1, {0, 0, 0, 10, 0, 0}, {}, SegmentationMode::kColor);
-  BuildBoundaryTerms(50.0, &l);
+  BuildBoundaryTerms(50.0, false, &l);
   l.cost_fg = {2.0f, 5.0f};
   l.cost_bg = {7.0f, 1.0f};
   l.fg = {1, 0};
