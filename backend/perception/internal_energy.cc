@@ -21,6 +21,39 @@ float ColorDistSq(const GraphLevel& level, size_t i, size_t j) {
   return dr * dr + dg * dg + db * db;
 }
 
+// Pass 2's depth part: each pair with two depths gets eq. (7)'s B_d (range mode), eq. (8)'s
+// sqrt(B_c^2 + B_d^2) (color + range), or with `depth_led` B_d as far as both depths are
+// reliable and eq. (8) for the rest (SegmentationParams::depth_led_boundary). level->nlink
+// holds B_c, level->edge_scratch the pairs' depth differences (-1: a depth is missing).
+void CombineDepthBoundary(float beta_d, bool depth_led, GraphLevel* level) {
+  std::vector<float>& link = level->nlink;
+  const std::vector<float>& depth = level->edge_scratch;
+  const int w = level->width;
+  const bool range_only = level->mode == SegmentationMode::kRange;
+  const bool weighted = depth_led && !range_only && !level->depth_weight.empty();
+  for (size_t e = 0; e < link.size(); ++e) {
+    const float diff = depth[e];
+    if (diff < 0.0f) continue;
+    const float bd = std::exp(-beta_d * diff);
+    if (range_only || (depth_led && !weighted)) {
+      link[e] = bd;
+      continue;
+    }
+    const float both = std::sqrt(link[e] * link[e] + bd * bd);
+    if (!weighted) {
+      link[e] = both;
+      continue;
+    }
+    const size_t i = e / 4;
+    const int k = static_cast<int>(e % 4);
+    const size_t j =
+        static_cast<size_t>(static_cast<int>(i / w) + GridMaxFlow::kDy[kForward[k]]) * w +
+        static_cast<size_t>(static_cast<int>(i % w) + GridMaxFlow::kDx[kForward[k]]);
+    const float r = std::min(level->depth_weight[i], level->depth_weight[j]);
+    link[e] = r * bd + (1.0f - r) * both;
+  }
+}
+
 }  // namespace
 
 void BuildBoundaryTerms(double smoothness, bool depth_led, GraphLevel* level) {
@@ -65,33 +98,7 @@ void BuildBoundaryTerms(double smoothness, bool depth_led, GraphLevel* level) {
   // and their regional terms sharper; on the GrabCut benchmark 1/scale^2 gave 9.3% error
   // against 10.6% for 1/scale (README.md).
   ExpNegativeScaled(beta_c, link.data(), link.size());
-  if (range) {
-    const bool range_only = level->mode == SegmentationMode::kRange;
-    const bool weighted = depth_led && !range_only && !level->depth_weight.empty();
-    for (size_t e = 0; e < link.size(); ++e) {
-      const float diff = depth[e];
-      if (diff < 0.0f) continue;
-      const float bd = std::exp(-beta_d * diff);
-      if (range_only || (depth_led && !weighted)) {
-        link[e] = bd;
-        continue;
-      }
-      const float both = std::sqrt(link[e] * link[e] + bd * bd);
-      if (!weighted) {
-        link[e] = both;
-        continue;
-      }
-      // Depth-led (params.depth_led_boundary): eq. (7) alone as far as both depths are
-      // reliable, eq. (8) for the rest.
-      const size_t i = e / 4;
-      const int k = static_cast<int>(e % 4);
-      const size_t j =
-          static_cast<size_t>(static_cast<int>(i / w) + GridMaxFlow::kDy[kForward[k]]) * w +
-          static_cast<size_t>(static_cast<int>(i % w) + GridMaxFlow::kDx[kForward[k]]);
-      const float r = std::min(level->depth_weight[i], level->depth_weight[j]);
-      link[e] = r * bd + (1.0f - r) * both;
-    }
-  }
+  if (range) CombineDepthBoundary(beta_d, depth_led, level);
   const float gamma = static_cast<float>(smoothness / (level->scale * level->scale));
   const float diagonal = gamma / static_cast<float>(M_SQRT2);
   for (size_t i = 0; i < n; ++i) {

@@ -165,10 +165,12 @@ struct SegmentationParams {
    * than its color term, so print, texture and highlights inside an object whose depth is
    * smooth still offer the cut a path; depth edges are where objects end, and color takes
    * over where depth is missing or mixed. On mOSD (box + 8 px) c+r IoU 0.875 -> 0.879 and
-   * NoC@90 1.49 -> 1.39; on the 7 PCL frames 0.894 -> 0.891, on the rendered scenes
-   * 0.975 -> 0.970 (README.md). false = eq. (8) everywhere.
+   * NoC@90 1.49 -> 1.38; on the 7 PCL frames 0.894 -> 0.891, on the rendered scenes
+   * 0.975 -> 0.970 (README.md), and the rendered coffee cup of paper 000's experiment test
+   * (IoU 0.936 -> 0.925) is then placed toppled. Off by default: it does not improve every
+   * set. false = eq. (8) everywhere.
    */
-  bool depth_led_boundary = true;
+  bool depth_led_boundary = false;
   /** A pixel clearly above the support costs this many nats to label background. >= 0. */
   double above_support_weight = 1.0;
   /**
