@@ -12,6 +12,7 @@
 #include "app/commands.h"
 #include "app/facets_command.h"
 #include "app/robot_commands.h"
+#include "app/table_command.h"
 
 namespace tandem::app {
 
@@ -88,6 +89,8 @@ const std::vector<Command>& Commands() {
        kGraspTrialsUsage, RunGraspTrialsCommand},
       {"clear", "paper 001's clearing task in simulation: facets -> action until none left",
        kClearUsage, RunClearCommand},
+      {"table", "table height, neck angle, objects and rows of one frame (paper 002)", kTableUsage,
+       RunTableCommand},
   };
   return kCommands;
 }

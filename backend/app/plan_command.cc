@@ -108,6 +108,7 @@ int RunPlan(const std::vector<std::string>& argv) {
   }
   scene::RobotLoadOptions options;
   for (const auto& dir : scene.robot.package_paths) options.resolver.AddSearchPath(dir);
+  for (const auto& [name, dir] : scene.robot.packages) options.resolver.MapPackage(name, dir);
   for (const auto& dir : args.GetAll("package-path")) options.resolver.AddSearchPath(dir);
   for (const auto& spec : args.GetAll("package")) {
     const size_t eq = spec.find('=');

@@ -39,6 +39,9 @@ set_source_files_properties(object_fitter.cc PROPERTIES COMPILE_OPTIONS -Wno-arr
 # (internal_facet_steps.cc, OpenCV's mean shift), PCL's integral-image normals and RANSAC
 # plane in internal_facet_pcl.cc only.
 target_sources(tandem_perception PRIVATE facets.cc internal_facet_steps.cc internal_facet_pcl.cc)
+# Table height, objects and rows (issue 14, paper 002): PCL's organized multi-plane
+# segmentation and connected components in internal_table_pcl.cc only.
+target_sources(tandem_perception PRIVATE table_scene.cc internal_table_pcl.cc)
 # The perceived world model (issue 12): supports, fitted objects, and the rest as occupancy
 # in an OctoMap (Debian liboctomap-dev), included by world_model.cc only.
 # Its distance field for collision checks is DynamicEDT3D (Debian libdynamicedt3d-dev).

@@ -7,6 +7,7 @@ namespace tandem::scene {
 RobotModel LoadPlacedRobot(const RobotPlacement& placement, MeshCache* cache) {
   RobotLoadOptions options;
   for (const auto& dir : placement.package_paths) options.resolver.AddSearchPath(dir);
+  for (const auto& [name, dir] : placement.packages) options.resolver.MapPackage(name, dir);
   return RobotModel::LoadUrdfFile(placement.urdf, options, cache);
 }
 

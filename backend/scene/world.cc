@@ -291,8 +291,25 @@ void CheckAgainstUrdf(const JsonField& f, const RobotPlacement& r) {
 }
 
 RobotPlacement ParseRobot(const JsonField& f, ParseContext& ctx) {
-  f.RequireObject({"urdf", "package_paths", "base_pose", "joints", "camera_frame"});
+  f.RequireObject({"urdf", "package_paths", "packages", "base_pose", "joints", "camera_frame"});
   RobotPlacement r;
+  if (f.Has("packages")) {
+    const JsonField packages = f.Get("packages");
+    if (!packages.value().is_object()) {
+      packages.Fail("expected an object of package name: folder");
+    }
+    for (const auto& item : packages.value().items()) {
+      const std::string& name = item.key();
+      const JsonField p = packages.Get(name.c_str());
+      fs::path dir = p.String();
+      if (dir.is_relative()) dir = ctx.base_dir / dir;
+      std::error_code ec;
+      if (!fs::is_directory(dir, ec)) p.Fail("folder " + dir.string() + " does not exist");
+      dir = fs::absolute(dir).lexically_normal();
+      r.packages[name] = dir;
+      ctx.resolver.MapPackage(name, dir);
+    }
+  }
   if (f.Has("package_paths")) {
     for (const JsonField& p : f.Get("package_paths").Items()) {
       fs::path dir = p.String();

@@ -101,6 +101,9 @@ struct Pile {
 struct RobotPlacement {
   std::filesystem::path urdf;  // resolved, absolute
   std::vector<std::filesystem::path> package_paths;
+  /** package name -> its folder (resolved, absolute), for package://name/... outside the search
+   * path (e.g. example-robot-data in ../shared/data, whose folder has another name). */
+  std::map<std::string, std::filesystem::path> packages;
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
   std::map<std::string, double> joint_positions;           // rad / m by joint name
   std::string camera_frame = "head_camera_optical_frame";  // link the sensor is mounted on

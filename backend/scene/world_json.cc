@@ -54,15 +54,15 @@ json RobotToJson(const RobotPlacement& r) {
   for (const auto& p : r.package_paths) {
     paths.push_back(p.string());
   }
+  json packages = json::object();
+  for (const auto& [name, dir] : r.packages) packages[name] = dir.string();
   json joints = json::object();
   for (const auto& [name, v] : r.joint_positions) {
     joints[name] = v;
   }
-  return {{"urdf", r.urdf.string()},
-          {"package_paths", paths},
-          {"base_pose", PoseToJson(r.X_WB)},
-          {"joints", joints},
-          {"camera_frame", r.camera_frame}};
+  return {{"urdf", r.urdf.string()}, {"package_paths", paths},
+          {"packages", packages},    {"base_pose", PoseToJson(r.X_WB)},
+          {"joints", joints},        {"camera_frame", r.camera_frame}};
 }
 
 }  // namespace

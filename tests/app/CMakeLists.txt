@@ -55,3 +55,10 @@ tandem_add_test(route_walk_test LABELS integration
   SOURCES route_walk_test.cc
   LIBS tandem::app PkgConfig::HTTPLIB)
 
+
+# Issue 14: `tandem table` on a Doro snapshot and an mOSD cloud, its errors, and the Doro robot.
+tandem_add_test(table_command_test LABELS integration
+  SOURCES table_command_test.cc
+  LIBS tandem::app)
+target_compile_definitions(table_command_test PRIVATE TANDEM_BIN="$<TARGET_FILE:tandem>")
+add_dependencies(table_command_test tandem)

@@ -64,3 +64,13 @@ target_link_libraries(world_model_bench PRIVATE
   ${OCTOMAP_LIBRARIES})
 target_include_directories(world_model_bench SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 tandem_target_warnings(world_model_bench)
+
+# Issue 14 (paper 002): table, objects and rows on a 640x480 Doro frame beside PCL's organized
+# multi-plane segmentation alone in the same run; object counts on the mOSD clouds.
+add_executable(table_scene_bench table_scene_bench.cc)
+target_link_libraries(table_scene_bench PRIVATE
+  tandem::perception tandem::sensor tandem_sensor_pcl tandem::scene tandem::render)
+target_compile_definitions(table_scene_bench PRIVATE
+  TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TANDEM_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+tandem_target_warnings(table_scene_bench)

@@ -37,3 +37,8 @@ tandem_add_test(silhouette_fit_test LABELS integration
 tandem_add_test(mosd_figures_test LABELS integration
   SOURCES mosd_figures_test.cc
   LIBS tandem::perception tandem::sensor)
+# Issue 14: table height, objects and rows (paper 002) on the Doro scene as its head camera
+# sees it (Kinect noise), at table heights 0.70-1.00 m.
+tandem_add_test(table_scene_test LABELS integration
+  SOURCES table_scene_test.cc
+  LIBS tandem::perception tandem::sensor tandem::scene)

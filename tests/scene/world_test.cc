@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "scene/kinematics.h"
+#include "scene/scene_robot.h"
 
 namespace tandem::scene {
 namespace {
@@ -208,6 +209,34 @@ TEST(WorldTest, ResourceRootHoldsRobotsAndScenes) {
   ::setenv("TANDEM_HOME", root.c_str(), 1);
   EXPECT_EQ(ResourceRoot(), root);
   ::unsetenv("TANDEM_HOME");
+}
+
+}  // namespace
+}  // namespace tandem::scene
+
+namespace tandem::scene {
+namespace {
+
+// Issue 14: the Doro scene maps package://example-robot-data to the shared data's folder with
+// "packages"; the robot loads with the real Jaco's meshes; a missing folder names the field.
+TEST(WorldTest, PackagesMapANamedPackageToItsFolder) {
+  const Scene s = LoadSceneFile(fs::path(TANDEM_SOURCE_DIR) / "scenes/doro_rows.json");
+  ASSERT_EQ(s.robot.packages.count("example-robot-data"), 1u);
+  EXPECT_TRUE(fs::is_directory(s.robot.packages.at("example-robot-data") / "robots"));
+  const RobotModel robot = LoadPlacedRobot(s.robot);
+  const std::vector<double> q = InitialJointPositions(robot, s.robot);
+  // Tilted 0.75 rad, the camera looks down at the table from about 1.35 m (1.43 m level).
+  const Eigen::Isometry3d X_WC = LinkPose(robot, q, s.robot.camera_frame, s.robot.X_WB);
+  EXPECT_NEAR(X_WC.translation().z(), 1.35, 0.03);
+  EXPECT_LT(X_WC.linear().col(2).z(), -0.5);
+  // Written back, the map is there.
+  EXPECT_NE(SceneToJson(s).find("example-robot-data"), std::string::npos);
+  const std::string missing = Replace(
+      kBase, R"("package_paths": ["../robots"],)",
+      R"("package_paths": ["../robots"], "packages": {"example-robot-data": "/nonexistent/dir"},)");
+  const std::string e = ErrorOf(missing);
+  EXPECT_NE(e.find("robot.packages.example-robot-data"), std::string::npos) << e;
+  EXPECT_NE(e.find("does not exist"), std::string::npos) << e;
 }
 
 }  // namespace

@@ -1,0 +1,21 @@
+#pragma once
+/** @file `tandem table`: table height, neck angle, objects and rows of one frame (paper 002). */
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "perception/table_scene.h"
+
+namespace tandem::app {
+
+extern const char* const kTableUsage;
+
+/** The JSON of a TableScene (with eq. (2)'s neck angle and eq. (1)'s strategy when the height is
+ * known). */
+nlohmann::json TableSceneJson(const perception::TableScene& t,
+                              const perception::NeckAngleParams& neck);
+
+int RunTableCommand(const std::vector<std::string>& args);
+
+}  // namespace tandem::app
