@@ -74,7 +74,7 @@ int RunPick(const std::vector<std::string>& argv) {
 
   const auto robot = scene::LoadPlacedRobot(scene.robot);
   const std::vector<double> q_home = scene::InitialJointPositions(robot, scene.robot);
-  PickRunnerParams params;
+  PickRunnerParams params = task::PickRunnerParamsFor(robot);
   params.grasp_cache_dir = args.GetOr("grasp-cache", "");
   PickRunner runner(scene, robot, q_home, params);
   PickRequest request = experiment::OraclePick(runner, *object).value();

@@ -8,6 +8,7 @@ add_library(tandem_experiment
   pick_experiment_layouts.cc
   grasp_trials.cc
   oracle_world.cc
+  doro_scenes.cc
 )
 add_library(tandem::experiment ALIAS tandem_experiment)
 target_link_libraries(tandem_experiment

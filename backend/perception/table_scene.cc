@@ -371,6 +371,7 @@ void NeckAngleParams::Validate() const {
   RequireRange(o, "table_max_m", table_max_m, table_min_m + 1e-3, 3.0, "above table_min_m, <= 3 m");
   RequireRange(o, "angle_at_min_rad", angle_at_min_rad, -M_PI, M_PI, "in [-pi, pi]");
   RequireRange(o, "angle_at_max_rad", angle_at_max_rad, -M_PI, M_PI, "in [-pi, pi]");
+  RequireRange(o, "search_tilt_rad", search_tilt_rad, -M_PI, M_PI, "in [-pi, pi]");
 }
 
 int ScaledPoints(int count_at_vga, long pixels) {

@@ -166,11 +166,21 @@ std::optional<int> BlockingObject(const TableScene& scene, int target_id);
  * gray, black (by hue, saturation and value). */
 std::string ColorName(const Eigen::Vector3d& rgb);
 
-/** Eq. (2)'s four parameters, for the robot's head. */
+/**
+ * Eq. (2)'s four parameters for the Doro head (tilt at 1.43 m, the table's near edge 0.6 m in
+ * front): the rows, 0.75-1.0 m in front, fill the view at both ends of the range.
+ */
 struct NeckAngleParams {
   double table_min_m = 0.70, table_max_m = 1.00;
   /** Neck (head tilt) angles at those heights, rad (positive tilts down). */
   double angle_at_min_rad = 0.80, angle_at_max_rad = 0.55;
+  /**
+   * The tilt the table search starts from. The paper starts at the head's lowest position, to
+   * find low tables; here the lowest tilt from which tables of 0.70-1.00 m in front are all in
+   * view (at 1.2 rad, the joint's limit, it sees the floor before the robot and the legs of
+   * a 0.8 m table, not its top).
+   */
+  double search_tilt_rad = 0.75;
   void Validate() const;
 };
 

@@ -80,11 +80,34 @@ PickRunner::PickRunner(const scene::Scene& scene, const scene::RobotModel& robot
 
 PickRunner::~PickRunner() = default;
 
+std::vector<std::string> ChainJoints(const scene::RobotModel& robot, const std::string& base,
+                                     const std::string& tool) {
+  std::vector<std::string> out;
+  const auto base_link = robot.FindLink(base);
+  std::optional<int> link = robot.FindLink(tool);
+  if (!base_link || !link) return out;
+  while (*link != *base_link) {
+    const int j = robot.links()[static_cast<size_t>(*link)].parent_joint;
+    if (j < 0) return {};  // the tool does not hang below the base
+    const scene::Joint& joint = robot.joints()[static_cast<size_t>(j)];
+    if (joint.q_index >= 0) out.insert(out.begin(), joint.name);
+    link = joint.parent_link;
+  }
+  return out;
+}
+
 PickRunnerParams PickRunnerParamsFor(const scene::RobotModel& robot, PickRunnerParams params) {
   std::erase_if(params.plan.arm_joints,
                 [&](const std::string& j) { return !robot.FindJoint(j).has_value(); });
+  // Another arm (paper 002's Jaco): the movable joints between the chain's base and the tool.
+  if (params.plan.arm_joints.empty()) {
+    params.plan.arm_joints = ChainJoints(robot, params.plan.chain_base_link, params.plan.tool_link);
+  }
   if (!robot.FindLink(params.plan.linear_chain_base_link)) {
     params.plan.linear_chain_base_link = params.plan.chain_base_link;
+  }
+  if (!robot.FindLink(params.base.linear_chain_base_link)) {
+    params.base.linear_chain_base_link = params.base.chain_base_link;
   }
   return params;
 }

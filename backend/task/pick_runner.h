@@ -159,9 +159,16 @@ struct PickRunnerParams {
 
 /**
  * `params` fitted to a robot: planning joints the robot lacks are dropped (tandem_arm has no
- * torso) and a straight-motion chain base it lacks becomes the IK chain's base.
+ * torso); when none is left (another arm: doro's Jaco) they are the chain's own joints from
+ * chain_base_link to tool_link; a straight-motion chain base it lacks becomes the IK chain's
+ * base.
  */
 PickRunnerParams PickRunnerParamsFor(const scene::RobotModel& robot, PickRunnerParams params = {});
+
+/** The joints with a position of their own on the path from link `base` down to `tool`, base
+ * first; empty when `tool` does not hang below `base` or either is missing. */
+std::vector<std::string> ChainJoints(const scene::RobotModel& robot, const std::string& base,
+                                     const std::string& tool);
 
 /** One stage as it went. */
 struct StageOutcome {

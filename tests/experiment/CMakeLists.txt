@@ -3,3 +3,9 @@
 tandem_add_test(experiment_test LABELS integration slow
   SOURCES pick_experiment_test.cc
   LIBS tandem::experiment tandem::app nlohmann_json::nlohmann_json)
+
+# Issue 14 (paper 002): the FSO / FTO / RO scenes and the rows and blockers perceived in them
+# at tables of 0.70-1.00 m.
+tandem_add_test(doro_scenes_test LABELS integration
+  SOURCES doro_scenes_test.cc
+  LIBS tandem::experiment)
