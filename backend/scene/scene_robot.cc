@@ -1,5 +1,7 @@
 #include "scene/scene_robot.h"
 
+#include <cmath>
+
 #include "scene/kinematics.h"
 
 namespace tandem::scene {
@@ -15,7 +17,11 @@ std::vector<double> InitialJointPositions(const RobotModel& robot,
                                           const RobotPlacement& placement) {
   std::vector<double> q = robot.DefaultPositions();
   for (const auto& [joint, value] : placement.joint_positions) {
-    SetJointPosition(robot, joint, value, q);
+    // A continuous joint's angle is kept in [-pi, pi], as the planners' joint spaces bound it
+    // (a scene may say 4.8 rad, as Kinova's home pose does).
+    const auto j = robot.FindJoint(joint);
+    const bool wrap = j && robot.joints()[static_cast<size_t>(*j)].type == JointType::kContinuous;
+    SetJointPosition(robot, joint, wrap ? std::remainder(value, 2 * M_PI) : value, q);
   }
   return q;
 }

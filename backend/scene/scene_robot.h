@@ -10,12 +10,14 @@
 namespace tandem::scene {
 
 /**
- * Loads `placement.urdf` with `placement.package_paths` on the mesh search path. Throws as
+ * Loads `placement.urdf` with `placement.package_paths` on the mesh search path and
+ * `placement.packages` mapped. Throws as
  * RobotModel::LoadUrdfFile (the message names the file and element).
  */
 RobotModel LoadPlacedRobot(const RobotPlacement& placement, MeshCache* cache = nullptr);
 
-/** The model's default positions with `placement.joint_positions` applied (model order). */
+/** The model's default positions with `placement.joint_positions` applied (model order);
+ * continuous joints' angles wrapped to [-pi, pi]. */
 std::vector<double> InitialJointPositions(const RobotModel& robot, const RobotPlacement& placement);
 
 }  // namespace tandem::scene

@@ -9,6 +9,7 @@
 #include <map>
 #include <string>
 
+#include "experiment/oracle_world.h"
 #include "perception/table_scene.h"
 #include "render/render_thread.h"
 #include "scene/kinematics.h"
@@ -135,6 +136,35 @@ TEST(DoroScenes, ThePlannedJointsAreTheChainsOwn) {
   EXPECT_EQ(task::PickRunnerParamsFor(tandem_mm).plan.arm_joints.size(), 8u);
   EXPECT_TRUE(task::ChainJoints(doro, "gripper_tool_frame", "base_link").empty())
       << "the base does not hang below the tool";
+  // A continuous joint given past pi (Kinova's home says 4.8 rad) starts wrapped into the
+  // planners' [-pi, pi].
+  scene::RobotPlacement placement = sc.robot;
+  placement.joint_positions["j2s6s200_joint_1"] = 4.8;
+  const std::vector<double> q = scene::InitialJointPositions(doro, placement);
+  const int k = doro.joints()[static_cast<size_t>(*doro.FindJoint("j2s6s200_joint_1"))].q_index;
+  EXPECT_NEAR(q[static_cast<size_t>(k)], 4.8 - 2 * M_PI, 1e-12);
+}
+
+}  // namespace
+}  // namespace tandem::experiment
+
+namespace tandem::experiment {
+namespace {
+
+// Issue 14, item 1: the Doro plans and picks like tandem_mm (in physics; planned on the truth,
+// the oracle pick: this checks the robot's arm, hand and planning, not its perception).
+TEST(DoroScenes, TheDoroPicksAFrontObjectAndPlacesItBack) {
+  const scene::Scene sc =
+      scene::LoadSceneFile(scene::DefaultScenePath().parent_path() / "doro_rows.json");
+  const scene::RobotModel robot = scene::LoadPlacedRobot(sc.robot);
+  const std::vector<double> q_home = scene::InitialJointPositions(robot, sc.robot);
+  task::PickRunner runner(sc, robot, q_home, task::PickRunnerParamsFor(robot));
+  const auto request = OraclePick(runner, "front_green_bottle");
+  ASSERT_TRUE(request.has_value());
+  const task::PickOutcome out = runner.Run(*request);
+  EXPECT_TRUE(out.success()) << out.reason;
+  EXPECT_TRUE(out.lifted);
+  EXPECT_TRUE(out.placed);
 }
 
 }  // namespace
