@@ -4,6 +4,7 @@ add_library(tandem_app
   activity_routes.cc
   api_routes.cc
   cli_args.cc
+  label_overlay.cc
   live_camera_source.cc
   robot_command.cc
   segment_command.cc

@@ -9,6 +9,7 @@
 
 #include "app/cli_args.h"
 #include "app/commands.h"
+#include "app/label_overlay.h"
 #include "app/segment_inputs.h"
 #include "app/wire_facets.h"
 #include "common/image_io.h"
@@ -48,25 +49,12 @@ void FacetColor(int id, uint8_t rgb[3]) {
 ImageRgb8 FacetsOverGray(const ImageRgb8& color, const perception::FacetImages& images,
                          const perception::FacetSet& set, const CameraIntrinsics& k,
                          const Eigen::Isometry3d& X_WC) {
-  const int w = images.labels.width(), h = images.labels.height();
-  ImageRgb8 out(w, h, 3);
-  const bool has_color = color.width() == w && color.height() == h && color.channels() == 3;
-  for (int v = 0; v < h; ++v) {
-    for (int u = 0; u < w; ++u) {
-      const double gray = has_color ? 0.299 * color.at(u, v, 0) + 0.587 * color.at(u, v, 1) +
-                                          0.114 * color.at(u, v, 2)
-                                    : 128.0;
-      const int id = images.labels.at(u, v);
-      uint8_t tint[3] = {0, 0, 0};
-      double alpha = 0;
-      if (id > 0) {
-        FacetColor(id, tint);
-        alpha = set.facets[id - 1].is_support ? 0.25 : 0.6;
-      }
-      for (int c = 0; c < 3; ++c)
-        out.at(u, v, c) = static_cast<uint8_t>((1 - alpha) * gray + alpha * tint[c]);
-    }
-  }
+  ImageRgb8 out = TintLabelsOverGray(color, images.labels, [&](int id) {
+    LabelTint t;
+    FacetColor(id, t.rgb);
+    t.alpha = set.facets[static_cast<size_t>(id - 1)].is_support ? 0.25 : 0.6;
+    return t;
+  });
   for (const perception::Facet& f : set.facets) {
     if (f.is_support || f.points_W.empty()) continue;
     const Eigen::Vector3d p_C = X_WC.inverse() * f.cog_W;

@@ -6,6 +6,7 @@
 
 #include "app/cli_args.h"
 #include "app/commands.h"
+#include "app/label_overlay.h"
 #include "app/segment_inputs.h"
 #include "common/image_io.h"
 
@@ -34,26 +35,13 @@ nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 // The frame in gray with each object tinted by its row (front blue, back orange).
 ImageRgb8 ObjectsOverGray(const ImageRgb8& color, const perception::TableScene& t) {
-  const int w = t.labels.width(), h = t.labels.height();
-  ImageRgb8 out(w, h, 3);
-  const bool has_color = color.width() == w && color.height() == h && color.channels() == 3;
   std::vector<perception::TableRow> row(t.objects.size() + 1, perception::TableRow::kFront);
   for (const auto& o : t.objects) row[static_cast<size_t>(o.id)] = o.row;
-  for (int v = 0; v < h; ++v) {
-    for (int u = 0; u < w; ++u) {
-      const double gray = has_color ? 0.299 * color.at(u, v, 0) + 0.587 * color.at(u, v, 1) +
-                                          0.114 * color.at(u, v, 2)
-                                    : 128.0;
-      const int id = t.labels.at(u, v);
-      const uint8_t front[3] = {40, 120, 255}, back[3] = {255, 140, 20};
-      const uint8_t* tint =
-          id > 0 && row[static_cast<size_t>(id)] == perception::TableRow::kBack ? back : front;
-      const double a = id > 0 ? 0.6 : 0.0;
-      for (int c = 0; c < 3; ++c)
-        out.at(u, v, c) = static_cast<uint8_t>((1 - a) * gray + a * tint[c]);
-    }
-  }
-  return out;
+  return TintLabelsOverGray(color, t.labels, [&](int id) {
+    const bool back = id < static_cast<int>(row.size()) &&
+                      row[static_cast<size_t>(id)] == perception::TableRow::kBack;
+    return back ? LabelTint{{255, 140, 20}, 0.6} : LabelTint{{40, 120, 255}, 0.6};
+  });
 }
 
 }  // namespace
