@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "../test_utilities/doro_view.h"
 #include "../test_utilities/shared_data.h"
 #include "common/stopwatch.h"
 #include "perception/internal_table_pcl.h"
@@ -37,19 +38,9 @@ double Median(std::vector<double> v) {
 
 tandem::Snapshot DoroFrame(double table_height_m, double tilt_rad) {
   using namespace tandem;
-  scene::Scene sc = scene::LoadSceneFile(fs::path(TANDEM_SOURCE_DIR) / "scenes/doro_rows.json");
-  const double dz = table_height_m - sc.table.height_m;
-  sc.table.height_m = table_height_m;
-  sc.table.X_WT.translation().z() += dz;
-  for (auto& o : sc.objects) o.X_WO.translation().z() += dz;
-  const scene::RobotModel robot = scene::LoadPlacedRobot(sc.robot);
-  std::vector<double> q = scene::InitialJointPositions(robot, sc.robot);
-  scene::SetJointPosition(robot, "head_tilt_joint", tilt_rad, q);
-  render::RenderThread render(render::RendererParams{});
-  const sensor::HeadCamera camera(sc, robot, render, sensor::RgbdCameraParams::Kinect());
-  std::vector<Eigen::Isometry3d> X_WO;
-  for (const auto& o : sc.objects) X_WO.push_back(o.X_WO);
-  return camera.Capture(q, X_WO, true, 1);
+  const scene::Scene sc = testing::WithTableAt(
+      scene::LoadSceneFile(fs::path(TANDEM_SOURCE_DIR) / "scenes/doro_rows.json"), table_height_m);
+  return testing::SeeAtTilt(sc, scene::LoadPlacedRobot(sc.robot), tilt_rad, 1);
 }
 
 }  // namespace

@@ -9,9 +9,9 @@
 #include <map>
 #include <string>
 
+#include "../test_utilities/doro_view.h"
 #include "experiment/oracle_world.h"
 #include "perception/table_scene.h"
-#include "render/render_thread.h"
 #include "scene/kinematics.h"
 #include "scene/scene_robot.h"
 #include "sensor/head_camera.h"
@@ -23,13 +23,7 @@ namespace {
 namespace tp = tandem::perception;
 
 Snapshot See(const scene::Scene& sc, const scene::RobotModel& robot, double tilt, uint32_t seed) {
-  render::RenderThread render(render::RendererParams{});
-  const sensor::HeadCamera camera(sc, robot, render, sensor::RgbdCameraParams::Kinect());
-  std::vector<double> q = scene::InitialJointPositions(robot, sc.robot);
-  scene::SetJointPosition(robot, "head_tilt_joint", tilt, q);
-  std::vector<Eigen::Isometry3d> X_WO;
-  for (const auto& o : sc.objects) X_WO.push_back(o.X_WO);
-  return camera.Capture(q, X_WO, /*noise=*/true, seed);
+  return testing::SeeAtTilt(sc, robot, tilt, seed);
 }
 
 // The truth name most of object `id`'s pixels show ("" when none).

@@ -9,12 +9,7 @@
 #include <random>
 #include <string>
 
-#include "render/render_thread.h"
-#include "scene/kinematics.h"
-#include "scene/robot_model.h"
-#include "scene/scene_robot.h"
-#include "scene/world.h"
-#include "sensor/head_camera.h"
+#include "../test_utilities/doro_view.h"
 
 namespace tandem::perception {
 namespace {
@@ -22,31 +17,19 @@ namespace {
 struct DoroWorld {
   scene::Scene scene;
   std::unique_ptr<scene::RobotModel> robot;
-  std::vector<double> q;
 };
 
 DoroWorld LoadDoro(double table_height_m) {
   DoroWorld w;
-  w.scene =
-      scene::LoadSceneFile(std::filesystem::path(TANDEM_SOURCE_DIR) / "scenes/doro_rows.json");
-  // Raise or lower the table and what stands on it (the truth the camera renders).
-  const double dz = table_height_m - w.scene.table.height_m;
-  w.scene.table.height_m = table_height_m;
-  w.scene.table.X_WT.translation().z() += dz;
-  for (auto& o : w.scene.objects) o.X_WO.translation().z() += dz;
+  w.scene = testing::WithTableAt(
+      scene::LoadSceneFile(std::filesystem::path(TANDEM_SOURCE_DIR) / "scenes/doro_rows.json"),
+      table_height_m);
   w.robot = std::make_unique<scene::RobotModel>(scene::LoadPlacedRobot(w.scene.robot));
-  w.q = scene::InitialJointPositions(*w.robot, w.scene.robot);
   return w;
 }
 
 Snapshot See(const DoroWorld& w, double tilt_rad, uint32_t seed) {
-  render::RenderThread render(render::RendererParams{});
-  const sensor::HeadCamera camera(w.scene, *w.robot, render, sensor::RgbdCameraParams::Kinect());
-  std::vector<double> q = w.q;
-  scene::SetJointPosition(*w.robot, "head_tilt_joint", tilt_rad, q);
-  std::vector<Eigen::Isometry3d> X_WO;
-  for (const auto& o : w.scene.objects) X_WO.push_back(o.X_WO);
-  Snapshot s = camera.Capture(q, X_WO, /*noise=*/true, seed);
+  Snapshot s = testing::SeeAtTilt(w.scene, *w.robot, tilt_rad, seed);
   s.id = "snap-1";
   return s;
 }
