@@ -51,5 +51,6 @@ target_link_libraries(tandem_app PUBLIC tandem::experiment)
 # Facets of natural objects (issue 5, paper 001): facet sets, compliant jobs, the clearing task.
 target_sources(tandem_app PRIVATE facet_service.cc facet_routes.cc clearing_task.cc clearing_command.cc)
 target_sources(tandem_app PRIVATE facets_command.cc wire_facets.cc)
-# Issue 14 (paper 002): `tandem table`.
-target_sources(tandem_app PRIVATE table_command.cc)
+# Issue 14 (paper 002): `tandem table`, `tandem fetch-back`.
+target_sources(tandem_app PRIVATE table_command.cc fetch_command.cc wire_fetch.cc
+                                  doro_experiment_command.cc)

@@ -35,6 +35,14 @@ extern const char* const kExperimentUsage;
 int RunGraspTrialsCommand(const std::vector<std::string>& args);
 extern const char* const kGraspTrialsUsage;
 
+/** `tandem fetch-back` (fetch_command.cc): paper 002's fetch from the back row, headless. */
+int RunFetchBackCommand(const std::vector<std::string>& args);
+extern const char* const kFetchBackUsage;
+
+/** `tandem doro-experiment` (doro_experiment_command.cc): paper 002's Figs. 11-13. */
+int RunDoroExperimentCommand(const std::vector<std::string>& args);
+extern const char* const kDoroExperimentUsage;
+
 /** `tandem clear` (clearing_command.cc): paper 001's clearing task in simulation. */
 int RunClearCommand(const std::vector<std::string>& args);
 extern const char* const kClearUsage;

@@ -91,6 +91,10 @@ const std::vector<Command>& Commands() {
        kClearUsage, RunClearCommand},
       {"table", "table height, neck angle, objects and rows of one frame (paper 002)", kTableUsage,
        RunTableCommand},
+      {"fetch-back", "paper 002's fetch from the back row in physics, print the outcome JSON",
+       kFetchBackUsage, RunFetchBackCommand},
+      {"doro-experiment", "paper 002's experiment in simulation (Figs. 11-13 tables, SVG plots)",
+       kDoroExperimentUsage, RunDoroExperimentCommand},
   };
   return kCommands;
 }

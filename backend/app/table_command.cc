@@ -20,7 +20,8 @@ const char* const kTableUsage =
     "objects on it are organized Euclidean components of 1500-10000 points (at 640x480) with\n"
     "centroid, size, mean color and color name, in a front and a back row. Prints JSON:\n"
     "table_height_m, table_inliers, neck_angle_rad (eq. 2), strategy (eq. 1), objects (id,\n"
-    "row, color, centroid_m, size_m, points, bbox) and, with --target, the front object that\n"
+    "row, color, kind (box or bottle), centroid_m, footprint_center_m, size_m, points, bbox)\n"
+    "and, with --target, the front object that\n"
     "blocks it. --base-frame world: the frame's X_WC places the camera over a floor at z = 0\n"
     "(a simulated snapshot; auto picks it for those); camera: a recorded frame, up is the\n"
     "camera's -y and there is no table height. --out writes labels.png (16-bit object ids)\n"
@@ -54,9 +55,12 @@ nlohmann::json TableSceneJson(const perception::TableScene& t,
         {{"id", o.id},
          {"row", perception::RowName(o.row)},
          {"color", o.color},
+         {"kind", o.kind},
+         {"top_width_ratio", o.top_width_ratio},
          {"mean_rgb", Vec(o.mean_rgb)},
          {"centroid_m", Vec(o.centroid_W)},
          {"forward_m", o.forward_m},
+         {"footprint_center_m", Vec(o.footprint_center_W)},
          {"size_m", {{"height", o.height_m}, {"length", o.length_m}, {"width", o.width_m}}},
          {"points", o.points},
          {"bbox", {o.bbox[0], o.bbox[1], o.bbox[2], o.bbox[3]}}});

@@ -9,6 +9,9 @@ add_library(tandem_experiment
   grasp_trials.cc
   oracle_world.cc
   doro_scenes.cc
+  doro_fetch.cc
+  doro_experiment.cc
+  svg_plot.cc
 )
 add_library(tandem::experiment ALIAS tandem_experiment)
 target_link_libraries(tandem_experiment

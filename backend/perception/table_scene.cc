@@ -158,11 +158,12 @@ Eigen::Isometry3d TableFrame(const Eigen::Vector4d& plane_C) {
   return X_CT;
 }
 
-// Marks the table's inliers, returns their mean z in the world and the hull of (a quarter of)
-// them in T's plane.
+// Marks the table's inliers, returns their mean z in the world and the hull and percentile box
+// of (a quarter of) them in T's plane.
 double MeasureTable(const OrganizedCloud& cloud, const internal::OrganizedPlane& table,
                     const Eigen::Isometry3d& X_WC, const Eigen::Isometry3d& X_CT,
-                    std::vector<uint8_t>* on_table, std::vector<Eigen::Vector2d>* hull) {
+                    std::vector<uint8_t>* on_table, std::vector<Eigen::Vector2d>* hull,
+                    Eigen::AlignedBox2d* seen_T) {
   const Eigen::Isometry3d X_TC = X_CT.inverse();
   double z_sum = 0;
   std::vector<Eigen::Vector2d> xy;
@@ -174,6 +175,17 @@ double MeasureTable(const OrganizedCloud& cloud, const internal::OrganizedPlane&
     const Eigen::Vector3d p_C(p.x, p.y, p.z);
     z_sum += (X_WC * p_C).z();
     if (j % 4 == 0) xy.push_back((X_TC * p_C).head<2>());
+  }
+  if (!xy.empty()) {
+    std::vector<double> xs, ys;
+    xs.reserve(xy.size());
+    ys.reserve(xy.size());
+    for (const auto& q : xy) {
+      xs.push_back(q.x());
+      ys.push_back(q.y());
+    }
+    *seen_T = Eigen::AlignedBox2d(Eigen::Vector2d(Quantile(xs, 0.02), Quantile(ys, 0.02)),
+                                  Eigen::Vector2d(Quantile(xs, 0.98), Quantile(ys, 0.98)));
   }
   *hull = ConvexHull(std::move(xy));
   return z_sum / static_cast<double>(std::max<size_t>(1, table.inliers.size()));
@@ -193,10 +205,42 @@ std::vector<uint8_t> PointsAbove(const OrganizedCloud& cloud, const Eigen::Vecto
   return keep;
 }
 
+// The lateral (T's y) extent, 2nd to 98th percentile, of the points whose height is in [lo, hi);
+// 0 with fewer than 8 such points.
+double LateralExtent(const std::vector<Eigen::Vector2d>& xy, const std::vector<double>& z,
+                     double lo, double hi) {
+  std::vector<double> ys;
+  for (size_t i = 0; i < xy.size(); ++i) {
+    if (z[i] >= lo && z[i] < hi) ys.push_back(xy[i].y());
+  }
+  return ys.size() < 8 ? 0.0 : Quantile(ys, 0.98) - Quantile(ys, 0.02);
+}
+
+// The footprint's centre (as deep as wide, from the nearest seen point) and the kind by the
+// top tenth's width against the middle's. `z` is each point's height above the table, in xy's
+// order.
+void MeasureShape(const std::vector<Eigen::Vector2d>& xy, const std::vector<double>& z,
+                  double height, double bottle_top_ratio, TableObject* o) {
+  std::vector<double> xs, ys;
+  xs.reserve(xy.size());
+  ys.reserve(xy.size());
+  for (const auto& q : xy) {
+    xs.push_back(q.x());
+    ys.push_back(q.y());
+  }
+  const double y0 = Quantile(ys, 0.02), y1 = Quantile(ys, 0.98);
+  o->footprint_center_T = {Quantile(xs, 0.02) + 0.5 * (y1 - y0), 0.5 * (y0 + y1)};
+  const double middle = LateralExtent(xy, z, 0.35 * height, 0.65 * height);
+  const double top = LateralExtent(xy, z, 0.9 * height, height + 1.0);
+  o->top_width_ratio = middle > 0 ? top / middle : 1.0;
+  o->kind = o->top_width_ratio < bottle_top_ratio ? "bottle" : "box";
+}
+
 // Centroid, size (top height; the footprint's extents along its principal axes between the 2nd
 // and 98th percentiles, so noise and mixed pixels do not count), color and box of one component.
 TableObject MeasureObject(const OrganizedCloud& cloud, const std::vector<int>& c,
-                          const Eigen::Isometry3d& X_WC, const Eigen::Isometry3d& X_CT) {
+                          const Eigen::Isometry3d& X_WC, const Eigen::Isometry3d& X_CT,
+                          double bottle_top_ratio) {
   const Eigen::Isometry3d X_TC = X_CT.inverse();
   const int w = cloud.width;
   TableObject o;
@@ -226,7 +270,8 @@ TableObject MeasureObject(const OrganizedCloud& cloud, const std::vector<int>& c
   o.forward_m = o.centroid_T.x();
   o.mean_rgb = rgb / n;
   o.color = ColorName(o.mean_rgb);
-  o.height_m = Quantile(tops, 0.98);
+  std::vector<double> sorted_tops = tops;  // Quantile reorders; MeasureShape pairs tops with xy
+  o.height_m = Quantile(sorted_tops, 0.98);
   Eigen::Vector2d m = Eigen::Vector2d::Zero();
   for (const auto& q : xy) m += q;
   m /= n;
@@ -245,6 +290,9 @@ TableObject MeasureObject(const OrganizedCloud& cloud, const std::vector<int>& c
   o.length_m = Quantile(p0, 0.98) - Quantile(p0, 0.02);
   o.width_m = Quantile(p1, 0.98) - Quantile(p1, 0.02);
   if (o.width_m > o.length_m) std::swap(o.length_m, o.width_m);
+  MeasureShape(xy, tops, o.height_m, bottle_top_ratio, &o);
+  o.footprint_center_W =
+      X_WC * X_CT * Eigen::Vector3d(o.footprint_center_T.x(), o.footprint_center_T.y(), 0);
   o.bbox[0] = u0;
   o.bbox[1] = v0;
   o.bbox[2] = u1 - u0 + 1;
@@ -363,6 +411,7 @@ void TableSceneParams::Validate() const {
   RequireRange(o, "min_row_gap_m", min_row_gap_m, 0.0, 2.0, "in [0, 2] m");
   RequireRange(o, "stride", stride, 1, 4, "in [1, 4]");
   RequireRange(o, "reference_depth_m", reference_depth_m, 0.0, 10.0, "in [0, 10] m");
+  RequireRange(o, "bottle_top_ratio", bottle_top_ratio, 1e-3, 1.0, "in (0, 1]");
 }
 
 void NeckAngleParams::Validate() const {
@@ -415,7 +464,7 @@ double NeckAngle(double table_height_m, const NeckAngleParams& p) {
 std::optional<int> ChooseStrategy(double table_height_m) {
   if (table_height_m < 0.77) return 1;
   if (table_height_m < 0.87) return 2;
-  if (table_height_m < 1.00) return 3;
+  if (table_height_m <= 1.01) return 3;
   return std::nullopt;
 }
 
@@ -480,7 +529,8 @@ TableScene AnalyseTable(const Snapshot& snap, bool has_base_frame, const TableSc
 
   std::vector<uint8_t> on_table(coarse.points.size(), 0);
   std::vector<Eigen::Vector2d> hull;
-  const double mean_z_W = MeasureTable(coarse, *table, snap.X_WC, X_CT, &on_table, &hull);
+  const double mean_z_W =
+      MeasureTable(coarse, *table, snap.X_WC, X_CT, &on_table, &hull, &out.seen_top_T);
   if (has_base_frame) out.table_height_m = mean_z_W;
 
   Stopwatch objects_clock;
@@ -504,7 +554,7 @@ TableScene AnalyseTable(const Snapshot& snap, bool has_base_frame, const TableSc
   std::vector<std::pair<TableObject, const std::vector<int>*>> found;
   for (const auto& c : full.components) {
     if (c.empty()) continue;
-    TableObject o = MeasureObject(cloud, c, snap.X_WC, X_CT);
+    TableObject o = MeasureObject(cloud, c, snap.X_WC, X_CT, params.bottle_top_ratio);
     if (InsideHull(hull, o.centroid_T.head<2>(), params.table_margin_m)) {
       found.emplace_back(o, &c);
     } else {

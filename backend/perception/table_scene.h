@@ -86,6 +86,10 @@ struct TableSceneParams {
    */
   double min_row_gap_m = 0.04;
 
+  // --- Kinds (section 5.2's voice grammar: "box", "bottle") ---
+  /** An object whose top tenth is narrower than this fraction of its middle is a bottle. (0, 1]. */
+  double bottle_top_ratio = 0.75;
+
   /** Throws std::invalid_argument naming the field out of range. */
   void Validate() const;
 };
@@ -114,6 +118,21 @@ struct TableObject {
   double forward_m = 0;
   Eigen::Vector3d mean_rgb = Eigen::Vector3d::Zero();  ///< 0..255
   std::string color;                                   ///< see ColorName
+  /**
+   * The footprint's centre in T, taken as deep as it is wide: the camera sees an object's front
+   * and top, so its points' centroid lies nearer than its axis (a bottle's by ~2 cm). x is the
+   * nearest seen point (2nd percentile) plus half the lateral extent, y the lateral middle.
+   */
+  Eigen::Vector2d footprint_center_T = Eigen::Vector2d::Zero();
+  /** The same point at the table plane, world. */
+  Eigen::Vector3d footprint_center_W = Eigen::Vector3d::Zero();
+  /**
+   * The lateral extent of its top tenth over that of its middle (a bottle's neck: ~0.5, a
+   * box: ~1); see `kind`.
+   */
+  double top_width_ratio = 1;
+  /** "bottle" (top_width_ratio below TableSceneParams::bottle_top_ratio) or "box". */
+  std::string kind = "box";
   /** Its pixels' bounding box in the frame (x, y, width, height). */
   int bbox[4] = {0, 0, 0, 0};
 };
@@ -129,6 +148,11 @@ struct TableScene {
   int table_inliers = 0;
   /** Plane n . p + d = 0 in the world, n up (towards the camera). */
   Eigen::Vector4d plane_W = Eigen::Vector4d::Zero();
+  /**
+   * The table's inliers' extent in T's plane (2nd to 98th percentile of x and y): the part of
+   * the top the camera saw, m. Empty when no table was found.
+   */
+  Eigen::AlignedBox2d seen_top_T;
   /** Camera's distance above the plane, m. */
   double camera_above_table_m = 0;
   /** Table frame T: origin the camera's foot on the plane, z the plane's normal, x the
@@ -187,8 +211,11 @@ struct NeckAngleParams {
 /** Eq. (2): linear interpolation, clamped to [table_min_m, table_max_m]. */
 double NeckAngle(double table_height_m, const NeckAngleParams& params);
 
-/** Eq. (1): 1 below 0.77 m, 2 below 0.87 m, 3 below 1.00 m; nullopt above (out of the range the
- * strategies were made for). */
+/**
+ * Eq. (1): 1 below 0.77 m, 2 below 0.87 m, 3 up to 1.00 m (Algorithm 1's "T_h <= 100"; a
+ * measured height is good to 1 cm, so up to 1.01 m: a 1.00 m table must not fall outside);
+ * nullopt above (out of the range the strategies were made for).
+ */
 std::optional<int> ChooseStrategy(double table_height_m);
 
 }  // namespace tandem::perception

@@ -61,6 +61,7 @@ JointSpace MakeJointSpace(const scene::RobotModel& model, const std::vector<std:
     s.upper.push_back(continuous ? continuous_range_rad : joint.upper);
     s.max_velocity.push_back(v);
     s.max_acceleration.push_back(acceleration_per_velocity_s * v);
+    s.continuous.push_back(continuous);
   }
   s.Validate();
   return s;

@@ -23,8 +23,17 @@ struct JointSpace {
   std::vector<double> lower, upper;      // rad or m
   std::vector<double> max_velocity;      // rad/s or m/s (> 0)
   std::vector<double> max_acceleration;  // rad/s^2 or m/s^2 (> 0)
+  /**
+   * Per variable: a continuous joint (no limits in the robot; here limited to a range of one
+   * turn each side). A path may leave that range by whole turns: a straight line through +-pi,
+   * or a plan started where an earlier one ended. Empty = none is.
+   */
+  std::vector<bool> continuous;
 
   int size() const { return static_cast<int>(q_indices.size()); }
+  bool IsContinuous(int i) const {
+    return static_cast<size_t>(i) < continuous.size() && continuous[static_cast<size_t>(i)];
+  }
   /** Reads the variables out of a full position vector / writes them into one. */
   std::vector<double> Extract(const std::vector<double>& q_full) const;
   void Insert(const std::vector<double>& q_space, std::vector<double>& q_full) const;

@@ -19,7 +19,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
@@ -206,6 +208,11 @@ bool CheckEndpoints(const JointSpace& space, const std::vector<double>& start,
   return false;
 }
 
+/** PlanJointPath for a start inside the space's bounds (the checks, OMPL, the shortcuts). */
+PlanResult PlanInRange(const JointSpace& space, const std::vector<double>& start,
+                       const std::vector<double>& goal, const ValidityFn& validity,
+                       const PlanParams& params, const CancelToken& cancel);
+
 }  // namespace
 
 const char* PlanStatusName(PlanStatus status) {
@@ -230,6 +237,32 @@ PlanResult PlanJointPath(const JointSpace& space, const std::vector<double>& sta
                          const std::vector<double>& goal, const ValidityFn& validity,
                          const PlanParams& params, const CancelToken& cancel) {
   CheckSizes(space, start, goal);
+  // A continuous joint may start whole turns outside its range (where a straight line through
+  // +-pi left it): plan from the same angle inside the range, then shift the path back by those
+  // turns, so that it starts where the joint is and never spins it round.
+  std::vector<double> turns(start.size(), 0.0);
+  std::vector<double> inside = start;
+  bool shifted = false;
+  for (int j = 0; j < space.size(); ++j) {
+    if (!space.IsContinuous(j)) continue;
+    const size_t k = static_cast<size_t>(j);
+    inside[k] = std::remainder(start[k], 2 * std::numbers::pi);
+    turns[k] = start[k] - inside[k];
+    shifted = shifted || turns[k] != 0;
+  }
+  if (!shifted) return PlanInRange(space, start, goal, validity, params, cancel);
+  PlanResult r = PlanInRange(space, inside, goal, validity, params, cancel);
+  for (auto& q : r.path) {
+    for (size_t k = 0; k < q.size(); ++k) q[k] += turns[k];
+  }
+  return r;
+}
+
+namespace {
+
+PlanResult PlanInRange(const JointSpace& space, const std::vector<double>& start,
+                       const std::vector<double>& goal, const ValidityFn& validity,
+                       const PlanParams& params, const CancelToken& cancel) {
   ValidateParams(params);
   if (std::find(PlannerNames().begin(), PlannerNames().end(), params.planner) ==
       PlannerNames().end()) {
@@ -306,6 +339,8 @@ PlanResult PlanJointPath(const JointSpace& space, const std::vector<double>& sta
              " waypoints";
   return r;
 }
+
+}  // namespace
 
 bool MotionValidAtResolution(const JointSpace& space, const std::vector<double>& a,
                              const std::vector<double>& b, const ValidityFn& validity,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "common/stopwatch.h"
@@ -77,6 +78,10 @@ const char* StagePlanStatusName(StagePlanStatus status) {
 
 void PickPlaceParams::Validate() const {
   if (arm_joints.empty()) throw std::invalid_argument("PickPlaceParams.arm_joints is empty");
+  if (!(continuous_range_rad >= 3.14159 && continuous_range_rad <= 4 * std::numbers::pi)) {
+    throw std::invalid_argument("PickPlaceParams.continuous_range_rad = " +
+                                std::to_string(continuous_range_rad) + ": must be in [pi, 4 pi]");
+  }
   DemandPositive(approach_offset_m, "approach_offset_m");
   DemandPositive(lift_m, "lift_m");
   DemandPositive(retreat_m, "retreat_m");
@@ -106,7 +111,7 @@ PickPlacePlanner::PickPlacePlanner(const scene::RobotModel& robot, const Eigen::
     : robot_(&robot),
       X_WB_(X_WB),
       params_(std::move(params)),
-      space_(MakeJointSpace(robot, params_.arm_joints)),
+      space_(MakeJointSpace(robot, params_.arm_joints, params_.continuous_range_rad)),
       chain_(robot, params_.chain_base_link, params_.tool_link),
       linear_chain_(robot, params_.linear_chain_base_link, params_.tool_link) {
   params_.Validate();
@@ -162,6 +167,10 @@ std::vector<std::vector<double>> PickPlacePlanner::CartesianPath(
     }
     std::vector<double> qs = space_.Extract(r.q);
     for (int j = 0; j < space_.size(); ++j) {
+      // IK wraps a continuous joint into [-pi, pi]; along the line it turns on past +-pi.
+      if (space_.IsContinuous(j)) {
+        qs[j] = path.back()[j] + std::remainder(qs[j] - path.back()[j], 2 * std::numbers::pi);
+      }
       if (std::abs(qs[j] - path.back()[j]) > params_.max_cartesian_joint_step_rad) {
         reason = "joint " + space_.names[j] + " jumps " + std::to_string(qs[j] - path.back()[j]) +
                  " rad between straight-line waypoints";

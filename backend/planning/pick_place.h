@@ -75,6 +75,12 @@ struct PickPlaceParams {
    */
   std::string linear_chain_base_link = "torso_lift_link";
   std::string tool_link = "gripper_tool_frame";
+  /**
+   * Continuous arm joints plan within +-this, rad (>= pi). The Jaco's six continuous joints
+   * need a turn each side (task::PickRunnerParamsFor sets 2 pi): a pre-grasp at the end of a
+   * straight line through +-pi must stay a valid goal. tandem_mm's wrist roll keeps pi.
+   */
+  double continuous_range_rad = 3.141592653589793;
   /** Pre-grasp: this far back from the grasp along -x of G, m (> 0). */
   double approach_offset_m = 0.10;
   /** Lift above the grasp, and carry height above the place pose, m (> 0). */

@@ -1,7 +1,8 @@
 # tandem_task: execution on the robot (issue 11, item 1): pick and place, drives and head
-# motions, paper 001's compliant grasp / push / pull, recovery motions, and the robot executor
-# (jobs, preview and confirmation, cancel, e-stop). It moves the robot through sim (the
-# simulated robot's hardware) and plans with planning; it knows no HTTP, SQLite or JSON.
+# motions, paper 001's compliant grasp / push / pull, paper 002's fetch from the back row,
+# recovery motions, and the robot executor (jobs, preview and confirmation, cancel, e-stop).
+# It moves the robot through sim (the simulated robot's hardware) and plans with planning; it
+# knows no HTTP, SQLite or JSON.
 add_library(tandem_task
   pick_runner.cc
   pick_execution.cc
@@ -16,6 +17,8 @@ add_library(tandem_task
   robot_jobs.cc
   statuses.cc
   planning_world.cc
+  fetch_back.cc
+  fetch_geometry.cc
 )
 add_library(tandem::task ALIAS tandem_task)
 target_link_libraries(tandem_task

@@ -161,35 +161,63 @@ DriveOutcome PickRunner::Drive(const DriveRequest& request, const CancelToken& c
 
 HeadOutcome PickRunner::PointHead(const Eigen::Vector3d& p_W, const CancelToken& cancel,
                                   const std::function<void(const PickProgress&)>& progress) {
-  Impl& m = *impl_;
-  const auto t0 = Clock::now();
-  HeadOutcome h;
-  if (m.head_space.size() == 0) {
-    h.status = HeadStatus::kInvalidRequest;
-    h.reason = "head: the robot has no " + m.p.head.pan_joint + " and " + m.p.head.tilt_joint +
-               " or no camera link " + m.placement.camera_frame;
-    return h;
-  }
   if (!p_W.allFinite()) {
+    HeadOutcome h;
     h.status = HeadStatus::kInvalidRequest;
     h.reason = "p_W: the point must have finite coordinates";
     return h;
   }
-  m.out = nullptr;
-  m.UseTarget(std::nullopt);
-  m.cancel = cancel;
-  m.progress = progress;
-  Settle();
-  m.touching.clear();
-  std::vector<MinorCollision> contacts;
-  m.contacts = &contacts;
-  m.activity = "head";
-  const double sim0 = m.io->time_s();
-  m.TurnHead(p_W, h);
-  h.sim_time_s = m.io->time_s() - sim0;
+  if (impl_->head_space.size() > 0) Settle();
+  return impl_->HeadMotion(cancel, progress, [&](Impl& m, HeadOutcome& h) { m.TurnHead(p_W, h); });
+}
+
+HeadOutcome PickRunner::SetHead(double pan_rad, double tilt_rad, const CancelToken& cancel,
+                                const std::function<void(const PickProgress&)>& progress) {
+  if (!std::isfinite(pan_rad) || !std::isfinite(tilt_rad)) {
+    HeadOutcome h;
+    h.status = HeadStatus::kInvalidRequest;
+    h.reason = std::string(std::isfinite(pan_rad) ? "tilt_rad" : "pan_rad") + ": must be finite";
+    return h;
+  }
+  if (impl_->head_space.size() > 0) Settle();
+  return impl_->HeadMotion(cancel, progress, [&](Impl& m, HeadOutcome& h) {
+    const planning::JointSpace& hs = m.head_space;
+    const double p = std::clamp(pan_rad, hs.lower[0], hs.upper[0]);
+    const double t = std::clamp(tilt_rad, hs.lower[1], hs.upper[1]);
+    const bool clamped = p != pan_rad || t != tilt_rad;
+    if (clamped) {
+      h.reason = "head: clamped to the joint limits (pan " + std::to_string(p) + ", tilt " +
+                 std::to_string(t) + " rad)";
+    }
+    m.MoveHeadTo(p, t, !clamped, h);
+  });
+}
+
+HeadOutcome PickRunner::Impl::HeadMotion(
+    const CancelToken& cancel_token, const std::function<void(const PickProgress&)>& on_progress,
+    const std::function<void(Impl&, HeadOutcome&)>& move) {
+  const auto t0 = Clock::now();
+  HeadOutcome h;
+  if (head_space.size() == 0) {
+    h.status = HeadStatus::kInvalidRequest;
+    h.reason = "head: the robot has no " + p.head.pan_joint + " and " + p.head.tilt_joint +
+               " or no camera link " + placement.camera_frame;
+    return h;
+  }
+  out = nullptr;
+  UseTarget(std::nullopt);
+  cancel = cancel_token;
+  progress = on_progress;
+  touching.clear();
+  std::vector<MinorCollision> head_contacts;
+  contacts = &head_contacts;
+  activity = "head";
+  const double sim0 = io->time_s();
+  move(*this, h);
+  h.sim_time_s = io->time_s() - sim0;
   h.wall_s = SecondsSince(t0);
-  m.activity.clear();
-  m.contacts = nullptr;
+  activity.clear();
+  contacts = nullptr;
   return h;
 }
 
@@ -200,16 +228,22 @@ void PickRunner::Impl::TurnHead(const Eigen::Vector3d& p_W, HeadOutcome& h) {
   h.reason = aim.reason;
   if (aim.status == planning::HeadAimStatus::kUnreachable) {
     h.status = HeadStatus::kUnreachable;
+    const std::vector<double> q = head_space.Extract(Now());
+    h.pan_rad = q[0];
+    h.tilt_rad = q[1];
+    return;
+  }
+  MoveHeadTo(aim.pan_rad, aim.tilt_rad, aim.ok(), h);
+}
+
+void PickRunner::Impl::MoveHeadTo(double pan_rad, double tilt_rad, bool exact, HeadOutcome& h) {
+  const std::vector<std::vector<double>> path = {head_space.Extract(Now()), {pan_rad, tilt_rad}};
+  const auto trajectory = planning::Trajectory::FromPath(head_space, path, p.head_speed_scale);
+  if (!Follow(head_space, trajectory)) {
+    h.status = HeadStatus::kCancelled;
+    h.reason = "cancelled while the head turned";
   } else {
-    const std::vector<std::vector<double>> path = {head_space.Extract(Now()),
-                                                   {aim.pan_rad, aim.tilt_rad}};
-    const auto trajectory = planning::Trajectory::FromPath(head_space, path, p.head_speed_scale);
-    if (!Follow(head_space, trajectory)) {
-      h.status = HeadStatus::kCancelled;
-      h.reason = "cancelled while the head turned";
-    } else {
-      h.status = aim.ok() ? HeadStatus::kDone : HeadStatus::kOutOfLimits;
-    }
+    h.status = exact ? HeadStatus::kDone : HeadStatus::kOutOfLimits;
   }
   const std::vector<double> q = head_space.Extract(Now());
   h.pan_rad = q[0];
@@ -254,6 +288,8 @@ bool PickRunner::Impl::LookFirst(PickOutcome& o) {
   o.look = l;
   return true;
 }
+
+std::vector<double> PickRunner::joint_positions() const { return impl_->Now(); }
 
 planning::BasePose PickRunner::base_pose() const {
   return impl_->base ? Wrapped(impl_->base->Pose(impl_->Now())) : planning::BasePose{};

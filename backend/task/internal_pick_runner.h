@@ -208,6 +208,12 @@ struct PickRunner::Impl {
              const std::vector<bool>& fell0);
   /** Turns the head so that the camera looks at p_W (PointHead's motion); fills h but times. */
   void TurnHead(const Eigen::Vector3d& p_W, HeadOutcome& h);
+  /** The head's joint motion to (pan, tilt); kDone when `exact`, else kOutOfLimits. */
+  void MoveHeadTo(double pan_rad, double tilt_rad, bool exact, HeadOutcome& h);
+  /** The frame of PointHead and SetHead around `move` (validity, settle, contacts, timing). */
+  HeadOutcome HeadMotion(const CancelToken& cancel_token,
+                         const std::function<void(const PickProgress&)>& on_progress,
+                         const std::function<void(Impl&, HeadOutcome&)>& move);
   /**
    * Before a pick's first motion (issue 12): when the world model has not seen most of the
    * region the arm moves in (PickRunnerParams::look_*), the head turns to it and the robot

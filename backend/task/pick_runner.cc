@@ -102,6 +102,7 @@ PickRunnerParams PickRunnerParamsFor(const scene::RobotModel& robot, PickRunnerP
   // Another arm (paper 002's Jaco): the movable joints between the chain's base and the tool.
   if (params.plan.arm_joints.empty()) {
     params.plan.arm_joints = ChainJoints(robot, params.plan.chain_base_link, params.plan.tool_link);
+    params.plan.continuous_range_rad = 2 * M_PI;  // its joints turn on through +-pi
   }
   if (!robot.FindLink(params.plan.linear_chain_base_link)) {
     params.plan.linear_chain_base_link = params.plan.chain_base_link;
@@ -160,6 +161,7 @@ Eigen::Isometry3d PickRunner::Impl::BelievedTargetPose() const {
 const sim::SimWorld& PickRunner::world() const { return *impl_->world; }
 const scene::Scene& PickRunner::scene() const { return impl_->sim_scene; }
 const PickRunnerParams& PickRunner::params() const { return impl_->p; }
+const scene::RobotModel& PickRunner::robot() const { return *impl_->robot; }
 
 void PickRunner::Settle() {
   Impl& m = *impl_;

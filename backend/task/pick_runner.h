@@ -384,6 +384,12 @@ class PickRunner {
   HeadOutcome PointHead(const Eigen::Vector3d& p_W, const CancelToken& cancel = {},
                         const std::function<void(const PickProgress&)>& progress = {});
   /**
+   * Turns the head to the joint angles (pan, tilt), clamped to their limits (kOutOfLimits then,
+   * the reason says so): paper 002's search tilt and neck angle.
+   */
+  HeadOutcome SetHead(double pan_rad, double tilt_rad, const CancelToken& cancel = {},
+                      const std::function<void(const PickProgress&)>& progress = {});
+  /**
    * Runs a compliant grasp, push or pull (paper 001, section 5) from the physics state: a
    * planned, collision-free motion to the launch pose above the target, then primitives
    * servoed tick by tick on the wrist force (CompliantParams), then home. Checks `cancel`
@@ -435,6 +441,10 @@ class PickRunner {
   /** The planning world as the last pick left it (empty before SetPlanningWorld). */
   const PlanningWorld& planning_world() const;
 
+  /** The robot's joint positions as its encoders read them (model order): what a frame of its
+   * camera is taken with. */
+  std::vector<double> joint_positions() const;
+
   /** Where the base stands: its joint values in the model-root frame. */
   planning::BasePose base_pose() const;
 
@@ -458,6 +468,8 @@ class PickRunner {
   const sim::SimWorld& world() const;
   const scene::Scene& scene() const;
   const PickRunnerParams& params() const;
+  /** The robot model it drives (its own kinematics: fair for task code). */
+  const scene::RobotModel& robot() const;
 
  private:
   friend class internal::CompliantRun;  // RunCompliant's primitives (compliant_runner.cc)

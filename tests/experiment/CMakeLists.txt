@@ -9,3 +9,9 @@ tandem_add_test(experiment_test LABELS integration slow
 tandem_add_test(doro_scenes_test LABELS integration
   SOURCES doro_scenes_test.cc
   LIBS tandem::experiment)
+
+# Issue 14 (paper 002): the fetch from the back row by each strategy, headless, judged by
+# physics; cancel and bad requests.
+tandem_add_test(doro_fetch_test LABELS integration
+  SOURCES doro_fetch_test.cc
+  LIBS tandem::experiment)

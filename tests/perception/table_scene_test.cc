@@ -141,7 +141,8 @@ TEST(TableScene, Eq1ChoosesTheStrategyAndEq2InterpolatesTheNeck) {
   EXPECT_EQ(ChooseStrategy(0.869), 2);
   EXPECT_EQ(ChooseStrategy(0.87), 3);
   EXPECT_EQ(ChooseStrategy(0.999), 3);
-  EXPECT_FALSE(ChooseStrategy(1.00).has_value());
+  EXPECT_EQ(ChooseStrategy(1.003), 3) << "a 1.00 m table measured a little high";
+  EXPECT_FALSE(ChooseStrategy(1.02).has_value());
   NeckAngleParams n;
   n.table_min_m = 0.7;
   n.table_max_m = 1.0;
