@@ -20,7 +20,8 @@ namespace ex = tandem::experiment;
 const char* const kDoroExperimentUsage =
     "tandem doro-experiment [--trials N (10)] [--unknown-trials N (10)] [--seed S (1)]\n"
     "                       [--threads N (2)] [--heights 0.7,0.8,0.9,1.0] [--strategies 1,2,3]\n"
-    "                       [--configs FSO,FTO,RO] [--out DIR]\n"
+    "                       [--configs FSO,FTO,RO] [--side-height-fraction F (0.55)]\n"
+    "                       [--out DIR]\n"
     "Paper 002's experiment in physics: each strategy at each table height and FSO / FTO / RO\n"
     "configuration, N trials with a new layout and a random back-row target each, then N\n"
     "trials per configuration at random heights in [0.70, 1.00) m with eq. (1) choosing the\n"
@@ -28,7 +29,8 @@ const char* const kDoroExperimentUsage =
     "scores: success = the named target lifted. Prints Fig. 11 (success), Fig. 12\n"
     "(collisions) and Fig. 13 (unknown heights) beside the paper's values; --out writes\n"
     "report.json (every trial's outcome), fig11.svg, fig12.svg, fig13.svg and tables.txt.\n"
-    "Exit 0 when it ran, 2 for bad options.";
+    "--side-height-fraction: where the side grasps hold an object, as a fraction of its seen\n"
+    "height (an ablation). Exit 0 when it ran, 2 for bad options.";
 
 namespace {
 
@@ -157,6 +159,7 @@ int RunDoroExperimentCommand(const std::vector<std::string>& argv) {
   CliArgs args;
   args.Option("trials").Option("unknown-trials").Option("seed").Option("threads");
   args.Option("heights").Option("strategies").Option("configs").Option("out");
+  args.Option("side-height-fraction");
   args.Parse(argv);
   if (!args.positional().empty())
     throw UsageError("unexpected argument '" + args.positional()[0] + "'");
@@ -165,6 +168,8 @@ int RunDoroExperimentCommand(const std::vector<std::string>& argv) {
   p.unknown_trials = args.GetInt("unknown-trials", 10, 0, 100);
   p.seed = static_cast<uint64_t>(args.GetInt("seed", 1, 0, 1 << 30));
   p.threads = args.GetInt("threads", 2, 1, 8);
+  p.fetch.fetch.side_height_fraction =
+      args.GetDouble("side-height-fraction", p.fetch.fetch.side_height_fraction, 0.05, 0.95);
   if (const auto h = args.Get("heights")) {
     p.heights = ParseList<double>("heights", *h, [](const std::string& s) {
       const double v = std::stod(s);

@@ -117,6 +117,9 @@ DoroExperimentResult RunDoroExperiment(const DoroExperimentParams& p, const Canc
     render::RenderThread render(render::RendererParams{});
     for (int i = next++; i < total && !cancel.cancelled(); i = next++) {
       RunTrial(p, render, cancel, r.trials[static_cast<size_t>(i)]);
+      // Each trial loads its own robot and scene meshes; the renderer caches meshes by pointer
+      // until told to let go of those nothing else holds (without this: +8 MB a trial).
+      render.Submit([](render::Renderer& rr) { rr.TrimMeshCache(); }).get();
       const std::lock_guard<std::mutex> lock(mu);
       ++done;
       if (progress) progress(done, total);

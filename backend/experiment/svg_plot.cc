@@ -49,14 +49,16 @@ std::string BarChartSvg(const BarChart& c) {
   }
   const size_t n_series = std::max<size_t>(1, c.series.size());
   const double left = 60, top = 40, plot_h = 220, group_w = 18.0 * n_series + 14;
-  const double width = left + 20 + group_w * static_cast<double>(c.groups.size());
+  const double width = std::max({left + 20 + group_w * static_cast<double>(c.groups.size()),
+                                 left + 130.0 * static_cast<double>(c.series.size()) + 20,
+                                 left + 8.0 * static_cast<double>(c.title.size()) + 20, 360.0});
   const double height = top + plot_h + 90;
   std::ostringstream os;
   char buf[512];
   std::snprintf(buf, sizeof buf,
                 "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
                 "font-family=\"sans-serif\" font-size=\"11\">\n",
-                std::max(width, 360.0), height);
+                width, height);
   os << buf << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   os << "<text x=\"" << left << "\" y=\"20\" font-size=\"14\">" << Escape(c.title) << "</text>\n";
   for (int k = 0; k <= 4; ++k) {
