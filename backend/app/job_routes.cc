@@ -6,6 +6,7 @@
 
 #include "app/facet_routes.h"
 #include "app/route_names.h"
+#include "app/wire_fetch.h"
 #include "app/wire_geometry.h"
 #include "app/wire_outcomes.h"
 #include "common/log.h"
@@ -215,16 +216,57 @@ Eigen::Vector2d PlaceOnTable(const json& p, const Workstation& ws) {
   return Eigen::Vector2d(x, y);
 }
 
+/** An object named as the operator says it ("back red bottle"); 400 naming `field` if not. */
+task::ObjectQuery QueryField(const json& f, const std::string& field) {
+  if (!f.is_string()) {
+    throw HttpError(400, "invalid_field", field + " must be a string such as \"back red bottle\"",
+                    field);
+  }
+  std::string error;
+  const auto q = task::ParseObjectQuery(f.get<std::string>(), &error);
+  if (!q) throw HttpError(400, "invalid_field", field + ": " + error, field);
+  return *q;
+}
+
+/**
+ * Paper 002's fetch: {"fetch": {"target": "back red bottle", "behind": "front green box"
+ * (optional: what hides it, strategy 3), "strategy": 1|2|3 (optional: eq. (1) chooses)}}.
+ */
+JobRequest ParseFetchJob(const json& body) {
+  const json& f = body["fetch"];
+  if (!f.is_object()) {
+    throw HttpError(400, "invalid_field", "fetch must be {\"target\", \"behind\"?, \"strategy\"?}",
+                    "fetch");
+  }
+  if (!f.contains("target")) {
+    throw HttpError(400, "missing_field", "fetch.target is required (\"back red bottle\")",
+                    "fetch.target");
+  }
+  JobRequest r;
+  r.fetch = task::FetchRequest{};
+  r.fetch->target = QueryField(f["target"], "fetch.target");
+  if (f.contains("behind") && !f["behind"].is_null()) {
+    r.fetch->behind = QueryField(f["behind"], "fetch.behind");
+  }
+  if (f.contains("strategy") && !f["strategy"].is_null()) {
+    r.fetch->strategy = server::RequireInt(f, "strategy", "fetch.strategy", 1, 3);
+  }
+  r.origin = "fetch";
+  if (body.contains("origin") && body["origin"].is_string()) r.origin = body["origin"];
+  return r;
+}
+
 /**
  * The job a POST /api/v1/jobs body asks for: {"perceived_object"} (an object of the world
  * model, GET /api/v1/world) or {"selection_id"} (its fit joins the world model), optional "grasp"
  * (index into the object's grasps, best first), "place_xy_m" [x, y] on the table, "confirm_first"
- * (default true), "origin".
+ * (default true), "origin"; or {"motion"}, a compliant action, or {"fetch"} (paper 002).
  */
 JobRequest ParseJob(const json& body, Workstation& ws, SelectionService* selections,
                     FacetService* facets, const RobotExecutor& ex) {
   if (!body.is_object()) throw HttpError(400, "invalid_json", "the body must be a JSON object");
   if (body.contains("motion")) return ParseMotionJob(body, ex);
+  if (body.contains("fetch")) return ParseFetchJob(body);
   if (body.contains("facet") || body.contains("pixel") || body.contains("action"))
     return ParseCompliantJob(body, ws, facets);
   JobRequest r;
@@ -356,6 +398,15 @@ json JobJson(const JobInfo& j) {
     if (j.motion_outcome) out["outcome"] = MotionOutcomeJson(*j.motion_outcome);
     return out;
   }
+  if (j.request.fetch) {
+    const task::FetchRequest& f = *j.request.fetch;
+    out["object"] = j.fetch_outcome ? j.fetch_outcome->object : "";
+    out["fetch"] = {{"target", f.target.Describe()},
+                    {"behind", f.behind ? json(f.behind->Describe()) : json(nullptr)},
+                    {"strategy", f.strategy ? json(*f.strategy) : json(nullptr)}};
+    if (j.fetch_outcome) out["outcome"] = FetchOutcomeJson(*j.fetch_outcome);
+    return out;
+  }
   if (j.request.compliant) {
     const CompliantRequest& c = *j.request.compliant;
     out["action"] = c.action;
@@ -440,6 +491,14 @@ task::LookHooks MakeLookHooks(Workstation& ws) {
     return *ws.PlanningWorldNow();
   };
   return hooks;
+}
+
+task::FrameSource MakeFrames(Workstation& ws) {
+  return [&ws](const std::vector<double>&) -> std::optional<Snapshot> {
+    const auto snap = ws.TakeSnapshot(/*noise=*/true, std::nullopt);
+    if (!snap) return std::nullopt;
+    return *snap;
+  };
 }
 
 RobotExecutor::WorldCallback MakeWorldSync(Workstation& ws) {

@@ -47,6 +47,13 @@ RobotExecutor::WorldCallback MakeWorldSync(Workstation& workstation);
  */
 task::LookHooks MakeLookHooks(Workstation& workstation);
 
+/**
+ * The head camera's frames for fetch jobs (paper 002; RobotExecutor::SetFrames): a snapshot of
+ * the workstation from the state the executor published, stored like any other, so the page
+ * shows what the fetch saw.
+ */
+task::FrameSource MakeFrames(Workstation& workstation);
+
 /** A job as the routes and events show it. */
 nlohmann::json JobJson(const JobInfo& job);
 

@@ -77,6 +77,7 @@ int RunServe(const std::vector<std::string>& argv) {
         MakeJobPublisher(events, workstation, std::make_shared<JobRecorder>(db->data_dir())),
         MakeWorldSync(workstation));
     executor->SetLook(MakeLookHooks(workstation));
+    executor->SetFrames(MakeFrames(workstation));  // paper 002's fetch jobs
   }
   const ApiServices services = RegisterApiRoutes(http, workstation, events, live, executor.get());
   RegisterActivityRoutes(http, *db);

@@ -90,13 +90,15 @@ class FetchRun {
 
 std::function<void(const PickProgress&)> FetchRun::MotionProgress() {
   if (!progress_) return {};
-  return [this](const PickProgress& m) { progress_({stage_, stage_index_, stage_count_, m}); };
+  return [this](const PickProgress& m) {
+    progress_({stage_, stage_index_, stage_count_, o_.strategy, m});
+  };
 }
 
 bool FetchRun::Stage(const std::string& name, const std::function<bool()>& body) {
   if (cancel_.cancelled()) return Fail(FetchStatus::kCancelled, "cancelled before " + name);
   stage_ = name;
-  if (progress_) progress_({stage_, stage_index_, stage_count_, {}});
+  if (progress_) progress_({stage_, stage_index_, stage_count_, o_.strategy, {}});
   FetchStage st;
   st.name = name;
   const auto t0 = Clock::now();
@@ -396,6 +398,19 @@ const char* StatusName(FetchStatus status) {
       return "invalid_request";
   }
   return "?";
+}
+
+std::vector<std::string> FetchStages(const FetchRequest& request) {
+  std::vector<std::string> s = {"search", "neck", "select"};
+  const int k = request.strategy.value_or(3);
+  if (k == 1) {
+    s.insert(s.end(), {"approach", "rotate"});
+  } else {
+    s.push_back("remove");
+    if (k == 3) s.push_back("resegment");
+  }
+  s.push_back("pick");
+  return s;
 }
 
 FetchBack::FetchBack(PickRunner& runner, FrameSource frames, const FetchParams& params)

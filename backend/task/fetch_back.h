@@ -186,8 +186,15 @@ struct FetchProgress {
   std::string stage;
   int stage_index = 0;  ///< 0-based, of the stages this strategy runs
   int stage_count = 0;
+  int strategy = 0;     ///< once chosen (after "select"); 0 before
   PickProgress motion;  ///< the pick, drive or head motion within the stage
 };
+
+/**
+ * The stages a fetch runs with the strategy it asks for (none: the longest, strategy 3's);
+ * FetchOutcome::stages names those that ran.
+ */
+std::vector<std::string> FetchStages(const FetchRequest& request);
 
 /**
  * A frame of the robot's head camera taken with the robot at joint positions q (encoders): the

@@ -50,6 +50,7 @@ inline std::vector<std::string> CompliantPhases(const CompliantRequest& r) {
 
 inline std::vector<std::string> StagesOf(const JobRequest& r) {
   if (r.motion) return {MotionKindName(r.motion->kind)};
+  if (r.fetch) return FetchStages(*r.fetch);
   if (r.compliant) return CompliantPhases(*r.compliant);
   std::vector<std::string> stages;
   stages.reserve(planning::kNumPickStages);
@@ -91,6 +92,14 @@ inline EndPoint EndOf(const CompliantOutcome& o) {
 
 inline EndPoint EndOf(const MotionOutcome& o) { return {o.kind, {}}; }
 
+inline EndPoint EndOf(const FetchOutcome& o) {
+  EndPoint e;
+  for (const auto& st : o.stages) {
+    if (st.status != PhaseStatus::kDone) e.stage = st.name;
+  }
+  return e;
+}
+
 }  // namespace internal
 
 struct RobotExecutor::Impl {
@@ -109,12 +118,16 @@ struct RobotExecutor::Impl {
   WorldState world;
   /** RobotExecutor::SetLook's hooks, handed to the runner before the next job (under mu). */
   std::optional<LookHooks> look;
+  /** SetFrames' source and params for fetch jobs (under mu). */
+  FrameSource frames;
+  FetchParams fetch_params;
   std::thread thread;
 
   void Loop();
   void Process(const std::shared_ptr<internal::Job>& job);
   void ProcessCompliant(const std::shared_ptr<internal::Job>& job);
   void ProcessMotion(const std::shared_ptr<internal::Job>& job);
+  void ProcessFetch(const std::shared_ptr<internal::Job>& job);
   /**
    * Publishes a confirm_first job's preview and, when it is ok, holds the robot until the
    * operator confirms (true: it runs now) or cancels / the e-stop / a stop ends it (false).

@@ -43,6 +43,7 @@ bool IsTerminal(JobState state) {
 
 const char* JobKindName(const JobRequest& request) {
   if (request.motion) return "motion";
+  if (request.fetch) return "fetch";
   if (request.compliant) return "compliant";
   return "pick";
 }
@@ -180,6 +181,13 @@ void RobotExecutor::SetLook(LookHooks hooks) {
   impl_->look = std::move(hooks);
 }
 
+void RobotExecutor::SetFrames(FrameSource frames, FetchParams params) {
+  params.Validate();
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  impl_->frames = std::move(frames);
+  impl_->fetch_params = params;
+}
+
 RobotExecutor::~RobotExecutor() {
   Impl& m = *impl_;
   {
@@ -195,13 +203,19 @@ RobotExecutor::~RobotExecutor() {
 
 JobInfo RobotExecutor::Submit(const JobRequest& request) {
   Impl& m = *impl_;
-  if (!request.compliant && !request.motion && !request.pick.perceived_object) {
+  const bool pick = !request.compliant && !request.motion && !request.fetch;
+  if (request.fetch && request.fetch->strategy &&
+      (*request.fetch->strategy < 1 || *request.fetch->strategy > 3)) {
+    throw ServiceError(ErrorKind::kBadInput, "strategy",
+                       "strategy: " + std::to_string(*request.fetch->strategy) +
+                           " is not 1, 2 or 3 (or leave it out: eq. (1) chooses)");
+  }
+  if (pick && !request.pick.perceived_object) {
     throw ServiceError(ErrorKind::kBadInput, "perceived_object",
                        "perceived_object: a pick names the perceived object it picks (an id of "
                        "its planning world, GET /api/v1/world)");
   }
-  if (!request.compliant && !request.motion &&
-      (!request.planning || request.planning->FindId(*request.pick.perceived_object) < 0)) {
+  if (pick && (!request.planning || request.planning->FindId(*request.pick.perceived_object) < 0)) {
     throw ServiceError(ErrorKind::kBadInput, "perceived_object",
                        "perceived_object: " + std::to_string(*request.pick.perceived_object) +
                            " is not in the job's planning world");

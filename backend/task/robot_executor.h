@@ -18,6 +18,7 @@
 
 #include "common/service_error.h"
 #include "task/compliant_action.h"
+#include "task/fetch_back.h"
 #include "task/pick_runner.h"
 
 namespace tandem::task {
@@ -56,6 +57,11 @@ struct JobRequest {
   std::optional<CompliantRequest> compliant;
   /** A recovery motion (home, gripper, jog; issue 9) instead of the pick; never waits. */
   std::optional<MotionRequest> motion;
+  /**
+   * Paper 002's fetch from the back row (FetchBack) instead of the pick: its stages are the
+   * job's; frames come from RobotExecutor::SetFrames. Never waits for confirmation.
+   */
+  std::optional<FetchRequest> fetch;
   /** The facet a compliant job acts on ("" and 0 for an operator's pixel or a pick). */
   std::string facets_id;
   int facet = 0;
@@ -65,7 +71,7 @@ struct JobRequest {
   std::string origin;
 };
 
-/** "pick", "compliant" or "motion". */
+/** "pick", "compliant", "motion" or "fetch". */
 const char* JobKindName(const JobRequest& request);
 
 /** A job as the operator sees it: a copy, safe to keep. */
@@ -97,6 +103,7 @@ struct JobInfo {
   std::optional<PickOutcome> outcome;  ///< when it ran (terminal)
   std::optional<CompliantOutcome> compliant_outcome;  ///< a compliant job, when it ran
   std::optional<MotionOutcome> motion_outcome;        ///< a motion job, when it ran
+  std::optional<FetchOutcome> fetch_outcome;          ///< a fetch job, when it ran
   std::string message;  ///< why it was cancelled or failed, for the operator
   int64_t created_unix_ms = 0, started_unix_ms = 0, finished_unix_ms = 0;
 };
@@ -181,6 +188,12 @@ class RobotExecutor {
    * executor's thread; the world state is published before each look's frame.
    */
   void SetLook(LookHooks hooks);
+  /**
+   * The head camera's frames for fetch jobs (FetchBack's FrameSource), from the next job on.
+   * The source runs on the executor's thread; the world state is published before each frame.
+   * A fetch job without one fails ("no camera").
+   */
+  void SetFrames(FrameSource frames, FetchParams params = {});
   /** The joints a jog job may move (PickRunner::JogJoints). */
   std::vector<std::string> JogJoints() const;
   /**

@@ -135,6 +135,61 @@ void RobotExecutor::Impl::ProcessCompliant(const std::shared_ptr<Job>& job) {
   End(job, std::move(outcome), &JobInfo::compliant_outcome);
 }
 
+void RobotExecutor::Impl::ProcessFetch(const std::shared_ptr<Job>& job) {
+  FetchRequest request;
+  FrameSource frames;
+  FetchParams fp;
+  std::vector<std::string> stages;
+  {
+    std::lock_guard<std::mutex> lock(mu);
+    request = *job->info.request.fetch;
+    frames = this->frames;
+    fp = fetch_params;
+    stages = job->info.stages;
+  }
+  if (!frames) {
+    FetchOutcome o;
+    o.status = FetchStatus::kNoTable;
+    o.reason = "no camera: the executor has no frame source for fetch jobs (SetFrames)";
+    End(job, std::move(o), &JobInfo::fetch_outcome);
+    return;
+  }
+  // The frame is rendered from the published state: publish the head where it is first.
+  const FrameSource published = [this, frames](const std::vector<double>& q) {
+    PublishWorld(runner->world().time_s());
+    return frames(q);
+  };
+  // The bar: the fetch stage's share of the job, and the motion's fraction within it.
+  struct At {
+    int index = 0, count = 1;
+    bool stages_known = false;
+  };
+  auto at = std::make_shared<At>();
+  at->count = static_cast<int>(stages.size());
+  auto progress = Progress(job, [at](const PickProgress& p) {
+    const double f = std::clamp(p.stage_fraction, 0.0, 1.0);
+    return std::make_pair(p.label, (at->index + f) / std::max(1, at->count));
+  });
+  FetchBack fetch(*runner, published, fp);
+  FetchOutcome outcome = fetch.Run(request, job->cancel, [&](const FetchProgress& fpg) {
+    PickProgress p = fpg.motion;
+    if (fpg.strategy != 0 && !at->stages_known) {
+      at->stages_known = true;
+      // The strategy is chosen: the job's stages become that strategy's.
+      FetchRequest chosen = request;
+      chosen.strategy = fpg.strategy;
+      std::lock_guard<std::mutex> lock(mu);
+      job->info.stages = FetchStages(chosen);
+    }
+    at->count = fpg.stage_count;
+    at->index = fpg.stage_index;
+    if (p.label.empty()) p.sim_time_s = runner->world().time_s();
+    if (!p.recovery) p.label = fpg.stage;
+    progress(p);
+  });
+  End(job, std::move(outcome), &JobInfo::fetch_outcome);
+}
+
 void RobotExecutor::Impl::Process(const std::shared_ptr<Job>& job) {
   std::optional<LookHooks> hooks;
   {
@@ -157,6 +212,10 @@ void RobotExecutor::Impl::Process(const std::shared_ptr<Job>& job) {
   }
   if (job->info.request.compliant) {
     ProcessCompliant(job);
+    return;
+  }
+  if (job->info.request.fetch) {
+    ProcessFetch(job);
     return;
   }
   PickRequest pick;

@@ -1,15 +1,25 @@
-// Paper 002's fetch from the back row (issue 14, items 6 and 9): the robot measures the table,
-// sets its neck, segments the rows and fetches the named object by each strategy, deciding on
-// its simulated head camera alone; physics judges. The truth (object names) only scores.
+// Paper 002's fetch from the back row (issue 14, items 6 and 9), headless and as a robot job: the
+// robot measures the table, sets its neck, segments the rows and fetches the named object by each
+// strategy, deciding on its simulated head camera alone; physics judges. The truth (object names)
+// only scores.
 #include "experiment/doro_fetch.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "experiment/doro_scenes.h"
 #include "render/render_thread.h"
+#include "scene/kinematics.h"
+#include "scene/scene_robot.h"
+#include "sensor/head_camera.h"
+#include "task/robot_executor.h"
 
 namespace tandem::experiment {
 namespace {
@@ -152,6 +162,105 @@ TEST_F(DoroFetch, BadRequestsAndTablesOutOfRangeAreOutcomes) {
   const task::FetchOutcome n = RunDoroFetch(sc, none, {}, render);
   EXPECT_EQ(n.status, task::FetchStatus::kTargetNotFound);
   EXPECT_NE(n.reason.find("back pink bottle"), std::string::npos) << n.reason;
+}
+
+}  // namespace
+}  // namespace tandem::experiment
+
+namespace tandem::experiment {
+namespace {
+
+// The fetch as a robot job (issue 14, item 6): the executor runs it with its stages as the
+// job's, and the e-stop stops it within its motion.
+class DoroFetchJob : public ::testing::Test {
+ protected:
+  void Start(const scene::Scene& sc) {
+    robot_ = std::make_unique<scene::RobotModel>(scene::LoadPlacedRobot(sc.robot));
+    camera_ = std::make_unique<sensor::HeadCamera>(sc, *robot_, render_,
+                                                   sensor::RgbdCameraParams::Kinect());
+    task::RobotExecutorParams p;
+    p.runner = task::PickRunnerParamsFor(*robot_);
+    p.sim_speed = 0;
+    ex_ = std::make_unique<task::RobotExecutor>(
+        sc, *robot_, scene::InitialJointPositions(*robot_, sc.robot), p,
+        [this](const task::JobInfo& j) {
+          const std::lock_guard<std::mutex> lock(mu_);
+          stages_seen_.push_back(j.stage);
+        },
+        [this](const task::WorldState& w) {
+          const std::lock_guard<std::mutex> lock(mu_);
+          X_WO_ = w.X_WO;  // the simulated sensor's feed
+        });
+    ex_->SetFrames([this](const std::vector<double>& q) -> std::optional<Snapshot> {
+      std::vector<Eigen::Isometry3d> X;
+      {
+        const std::lock_guard<std::mutex> lock(mu_);
+        X = X_WO_;
+      }
+      return camera_->Capture(q, X, /*noise=*/true, ++frames_);
+    });
+  }
+  render::RenderThread render_{render::RendererParams{}};
+  std::unique_ptr<scene::RobotModel> robot_;
+  std::unique_ptr<sensor::HeadCamera> camera_;
+  std::unique_ptr<task::RobotExecutor> ex_;
+  std::mutex mu_;
+  std::vector<Eigen::Isometry3d> X_WO_;
+  std::vector<std::string> stages_seen_;
+  uint64_t frames_ = 0;
+};
+
+TEST_F(DoroFetchJob, RunsAsAJobWithTheStrategysStages) {
+  const scene::Scene sc = MakeDoroScene({0.80, RowConfiguration::kFso, 1});
+  Start(sc);
+  task::JobRequest r;
+  r.fetch = OperatorRequest(sc, BackObject(sc, 0), nullptr).value();
+  r.origin = "test";
+  const task::JobInfo queued = ex_->Submit(r);
+  EXPECT_EQ(std::string(task::JobKindName(queued.request)), "fetch");
+  ASSERT_TRUE(ex_->WaitIdle(300));
+  const task::JobInfo j = ex_->Find(queued.id).value();
+  ASSERT_TRUE(j.fetch_outcome.has_value());
+  EXPECT_EQ(j.state, task::JobState::kDone) << j.message;
+  EXPECT_EQ(j.fetch_outcome->object, BackObject(sc, 0));
+  EXPECT_EQ(j.stages, (std::vector<std::string>{"search", "neck", "select", "remove", "pick"}))
+      << "strategy 2's stages once eq. (1) chose it";
+  EXPECT_DOUBLE_EQ(j.progress, 1.0);
+  const std::lock_guard<std::mutex> lock(mu_);
+  for (const std::string s : {"search", "neck", "remove", "pick"}) {
+    EXPECT_NE(std::find(stages_seen_.begin(), stages_seen_.end(), s), stages_seen_.end()) << s;
+  }
+  task::JobRequest bad = r;
+  bad.fetch->strategy = 5;
+  EXPECT_THROW(ex_->Submit(bad), ServiceError);
+}
+
+TEST_F(DoroFetchJob, TheEStopStopsAFetchDuringTheRemoval) {
+  const scene::Scene sc = MakeDoroScene({0.80, RowConfiguration::kFso, 1});
+  Start(sc);
+  task::JobRequest r;
+  r.fetch = OperatorRequest(sc, BackObject(sc, 0), nullptr).value();
+  const task::JobInfo queued = ex_->Submit(r);
+  bool stopped = false;
+  for (int k = 0; k < 20000 && !stopped; ++k) {
+    const auto j = ex_->Find(queued.id);
+    if (j && j->stage == "remove" && j->progress > 0.65) {
+      ex_->EngageEStop("test e-stop");
+      stopped = true;
+    }
+    if (j && task::IsTerminal(j->state)) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_TRUE(stopped) << "the job never reached the removal";
+  const uint64_t commands = ex_->robot_commands();
+  ASSERT_TRUE(ex_->WaitIdle(60));
+  const task::JobInfo j = ex_->Find(queued.id).value();
+  EXPECT_EQ(j.state, task::JobState::kCancelled);
+  EXPECT_EQ(j.stage, "remove");
+  ASSERT_TRUE(j.fetch_outcome.has_value());
+  EXPECT_FALSE(j.fetch_outcome->pick.has_value()) << "nothing ran after the e-stop";
+  EXPECT_LE(ex_->robot_commands(), commands + 2) << "no motion after the stop";
+  EXPECT_THROW(ex_->Submit(r), ServiceError) << "refused while the e-stop is engaged";
 }
 
 }  // namespace
