@@ -16,3 +16,8 @@ tandem_add_test(base_placement_test LABELS unit
   SOURCES base_placement_test.cc
   LIBS tandem::planning tandem::sim)
 target_include_directories(base_placement_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+# Issue 14, item 1: the Doro's 6-DOF Jaco solves what it can reach and reports what it cannot.
+tandem_add_test(jaco_ik_test LABELS unit
+  SOURCES jaco_ik_test.cc
+  LIBS tandem::planning tandem::scene)
