@@ -41,15 +41,8 @@ nlohmann::json FetchOutcomeJson(const task::FetchOutcome& o) {
   j["lifted"] = o.lifted;
   j["placed"] = o.placed;
   j["object"] = o.object;
-  nlohmann::json minor = nlohmann::json::array();
-  for (const auto& c : o.minor_collisions) {
-    minor.push_back({{"link", c.link}, {"body", c.body}, {"stage", c.stage}, {"time_s", c.time_s}});
-  }
-  j["collisions"] = {{"total", o.collisions()},
-                     {"minor", o.minor_collisions.size()},
-                     {"major", o.major_collisions.size()},
-                     {"minor_contacts", minor},
-                     {"major_objects", o.major_collisions}};
+  j["collisions"] = CollisionsJson(o.minor_collisions, o.major_collisions);
+  j["collisions"]["total"] = o.collisions();
   nlohmann::json stages = nlohmann::json::array();
   for (const auto& s : o.stages) {
     stages.push_back({{"name", s.name},

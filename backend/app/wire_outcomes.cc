@@ -34,6 +34,19 @@ nlohmann::json DriveJson(const task::DriveOutcome& d) {
 
 nlohmann::json DriveOutcomeJson(const task::DriveOutcome& d) { return DriveJson(d); }
 
+nlohmann::json CollisionsJson(const std::vector<task::MinorCollision>& minor,
+                              const std::vector<std::string>& major) {
+  nlohmann::json contacts = nlohmann::json::array();
+  for (const auto& c : minor) {
+    contacts.push_back(
+        {{"link", c.link}, {"body", c.body}, {"stage", c.stage}, {"time_s", c.time_s}});
+  }
+  return {{"minor", minor.size()},
+          {"major", major.size()},
+          {"minor_contacts", contacts},
+          {"major_objects", major}};
+}
+
 nlohmann::json PickOutcomeJson(const task::PickOutcome& o) {
   nlohmann::json j;
   j["object"] = o.object;
@@ -49,14 +62,7 @@ nlohmann::json PickOutcomeJson(const task::PickOutcome& o) {
   if (o.place_error_m >= 0) j["place_error_m"] = o.place_error_m;
   j["grasp"] = {{"index", o.grasp_index}, {"kind", o.grasp_kind}, {"tried", o.grasps_tried}};
   j["failed_attempts"] = o.failed_attempts;
-  nlohmann::json minor = nlohmann::json::array();
-  for (const auto& c : o.minor_collisions) {
-    minor.push_back({{"link", c.link}, {"body", c.body}, {"stage", c.stage}, {"time_s", c.time_s}});
-  }
-  j["collisions"] = {{"minor", o.minor_collisions.size()},
-                     {"major", o.major_collisions.size()},
-                     {"minor_contacts", minor},
-                     {"major_objects", o.major_collisions}};
+  j["collisions"] = CollisionsJson(o.minor_collisions, o.major_collisions);
   nlohmann::json stages = nlohmann::json::array();
   for (const auto& s : o.stages) {
     stages.push_back({{"name", s.name},

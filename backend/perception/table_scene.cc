@@ -72,6 +72,20 @@ double Quantile(std::vector<double>& v, double f) {
   return v[k];
 }
 
+// The box from the 2nd to the 98th percentile of the points' x and of their y (noise and mixed
+// pixels at the edges do not count).
+Eigen::AlignedBox2d PercentileBox(const std::vector<Eigen::Vector2d>& xy) {
+  std::vector<double> xs, ys;
+  xs.reserve(xy.size());
+  ys.reserve(xy.size());
+  for (const auto& q : xy) {
+    xs.push_back(q.x());
+    ys.push_back(q.y());
+  }
+  return {Eigen::Vector2d(Quantile(xs, 0.02), Quantile(ys, 0.02)),
+          Eigen::Vector2d(Quantile(xs, 0.98), Quantile(ys, 0.98))};
+}
+
 // Rows: 1-D 2-means over the sorted forward distances (the split with the least within-row sum
 // of squares); two rows only when the gap at that split is at least min_gap.
 std::optional<double> SplitRows(std::vector<double> d, double min_gap) {
@@ -176,17 +190,7 @@ double MeasureTable(const OrganizedCloud& cloud, const internal::OrganizedPlane&
     z_sum += (X_WC * p_C).z();
     if (j % 4 == 0) xy.push_back((X_TC * p_C).head<2>());
   }
-  if (!xy.empty()) {
-    std::vector<double> xs, ys;
-    xs.reserve(xy.size());
-    ys.reserve(xy.size());
-    for (const auto& q : xy) {
-      xs.push_back(q.x());
-      ys.push_back(q.y());
-    }
-    *seen_T = Eigen::AlignedBox2d(Eigen::Vector2d(Quantile(xs, 0.02), Quantile(ys, 0.02)),
-                                  Eigen::Vector2d(Quantile(xs, 0.98), Quantile(ys, 0.98)));
-  }
+  if (!xy.empty()) *seen_T = PercentileBox(xy);
   *hull = ConvexHull(std::move(xy));
   return z_sum / static_cast<double>(std::max<size_t>(1, table.inliers.size()));
 }
@@ -221,15 +225,9 @@ double LateralExtent(const std::vector<Eigen::Vector2d>& xy, const std::vector<d
 // order.
 void MeasureShape(const std::vector<Eigen::Vector2d>& xy, const std::vector<double>& z,
                   double height, double bottle_top_ratio, TableObject* o) {
-  std::vector<double> xs, ys;
-  xs.reserve(xy.size());
-  ys.reserve(xy.size());
-  for (const auto& q : xy) {
-    xs.push_back(q.x());
-    ys.push_back(q.y());
-  }
-  const double y0 = Quantile(ys, 0.02), y1 = Quantile(ys, 0.98);
-  o->footprint_center_T = {Quantile(xs, 0.02) + 0.5 * (y1 - y0), 0.5 * (y0 + y1)};
+  const Eigen::AlignedBox2d box = PercentileBox(xy);
+  const double y0 = box.min().y(), y1 = box.max().y();
+  o->footprint_center_T = {box.min().x() + 0.5 * (y1 - y0), 0.5 * (y0 + y1)};
   const double middle = LateralExtent(xy, z, 0.35 * height, 0.65 * height);
   const double top = LateralExtent(xy, z, 0.9 * height, height + 1.0);
   o->top_width_ratio = middle > 0 ? top / middle : 1.0;
