@@ -47,23 +47,26 @@ ImageRgb8 ObjectsOverGray(const ImageRgb8& color, const perception::TableScene& 
 
 }  // namespace
 
+nlohmann::json TableObjectJson(const perception::TableObject& o) {
+  return {{"id", o.id},
+          {"row", perception::RowName(o.row)},
+          {"color", o.color},
+          {"kind", o.kind},
+          {"top_width_ratio", o.top_width_ratio},
+          {"mean_rgb", Vec(o.mean_rgb)},
+          {"centroid_m", Vec(o.centroid_W)},
+          {"forward_m", o.forward_m},
+          {"footprint_center_m", Vec(o.footprint_center_W)},
+          {"size_m", {{"height", o.height_m}, {"length", o.length_m}, {"width", o.width_m}}},
+          {"points", o.points},
+          {"bbox", {o.bbox[0], o.bbox[1], o.bbox[2], o.bbox[3]}}};
+}
+
 nlohmann::json TableSceneJson(const perception::TableScene& t,
                               const perception::NeckAngleParams& neck) {
   nlohmann::json objects = nlohmann::json::array();
   for (const auto& o : t.objects) {
-    objects.push_back(
-        {{"id", o.id},
-         {"row", perception::RowName(o.row)},
-         {"color", o.color},
-         {"kind", o.kind},
-         {"top_width_ratio", o.top_width_ratio},
-         {"mean_rgb", Vec(o.mean_rgb)},
-         {"centroid_m", Vec(o.centroid_W)},
-         {"forward_m", o.forward_m},
-         {"footprint_center_m", Vec(o.footprint_center_W)},
-         {"size_m", {{"height", o.height_m}, {"length", o.length_m}, {"width", o.width_m}}},
-         {"points", o.points},
-         {"bbox", {o.bbox[0], o.bbox[1], o.bbox[2], o.bbox[3]}}});
+    objects.push_back(TableObjectJson(o));
   }
   nlohmann::json j = {
       {"table_found", t.table_found},

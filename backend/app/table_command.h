@@ -11,6 +11,10 @@ namespace tandem::app {
 
 extern const char* const kTableUsage;
 
+/** One object of a TableScene: id, row, color, kind, centroid, footprint centre, size, points,
+ * box. */
+nlohmann::json TableObjectJson(const perception::TableObject& o);
+
 /** The JSON of a TableScene (with eq. (2)'s neck angle and eq. (1)'s strategy when the height is
  * known). */
 nlohmann::json TableSceneJson(const perception::TableScene& t,

@@ -9,14 +9,7 @@ namespace {
 
 nlohmann::json ObjectJson(const perception::TableScene& s, int id) {
   for (const auto& o : s.objects) {
-    if (o.id != id) continue;
-    const Eigen::Vector3d& c = o.footprint_center_W;
-    return {{"id", o.id},
-            {"row", perception::RowName(o.row)},
-            {"color", o.color},
-            {"kind", o.kind},
-            {"footprint_center_m", {c.x(), c.y(), c.z()}},
-            {"size_m", {{"height", o.height_m}, {"length", o.length_m}, {"width", o.width_m}}}};
+    if (o.id == id) return TableObjectJson(o);
   }
   return nullptr;
 }

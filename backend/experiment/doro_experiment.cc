@@ -3,7 +3,6 @@
 #include "experiment/doro_experiment.h"
 
 #include <atomic>
-#include <chrono>
 #include <cstdio>
 #include <mutex>
 #include <random>
@@ -11,7 +10,9 @@
 #include <stdexcept>
 #include <thread>
 
+#include "common/stopwatch.h"
 #include "render/render_thread.h"
+#include "scene/scene_robot.h"
 
 namespace tandem::experiment {
 namespace {
@@ -51,8 +52,8 @@ std::vector<DoroTrial> Plan(const DoroExperimentParams& p) {
   return out;
 }
 
-void RunTrial(const DoroExperimentParams& p, render::RenderThread& render,
-              const CancelToken& cancel, DoroTrial& t) {
+void RunTrial(const DoroExperimentParams& p, const scene::RobotModel& robot,
+              render::RenderThread& render, const CancelToken& cancel, DoroTrial& t) {
   const scene::Scene sc = MakeDoroScene({t.table_height_m, t.configuration, t.layout_seed});
   // The simulated operator names one of the back row's objects at random (the layout's seed).
   std::vector<std::string> back;
@@ -65,7 +66,7 @@ void RunTrial(const DoroExperimentParams& p, render::RenderThread& render,
   request.seed = t.layout_seed;
   DoroFetchParams fp = p.fetch;
   fp.noise_seed = static_cast<uint32_t>(t.layout_seed);
-  t.outcome = RunDoroFetch(sc, request, fp, render, cancel);
+  t.outcome = RunDoroFetch(sc, robot, request, fp, render, cancel);
   t.target_visible = false;
   for (const auto& o : t.outcome.scene.objects) {
     t.target_visible = t.target_visible || request.target.Matches(o);
@@ -105,7 +106,7 @@ void DoroExperimentParams::Validate() const {
 DoroExperimentResult RunDoroExperiment(const DoroExperimentParams& p, const CancelToken& cancel,
                                        const std::function<void(int, int)>& progress) {
   p.Validate();
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch clock;
   DoroExperimentResult r;
   r.params = p;
   r.trials = Plan(p);
@@ -115,10 +116,12 @@ DoroExperimentResult RunDoroExperiment(const DoroExperimentParams& p, const Canc
   std::mutex mu;
   const auto worker = [&] {
     render::RenderThread render(render::RendererParams{});
+    // Every scene carries the same Doro (scenes/doro_rows.json's): load it once per worker.
+    const scene::RobotModel robot = scene::LoadPlacedRobot(MakeDoroScene({}).robot);
     for (int i = next++; i < total && !cancel.cancelled(); i = next++) {
-      RunTrial(p, render, cancel, r.trials[static_cast<size_t>(i)]);
-      // Each trial loads its own robot and scene meshes; the renderer caches meshes by pointer
-      // until told to let go of those nothing else holds (without this: +8 MB a trial).
+      RunTrial(p, robot, render, cancel, r.trials[static_cast<size_t>(i)]);
+      // Each trial's scene makes its own object meshes; the renderer caches meshes by pointer
+      // until told to let go of those nothing else holds.
       render.Submit([](render::Renderer& rr) { rr.TrimMeshCache(); }).get();
       const std::lock_guard<std::mutex> lock(mu);
       ++done;
@@ -139,7 +142,7 @@ DoroExperimentResult RunDoroExperiment(const DoroExperimentParams& p, const Canc
     cell.collisions += t.outcome.collisions();
     r.sim_time_s += t.outcome.sim_time_s;
   }
-  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.wall_s = clock.seconds();
   return r;
 }
 

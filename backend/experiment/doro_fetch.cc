@@ -46,7 +46,14 @@ task::FetchOutcome RunDoroFetch(const scene::Scene& scene, const task::FetchRequ
                                 const DoroFetchParams& params, render::RenderThread& render,
                                 const CancelToken& cancel,
                                 const std::function<void(const task::FetchProgress&)>& progress) {
-  const scene::RobotModel robot = scene::LoadPlacedRobot(scene.robot);
+  return RunDoroFetch(scene, scene::LoadPlacedRobot(scene.robot), request, params, render, cancel,
+                      progress);
+}
+
+task::FetchOutcome RunDoroFetch(const scene::Scene& scene, const scene::RobotModel& robot,
+                                const task::FetchRequest& request, const DoroFetchParams& params,
+                                render::RenderThread& render, const CancelToken& cancel,
+                                const std::function<void(const task::FetchProgress&)>& progress) {
   const std::vector<double> q_home = scene::InitialJointPositions(robot, scene.robot);
   task::PickRunner runner(scene, robot, q_home, task::PickRunnerParamsFor(robot));
   runner.Settle();

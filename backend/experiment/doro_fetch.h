@@ -15,6 +15,7 @@
 
 #include "common/cancel.h"
 #include "render/render_thread.h"
+#include "scene/robot_model.h"
 #include "scene/world.h"
 #include "task/fetch_back.h"
 
@@ -43,6 +44,12 @@ std::optional<task::FetchRequest> OperatorRequest(const scene::Scene& scene,
 task::FetchOutcome RunDoroFetch(
     const scene::Scene& scene, const task::FetchRequest& request, const DoroFetchParams& params,
     render::RenderThread& render, const CancelToken& cancel = {},
+    const std::function<void(const task::FetchProgress&)>& progress = {});
+/** The same with the scene's robot loaded already (LoadPlacedRobot(scene.robot)): loops load it
+ * once. */
+task::FetchOutcome RunDoroFetch(
+    const scene::Scene& scene, const scene::RobotModel& robot, const task::FetchRequest& request,
+    const DoroFetchParams& params, render::RenderThread& render, const CancelToken& cancel = {},
     const std::function<void(const task::FetchProgress&)>& progress = {});
 
 }  // namespace tandem::experiment

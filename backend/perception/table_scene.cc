@@ -428,6 +428,13 @@ int ScaledPoints(int count_at_vga, long pixels) {
 
 const char* RowName(TableRow row) { return row == TableRow::kFront ? "front" : "back"; }
 
+const std::vector<std::string>& ColorNames() {
+  static const std::vector<std::string> names = {"red",   "orange", "yellow", "green",
+                                                 "blue",  "purple", "pink",   "brown",
+                                                 "white", "gray",   "black"};
+  return names;
+}
+
 std::string ColorName(const Eigen::Vector3d& rgb) {
   const double r = rgb.x() / 255.0, g = rgb.y() / 255.0, b = rgb.z() / 255.0;
   const double mx = std::max({r, g, b}), mn = std::min({r, g, b});

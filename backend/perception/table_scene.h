@@ -190,6 +190,9 @@ std::optional<int> BlockingObject(const TableScene& scene, int target_id);
  * gray, black (by hue, saturation and value). */
 std::string ColorName(const Eigen::Vector3d& rgb);
 
+/** Every name ColorName gives, in that order: the operator's color words. */
+const std::vector<std::string>& ColorNames();
+
 /**
  * Eq. (2)'s four parameters for the Doro head (tilt at 1.43 m, the table's near edge 0.6 m in
  * front): the rows, 0.75-1.0 m in front, fill the view at both ends of the range.

@@ -3,24 +3,19 @@
 #include "task/fetch_back.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
+#include "common/stopwatch.h"
 #include "scene/kinematics.h"
 #include "task/internal_fetch.h"
 
 namespace tandem::task {
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using perception::TableObject;
 using perception::TableRow;
 using perception::TableScene;
-
-double SecondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 const TableObject* FindObject(const TableScene& s, int id) {
   for (const auto& o : s.objects) {
@@ -40,7 +35,8 @@ class FetchRun {
         p_(p),
         r_(request),
         cancel_(cancel),
-        progress_(progress) {}
+        progress_(progress),
+        stage_count_(static_cast<int>(FetchStages(request).size())) {}
 
   FetchOutcome Go();
 
@@ -85,7 +81,7 @@ class FetchRun {
   FetchOutcome o_;
   std::string stage_;
   int stage_index_ = 0;
-  int stage_count_ = 6;
+  int stage_count_;  ///< FetchStages of the request, then of the chosen strategy
 };
 
 std::function<void(const PickProgress&)> FetchRun::MotionProgress() {
@@ -101,7 +97,7 @@ bool FetchRun::Stage(const std::string& name, const std::function<bool()>& body)
   if (progress_) progress_({stage_, stage_index_, stage_count_, o_.strategy, {}});
   FetchStage st;
   st.name = name;
-  const auto t0 = Clock::now();
+  const auto t0 = SteadyClock::now();
   const double sim0 = runner_.world().time_s();
   const bool ok = body();
   st.wall_s = SecondsSince(t0);
@@ -173,7 +169,9 @@ bool FetchRun::Select() {
     // The third strategy is the one for a hidden target (section 5.4), whatever the height.
     o_.strategy = !seen && r_.behind ? 3 : *s_auto;
   }
-  stage_count_ = o_.strategy == 1 ? 6 : o_.strategy == 2 ? 5 : 6;
+  FetchRequest chosen = r_;
+  chosen.strategy = o_.strategy;
+  stage_count_ = static_cast<int>(FetchStages(chosen).size());
   runner_.SetPlanningWorld(WorldOf(s));  // what the base drives plan against
   if (seen) o_.target_id = matches.front()->id;
   if (o_.strategy == 3 && !seen) {
@@ -359,7 +357,7 @@ bool FetchRun::Pick() {
 }
 
 FetchOutcome FetchRun::Go() {
-  const auto t0 = Clock::now();
+  const auto t0 = SteadyClock::now();
   const double sim0 = runner_.world().time_s();
   o_.status = FetchStatus::kSuccess;
   bool ok = Stage("search", [&] { return Search(); }) && Stage("neck", [&] { return Neck(); }) &&

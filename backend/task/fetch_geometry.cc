@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -14,11 +13,15 @@
 namespace tandem::task {
 namespace {
 
-const std::set<std::string>& Colors() {
-  static const std::set<std::string> colors = {"red",   "orange", "yellow", "green",
-                                               "blue",  "purple", "pink",   "brown",
-                                               "white", "gray",   "black"};
-  return colors;
+bool IsColor(const std::string& w) {
+  const auto& names = perception::ColorNames();
+  return std::find(names.begin(), names.end(), w) != names.end();
+}
+
+std::string ColorList() {
+  std::string out;
+  for (const auto& c : perception::ColorNames()) out += (out.empty() ? "" : ", ") + c;
+  return out;
 }
 
 void Require(bool ok, const char* field, const char* what) {
@@ -61,14 +64,13 @@ std::optional<ObjectQuery> ParseObjectQuery(const std::string& text, std::string
     if (w == "bottles") w = "bottle";
     if (w == "front" || w == "back") {
       q.row = w == "front" ? perception::TableRow::kFront : perception::TableRow::kBack;
-    } else if (Colors().contains(w)) {
+    } else if (IsColor(w)) {
       q.color = w;
     } else if (w == "box" || w == "bottle") {
       q.kind = w;
     } else {
-      return fail("'" + w +
-                  "' is not a row (front, back), a color (red, orange, yellow, green, blue, "
-                  "purple, pink, brown, white, gray, black) or a kind (box, bottle)");
+      return fail("'" + w + "' is not a row (front, back), a color (" + ColorList() +
+                  ") or a kind (box, bottle)");
     }
   }
   if (words == 0) return fail("empty: name a row, a color or a kind (\"back red bottle\")");
