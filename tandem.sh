@@ -19,6 +19,7 @@ DEBIAN_PACKAGES=(
   libpng-dev libturbojpeg0-dev libsqlite3-dev sqlite3
   libcpp-httplib-dev libssl-dev zlib1g-dev libbrotli-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libpocketsphinx-dev libsphinxbase-dev pocketsphinx-en-us libsndfile1-dev libsamplerate0-dev espeak-ng
   clang-format clang-tidy
   chromium
 )

@@ -26,3 +26,19 @@ add_library(tandem_pcl INTERFACE)
 target_include_directories(tandem_pcl SYSTEM INTERFACE ${PCL_INCLUDE_DIRS})
 target_link_libraries(tandem_pcl INTERFACE ${PCL_LIBRARIES})
 target_compile_definitions(tandem_pcl INTERFACE ${PCL_DEFINITIONS})
+
+# Voice selection (paper 002, section 5.2): CMU pocketsphinx decodes the operator's phrase
+# against a JSGF grammar; libsndfile reads the uploaded audio, libsamplerate resamples it to
+# the acoustic model's 16 kHz. Why these: third_party_notes/pocketsphinx.md.
+# Debian's pocketsphinx.pc names /usr/include/sphinxbase, which the package does not have
+# (its headers are under the multiarch include dir): keep the include dirs that exist.
+pkg_check_modules(POCKETSPHINX REQUIRED pocketsphinx sphinxbase)
+add_library(tandem_pocketsphinx INTERFACE)
+foreach(dir ${POCKETSPHINX_INCLUDE_DIRS})
+  if(EXISTS ${dir})
+    target_include_directories(tandem_pocketsphinx SYSTEM INTERFACE ${dir})
+  endif()
+endforeach()
+target_link_libraries(tandem_pocketsphinx INTERFACE ${POCKETSPHINX_LINK_LIBRARIES})
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile samplerate)
+pkg_get_variable(POCKETSPHINX_MODELDIR pocketsphinx modeldir)

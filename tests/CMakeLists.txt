@@ -13,7 +13,7 @@ function(tandem_add_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(module common scene render sensor perception grasp planning sim task experiment store server app browser bench)
+foreach(module common scene render sensor perception grasp planning sim task experiment store server voice app browser bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

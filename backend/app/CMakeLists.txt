@@ -54,3 +54,7 @@ target_sources(tandem_app PRIVATE facets_command.cc wire_facets.cc)
 # Issue 14 (paper 002): `tandem table`, `tandem fetch-back`.
 target_sources(tandem_app PRIVATE table_command.cc fetch_command.cc wire_fetch.cc
                                   doro_experiment_command.cc)
+# Paper 002's table view and voice selection (issue 14, item 7): the routes of voice_routes.h
+# and `tandem voice`.
+target_sources(tandem_app PRIVATE voice_routes.cc voice_command.cc)
+target_link_libraries(tandem_app PUBLIC tandem::voice)

@@ -11,9 +11,11 @@
 #include "app/selection_fitter.h"
 #include "app/selection_routes.h"
 #include "app/service_http.h"
+#include "app/voice_routes.h"
 #include "app/wire_outcomes.h"
 #include "app/wire_world.h"
 #include "common/image_io.h"
+#include "common/log.h"
 #include "sensor/false_color.h"
 #include "sensor/snapshot_io.h"
 #include "server/json_error.h"
@@ -372,6 +374,11 @@ ApiServices RegisterApiRoutes(server::HttpServer& srv, Workstation& ws, server::
   RegisterSnapshotRoutes(srv, ws, events);
   auto selections = RegisterSelectionRoutes(srv, ws, events, MakeSceneFitHook(ws));
   RegisterFacetRoutes(srv, services.facets);
+  // Paper 002's table view and voice selection.
+  std::string voice_error;
+  std::shared_ptr<voice::Recognizer> recognizer = voice::Recognizer::Open({}, &voice_error);
+  if (!recognizer) TANDEM_LOG(kWarning, "voice selection is off: " << voice_error);
+  RegisterVoiceRoutes(srv, std::make_shared<TableService>(ws), std::move(recognizer));
   if (executor != nullptr) {
     RegisterJobRoutes(srv, ws, events, *executor, selections, services.facets);
     services.clearing = MakeClearingTask(ws, events, *executor, *services.facets);

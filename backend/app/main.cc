@@ -13,6 +13,7 @@
 #include "app/facets_command.h"
 #include "app/robot_commands.h"
 #include "app/table_command.h"
+#include "app/voice_routes.h"
 
 namespace tandem::app {
 
@@ -91,6 +92,8 @@ const std::vector<Command>& Commands() {
        kClearUsage, RunClearCommand},
       {"table", "table height, neck angle, objects and rows of one frame (paper 002)", kTableUsage,
        RunTableCommand},
+      {"voice", "decode a spoken phrase against a table's command grammar (paper 002)", kVoiceUsage,
+       RunVoiceCommand},
       {"fetch-back", "paper 002's fetch from the back row in physics, print the outcome JSON",
        kFetchBackUsage, RunFetchBackCommand},
       {"doro-experiment", "paper 002's experiment in simulation (Figs. 11-13 tables, SVG plots)",

@@ -34,7 +34,8 @@ namespace fs = std::filesystem;
 
 nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-// The frame in gray with each object tinted by its row (front blue, back orange).
+}  // namespace
+
 ImageRgb8 ObjectsOverGray(const ImageRgb8& color, const perception::TableScene& t) {
   std::vector<perception::TableRow> row(t.objects.size() + 1, perception::TableRow::kFront);
   for (const auto& o : t.objects) row[static_cast<size_t>(o.id)] = o.row;
@@ -44,8 +45,6 @@ ImageRgb8 ObjectsOverGray(const ImageRgb8& color, const perception::TableScene& 
     return back ? LabelTint{{255, 140, 20}, 0.6} : LabelTint{{40, 120, 255}, 0.6};
   });
 }
-
-}  // namespace
 
 nlohmann::json TableObjectJson(const perception::TableObject& o) {
   return {{"id", o.id},

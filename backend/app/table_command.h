@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "common/image.h"
 #include "perception/table_scene.h"
 
 namespace tandem::app {
@@ -19,6 +20,9 @@ nlohmann::json TableObjectJson(const perception::TableObject& o);
  * known). */
 nlohmann::json TableSceneJson(const perception::TableScene& t,
                               const perception::NeckAngleParams& neck);
+
+/** The frame in gray with each object tinted by its row (front blue, back orange). */
+ImageRgb8 ObjectsOverGray(const ImageRgb8& color, const perception::TableScene& t);
 
 int RunTableCommand(const std::vector<std::string>& args);
 

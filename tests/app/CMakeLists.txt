@@ -62,3 +62,9 @@ tandem_add_test(table_command_test LABELS integration
   LIBS tandem::app)
 target_compile_definitions(table_command_test PRIVATE TANDEM_BIN="$<TARGET_FILE:tandem>")
 add_dependencies(table_command_test tandem)
+
+# Issue 14, items 6 and 7: paper 002 on the wire (table view, voice selection from espeak-ng
+# audio, the fetch job and the e-stop).
+tandem_add_test(fetch_api_test LABELS integration slow
+  SOURCES fetch_api_test.cc
+  LIBS tandem::app PkgConfig::HTTPLIB)

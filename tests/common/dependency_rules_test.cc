@@ -45,6 +45,7 @@ const std::map<std::string, Rule>& Rules() {
        {{"common", "scene"}, "planning does not depend on sim (it takes a validity function)"}},
       {"sim", {{"common", "scene"}, "sim depends on common and scene"}},
       {"store", {{"common"}, "store depends on common only"}},
+      {"voice", {{"common"}, "voice depends on common only: its seams are plain strings"}},
       // tandem_server links no module of ours (domain-free); common would need a link first.
       {"server", {{}, "server is domain-free: it includes no other module"}},
       // Modules of ARCHITECTURE.md not written yet.
@@ -60,7 +61,7 @@ const std::map<std::string, Rule>& Rules() {
         "ros is a robot interface and sensor source (common, scene, render, sensor)"}},
       {"app",
        {{"common", "scene", "render", "sensor", "perception", "grasp", "planning", "sim", "task",
-         "experiment", "ros", "store", "server"},
+         "experiment", "ros", "store", "server", "voice"},
         "app may include anything"}},
   };
   return rules;

@@ -71,6 +71,7 @@ class ServedWorkstation {
       executor_ = std::make_unique<RobotExecutor>(
           ws_->scene(), ws_->robot(), ws_->joint_positions(), ep,
           MakeJobPublisher(events_, *ws_, recorder_), MakeWorldSync(*ws_));
+      executor_->SetFrames(MakeFrames(*ws_));  // paper 002's fetch jobs, as `tandem serve`
     }
     server::ServerParams sp;
     sp.token = kToken;
