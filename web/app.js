@@ -16,6 +16,8 @@ import { createSelectionActions } from './actions/selection_actions.js';
 import { createRobotActions } from './actions/robot_actions.js';
 import { createFacetActions } from './actions/facet_actions.js';
 import { createClearingActions } from './actions/clearing_actions.js';
+import { createFetchActions } from './actions/fetch_actions.js';
+import { createVoiceActions } from './actions/voice_actions.js';
 import { createSnapshotActions } from './actions/snapshot_actions.js';
 import { createHeadActions } from './actions/head_actions.js';
 import { createOrbitActions } from './actions/orbit_actions.js';
@@ -33,6 +35,9 @@ import { PlaceView } from './views/place_view.js';
 import { RobotPanel } from './views/robot_panel.js';
 import { JogDialog } from './views/jog_dialog.js';
 import { ClearingPanel } from './views/clearing_panel.js';
+import { TableView } from './views/table_view.js';
+import { FetchPanel } from './views/fetch_panel.js';
+import { VoicePanel } from './views/voice_panel.js';
 import { EStopButton } from './views/estop_button.js';
 import { OrbitView } from './views/orbit_view.js';
 import { HeadControls } from './views/head_controls.js';
@@ -67,6 +72,8 @@ const selection = createSelectionActions(ctx);
 const robot = createRobotActions(ctx, () => orbitView.refresh());
 const facets = createFacetActions(ctx, robot.onJob);
 const clearing = createClearingActions(ctx);
+const fetchBack = createFetchActions(ctx, robot);
+const voice = createVoiceActions(ctx, fetchBack);
 const snapshot = createSnapshotActions(ctx);
 const head = createHeadActions(ctx);
 const orbit = createOrbitActions(ctx);
@@ -78,7 +85,7 @@ const connection = createConnectionActions(ctx, {
   onClearing: clearing.onClearing,
   onPolished: selection.onPolished,
 });
-const shortcuts = createShortcutActions(ctx, { snapshot, selection, robot, facets, clearing, head, orbit, connection });
+const shortcuts = createShortcutActions(ctx, { snapshot, selection, robot, facets, clearing, head, orbit, connection, voice });
 const events = new EventStream({
   url: api.eventsUrl(), probe: connection.probe, onEvent: connection.onEvent, onConnection: connection.onConnection,
 });
@@ -122,12 +129,18 @@ const facetView = new FacetView({
 });
 const facetMenu = new FacetMenuView({ onChoose: facets.actFromMenu, onClose: facets.closeMenu });
 const clearingPanel = new ClearingPanel({ onStart: clearing.startClearing, onStop: clearing.stopClearing });
+const tableView = new TableView({ onClick: fetchBack.clickObject, onHover: fetchBack.hover, fetchBlob });
+const fetchPanel = new FetchPanel({
+  onSegment: fetchBack.segmentTable, onRow: fetchBack.chooseRow, onObject: fetchBack.clickObject, onBehind: fetchBack.setBehind,
+  onStrategy: fetchBack.setStrategy, onFetch: fetchBack.startFetch, onCancel: fetchBack.cancelFetch,
+});
+const voicePanel = new VoicePanel({ onTalk: voice.startTalk, onRelease: voice.stopTalk, onConfirm: voice.confirm, onRefuse: voice.refuse });
 const accessNotice = new AccessNotice();
 
 /** Drawn in this order on every state change. @type {{ render(s: AppState): void }[]} */
 const views = [
   topBar, accessNotice, live, snapshotView, selectionView, facetView, facetMenu, placeView, robotPanel, jogDialog,
-  clearingPanel, estop, orbitView, headControls, status, help, objects, historyView, activity,
+  clearingPanel, tableView, fetchPanel, voicePanel, estop, orbitView, headControls, status, help, objects, historyView, activity,
 ];
 new ScrollCue('sidebar');
 new ScrollCue('main-column');
@@ -137,6 +150,6 @@ store.subscribe(render);
 // The reconnect countdown ticks without state changes.
 setInterval(() => topBar.render(store.get()), 500);
 
-installKeyboard(ctx, shortcuts.perform, shortcuts.escape);
+installKeyboard(ctx, shortcuts.perform, shortcuts.escape, shortcuts.release);
 render(store.get());
 events.start();

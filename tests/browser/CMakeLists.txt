@@ -42,6 +42,9 @@ if(TARGET tandem)
   # without a token, the activity log after a reload, a facet grasp that fails its lift.
   tandem_add_browser_test(browser_operator tandem browser-artifacts operator.test.js)
   set_tests_properties(browser_operator PROPERTIES TIMEOUT 900)
+  # Fetch from the back row (issue 14; paper 002): the table view, row then object, voice by
+  # espeak-ng through Chromium's fake microphone, the fetch job's stages, the E-STOP.
+  tandem_add_browser_test(browser_fetch tandem browser-artifacts fetch.test.js fetch_state.test.js)
 endif()
 # Against tests/server/fake_workstation: the page and the server library end to end.
 if(TARGET fake_workstation)

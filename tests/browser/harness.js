@@ -68,15 +68,19 @@ export async function startServer(extraArgs = []) {
   };
 }
 
-/** Chromium with a fresh profile and no network side-channels. */
-export async function launchBrowser(viewport = { width: 1440, height: 900 }) {
+/**
+ * Chromium with a fresh profile and no network side-channels.
+ * @param {{ width: number, height: number }} [viewport]
+ * @param {string[]} [extraArgs]  More Chromium switches (a fake microphone: fetch.test.js).
+ */
+export async function launchBrowser(viewport = { width: 1440, height: 900 }, extraArgs = []) {
   const profile = mkdtempSync(path.join(tmpdir(), 'tandem-chromium-'));
   const context = await chromium.launchPersistentContext(profile, {
     executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
     headless: true,
     viewport,
     args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+      '--disable-background-networking', '--disable-component-update', '--disable-sync', ...extraArgs],
   });
   return {
     context,

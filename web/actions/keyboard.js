@@ -8,8 +8,10 @@
  *   open overlay open: a second Esc, with the robot stopped, closes it;
  * - with nothing moving, Esc closes the topmost overlay (facet menu, then help, then the
  *   enlarged 3D view) and engages the e-stop when none is open.
+ * Held shortcuts (push-to-talk, `) run on key down and are released on key up, or when the
+ * window loses the focus with the key down.
  */
-import { actionForKey } from '../views/shortcuts.js';
+import { SHORTCUTS, actionForKey, isHeld } from '../views/shortcuts.js';
 import { awaitingJob, focusJob, isTerminal, somethingMoves } from '../state/robot.js';
 import { setFor } from '../state/facets.js';
 
@@ -70,8 +72,11 @@ function applies(s, id) {
  * @param {Context} ctx
  * @param {(id: ActionId, fine: boolean) => void} perform  Runs a shortcut's action (shortcut_actions.js).
  * @param {(what: ReturnType<typeof escapeMeaning>) => void} onEscape  Esc and Pause (shortcut_actions.js).
+ * @param {(id: ActionId) => void} release  A held shortcut's key went up, or the page lost the focus with it down.
  */
-export function installKeyboard(ctx, perform, onEscape) {
+export function installKeyboard(ctx, perform, onEscape, release) {
+  /** Held shortcuts whose key is down. @type {Set<ActionId>} */
+  const held = new Set();
   // Capture phase on the window: before any element's own handler, whatever has focus.
   window.addEventListener('keydown', (e) => {
     if (e.key !== 'Escape' && e.key !== 'Pause') return;
@@ -89,7 +94,26 @@ export function installKeyboard(ctx, perform, onEscape) {
     if (!id || !applies(s, id)) return;
     // Buttons would also "click" on Space; the shortcut is the one action.
     e.preventDefault();
-    if (e.repeat && NO_REPEAT.has(id)) return;
+    if (isHeld(id)) {
+      // A held key repeats while down: it is one press.
+      if (e.repeat || held.has(id)) return;
+      held.add(id);
+    } else if (e.repeat && NO_REPEAT.has(id)) {
+      return;
+    }
     perform(id, e.shiftKey);
+  });
+  document.addEventListener('keyup', (e) => {
+    for (const id of held) {
+      if (!SHORTCUTS.some((x) => x.id === id && x.keys.includes(e.key))) continue;
+      held.delete(id);
+      e.preventDefault();
+      release(id);
+    }
+  });
+  // The key's release never comes to a page without the focus.
+  window.addEventListener('blur', () => {
+    for (const id of held) release(id);
+    held.clear();
   });
 }

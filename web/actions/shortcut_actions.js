@@ -19,6 +19,7 @@
  * @property {ReturnType<typeof import('./head_actions.js').createHeadActions>} head
  * @property {ReturnType<typeof import('./orbit_actions.js').createOrbitActions>} orbit
  * @property {ReturnType<typeof import('./connection_actions.js').createConnectionActions>} connection
+ * @property {ReturnType<typeof import('./voice_actions.js').createVoiceActions>} voice
  */
 
 const DEG = Math.PI / 180;
@@ -26,7 +27,7 @@ const DEG = Math.PI / 180;
 /** @param {Context} ctx @param {ShortcutDeps} deps */
 export function createShortcutActions(ctx, deps) {
   const { store, dispatch } = ctx;
-  const { snapshot, selection, robot, facets, clearing, head, orbit, connection } = deps;
+  const { snapshot, selection, robot, facets, clearing, head, orbit, connection, voice } = deps;
   /** Head steps: 5°, 1° with Shift. @param {boolean} fine */
   const step = (fine) => (fine ? 1 : 5) * DEG;
   /** @param {boolean} open */
@@ -89,6 +90,12 @@ export function createShortcutActions(ctx, deps) {
     'gripper-open': () => robot.gripper(true),
     'gripper-close': () => robot.gripper(false),
     'jog': () => robot.toggleJog(),
+    'talk': () => voice.startTalk(),
+  };
+
+  /** What a held shortcut's release does. @type {Partial<Record<ActionId, () => unknown>>} */
+  const releases = {
+    'talk': () => voice.stopTalk(),
   };
 
   /** @type {Record<EscapeMeaning, () => unknown>} */
@@ -104,6 +111,10 @@ export function createShortcutActions(ctx, deps) {
     /** Runs a shortcut's action. @param {ActionId} id @param {boolean} fine  Shift held (smaller steps). */
     perform(id, fine) {
       void table[id](fine);
+    },
+    /** A held shortcut's key went up. @param {ActionId} id */
+    release(id) {
+      void releases[id]?.();
     },
     /** Esc or Pause. @param {EscapeMeaning} what */
     escape(what) {

@@ -27,6 +27,8 @@ import { API_PREFIX } from './wire.js';
 /** @typedef {import('./wire.js').ActivityList} ActivityList */
 /** @typedef {import('./wire.js').LogEntry} LogEntry */
 /** @typedef {import('./wire.js').PerceivedWorld} PerceivedWorld */
+/** @typedef {import('./wire.js').TableDoc} TableDoc */
+/** @typedef {import('./wire.js').VoiceAnswer} VoiceAnswer */
 /** @typedef {import('../transport/http.js').HttpClient} HttpClient */
 
 export class TandemApi {
@@ -194,6 +196,27 @@ export class TandemApi {
   /** @returns {Promise<ClearingDoc>} */
   stopClearing() {
     return this.http.json('POST', `${API_PREFIX}/clearing/stop`, {});
+  }
+
+  // --- Fetch from the back row (issue 14; paper 002) ---------------------------------------
+
+  /**
+   * The table top and the objects on it, in rows, with eq. (1)'s strategy (404 unknown snapshot).
+   * @param {string} snapshotId @returns {Promise<TableDoc>}
+   */
+  table(snapshotId) {
+    return this.http.json('GET', `${API_PREFIX}/snapshots/${encodeURIComponent(snapshotId)}/table`);
+  }
+
+  /**
+   * A spoken command (16-bit PCM mono WAV) on a snapshot's table: the phrase, whether the grammar
+   * accepts it (a refused phrase is 200 with `reason`), the command and what it selects. 400
+   * (field snapshot, audio, duration, sample_rate, channels), 404, 413 (over 1 MiB), 503 (no
+   * speech model).
+   * @param {string} snapshotId @param {ArrayBuffer | Blob} wav @returns {Promise<VoiceAnswer>}
+   */
+  voice(snapshotId, wav) {
+    return this.http.upload(`${API_PREFIX}/voice?snapshot=${encodeURIComponent(snapshotId)}`, wav, 'audio/wav', 30000);
   }
 
   /** URL of an orbit view image. @param {ViewParams} p @returns {string} */

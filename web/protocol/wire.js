@@ -266,8 +266,8 @@ export const API_PREFIX = '/api/v1';
  * POST /api/v1/jobs (201), GET /api/v1/jobs/{id}, SSE "job" (on every change).
  * @typedef {object} Job
  * @property {string} id  "job-0001", ...
- * @property {'pick' | 'compliant' | 'motion'} kind  "compliant": a grasp, push or pull on a facet or pixel (issue 5);
- *   "motion": a recovery motion (home, gripper, joint jog; issue 9).
+ * @property {'pick' | 'compliant' | 'motion' | 'fetch'} kind  "compliant": a grasp, push or pull on a facet or pixel (issue 5);
+ *   "motion": a recovery motion (home, gripper, joint jog; issue 9); "fetch": paper 002's fetch from the back row (issue 14).
  * @property {JobStateName} state
  * @property {number} [seq]  Grows with every change of this job: the copy with the larger one is newer.
  * @property {string} stage  Picks: pregrasp, approach, close, lift, carry, lower, release, retreat, home; compliant
@@ -291,7 +291,9 @@ export const API_PREFIX = '/api/v1';
  * @property {number} started_unix_ms
  * @property {number} finished_unix_ms
  * @property {JobPreview | null} preview
- * @property {PickOutcome | CompliantOutcome | null} outcome  PickOutcome for kind "pick", CompliantOutcome for "compliant".
+ * @property {PickOutcome | CompliantOutcome | FetchOutcome | null} outcome  PickOutcome for kind "pick", CompliantOutcome for "compliant",
+ *   FetchOutcome for "fetch".
+ * @property {FetchJobRequest | null} [fetch]  Fetch jobs: what was asked (the target's and the blocker's words as the server read them).
  * @property {CompliantActionKind} [action]  Compliant jobs: what the robot does.
  * @property {[number, number, number]} [target_m]  Compliant jobs: the facet's COG or the pixel's 3D point, world, m.
  * @property {FacetRef | null} [facet]  Compliant jobs: the facet acted on; null for "act here" on a pixel.
@@ -307,6 +309,7 @@ export const API_PREFIX = '/api/v1';
 /**
  * @typedef {object} JobRequest
  * @property {MotionRequest} [motion]  A recovery motion instead of a pick.
+ * @property {FetchJobRequest} [fetch]  Paper 002's fetch from the back row: runs at once (no preview).
  * @property {string} [selection_id]  Pick the object its fit stands for, at the fitted pose.
  * @property {string} [object]        A scene object by name.
  * @property {FacetRef} [facet]       Act on a facet of a facet set: 409 action_infeasible (field "action",
@@ -444,6 +447,114 @@ export const FACET_IMAGES = /** @type {const} */ (['facets.png', 'labels16.png',
 /**
  * POST /api/v1/clearing body. auto: the robot picks the next facet itself (largest feasible grasp, else push).
  * @typedef {{ max_actions?: number, mode: 'auto' | 'operator' }} ClearingRequest
+ */
+
+// --- Fetch from the back row (issue 14; paper 002) -----------------------------------------
+
+/**
+ * POST /api/v1/jobs {"fetch": ...}: the target named by its words (a row front/back, a color, a
+ * kind box/bottle, in any order; "row" and "the" are ignored), the front object it stands
+ * behind when it is hidden (strategy 3), the strategy (left out: eq. (1) on the table height).
+ * @typedef {{ target: string, behind?: string | null, strategy?: FetchStrategy | null }} FetchJobRequest
+ */
+
+/** Paper 002's strategies: 1 reach over and rotate, 2 remove the blocker first, 3 look behind it. @typedef {1 | 2 | 3} FetchStrategy */
+
+/** @typedef {'front' | 'back'} TableRowName */
+
+/**
+ * An object on the table as GET /api/v1/snapshots/{id}/table found it; ids are the pixel values
+ * of table_labels.png.
+ * @typedef {object} TableObject
+ * @property {number} id  1..255.
+ * @property {TableRowName} row
+ * @property {string} color  A color word ("yellow").
+ * @property {'box' | 'bottle'} kind
+ * @property {[number, number, number]} centroid_m  World, m.
+ * @property {{ height: number, length: number, width: number }} size_m
+ * @property {number} points
+ * @property {[number, number, number, number]} bbox  x, y, width, height, pixels.
+ */
+
+/**
+ * GET /api/v1/snapshots/{id}/table: the table top and the objects on it, in rows (paper 002).
+ * @typedef {object} TableDoc
+ * @property {string} snapshot
+ * @property {boolean} table_found
+ * @property {string} reason  Why not, when no table was found.
+ * @property {number | null} table_height_m
+ * @property {number | null} neck_angle_rad  Eq. (2).
+ * @property {FetchStrategy | null} strategy  Eq. (1) on the table height.
+ * @property {number} table_inliers
+ * @property {number | null} row_split_m  Front row before it, back row behind it (distance from the robot).
+ * @property {number} width
+ * @property {number} height
+ * @property {TableObject[]} objects
+ * @property {Record<string, number>} blocking  Back object id -> the front object id in front of it.
+ * @property {string[]} grammar_words  The words the voice grammar offers on this table.
+ * @property {{ overlay: string, labels: string }} urls  table.png (grey, rows tinted), table_labels.png (8-bit ids).
+ * @property {Record<string, number>} timing_ms
+ */
+
+/**
+ * A recognised command: select an object or a row, pick (fetch) it, cancel, choose a strategy.
+ * @typedef {object} VoiceCommand
+ * @property {'select' | 'pick' | 'cancel' | 'strategy'} kind
+ * @property {string} target  select / pick: the object's words ("back row yellow bottle", "front row").
+ * @property {string} behind  pick: the front object it stands behind ("" when none).
+ * @property {number} strategy  strategy: 1, 2 or 3.
+ */
+
+/**
+ * What the command's words select on the snapshot's table: `query` as the server reads the
+ * words ("back yellow bottle", "front object"), the objects they name, the front objects the
+ * `behind` words name; `error` instead when the words do not read as an object.
+ * @typedef {object} VoiceSelection
+ * @property {string} query
+ * @property {number[]} object_ids
+ * @property {number[]} [behind_ids]
+ * @property {TableRowName | null} [row]
+ * @property {string} [behind]
+ * @property {string} [error]
+ */
+
+/** A recognised word and where it lies in the audio. @typedef {{ word: string, start_s: number, end_s: number }} VoiceWord */
+
+/**
+ * POST /api/v1/voice?snapshot=ID (body: 16-bit PCM mono WAV): the phrase heard, whether it
+ * is one the grammar accepts (a refused one is 200 too, with `reason`), the command and what
+ * it selects. 400 (field snapshot, audio, duration, sample_rate, channels), 404, 413 (over
+ * 1 MiB), 503 (no speech model).
+ * @typedef {object} VoiceAnswer
+ * @property {string} snapshot
+ * @property {string} phrase
+ * @property {boolean} accepted
+ * @property {string} reason
+ * @property {VoiceWord[]} words
+ * @property {number} open_gap_per_frame
+ * @property {number} unexplained_fraction
+ * @property {number} audio_s
+ * @property {number} decode_ms
+ * @property {VoiceCommand | null} command
+ * @property {VoiceSelection | null} selection
+ */
+
+/**
+ * A fetch judged by physics (paper 002).
+ * @typedef {object} FetchOutcome
+ * @property {string} status  "success" or the first failure ("target_not_found", ...).
+ * @property {boolean} success
+ * @property {string} reason
+ * @property {number | null} table_height_m
+ * @property {number} strategy  The one that ran.
+ * @property {boolean} strategy_auto  Chosen by eq. (1).
+ * @property {boolean} lifted
+ * @property {boolean} placed
+ * @property {string} object  The scene object lifted (simulation).
+ * @property {{ minor: number, major: number, total: number }} collisions
+ * @property {{ name: string, status: string, reason: string, wall_s: number, sim_time_s: number }[]} stages
+ * @property {number} sim_time_s
+ * @property {number} wall_s
  */
 
 /** GET/POST /api/v1/estop, SSE "estop". @typedef {{ engaged: boolean, reason?: string }} EStopState */

@@ -182,8 +182,11 @@ export function pathLengthM(path) {
 /** @typedef {import('../protocol/wire.js').PickOutcome} PickOutcome */
 /** @typedef {import('../protocol/wire.js').CompliantOutcome} CompliantOutcome */
 
-/** A pick's outcome, or null (none yet, or a compliant job). @param {Job} j @returns {PickOutcome | null} */
-export const pickOutcome = (j) => (j.kind !== 'compliant' && j.outcome ? /** @type {PickOutcome} */ (j.outcome) : null);
+/** @typedef {import('../protocol/wire.js').FetchOutcome} FetchOutcome */
+/** A pick's outcome, or null (none yet, or a compliant or fetch job). @param {Job} j @returns {PickOutcome | null} */
+export const pickOutcome = (j) => (j.kind !== 'compliant' && j.kind !== 'fetch' && j.outcome ? /** @type {PickOutcome} */ (j.outcome) : null);
+/** A fetch job's outcome (paper 002), or null. @param {Job} j @returns {FetchOutcome | null} */
+export const fetchOutcome = (j) => (j.kind === 'fetch' && j.outcome ? /** @type {FetchOutcome} */ (j.outcome) : null);
 /** A compliant job's outcome, or null. @param {Job} j @returns {CompliantOutcome | null} */
 export const compliantOutcome = (j) => (j.kind === 'compliant' && j.outcome ? /** @type {CompliantOutcome} */ (j.outcome) : null);
 
@@ -191,12 +194,14 @@ export const compliantOutcome = (j) => (j.kind === 'compliant' && j.outcome ? /*
 export function jobSucceeded(j) {
   const c = compliantOutcome(j);
   if (c) return c.status === 'success';
+  const f = fetchOutcome(j);
+  if (f) return f.success === true;
   return pickOutcome(j)?.success === true;
 }
 
 /**
  * What a job is about in a few words: "soup can" for a pick, "grasp facet 3 · rock 2" or
- * "push here" for a compliant action.
+ * "push here" for a compliant action, "fetch back yellow bottle" for a fetch.
  * @param {Job} j @returns {string}
  */
 export function jobTitle(j) {
@@ -208,6 +213,7 @@ export function jobTitle(j) {
     if (m.kind === 'gripper') return m.open ? 'open the gripper' : 'close the gripper';
     return `jog ${m.joint} ${m.delta_rad >= 0 ? '+' : '−'}${Math.abs((m.delta_rad * 180) / Math.PI).toFixed(0)}°`;
   }
+  if (j.kind === 'fetch') return `fetch ${j.fetch?.target ?? obj}`;
   if (j.kind !== 'compliant') return obj;
   const what = `${j.action ?? 'act'} ${j.facet ? `facet ${j.facet.id}` : 'here'}`;
   return obj ? `${what} · ${obj}` : what;
@@ -215,8 +221,8 @@ export function jobTitle(j) {
 
 /**
  * What a job's outcome says in a line. Picks: lifted / placed / collisions; compliant
- * actions: lifted / in the bin / how far the object moved / contact force; the reason on
- * failure.
+ * actions: lifted / in the bin / how far the object moved / contact force; fetches: the
+ * strategy, the object, lifted, collisions; the reason on failure.
  * @param {Job} j @returns {string}
  */
 export function outcomeLine(j) {
@@ -227,6 +233,14 @@ export function outcomeLine(j) {
     const parts = c.action === 'grasp' ? [`lifted ${yes(c.lifted)}`, `in bin ${yes(c.in_bin)}`] : [];
     parts.push(`moved ${(100 * c.object_moved_m).toFixed(1)} cm`, `contact ${c.contact_force_N.toFixed(1)} N`);
     if (c.status !== 'success') parts.push(c.reason || j.message || c.status);
+    return parts.join(' · ');
+  }
+  const f = fetchOutcome(j);
+  if (f) {
+    // Strategy 0: it ended before the table was seen and eq. (1) chose one.
+    const parts = [f.strategy ? `strategy ${f.strategy}${f.strategy_auto ? ' (eq. 1)' : ''}` : '', f.object ? f.object.replaceAll('_', ' ') : '',
+      `lifted ${yes(f.lifted)}`, `collisions ${f.collisions.minor} minor / ${f.collisions.major} major`].filter((x) => x);
+    if (!f.success) parts.push(f.reason || j.message || f.status.replaceAll('_', ' '));
     return parts.join(' · ');
   }
   const o = pickOutcome(j);

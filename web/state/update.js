@@ -8,6 +8,8 @@ import { INITIAL_SELECTION, reduceSelection } from './selection.js';
 import { INITIAL_ROBOT, reduceRobot } from './robot.js';
 import { INITIAL_FACETS, reduceFacets } from './facets.js';
 import { INITIAL_CLEARING, reduceClearing } from './clearing.js';
+import { INITIAL_FETCH, reduceFetch } from './fetch.js';
+import { INITIAL_VOICE, reduceVoice } from './voice.js';
 
 /** @typedef {import('../protocol/wire.js').WorkstationState} WorkstationState */
 /** @typedef {import('../protocol/wire.js').HeadState} HeadState */
@@ -21,6 +23,10 @@ import { INITIAL_CLEARING, reduceClearing } from './clearing.js';
 /** @typedef {import('./facets.js').FacetsAction} FacetsAction */
 /** @typedef {import('./clearing.js').ClearingState} ClearingState */
 /** @typedef {import('./clearing.js').ClearingAction} ClearingAction */
+/** @typedef {import('./fetch.js').FetchState} FetchState */
+/** @typedef {import('./fetch.js').FetchAction} FetchAction */
+/** @typedef {import('./voice.js').VoiceState} VoiceState */
+/** @typedef {import('./voice.js').VoiceAction} VoiceAction */
 
 /**
  * What the snapshot canvas shows: a channel of the snapshot, the normals image of its facet
@@ -51,6 +57,8 @@ import { INITIAL_CLEARING, reduceClearing } from './clearing.js';
  * @property {RobotState} robot  Jobs, e-stop and the next pick's choices.
  * @property {FacetsState} facets  The facet view on the snapshot (issue 5).
  * @property {ClearingState} clearing  The clearing task (issue 5).
+ * @property {FetchState} fetch  Fetch from the back row: the segmented table and the operator's choice (issue 14).
+ * @property {VoiceState} voice  Push-to-talk and the last phrase heard (issue 14).
  * @property {boolean} orbitEnlarged  The 3D view takes the snapshot's place (issue 9, item 7).
  * @property {OrbitLayers} orbitLayers  What the 3D view shows besides robot and scene.
  * @property {boolean} jogOpen  The joint jog dialog is open (issue 9, item 6).
@@ -91,6 +99,8 @@ export const INITIAL_STATE = {
   robot: INITIAL_ROBOT,
   facets: INITIAL_FACETS,
   clearing: INITIAL_CLEARING,
+  fetch: INITIAL_FETCH,
+  voice: INITIAL_VOICE,
   orbitEnlarged: false,
   orbitLayers: { cloud: false, frames: false },
   jogOpen: false,
@@ -126,7 +136,9 @@ export const INITIAL_STATE = {
  *   | SelectionAction
  *   | RobotAction
  *   | FacetsAction
- *   | ClearingAction} Action
+ *   | ClearingAction
+ *   | FetchAction
+ *   | VoiceAction} Action
  */
 
 /** @param {number} v @param {number} lo @param {number} hi */
@@ -239,7 +251,10 @@ export function reduce(s, a) {
       if (robot === s.robot) return s;
       // Released: refusals that said "the e-stop is engaged" are no longer true.
       const released = a.type === 'robot/estop' && !a.estop.engaged && s.robot.estop.engaged;
-      return released ? { ...s, robot, clearing: reduceClearing(s.clearing, { type: 'clearing/estop-released' }), status: { ...s.status, error: null } } : { ...s, robot };
+      return released ? {
+        ...s, robot, clearing: reduceClearing(s.clearing, { type: 'clearing/estop-released' }),
+        fetch: s.fetch.error && /e-?stop/i.test(s.fetch.error) ? { ...s.fetch, error: null } : s.fetch, status: { ...s.status, error: null },
+      } : { ...s, robot };
     }
     case 'facets/show': case 'facets/computing': case 'facets/computed': case 'facets/failed':
     case 'facets/hover': case 'facets/select': case 'facets/menu': case 'facets/marking-support':
@@ -250,6 +265,17 @@ export function reduce(s, a) {
     }
     case 'clearing/doc': case 'clearing/busy': case 'clearing/failed': case 'clearing/estop-released':
       return { ...s, clearing: reduceClearing(s.clearing, a) };
+    case 'fetch/segmenting': case 'fetch/table': case 'fetch/failed': case 'fetch/row': case 'fetch/click':
+    case 'fetch/target': case 'fetch/behind': case 'fetch/strategy': case 'fetch/hover': case 'fetch/submitting':
+    case 'fetch/submitted': case 'fetch/refused': {
+      const fetch = reduceFetch(s.fetch, a);
+      return fetch === s.fetch ? s : { ...s, fetch };
+    }
+    case 'voice/opening': case 'voice/recording': case 'voice/level': case 'voice/sending': case 'voice/heard':
+    case 'voice/failed': case 'voice/dismiss': {
+      const voice = reduceVoice(s.voice, a);
+      return voice === s.voice ? s : { ...s, voice };
+    }
     default: {
       const selection = reduceSelection(s.selection, a);
       if (selection === s.selection) return s;

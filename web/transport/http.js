@@ -48,11 +48,12 @@ export class HttpClient {
   /**
    * One request; resolves to the Response when its status is 2xx, else throws ApiError.
    * @param {string} method @param {string} path @param {RequestInit} init
+   * @param {number} [timeoutMs]  Instead of the client's.
    * @returns {Promise<Response>}
    */
-  async send(method, path, init) {
+  async send(method, path, init, timeoutMs = this.options.timeoutMs) {
     const controller = new AbortController();
-    const timer = setTimeout(() => controller.abort(), this.options.timeoutMs);
+    const timer = setTimeout(() => controller.abort(), timeoutMs);
     const outer = init.signal;
     if (outer) outer.addEventListener('abort', () => controller.abort(), { once: true });
     const start = performance.now();
@@ -81,6 +82,17 @@ export class HttpClient {
       ? { headers: this.headers() }
       : { headers: this.headers('application/json'), body: JSON.stringify(body) };
     const res = await this.send(method, path, init);
+    return res.json();
+  }
+
+  /**
+   * POSTs a binary body (audio, ...) and reads the JSON answer.
+   * @param {string} path @param {Blob | ArrayBuffer} body @param {string} contentType
+   * @param {number} [timeoutMs]  Instead of the client's (the server decodes speech meanwhile).
+   * @returns {Promise<any>}
+   */
+  async upload(path, body, contentType, timeoutMs) {
+    const res = await this.send('POST', path, { headers: this.headers(contentType), body }, timeoutMs);
     return res.json();
   }
 

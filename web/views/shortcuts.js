@@ -13,7 +13,7 @@
  *   | 'estop-release' | 'place-choose' | 'place-clear' | 'grasp-next' | 'grasp-prev' | 'mode-normals'
  *   | 'mode-live' | 'facets' | 'facet-next' | 'facet-prev' | 'facet-menu' | 'support-mark'
  *   | 'support-clear' | 'clear-table' | 'facets-all' | 'home-arm' | 'gripper-open' | 'gripper-close' | 'jog'
- *   | 'orbit-enlarge' | 'orbit-cloud' | 'orbit-frames'} ActionId
+ *   | 'orbit-enlarge' | 'orbit-cloud' | 'orbit-frames' | 'talk'} ActionId
  */
 
 /**
@@ -26,6 +26,7 @@
  * @property {boolean} [mod]   Needs Ctrl (or ⌘); `shift` then says whether Shift must be down.
  * @property {boolean} [shift]
  * @property {false} [help]    Not listed in the help (another row already shows its keys).
+ * @property {true} [hold]     Held down: the action runs on key down and its release on key up.
  */
 
 /** @type {Shortcut[]} */
@@ -83,6 +84,7 @@ export const SHORTCUTS = [
   { id: 'support-clear', keys: ['O'], label: 'Forget the marked support', group: 'Facets', shown: 'Shift O' },
   { id: 'facets-all', keys: ['y', 'Y'], label: 'Show all facets (also off the support and out of reach)', group: 'Facets', shown: 'Y' },
   { id: 'clear-table', keys: ['q', 'Q'], label: 'Clear the table (auto) / stop clearing now', group: 'Facets', shown: 'Q' },
+  { id: 'talk', keys: ['`'], hold: true, label: 'Hold to talk: keep it down while you say a fetch command ("pick the back row yellow bottle")', group: 'Fetch', shown: '`' },
   { id: 'reconnect', keys: ['r', 'R'], label: 'Reconnect now', group: 'Page', shown: 'R' },
   { id: 'help', keys: ['?'], label: 'Show / hide this help', group: 'Page' },
   { id: 'close', keys: ['Escape'], label: 'Close the help, a menu or a dialog (the robot standing still)', group: 'Page', shown: 'Esc' },
@@ -102,3 +104,6 @@ export function actionForKey(e) {
     (s.shift === undefined || s.shift === e.shiftKey));
   return hit ? hit.id : null;
 }
+
+/** Whether an action is held (runs on key down, its release on key up). @param {ActionId} id */
+export const isHeld = (id) => SHORTCUTS.some((s) => s.id === id && s.hold === true);
