@@ -125,3 +125,17 @@ export function containFit(boxW, boxH, imageW, imageH) {
   const s = Math.min(boxW / imageW, boxH / imageH);
   return { scale: s, x: (boxW - imageW * s) / 2, y: (boxH - imageH * s) / 2 };
 }
+
+/**
+ * The image pixel (centers at integers) under a point of a box that shows an image of
+ * imageW x imageH with `object-fit: contain`, or null off the image.
+ * @param {{ left: number, top: number, width: number, height: number }} box  the element's client rect
+ * @param {number} clientX @param {number} clientY @param {number} imageW @param {number} imageH
+ * @returns {[number, number] | null}
+ */
+export function pixelUnder(box, clientX, clientY, imageW, imageH) {
+  const f = containFit(box.width, box.height, imageW, imageH);
+  const u = (clientX - box.left - f.x) / f.scale - 0.5, v = (clientY - box.top - f.y) / f.scale - 0.5;
+  if (u < -0.5 || v < -0.5 || u > imageW - 0.5 || v > imageH - 0.5) return null;
+  return [u, v];
+}

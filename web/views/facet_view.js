@@ -8,7 +8,7 @@
  * pixel), Shift-click or a click while marking (support point). Pointer events, so mouse, pen
  * and touch behave the same.
  */
-import { containFit } from '../state/camera.js';
+import { containFit, pixelUnder } from '../state/camera.js';
 import { LONG_PRESS_MS, LONG_PRESS_SLOP_PX, actionable, facetAtPixel, facetById, facetLine, isShown, labelsFromRgba, setFor } from '../state/facets.js';
 import { byId, clearOverlay, clientSize, assign, setAttr } from './dom.js';
 
@@ -89,11 +89,7 @@ export class FacetView {
   toImage(e) {
     const snap = this.state?.snapshot;
     if (!snap) return null;
-    const r = this.canvas.getBoundingClientRect();
-    const f = containFit(r.width, r.height, snap.width, snap.height);
-    const u = (e.clientX - r.left - f.x) / f.scale - 0.5, v = (e.clientY - r.top - f.y) / f.scale - 0.5;
-    if (u < -0.5 || v < -0.5 || u > snap.width - 0.5 || v > snap.height - 0.5) return null;
-    return [u, v];
+    return pixelUnder(this.canvas.getBoundingClientRect(), e.clientX, e.clientY, snap.width, snap.height);
   }
 
   /** @param {[number, number]} at */

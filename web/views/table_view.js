@@ -7,7 +7,7 @@
  * it, hit-tested on table_labels.png (one id per pixel; its bounding box while that image is
  * not in). Pointer events: mouse, pen and touch alike.
  */
-import { containFit } from '../state/camera.js';
+import { containFit, pixelUnder } from '../state/camera.js';
 import { blockerOf, labelAt, objectById, objectInBox } from '../state/fetch.js';
 import { byId, clearOverlay, clientSize, assign } from './dom.js';
 
@@ -65,11 +65,7 @@ export class TableView {
   toImage(e) {
     const t = this.state?.fetch.table;
     if (!t) return null;
-    const r = this.canvas.getBoundingClientRect();
-    const f = containFit(r.width, r.height, t.width, t.height);
-    const u = (e.clientX - r.left - f.x) / f.scale - 0.5, v = (e.clientY - r.top - f.y) / f.scale - 0.5;
-    if (u < -0.5 || v < -0.5 || u > t.width - 0.5 || v > t.height - 0.5) return null;
-    return [u, v];
+    return pixelUnder(this.canvas.getBoundingClientRect(), e.clientX, e.clientY, t.width, t.height);
   }
 
   /** The object id at an image pixel (0: none). @param {[number, number]} at */
