@@ -301,7 +301,11 @@ bool FetchRun::Remove() {
   // The robot goes on once it has let go of the object where it planned to: whether it then
   // stood or toppled is the judge's to say (a major collision), not something the robot saw.
   const PickStatus st = o_.removal->status;
-  if (st == PickStatus::kPlaceFailed && !o_.removal->upright) {
+  // The pick's judge already counts a target it knocked over among its major collisions: the
+  // toppled put-down is one collision, not two.
+  const auto& counted = o_.removal->major_collisions;
+  if (st == PickStatus::kPlaceFailed && !o_.removal->upright &&
+      std::find(counted.begin(), counted.end(), o_.removal->object) == counted.end()) {
     o_.major_collisions.push_back(o_.removal->object + " (put down, toppled)");
   }
   if (st != PickStatus::kSuccess && st != PickStatus::kPlaceFailed) {
