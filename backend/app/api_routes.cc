@@ -15,7 +15,6 @@
 #include "app/wire_outcomes.h"
 #include "app/wire_world.h"
 #include "common/image_io.h"
-#include "common/log.h"
 #include "sensor/false_color.h"
 #include "sensor/snapshot_io.h"
 #include "server/json_error.h"
@@ -375,10 +374,7 @@ ApiServices RegisterApiRoutes(server::HttpServer& srv, Workstation& ws, server::
   auto selections = RegisterSelectionRoutes(srv, ws, events, MakeSceneFitHook(ws));
   RegisterFacetRoutes(srv, services.facets);
   // Paper 002's table view and voice selection.
-  std::string voice_error;
-  std::shared_ptr<voice::Recognizer> recognizer = voice::Recognizer::Open({}, &voice_error);
-  if (!recognizer) TANDEM_LOG(kWarning, "voice selection is off: " << voice_error);
-  RegisterVoiceRoutes(srv, std::make_shared<TableService>(ws), std::move(recognizer));
+  RegisterVoiceRoutes(srv, std::make_shared<TableService>(ws), std::make_shared<VoiceEngine>());
   if (executor != nullptr) {
     RegisterJobRoutes(srv, ws, events, *executor, selections, services.facets);
     services.clearing = MakeClearingTask(ws, events, *executor, *services.facets);

@@ -156,8 +156,14 @@ json VoiceAnswerJson(const voice::Recognition& r, const perception::TableScene& 
   return j;
 }
 
+std::shared_ptr<voice::Recognizer> VoiceEngine::Get(std::string* error) {
+  std::call_once(opened_, [this] { recognizer_ = voice::Recognizer::Open({}, &error_); });
+  if (!recognizer_ && error != nullptr) *error = error_;
+  return recognizer_;
+}
+
 void RegisterVoiceRoutes(server::HttpServer& srv, std::shared_ptr<TableService> tables,
-                         std::shared_ptr<voice::Recognizer> recognizer) {
+                         std::shared_ptr<VoiceEngine> voice) {
   srv.Handle(Method::kGet, "/api/v1/snapshots/{id}/table", [tables](const Request& req) {
     return Response::Json(TableViewJson(*TableOr404(*tables, req.path_params.at("id"), "id")));
   });
@@ -169,10 +175,12 @@ void RegisterVoiceRoutes(server::HttpServer& srv, std::shared_ptr<TableService> 
     return Response::Bytes("image/png",
                            TableOr404(*tables, req.path_params.at("id"), "id")->labels_png);
   });
-  srv.Handle(Method::kPost, "/api/v1/voice", [tables, recognizer](const Request& req) {
+  srv.Handle(Method::kPost, "/api/v1/voice", [tables, voice](const Request& req) {
+    std::string error;
+    const std::shared_ptr<voice::Recognizer> recognizer = voice->Get(&error);
     if (!recognizer) {
       throw HttpError(503, "unavailable",
-                      "no speech model: install pocketsphinx-en-us (./tandem.sh install)");
+                      "no speech model (" + error + "): install it with ./tandem.sh install");
     }
     const auto it = req.query.find("snapshot");
     if (it == req.query.end() || it->second.empty()) {

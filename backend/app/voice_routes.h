@@ -61,11 +61,26 @@ nlohmann::json TableViewJson(const TableView& view);
 nlohmann::json VoiceAnswerJson(const voice::Recognition& r, const perception::TableScene& scene);
 
 /**
- * Registers the routes above. `recognizer` may be null (the speech model is not installed):
- * POST /voice then answers 503 saying so.
+ * The speech recognizer, opened on the first phrase (loading the model takes ~0.2 s, which
+ * neither `tandem serve`'s start nor a page without voice should pay). Thread-safe.
+ */
+class VoiceEngine {
+ public:
+  /** Null, and *error saying why, when the model cannot be loaded (checked once). */
+  std::shared_ptr<voice::Recognizer> Get(std::string* error);
+
+ private:
+  std::once_flag opened_;
+  std::shared_ptr<voice::Recognizer> recognizer_;
+  std::string error_;
+};
+
+/**
+ * Registers the routes above. Without the speech model (pocketsphinx-en-us not installed)
+ * POST /voice answers 503 saying so.
  */
 void RegisterVoiceRoutes(server::HttpServer& server, std::shared_ptr<TableService> tables,
-                         std::shared_ptr<voice::Recognizer> recognizer);
+                         std::shared_ptr<VoiceEngine> voice);
 
 /** `tandem voice` (voice_command.cc): one phrase decoded against a table's grammar. */
 extern const char* const kVoiceUsage;
