@@ -4,13 +4,11 @@
 // the field, and the fetch as a robot job with its stages, stopped by the e-stop.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "../test_utilities/espeak.h"
 #include "../test_utilities/served_workstation.h"
 #include "common/image_io.h"
 #include "voice/audio.h"
@@ -33,20 +31,7 @@ ServedOptions DoroWithRobot() {
   return o;
 }
 
-std::string Speak(const std::string& text) {
-  const fs::path dir = fs::temp_directory_path();
-  const fs::path wav = dir / ("tandem_fetch_api_" + std::to_string(::getpid()) + ".wav");
-  const fs::path txt = wav.string() + ".txt";
-  std::ofstream(txt) << text;
-  const std::string cmd =
-      "espeak-ng -v en-us -w '" + wav.string() + "' -f '" + txt.string() + "' 2>/dev/null";
-  if (std::system(cmd.c_str()) != 0) return {};
-  std::ifstream in(wav, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  fs::remove(wav);
-  fs::remove(txt);
-  return bytes;
-}
+using tandem::testing::Speak;
 
 std::string Snapshot(httplib::Client& c) {
   const auto r = c.Post("/api/v1/snapshots", "{}", "application/json");

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "espeak.h"
+#include "../test_utilities/espeak.h"
 
 namespace tandem::voice {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <cstdio>
 
-#include "espeak.h"
+#include "../test_utilities/espeak.h"
 #include "voice/command_grammar.h"
 #include "voice/open_vocabulary.h"
 

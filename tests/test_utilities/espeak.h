@@ -1,15 +1,19 @@
-#include "espeak.h"
+#pragma once
+// Test speech: a phrase spoken by Debian's espeak-ng (its WAV file, 22050 Hz mono), for the
+// voice tests and the voice routes' tests.
 
 #include <unistd.h>
 
-#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <string>
 
-namespace tandem::voice::testing {
+namespace tandem::testing {
 
-std::string Speak(const std::string& text, const std::string& voice) {
+/** espeak-ng's WAV of `text` in `voice` (en-us by default); empty when espeak-ng fails. */
+inline std::string Speak(const std::string& text, const std::string& voice = "en-us") {
   const auto path = std::filesystem::temp_directory_path() /
                     ("tandem_espeak_" + std::to_string(::getpid()) + ".wav");
   // The text goes through a file, never the shell.
@@ -25,4 +29,4 @@ std::string Speak(const std::string& text, const std::string& voice) {
   return wav;
 }
 
-}  // namespace tandem::voice::testing
+}  // namespace tandem::testing
